@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(wavanim VERSION 0.1.0 LANGUAGES CXX)
+
+# wavanim: wavelet animation compression, runtime and MAP poser.
+# Modules (see docs/architecture.md):
+#   runtime/     the only part an engine links (std + GLM, no exceptions in the hot path)
+#   bake/        offline importers, exporters, metrics and the `wavanim` tool (+ tinygltf)
+#   pose_prior/  pose vectors and priors (+ Eigen)
+#   ik/          the poser (+ Eigen)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(WAVANIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(WAVANIM_BUILD_TOOLS "Build the bake, pose_prior and ik libraries and the wavanim tool" ON)
+option(WAVANIM_BENCHMARKS "Build the wavanim-bench microbenchmarks" OFF)
+option(WAVANIM_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(WAVANIM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(WAVANIM_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(cmake/WavanimWarnings.cmake)
+
+find_package(glm CONFIG REQUIRED)
+
+if(WAVANIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(runtime)
+if(WAVANIM_BUILD_TOOLS)
+  find_package(Eigen3 3.3 CONFIG REQUIRED)
+  find_package(nlohmann_json CONFIG REQUIRED)
+  add_subdirectory(bake)
+  add_subdirectory(pose_prior)
+  add_subdirectory(ik)
+endif()
+
+if(WAVANIM_BUILD_TESTS AND WAVANIM_BUILD_TOOLS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WAVANIM_FUZZERS AND WAVANIM_BUILD_TOOLS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# ---- install + exported CMake package (find_package(wavanim CONFIG)) ----
+include(CMakePackageConfigHelpers)
+install(EXPORT wavanimTargets NAMESPACE wavanim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
+configure_package_config_file(cmake/wavanimConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/wavanimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wavanimConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wavanimConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/wavanimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)

@@ -1,0 +1,28 @@
+# wavanim::bake — offline: importers, exporters, metrics; and the `wavanim` tool.
+add_library(wavanim_bake
+  src/atomic_file.cpp
+  src/clip_summary.cpp
+  src/metrics.cpp
+  src/tinygltf_implementation.cpp
+  src/imported_clip.cpp
+  src/number_format.cpp
+  src/synthetic_walk.cpp
+  src/text_scanner.cpp
+  src/unit_guess.cpp
+  src/import/import.cpp
+  src/import/bvh.cpp
+  src/import/gltf.cpp
+  src/export/bvh.cpp
+  src/export/export.cpp
+  src/export/gltf.cpp
+)
+add_library(wavanim::bake ALIAS wavanim_bake)
+target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wavanim_bake PUBLIC wavanim::runtime PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
+wavanim_warnings(wavanim_bake)
+
+add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/inspect.cpp)
+target_link_libraries(wavanim PRIVATE wavanim::bake nlohmann_json::nlohmann_json)
+wavanim_warnings(wavanim)
+install(TARGETS wavanim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

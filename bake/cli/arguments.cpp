@@ -1,0 +1,82 @@
+#include "arguments.h"
+
+#include "wavanim/bake/text_scanner.h"
+
+namespace wavanim::cli {
+
+Arguments::Arguments(const std::vector<std::string>& args, std::set<std::string> valued, std::set<std::string> flags) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string a = args[i];
+    if (a == "--help" || a == "-h") {
+      help_ = true;
+      continue;
+    }
+    if (a == "-o") a = "--output";
+    if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
+      std::string name = a.substr(2), inline_value;
+      const auto eq = name.find('=');
+      const bool has_inline = eq != std::string::npos;
+      if (has_inline) {
+        inline_value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      }
+      if (valued.count(name)) {
+        if (!has_inline) {
+          if (i + 1 >= args.size()) throw UsageError("option --" + name + " needs a value");
+          inline_value = args[++i];
+        }
+        values_[name] = inline_value;
+      } else if (flags.count(name) && !has_inline) {
+        flags_set_.insert(name);
+      } else {
+        throw UsageError("unknown option '" + a + "'");
+      }
+    } else {
+      positional_.push_back(a);
+    }
+  }
+}
+
+std::optional<std::string> Arguments::value(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+double Arguments::number(const std::string& name, double fallback) const {
+  const auto v = value(name);
+  if (!v) return fallback;
+  const auto parsed = ParseFiniteDouble(*v);
+  if (!parsed) throw UsageError("--" + name + " expects a number, got '" + *v + "'");
+  return *parsed;
+}
+
+const std::set<std::string> kImportOptionNames = {"unit", "asf", "fps", "animation", "gltf-fps"};
+
+const char* kImportOptionsHelp =
+    "import options:\n"
+    "  --unit U         BVH length unit: m, cm, mm, in, ft, asf (1/0.45 inch) or metres per unit;\n"
+    "                   default: guessed from the skeleton's height (inspect says which and why)\n"
+    "  --asf PATH       the ASF skeleton of an AMC file (default: SS.asf beside SS_TT.amc)\n"
+    "  --fps F          AMC sample rate (default 120, CMU's capture rate)\n"
+    "  --animation A    glTF animation name or index (default: the first)\n"
+    "  --gltf-fps F     glTF resampling rate (default: the densest key rate)\n";
+
+ImportOptions ImportOptionsFrom(const Arguments& args) {
+  ImportOptions options;
+  if (const auto unit = args.value("unit")) {
+    const auto parsed = ParseLengthUnit(*unit);
+    if (!parsed) throw UsageError("--unit: unknown unit '" + *unit + "'");
+    options.unit_in_metres = parsed->first;
+    options.unit_name = parsed->second;
+  }
+  if (const auto asf = args.value("asf")) options.asf_path = *asf;
+  options.amc_sample_rate = args.number("fps", 120.0);
+  if (!(options.amc_sample_rate > 0)) throw UsageError("--fps must be positive");
+  if (const auto animation = args.value("animation")) options.gltf_animation = *animation;
+  options.gltf_sample_rate = args.number("gltf-fps", 0.0);
+  if (options.gltf_sample_rate < 0) throw UsageError("--gltf-fps must be positive");
+  return options;
+}
+
+}  // namespace wavanim::cli

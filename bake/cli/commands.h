@@ -1,0 +1,17 @@
+// The `wavanim` sub-commands. Each takes the arguments after its name and
+// returns the exit code; errors are thrown (UsageError -> 2, others -> 1).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wavanim::cli {
+
+using Command = int (*)(const std::vector<std::string>& args);
+
+int Demo(const std::vector<std::string>& args);
+int Inspect(const std::vector<std::string>& args);
+int Convert(const std::vector<std::string>& args);
+int Compare(const std::vector<std::string>& args);
+
+}  // namespace wavanim::cli

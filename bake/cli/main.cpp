@@ -1,0 +1,61 @@
+// The `wavanim` command-line tool: a thin layer over the bake library.
+// Exit codes: 0 success, 1 bad input (one line on stderr), 2 bad usage.
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "wavanim/bake/error.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: wavanim COMMAND [ARGS...]\n"
+    "\n"
+    "commands:\n"
+    "  demo      generate a sample walk, export it to BVH and glTF, re-import and measure (the default job)\n"
+    "  inspect   print a summary of a clip file as JSON\n"
+    "  convert   convert between BVH, ASF/AMC, glTF and ACL clip files\n"
+    "  compare   measure the error between two clips of one skeleton (e_p, max joint, max virtual vertex)\n"
+    "\n"
+    "Run 'wavanim COMMAND --help' for a command's options.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using wavanim::cli::Command;
+  const std::map<std::string, Command> commands = {
+      {"demo", wavanim::cli::Demo},
+      {"inspect", wavanim::cli::Inspect},
+      {"convert", wavanim::cli::Convert},
+      {"compare", wavanim::cli::Compare},
+  };
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const auto it = commands.find(name);
+  if (it == commands.end()) {
+    std::fprintf(stderr, "wavanim: unknown command '%s'\n%s", name.c_str(), kUsage);
+    return 2;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    return it->second(args);
+  } catch (const wavanim::UsageError& e) {
+    std::fprintf(stderr, "wavanim %s: %s (see 'wavanim %s --help')\n", name.c_str(), e.what(), name.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wavanim %s: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,60 @@
+// What an importer returns: the clip (metres, radians) plus what is known of
+// its source, which the exporters use to write the same layout and unit back.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wavanim/runtime/clip.h"
+
+namespace wavanim {
+
+enum class SourceFormat { kBvh, kAsfAmc, kGltf, kAclSjson, kSynthetic };
+const char* SourceFormatName(SourceFormat format);  // "bvh", "asf/amc", "gltf", "acl-sjson", "synthetic"
+
+struct GltfDocument;  // the parsed source glTF (bake/src/import/gltf_document.h)
+
+struct SourceInfo {
+  SourceFormat format = SourceFormat::kSynthetic;
+  std::string path;
+  // Length unit of the source: metres per source unit, its name ("cm",
+  // "asf-unit", "m", ...) and how it was chosen ("stated in the file",
+  // "--unit", "guessed from the rest-pose height 1.71 m", ...).
+  double unit_in_metres = 1.0;
+  std::string unit_name = "m";
+  std::string unit_reason = "metres by definition";
+  // glTF: the source document and, per joint, the node it came from, so the
+  // exporter can write the animation back onto the original skin and mesh.
+  std::shared_ptr<const GltfDocument> gltf;
+  std::vector<int> gltf_nodes;
+  std::string animation_name;
+  // ACL clips: their error threshold (cm) and per-bone shell distances (cm).
+  std::optional<double> acl_error_threshold_cm;
+  std::vector<double> acl_vertex_distance_cm;
+};
+
+struct ImportedClip {
+  Clip clip;
+  SourceInfo source;
+};
+
+struct ImportOptions {
+  // BVH: metres per file unit, overriding the guess (--unit).
+  std::optional<double> unit_in_metres;
+  std::string unit_name;
+  // AMC: the skeleton file (--asf); empty = find it by CMU naming.
+  std::string asf_path;
+  // AMC: sample rate, not stored in the file (--fps); CMU captures at 120 Hz.
+  double amc_sample_rate = 120.0;
+  // glTF: which animation (name or index; empty = the first) and the resampling
+  // rate (0 = the densest key rate of that animation).
+  std::string gltf_animation;
+  double gltf_sample_rate = 0.0;
+};
+
+// Parses "m", "cm", "mm", "in", "inch", "ft", "asf" (1/0.45 inch) or a number of metres.
+std::optional<std::pair<double, std::string>> ParseLengthUnit(const std::string& text);
+
+}  // namespace wavanim

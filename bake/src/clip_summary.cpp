@@ -1,0 +1,55 @@
+#include "wavanim/bake/clip_summary.h"
+
+#include <nlohmann/json.hpp>
+
+namespace wavanim {
+
+int CountAnimatedChannels(const Clip& clip) {
+  int animated = 0;
+  for (int c = 0; c < clip.channel_count(); ++c) {
+    const auto s = clip.channel(c);
+    for (const float v : s) {
+      if (v != s[0]) {
+        ++animated;
+        break;
+      }
+    }
+  }
+  return animated;
+}
+
+std::string ClipSummaryJson(const ImportedClip& imported) {
+  const Clip& clip = imported.clip;
+  const Skeleton& skeleton = *clip.skeleton;
+  nlohmann::ordered_json j;
+  j["format"] = SourceFormatName(imported.source.format);
+  j["path"] = imported.source.path;
+  if (!imported.source.animation_name.empty()) j["animation"] = imported.source.animation_name;
+  j["joints"] = skeleton.joint_count();
+  j["end_sites"] = skeleton.end_sites.size();
+  j["frames"] = clip.frame_count;
+  j["sample_rate"] = clip.sample_rate;
+  j["duration_s"] = clip.duration();
+  j["channels"] = clip.channel_count();
+  j["animated_channels"] = CountAnimatedChannels(clip);
+  int euler = 0, quaternion = 0, translation = 0, scale = 0;
+  for (const Channel& ch : skeleton.channels) {
+    euler += IsEuler(ch.type);
+    quaternion += IsQuaternion(ch.type);
+    translation += IsTranslation(ch.type);
+    scale += IsScale(ch.type);
+  }
+  j["channel_types"] = {{"translation", translation}, {"euler", euler}, {"quaternion", quaternion}, {"scale", scale}};
+  j["unit"] = {{"name", imported.source.unit_name},
+               {"metres", imported.source.unit_in_metres},
+               {"reason", imported.source.unit_reason}};
+  nlohmann::ordered_json names = nlohmann::ordered_json::array();
+  for (const Joint& joint : skeleton.joints) names.push_back(joint.name);
+  j["joint_names"] = names;
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(skeleton.LayoutHash()));
+  j["layout_hash"] = hash;
+  return j.dump(2);
+}
+
+}  // namespace wavanim

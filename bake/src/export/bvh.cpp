@@ -1,0 +1,180 @@
+#include "wavanim/bake/export/bvh.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/number_format.h"
+#include "wavanim/runtime/local_pose.h"
+
+namespace wavanim {
+
+namespace {
+
+bool IsIdentity(const glm::quat& q) { return std::abs(std::abs(q.w) - 1.0f) < 1e-7f; }
+
+const char* BvhChannelName(ChannelType t) {
+  switch (t) {
+    case ChannelType::kTranslationX: return "Xposition";
+    case ChannelType::kTranslationY: return "Yposition";
+    case ChannelType::kTranslationZ: return "Zposition";
+    case ChannelType::kEulerX: return "Xrotation";
+    case ChannelType::kEulerY: return "Yrotation";
+    case ChannelType::kEulerZ: return "Zrotation";
+    default: return "";
+  }
+}
+
+// What one BVH joint writes per frame.
+struct JointLayout {
+  std::vector<ChannelType> channels;  // in BVH order
+  bool copy_source = false;           // values are the source channels verbatim
+};
+
+std::vector<JointLayout> PlanLayout(const Skeleton& skeleton) {
+  std::vector<JointLayout> layout(skeleton.joints.size());
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    const Joint& joint = skeleton.joints[j];
+    bool bvh_expressible = IsIdentity(joint.pre_rotation) && IsIdentity(joint.post_rotation) &&
+                           IsIdentity(joint.rest.rotation) && !skeleton.HasQuaternionRotation(j);
+    std::vector<ChannelType> own;
+    for (const Channel& ch : skeleton.channels) {
+      if (ch.joint != j) continue;
+      if (IsScale(ch.type)) bvh_expressible = false;
+      own.push_back(ch.type);
+    }
+    if (bvh_expressible) {
+      layout[j] = {own, true};
+      continue;
+    }
+    bool translates = joint.parent < 0, rotates = !IsIdentity(joint.rest.rotation) ||
+                                                  !IsIdentity(joint.pre_rotation * joint.post_rotation);
+    for (const ChannelType t : own) {
+      translates = translates || IsTranslation(t);
+      rotates = rotates || IsEuler(t) || IsQuaternion(t);
+    }
+    JointLayout l;
+    if (translates) l.channels = {ChannelType::kTranslationX, ChannelType::kTranslationY, ChannelType::kTranslationZ};
+    if (rotates) {
+      for (const int axis : RotationOrderAxes(joint.rotation_order))
+        l.channels.push_back(static_cast<ChannelType>(static_cast<int>(ChannelType::kEulerX) + axis));
+    }
+    layout[j] = l;
+  }
+  return layout;
+}
+
+void Indent(std::string& out, int depth) { out.append(static_cast<std::size_t>(depth), '\t'); }
+
+void AppendVector(std::string& out, const glm::vec3& v, double unit) {
+  for (int a = 0; a < 3; ++a) {
+    out += ' ';
+    AppendExactNumber(out, v[a], unit);
+  }
+}
+
+void WriteJoint(std::string& out, const Skeleton& skeleton, const std::vector<JointLayout>& layout,
+                const std::vector<std::vector<int>>& children, int j, int depth, double unit) {
+  const Joint& joint = skeleton.joints[j];
+  Indent(out, depth);
+  out += (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n";
+  Indent(out, depth);
+  out += "{\n";
+  Indent(out, depth + 1);
+  out += "OFFSET";
+  AppendVector(out, joint.rest.translation, unit);
+  out += "\n";
+  if (!layout[j].channels.empty() || joint.parent < 0) {
+    Indent(out, depth + 1);
+    out += "CHANNELS " + std::to_string(layout[j].channels.size());
+    for (const ChannelType t : layout[j].channels) out += std::string(" ") + BvhChannelName(t);
+    out += "\n";
+  }
+  for (const int c : children[j]) WriteJoint(out, skeleton, layout, children, c, depth + 1, unit);
+  for (const EndSite& site : skeleton.end_sites) {
+    if (site.parent != j) continue;
+    Indent(out, depth + 1);
+    out += "End Site\n";
+    Indent(out, depth + 1);
+    out += "{\n";
+    Indent(out, depth + 2);
+    out += "OFFSET";
+    AppendVector(out, site.offset, unit);
+    out += "\n";
+    Indent(out, depth + 1);
+    out += "}\n";
+  }
+  Indent(out, depth);
+  out += "}\n";
+}
+
+}  // namespace
+
+std::string ExportBvh(const ImportedClip& imported, const BvhExportOptions& options, std::vector<std::string>* warnings) {
+  const Clip& clip = imported.clip;
+  if (const std::string problem = clip.Validate(); !problem.empty()) throw Error("cannot export BVH: " + problem);
+  const Skeleton& skeleton = *clip.skeleton;
+  const double unit = options.unit_in_metres.value_or(imported.source.unit_in_metres);
+  const std::vector<JointLayout> layout = PlanLayout(skeleton);
+  std::vector<std::vector<int>> children(skeleton.joints.size());
+  for (int j = 0; j < skeleton.joint_count(); ++j)
+    if (skeleton.joints[j].parent >= 0) children[skeleton.joints[j].parent].push_back(j);
+  if (warnings) {
+    for (const Channel& ch : skeleton.channels) {
+      if (IsScale(ch.type)) {
+        warnings->push_back("BVH has no scale channels: the scale of '" + skeleton.joints[ch.joint].name + "' is dropped");
+        break;
+      }
+    }
+  }
+
+  std::string out;
+  out.reserve(static_cast<std::size_t>(clip.frame_count) * skeleton.channels.size() * 10 + 4096);
+  out += "HIERARCHY\n";
+  for (int j = 0; j < skeleton.joint_count(); ++j)
+    if (skeleton.joints[j].parent < 0) WriteJoint(out, skeleton, layout, children, j, 0, unit);
+  out += "MOTION\nFrames: " + std::to_string(clip.frame_count) + "\nFrame Time: ";
+  AppendNumber(out, 1.0 / clip.sample_rate, 8);
+  out += "\n";
+
+  // The reader's conversion (import/bvh.cpp), so that AppendExactNumber round-trips.
+  constexpr double kFromDegrees = std::numbers::pi / 180.0;
+  std::vector<TransformT<double>> local(skeleton.joints.size());
+  std::vector<glm::dvec3> previous_euler(skeleton.joints.size(), glm::dvec3(0.0));
+  for (int f = 0; f < clip.frame_count; ++f) {
+    ClipFrameLocalPose<double>(clip, f, local);
+    bool first = true;
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+      const JointLayout& l = layout[j];
+      if (l.channels.empty()) continue;
+      glm::dvec3 euler(0.0);
+      if (!l.copy_source) {
+        euler = QuatToEulerNear(skeleton.joints[j].rotation_order, local[j].rotation, previous_euler[j]);
+        previous_euler[j] = euler;
+      }
+      for (const ChannelType t : l.channels) {
+        float v;
+        if (l.copy_source) {
+          v = clip.value(skeleton.joint_channels(j)[static_cast<int>(t)], f);
+        } else if (IsTranslation(t)) {
+          v = static_cast<float>(local[j].translation[ChannelComponent(t)]);
+        } else {
+          v = static_cast<float>(euler[ChannelComponent(t)]);
+        }
+        if (!first) out += ' ';
+        first = false;
+        AppendExactNumber(out, v, IsTranslation(t) ? unit : kFromDegrees);
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void ExportBvhFile(const ImportedClip& clip, const std::string& path, const BvhExportOptions& options,
+                   std::vector<std::string>* warnings) {
+  WriteFileAtomically(path, ExportBvh(clip, options, warnings));
+}
+
+}  // namespace wavanim

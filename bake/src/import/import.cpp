@@ -1,0 +1,27 @@
+#include "wavanim/bake/import/import.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/import/bvh.h"
+#include "wavanim/bake/import/gltf.h"
+
+namespace wavanim {
+
+namespace {
+std::string LowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+}  // namespace
+
+ImportedClip ImportClip(const std::string& path, const ImportOptions& options) {
+  const std::string ext = LowerExtension(path);
+  if (ext == ".bvh") return ImportBvhFile(path, options);
+  if (ext == ".gltf" || ext == ".glb") return ImportGltfFile(path, options);
+  throw ImportError(path, "", "unknown file type '" + ext + "' (expected .bvh, .amc, .asf, .gltf, .glb or .sjson)");
+}
+
+}  // namespace wavanim

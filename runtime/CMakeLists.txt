@@ -1,0 +1,20 @@
+# wavanim::runtime — what an engine links. Standard library + GLM only.
+add_library(wavanim_runtime
+  src/clip.cpp
+  src/local_pose.cpp
+  src/rotation.cpp
+  src/skeleton.cpp
+)
+add_library(wavanim::runtime ALIAS wavanim_runtime)
+set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)
+target_include_directories(wavanim_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(wavanim_runtime PUBLIC glm::glm)
+target_compile_features(wavanim_runtime PUBLIC cxx_std_20)
+wavanim_warnings(wavanim_runtime)
+
+install(TARGETS wavanim_runtime EXPORT wavanimTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

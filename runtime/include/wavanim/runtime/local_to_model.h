@@ -1,0 +1,31 @@
+// Forward kinematics: local joint transforms -> model-space matrices.
+// Joints are in depth-first order, so one pass from the first joint down
+// suffices: model[j] = model[parent(j)] * local[j] (model[root] = local[root]).
+#pragma once
+
+#include <span>
+
+#include <glm/glm.hpp>
+
+#include "wavanim/runtime/skeleton.h"
+#include "wavanim/runtime/transform.h"
+
+namespace wavanim {
+
+template <typename T>
+void LocalToModel(const Skeleton& skeleton, std::span<const TransformT<T>> local, std::span<glm::mat<4, 4, T>> model) {
+  const int n = skeleton.joint_count();
+  for (int j = 0; j < n; ++j) {
+    const glm::mat<4, 4, T> m = ToMatrix(local[j]);
+    const int p = skeleton.joints[j].parent;
+    model[j] = p < 0 ? m : model[p] * m;
+  }
+}
+
+// Model-space position of a joint from its matrix.
+template <typename T>
+glm::vec<3, T> Position(const glm::mat<4, 4, T>& m) {
+  return glm::vec<3, T>(m[3]);
+}
+
+}  // namespace wavanim

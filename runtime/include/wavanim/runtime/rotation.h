@@ -1,0 +1,59 @@
+// Euler angles <-> quaternions for the six Tait-Bryan rotation orders.
+//
+// Convention (docs/architecture.md#rotations): a RotationOrder names the axes
+// in the order they appear in the matrix product, outermost first, which is
+// also the order BVH lists its rotation channels. RotationOrder::ZYX means
+//     R = Rz(az) * Ry(ay) * Rx(ax)
+// i.e. a vector is rotated about X first, then Y, then Z (all about the
+// parent's fixed axes). ASF writes the same rotation as "XYZ" (innermost first);
+// the ASF importer translates.
+//
+// Angles are always passed as a vector indexed by axis (x, y, z), never by
+// position in the order, so a joint with only some Euler channels simply leaves
+// the others at zero.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace wavanim {
+
+enum class RotationOrder : std::uint8_t { XYZ, XZY, YXZ, YZX, ZXY, ZYX };
+
+// Axis indices (0 = x, 1 = y, 2 = z) of an order, outermost first.
+std::array<int, 3> RotationOrderAxes(RotationOrder order);
+// The order whose axes (outermost first) are a, b, c; they must be a permutation of 0,1,2.
+RotationOrder RotationOrderFromAxes(int a, int b, int c);
+// "XYZ", "ZYX", ... (outermost first).
+std::string_view RotationOrderName(RotationOrder order);
+std::optional<RotationOrder> ParseRotationOrder(std::string_view name);
+
+// Rotation about one principal axis by `angle` radians.
+template <typename T>
+glm::qua<T> AxisRotation(int axis, T angle);
+
+// Euler angles (radians, indexed by axis) -> unit quaternion.
+template <typename T>
+glm::qua<T> EulerToQuat(RotationOrder order, const glm::vec<3, T>& angles);
+
+// Unit quaternion -> Euler angles (radians, indexed by axis). The middle angle
+// lies in [-pi/2, pi/2]; at gimbal lock the innermost angle is set to zero.
+template <typename T>
+glm::vec<3, T> QuatToEuler(RotationOrder order, const glm::qua<T>& q);
+
+// As QuatToEuler, then each angle shifted by a multiple of 2*pi (and the
+// equivalent second solution considered) to be as close as possible to
+// `previous`: for continuous (unwrapped) signals from quaternion tracks.
+template <typename T>
+glm::vec<3, T> QuatToEulerNear(RotationOrder order, const glm::qua<T>& q, const glm::vec<3, T>& previous);
+
+// x + 2*pi*k with k chosen so that the result is closest to `reference`.
+template <typename T>
+T UnwrapAngle(T x, T reference);
+
+}  // namespace wavanim
