@@ -10,6 +10,7 @@ add_library(wavanim_bake
   src/text_scanner.cpp
   src/unit_guess.cpp
   src/import/import.cpp
+  src/import/asf_amc.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp
   src/export/bvh.cpp

@@ -1,0 +1,62 @@
+// Shared helpers of the test suite.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "wavanim/bake/metrics.h"
+#include "wavanim/runtime/clip.h"
+
+namespace wavanim::testing {
+
+// ../shared/data beside the checkout, or $WAVANIM_DATA; empty if absent.
+inline std::string DataDir() {
+  if (const char* env = std::getenv("WAVANIM_DATA"); env && *env) {
+    return std::filesystem::is_directory(env) ? std::string(env) : std::string();
+  }
+  const std::filesystem::path p = std::filesystem::path(WAVANIM_SOURCE_DIR) / ".." / "shared" / "data";
+  return std::filesystem::is_directory(p) ? std::filesystem::weakly_canonical(p).string() : std::string();
+}
+
+#define WAVANIM_REQUIRE_DATA(dir)                                                                       \
+  const std::string dir = ::wavanim::testing::DataDir();                                                \
+  if (dir.empty()) GTEST_SKIP() << "../shared/data not found (set WAVANIM_DATA to the data folder); skipping data test"
+
+// Every file under `folder` (recursively) with extension `ext` (".bvh"), sorted.
+inline std::vector<std::string> FilesWithExtension(const std::string& folder, const std::string& ext) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(folder))
+    if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Model-space matrices of every joint at one frame.
+inline std::vector<glm::dmat4> ModelMatrices(const Clip& clip, int frame) {
+  std::vector<glm::dmat4> m(clip.skeleton->joints.size());
+  ComputeModelMatrices(clip, frame, m);
+  return m;
+}
+
+// Angle (degrees) between two rotation matrices' rotations.
+inline double RotationAngleDegrees(const glm::dmat3& a, const glm::dmat3& b) {
+  const glm::dmat3 r = glm::transpose(a) * b;
+  const double c = std::clamp((r[0][0] + r[1][1] + r[2][2] - 1.0) / 2.0, -1.0, 1.0);
+  // acos is ill-conditioned near 0: use the skew part for small angles.
+  const double s = 0.5 * std::sqrt((r[1][2] - r[2][1]) * (r[1][2] - r[2][1]) + (r[2][0] - r[0][2]) * (r[2][0] - r[0][2]) +
+                                   (r[0][1] - r[1][0]) * (r[0][1] - r[1][0]));
+  return std::atan2(s, c) * 180.0 / 3.14159265358979323846;
+}
+
+// The rotation part of a model matrix without scale.
+inline glm::dmat3 RotationPart(const glm::dmat4& m) {
+  glm::dmat3 r(m);
+  for (int c = 0; c < 3; ++c) r[c] = glm::normalize(r[c]);
+  return r;
+}
+
+}  // namespace wavanim::testing
