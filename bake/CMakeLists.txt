@@ -6,10 +6,12 @@ add_library(wavanim_bake
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
   src/number_format.cpp
+  src/sjson.cpp
   src/synthetic_walk.cpp
   src/text_scanner.cpp
   src/unit_guess.cpp
   src/import/import.cpp
+  src/import/acl_sjson.cpp
   src/import/asf_amc.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp

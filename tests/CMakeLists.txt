@@ -3,10 +3,18 @@ include(GoogleTest)
 
 # Core tests: synthetic data only, pass on a fresh clone.
 add_executable(wavanim_tests
+  acl_sjson_test.cpp
+  asf_amc_test.cpp
+  bvh_test.cpp
+  cli_test.cpp
+  gltf_test.cpp
+  metrics_test.cpp
   rotation_test.cpp
+  skeleton_fk_test.cpp
 )
-target_link_libraries(wavanim_tests PRIVATE wavanim::bake GTest::gtest_main)
-target_compile_definitions(wavanim_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(wavanim_tests PRIVATE wavanim::bake GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(wavanim_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
+add_dependencies(wavanim_tests wavanim)
 wavanim_warnings(wavanim_tests)
 gtest_discover_tests(wavanim_tests DISCOVERY_TIMEOUT 60)
 

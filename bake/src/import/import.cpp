@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/import/acl_sjson.h"
 #include "wavanim/bake/import/asf_amc.h"
 #include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/import/gltf.h"
@@ -23,6 +24,7 @@ ImportedClip ImportClip(const std::string& path, const ImportOptions& options) {
   if (ext == ".bvh") return ImportBvhFile(path, options);
   if (ext == ".amc") return ImportAmcFile(path, options);
   if (ext == ".asf") return ImportAsfFile(path, options);
+  if (ext == ".sjson") return ImportAclSjsonFile(path, options);
   if (ext == ".gltf" || ext == ".glb") return ImportGltfFile(path, options);
   throw ImportError(path, "", "unknown file type '" + ext + "' (expected .bvh, .amc, .asf, .gltf, .glb or .sjson)");
 }

@@ -1,0 +1,31 @@
+// A reader for SJSON ("simplified JSON", the text format of ACL clips):
+// JSON plus unquoted keys, '=' as well as ':' between key and value, optional
+// commas, `//` and `/* */` comments, and an implicit object at the top level.
+// Every value records its line, so errors can name "file:line".
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace wavanim {
+
+struct SjsonValue {
+  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
+  bool boolean = false;
+  double number = 0.0;
+  std::string string;
+  std::vector<SjsonValue> array;
+  std::vector<std::pair<std::string, SjsonValue>> object;  // in file order
+  int line = 0;
+
+  // The member `key` of an object, or nullptr.
+  const SjsonValue* Find(std::string_view key) const;
+};
+
+// Parses a whole document; throws ImportError("file", "line", ...) on bad
+// syntax, non-finite numbers, or nesting deeper than 64 levels.
+SjsonValue ParseSjson(std::string_view text, const std::string& file_name);
+
+}  // namespace wavanim

@@ -1,0 +1,180 @@
+#include "wavanim/bake/import/acl_sjson.h"
+
+#include <cmath>
+#include <map>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/sjson.h"
+#include "wavanim/bake/text_scanner.h"
+
+namespace wavanim {
+
+namespace {
+
+constexpr double kCentimetre = 0.01;
+
+class AclReader {
+ public:
+  AclReader(const SjsonValue& root, const std::string& file) : root_(root), file_(file) {}
+
+  ImportedClip Read() {
+    const SjsonValue& version = Require(root_, "version", SjsonValue::Type::kNumber, "the document");
+    if (version.number != 1) Fail(version, "unsupported ACL clip version " + std::to_string(version.number) + " (expected 1)");
+    const SjsonValue& clip = Require(root_, "clip", SjsonValue::Type::kObject, "the document");
+    const SjsonValue& samples = Require(clip, "num_samples", SjsonValue::Type::kNumber, "clip");
+    const SjsonValue& rate = Require(clip, "sample_rate", SjsonValue::Type::kNumber, "clip");
+    if (samples.number < 1 || samples.number != std::floor(samples.number) || samples.number > 1e7)
+      Fail(samples, "num_samples must be a positive integer");
+    if (!(rate.number > 0)) Fail(rate, "sample_rate must be positive");
+    const int n = static_cast<int>(samples.number);
+
+    ImportedClip result;
+    result.source.format = SourceFormat::kAclSjson;
+    result.source.path = file_;
+    result.source.unit_in_metres = kCentimetre;
+    result.source.unit_name = "cm";
+    result.source.unit_reason = "ACL clips are in centimetres";
+    if (const SjsonValue* name = clip.Find("name"); name && name->type == SjsonValue::Type::kString)
+      result.source.animation_name = name->string;
+    if (const SjsonValue* threshold = clip.Find("error_threshold"); threshold && threshold->type == SjsonValue::Type::kNumber)
+      result.source.acl_error_threshold_cm = threshold->number;
+
+    auto skeleton = std::make_shared<Skeleton>();
+    const SjsonValue& bones = Require(root_, "bones", SjsonValue::Type::kArray, "the document");
+    if (bones.array.empty()) Fail(bones, "no bones");
+    for (const SjsonValue& bone : bones.array) {
+      if (bone.type != SjsonValue::Type::kObject) Fail(bone, "a bone must be an object");
+      Joint joint;
+      joint.name = Require(bone, "name", SjsonValue::Type::kString, "bone").string;
+      if (joint.name.empty()) Fail(bone, "bone without a name");
+      if (skeleton->FindJoint(joint.name) >= 0) Fail(bone, "duplicate bone name '" + joint.name + "'");
+      const std::string parent = Require(bone, "parent", SjsonValue::Type::kString, "bone").string;
+      if (!parent.empty()) {
+        joint.parent = skeleton->FindJoint(parent);
+        if (joint.parent < 0) Fail(bone, "bone '" + joint.name + "': parent '" + parent + "' is not an earlier bone");
+      }
+      if (const SjsonValue* r = bone.Find("bind_rotation")) joint.rest.rotation = Quaternion(*r);
+      if (const SjsonValue* t = bone.Find("bind_translation")) joint.rest.translation = Vector(*t, kCentimetre);
+      if (const SjsonValue* s = bone.Find("bind_scale")) joint.rest.scale = Vector(*s, 1.0);
+      double shell = 3.0;
+      if (const SjsonValue* d = bone.Find("vertex_distance")) {
+        if (d->type != SjsonValue::Type::kNumber || d->number < 0) Fail(*d, "vertex_distance must be a non-negative number");
+        shell = d->number;
+      }
+      result.source.acl_vertex_distance_cm.push_back(shell);
+      skeleton->joints.push_back(joint);
+    }
+
+    // Tracks: one per bone at most; channels in bone order (rotation, translation, scale).
+    std::vector<const SjsonValue*> track_of(skeleton->joints.size(), nullptr);
+    if (const SjsonValue* tracks = root_.Find("tracks")) {
+      if (tracks->type != SjsonValue::Type::kArray) Fail(*tracks, "tracks must be an array");
+      for (const SjsonValue& track : tracks->array) {
+        if (track.type != SjsonValue::Type::kObject) Fail(track, "a track must be an object");
+        const std::string& name = Require(track, "name", SjsonValue::Type::kString, "track").string;
+        const int j = skeleton->FindJoint(name);
+        if (j < 0) Fail(track, "track for unknown bone '" + name + "'");
+        if (track_of[j]) Fail(track, "second track for bone '" + name + "'");
+        track_of[j] = &track;
+      }
+    }
+    struct Part { int joint; const SjsonValue* samples; int base; int components; double scale; };
+    std::vector<Part> parts;
+    for (int j = 0; j < skeleton->joint_count(); ++j) {
+      if (!track_of[j]) continue;
+      const SjsonValue& track = *track_of[j];
+      const struct { const char* key; ChannelType base; int components; double scale; } kinds[] = {
+          {"rotations", ChannelType::kQuaternionX, 4, 1.0},
+          {"translations", ChannelType::kTranslationX, 3, kCentimetre},
+          {"scales", ChannelType::kScaleX, 3, 1.0}};
+      for (const auto& kind : kinds) {
+        const SjsonValue* s = track.Find(kind.key);
+        if (!s) continue;
+        if (s->type != SjsonValue::Type::kArray) Fail(*s, std::string(kind.key) + " must be an array");
+        if (static_cast<int>(s->array.size()) != n)
+          Fail(*s, "'" + skeleton->joints[j].name + "' " + kind.key + ": " + std::to_string(s->array.size()) +
+                       " samples, expected num_samples = " + std::to_string(n));
+        parts.push_back({j, s, skeleton->channel_count(), kind.components, kind.scale});
+        for (int c = 0; c < kind.components; ++c)
+          skeleton->channels.push_back({j, static_cast<ChannelType>(static_cast<int>(kind.base) + c)});
+      }
+    }
+    if (const std::string problem = skeleton->Finalize(); !problem.empty()) throw ImportError(file_, "", problem);
+
+    Clip& out = result.clip;
+    out.skeleton = skeleton;
+    out.sample_rate = rate.number;
+    out.Allocate(n);
+    for (const Part& part : parts) {
+      for (int f = 0; f < n; ++f) {
+        const SjsonValue& v = part.samples->array[f];
+        if (part.components == 4) {
+          glm::quat q = Quaternion(v);
+          if (f > 0) {  // hemisphere-continuous: the same rotations, a smoother signal
+            const double dot = q.x * out.channel(part.base)[f - 1] + q.y * out.channel(part.base + 1)[f - 1] +
+                               q.z * out.channel(part.base + 2)[f - 1] + q.w * out.channel(part.base + 3)[f - 1];
+            if (dot < 0) q = -q;
+          }
+          out.channel(part.base)[f] = q.x, out.channel(part.base + 1)[f] = q.y;
+          out.channel(part.base + 2)[f] = q.z, out.channel(part.base + 3)[f] = q.w;
+        } else {
+          const glm::vec3 x = Vector(v, part.scale);
+          for (int c = 0; c < 3; ++c) out.channel(part.base + c)[f] = x[c];
+        }
+      }
+    }
+    return result;
+  }
+
+ private:
+  [[noreturn]] void Fail(const SjsonValue& at, const std::string& what) const {
+    throw ImportError(file_, std::to_string(at.line), what);
+  }
+
+  const SjsonValue& Require(const SjsonValue& object, const char* key, SjsonValue::Type type, const char* where) const {
+    const SjsonValue* v = object.Find(key);
+    if (!v) Fail(object, std::string(where) + " has no '" + key + "'");
+    if (v->type != type) Fail(*v, std::string("'") + key + "' has the wrong type");
+    return *v;
+  }
+
+  std::vector<double> Numbers(const SjsonValue& v, std::size_t count) const {
+    if (v.type != SjsonValue::Type::kArray || v.array.size() != count)
+      Fail(v, "expected an array of " + std::to_string(count) + " numbers");
+    std::vector<double> out;
+    for (const SjsonValue& e : v.array) {
+      if (e.type != SjsonValue::Type::kNumber) Fail(e, "expected a number");
+      out.push_back(e.number);
+    }
+    return out;
+  }
+
+  glm::quat Quaternion(const SjsonValue& v) const {
+    const auto q = Numbers(v, 4);  // [x, y, z, w]
+    const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (len < 1e-6) Fail(v, "zero quaternion");
+    return glm::quat(static_cast<float>(q[3] / len), static_cast<float>(q[0] / len), static_cast<float>(q[1] / len),
+                     static_cast<float>(q[2] / len));
+  }
+
+  glm::vec3 Vector(const SjsonValue& v, double scale) const {
+    const auto x = Numbers(v, 3);
+    return glm::vec3(static_cast<float>(x[0] * scale), static_cast<float>(x[1] * scale), static_cast<float>(x[2] * scale));
+  }
+
+  const SjsonValue& root_;
+  const std::string& file_;
+};
+
+}  // namespace
+
+ImportedClip ImportAclSjson(std::string_view text, const std::string& file_name, const ImportOptions&) {
+  const SjsonValue root = ParseSjson(text, file_name);
+  return AclReader(root, file_name).Read();
+}
+
+ImportedClip ImportAclSjsonFile(const std::string& path, const ImportOptions& options) {
+  return ImportAclSjson(ReadFileBytes(path), path, options);
+}
+
+}  // namespace wavanim

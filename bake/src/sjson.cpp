@@ -1,0 +1,160 @@
+#include "wavanim/bake/sjson.h"
+
+#include <cmath>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/text_scanner.h"
+
+namespace wavanim {
+
+namespace {
+
+constexpr int kMaxDepth = 64;
+
+class SjsonParser {
+ public:
+  SjsonParser(std::string_view text, const std::string& file) : text_(text), file_(file) {}
+
+  SjsonValue Document() {
+    SjsonValue root;
+    root.type = SjsonValue::Type::kObject;
+    root.line = 1;
+    Members(root, /*closing=*/'\0', 0);
+    return root;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const { throw ImportError(file_, std::to_string(line_), what); }
+
+  void SkipSpaceAndComments() {
+    for (;;) {
+      while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\r' ||
+                                     text_[pos_] == '\n' || text_[pos_] == ',')) {
+        if (text_[pos_] == '\n') ++line_;
+        ++pos_;
+      }
+      if (pos_ + 1 < text_.size() && text_[pos_] == '/' && text_[pos_ + 1] == '/') {
+        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+      } else if (pos_ + 1 < text_.size() && text_[pos_] == '/' && text_[pos_ + 1] == '*') {
+        const std::size_t end = text_.find("*/", pos_ + 2);
+        if (end == std::string_view::npos) Fail("unterminated /* comment");
+        for (std::size_t i = pos_; i < end; ++i) line_ += text_[i] == '\n';
+        pos_ = end + 2;
+      } else {
+        return;
+      }
+    }
+  }
+
+  // Members until `closing` ('}' or end of input for the top level).
+  void Members(SjsonValue& object, char closing, int depth) {
+    for (;;) {
+      SkipSpaceAndComments();
+      if (pos_ >= text_.size()) {
+        if (closing) Fail("unexpected end of file: missing '}'");
+        return;
+      }
+      if (text_[pos_] == closing) {
+        ++pos_;
+        return;
+      }
+      std::string key = Key();
+      SkipSpaceAndComments();
+      if (pos_ >= text_.size() || (text_[pos_] != '=' && text_[pos_] != ':'))
+        Fail("expected '=' after key '" + key + "'");
+      ++pos_;
+      SjsonValue value = Value(depth + 1);
+      object.object.emplace_back(std::move(key), std::move(value));
+    }
+  }
+
+  std::string Key() {
+    if (text_[pos_] == '"') return String();
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) ++pos_;
+    if (pos_ == start) Fail(std::string("expected a key, found '") + text_[pos_] + "'");
+    return std::string(text_.substr(start, pos_ - start));
+  }
+
+  std::string String() {
+    ++pos_;  // opening quote
+    std::string out;
+    while (pos_ < text_.size() && text_[pos_] != '"') {
+      char c = text_[pos_++];
+      if (c == '\n') Fail("line break inside a string");
+      if (c == '\\') {
+        if (pos_ >= text_.size()) break;
+        const char e = text_[pos_++];
+        c = e == 'n' ? '\n' : e == 't' ? '\t' : e;
+      }
+      out += c;
+    }
+    if (pos_ >= text_.size()) Fail("unterminated string");
+    ++pos_;
+    return out;
+  }
+
+  SjsonValue Value(int depth) {
+    if (depth > kMaxDepth) Fail("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+    SkipSpaceAndComments();
+    if (pos_ >= text_.size()) Fail("unexpected end of file: expected a value");
+    SjsonValue v;
+    v.line = line_;
+    const char c = text_[pos_];
+    if (c == '{') {
+      ++pos_;
+      v.type = SjsonValue::Type::kObject;
+      Members(v, '}', depth);
+    } else if (c == '[') {
+      ++pos_;
+      v.type = SjsonValue::Type::kArray;
+      for (;;) {
+        SkipSpaceAndComments();
+        if (pos_ >= text_.size()) Fail("unexpected end of file: missing ']'");
+        if (text_[pos_] == ']') {
+          ++pos_;
+          break;
+        }
+        v.array.push_back(Value(depth + 1));
+      }
+    } else if (c == '"') {
+      v.type = SjsonValue::Type::kString;
+      v.string = String();
+    } else {
+      const std::size_t start = pos_;
+      while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_])) && text_[pos_] != ',' &&
+             text_[pos_] != ']' && text_[pos_] != '}')
+        ++pos_;
+      const std::string_view word = text_.substr(start, pos_ - start);
+      if (word == "true" || word == "false") {
+        v.type = SjsonValue::Type::kBool;
+        v.boolean = word == "true";
+      } else if (word == "null") {
+        v.type = SjsonValue::Type::kNull;
+      } else {
+        const auto number = ParseFiniteDouble(word);
+        if (!number) Fail("expected a value, found '" + std::string(word.substr(0, 40)) + "'");
+        v.type = SjsonValue::Type::kNumber;
+        v.number = *number;
+      }
+    }
+    return v;
+  }
+
+  std::string_view text_;
+  const std::string& file_;
+  std::size_t pos_ = 0;
+  int line_ = 1;
+};
+
+}  // namespace
+
+const SjsonValue* SjsonValue::Find(std::string_view key) const {
+  for (const auto& [k, v] : object)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+SjsonValue ParseSjson(std::string_view text, const std::string& file_name) { return SjsonParser(text, file_name).Document(); }
+
+}  // namespace wavanim

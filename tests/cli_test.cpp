@@ -1,0 +1,102 @@
+// The `wavanim` tool end to end: exit codes, messages, and atomic outputs.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace wavanim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string out;
+};
+
+Result RunTool(const std::string& args) {
+  const std::string command = std::string(WAVANIM_TOOL) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("wavanim_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpAndUsageExitCodes) {
+  EXPECT_EQ(RunTool("--help").exit_code, 0);
+  EXPECT_EQ(RunTool("inspect --help").exit_code, 0);
+  EXPECT_EQ(RunTool("convert --help").exit_code, 0);
+  EXPECT_EQ(RunTool("").exit_code, 2);
+  EXPECT_EQ(RunTool("frobnicate").exit_code, 2);
+  EXPECT_EQ(RunTool("inspect").exit_code, 2);
+  EXPECT_EQ(RunTool("convert a.bvh").exit_code, 2);
+  EXPECT_EQ(RunTool("inspect x.bvh --bogus").exit_code, 2);
+}
+
+TEST_F(Cli, DemoWritesBothFormatsThatInspectReads) {
+  const Result demo = RunTool("demo --frames 240 --output-dir " + Path("demo"));
+  ASSERT_EQ(demo.exit_code, 0) << demo.out;
+  EXPECT_NE(demo.out.find("walk.glb"), std::string::npos);
+  const Result inspect = RunTool("inspect " + Path("demo/walk.bvh"));
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.out;
+  const auto j = nlohmann::json::parse(inspect.out);
+  EXPECT_EQ(j["format"], "bvh");
+  EXPECT_EQ(j["joints"], 31);
+  EXPECT_EQ(j["frames"], 240);
+  EXPECT_EQ(j["unit"]["name"], "cm");
+  EXPECT_GT(j["animated_channels"].get<int>(), 25);
+  const Result glb = RunTool("inspect " + Path("demo/walk.glb"));
+  ASSERT_EQ(glb.exit_code, 0) << glb.out;
+  EXPECT_EQ(nlohmann::json::parse(glb.out)["frames"], 240);
+}
+
+TEST_F(Cli, ConvertAndCompare) {
+  ASSERT_EQ(RunTool("demo --frames 60 --output-dir " + Path("d")).exit_code, 0);
+  ASSERT_EQ(RunTool("convert " + Path("d/walk.bvh") + " -o " + Path("w.glb")).exit_code, 0);
+  ASSERT_EQ(RunTool("convert " + Path("w.glb") + " -o " + Path("back.bvh")).exit_code, 0);
+  const Result compare = RunTool("compare " + Path("d/walk.bvh") + " " + Path("back.bvh"));
+  ASSERT_EQ(compare.exit_code, 0) << compare.out;
+  const auto j = nlohmann::json::parse(compare.out);
+  EXPECT_LT(j["max_joint_error_cm"].get<double>(), 1e-3);
+  EXPECT_LT(j["max_virtual_vertex_error_cm"].get<double>(), 1e-3);
+}
+
+TEST_F(Cli, BadInputFailsWithOneLineAndLeavesNothingBehind) {
+  {
+    std::ofstream bad(Path("bad.bvh"));
+    bad << "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n1\nnan\n";
+  }
+  const Result r = RunTool("convert " + Path("bad.bvh") + " -o " + Path("out.glb"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("bad.bvh:11:"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  // Nothing written: no output, no temporary file.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+  const Result missing = RunTool("inspect " + Path("missing.bvh"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.out.find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wavanim
