@@ -21,8 +21,11 @@ gtest_discover_tests(wavanim_tests DISCOVERY_TIMEOUT 60)
 # Data tests: use ../shared/data (or $WAVANIM_DATA) and skip without it.
 add_executable(wavanim_data_tests
   data_asf_amc_vs_bvh_test.cpp
+  data_import_test.cpp
 )
-target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake GTest::gtest_main)
+target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake GTest::gtest_main nlohmann_json::nlohmann_json)
+# The same tinygltf configuration as bake/ (the tests read files with tinygltf directly).
+target_compile_definitions(wavanim_data_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wavanim_warnings(wavanim_data_tests)
 gtest_discover_tests(wavanim_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS data)

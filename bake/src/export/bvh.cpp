@@ -45,6 +45,17 @@ std::vector<JointLayout> PlanLayout(const Skeleton& skeleton) {
       own.push_back(ch.type);
     }
     if (bvh_expressible) {
+      // BVH composes rotations in the order it lists them: put the Euler
+      // channels in the joint's rotation order (a BVH source already has them
+      // so; an ASF root lists RX RY RZ for Rz Ry Rx).
+      const auto axes = RotationOrderAxes(joint.rotation_order);
+      std::vector<ChannelType> euler;
+      for (const int axis : axes)
+        for (const ChannelType t : own)
+          if (IsEuler(t) && ChannelComponent(t) == axis) euler.push_back(t);
+      std::size_t next = 0;
+      for (ChannelType& t : own)
+        if (IsEuler(t)) t = euler[next++];
       layout[j] = {own, true};
       continue;
     }
