@@ -33,6 +33,13 @@ if(WAVANIM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(WAVANIM_FUZZERS)
+  # Instrument everything for libFuzzer's coverage and the sanitizers; the
+  # fuzz targets add -fsanitize=fuzzer at link time (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(runtime)
 if(WAVANIM_BUILD_TOOLS)
   find_package(Eigen3 3.3 CONFIG REQUIRED)

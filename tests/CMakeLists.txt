@@ -29,3 +29,16 @@ target_compile_definitions(wavanim_data_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINY
 target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wavanim_warnings(wavanim_data_tests)
 gtest_discover_tests(wavanim_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS data)
+
+# The exported CMake package and add_subdirectory both give a working
+# wavanim::runtime to a consumer project (Release build only: they rebuild
+# the runtime and need nothing from the sanitizers).
+if(NOT WAVANIM_SANITIZE)
+  add_test(NAME consumer_find_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh install ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer_install)
+  add_test(NAME consumer_add_subdirectory
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh subdirectory - ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory)
+  set_tests_properties(consumer_find_package consumer_add_subdirectory PROPERTIES LABELS consumer)
+endif()

@@ -68,7 +68,7 @@ TEST(AclSjson, ReadsBonesBindPoseAndTracksInMetres) {
 
 TEST(Sjson, ParsesTheDialect) {
   const SjsonValue v = ParseSjson("a = 1, b: \"x\" c = [1 2, 3] /* c */ d = { e = true f = null }", "t.sjson");
-  ASSERT_EQ(v.object.size(), 4u);
+  ASSERT_EQ(v.members.size(), 4u);
   EXPECT_EQ(v.Find("a")->number, 1.0);
   EXPECT_EQ(v.Find("b")->string, "x");
   EXPECT_EQ(v.Find("c")->array.size(), 3u);

@@ -101,6 +101,17 @@ TEST(Gltf, SyntheticWalkRoundTripsThroughGlbAndGltf) {
   }
 }
 
+TEST(Gltf, EveryShortClipLengthRoundTrips) {
+  // Sample times near the last key (float vs double) once read past the key
+  // arrays (found by the fuzzer under AddressSanitizer): every length 1..40.
+  for (int frames = 1; frames <= 40; ++frames) {
+    const ImportedClip walk = MakeSyntheticWalk({.frames = frames, .sample_rate = 120.0 - frames});
+    const ImportedClip back = ImportGltf(ExportGltf(walk, true), "w.glb", true);
+    ASSERT_EQ(back.clip.frame_count, frames);
+    EXPECT_LT(MeasureError(walk.clip, back.clip).max_joint_error_cm, 1e-3) << frames;
+  }
+}
+
 TEST(Gltf, ReExportOntoTheSourceKeepsNodesAndAnimationTargets) {
   const ImportedClip c = ImportGltf(TwoNodeGltf(), "two.gltf", false);
   const std::string bytes = ExportGltf(c, true);

@@ -64,7 +64,8 @@ class SjsonParser {
         Fail("expected '=' after key '" + key + "'");
       ++pos_;
       SjsonValue value = Value(depth + 1);
-      object.object.emplace_back(std::move(key), std::move(value));
+      object.keys.push_back(std::move(key));
+      object.members.push_back(std::move(value));
     }
   }
 
@@ -150,8 +151,8 @@ class SjsonParser {
 }  // namespace
 
 const SjsonValue* SjsonValue::Find(std::string_view key) const {
-  for (const auto& [k, v] : object)
-    if (k == key) return &v;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (keys[i] == key) return &members[i];
   return nullptr;
 }
 

@@ -116,7 +116,11 @@ struct Track {
       for (int c = 0; c < components; ++c) out[c] = value(n - 1, c);
       return;
     }
-    const std::size_t k = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), static_cast<float>(t)) - times.begin()) - 1;
+    // The key interval [k, k+1] holding t. Clamped because t < times.back()
+    // in double does not imply float(t) < times.back().
+    const std::size_t upper = static_cast<std::size_t>(
+        std::upper_bound(times.begin(), times.end(), static_cast<float>(t)) - times.begin());
+    const std::size_t k = std::min(std::max<std::size_t>(upper, 1), n - 1) - 1;
     const double t0 = times[k], t1 = times[k + 1], dt = t1 - t0;
     const double s = dt > 0 ? std::clamp((t - t0) / dt, 0.0, 1.0) : 0.0;
     if (interpolation == Interpolation::kStep || dt <= 0) {

@@ -6,7 +6,6 @@
 
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 namespace wavanim {
@@ -17,7 +16,10 @@ struct SjsonValue {
   double number = 0.0;
   std::string string;
   std::vector<SjsonValue> array;
-  std::vector<std::pair<std::string, SjsonValue>> object;  // in file order
+  // Object members in file order: keys[i] names members[i]. (Two vectors,
+  // not a vector of pairs: std::pair cannot hold the incomplete SjsonValue.)
+  std::vector<std::string> keys;
+  std::vector<SjsonValue> members;
   int line = 0;
 
   // The member `key` of an object, or nullptr.

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian packages wavanim needs, only those missing (a no-op when
+# all are present). Run as root on Debian 12.
+set -euo pipefail
+packages=(cmake make g++ pkg-config
+          libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+          googletest libgtest-dev libbenchmark-dev
+          clang libclang-rt-14-dev)   # clang + its runtime: the libFuzzer targets
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

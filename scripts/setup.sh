@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Quick start, command 1: install what is missing, build in Release, and run
+# the main job on its built-in default (no data files needed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release
+cmake --build build/release -j"$(nproc)"
+build/release/bake/wavanim demo --output-dir build/demo

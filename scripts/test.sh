@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Quick start, command 2: the whole test suite.
+#   1. Release build (-Werror), ctest
+#   2. AddressSanitizer + UndefinedBehaviorSanitizer build, ctest
+#   3. libFuzzer targets (clang), each run briefly (WAVANIM_FUZZ_SECONDS, default 15)
+# Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+jobs=$(nproc)
+
+echo "== Release build and tests"
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON
+cmake --build build/release -j"$jobs"
+ctest --test-dir build/release --output-on-failure -j"$jobs"
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWAVANIM_SANITIZE=ON -DWAVANIM_WERROR=ON
+cmake --build build/asan -j"$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE no_sanitizer
+
+echo "== Fuzzers"
+bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-15}"
+echo "all test stages passed"

@@ -1,0 +1,10 @@
+# libFuzzer targets, one per importer. Build with clang: scripts/fuzz.sh.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "WAVANIM_FUZZERS needs clang (CXX=clang++)")
+endif()
+foreach(target fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE wavanim::bake)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  wavanim_warnings(${target})
+endforeach()
