@@ -1,0 +1,6 @@
+# wavanim::pose_prior — pose vectors and (issue 5) the MFA prior. Eigen.
+add_library(wavanim_pose_prior src/pose_set.cpp)
+add_library(wavanim::pose_prior ALIAS wavanim_pose_prior)
+target_include_directories(wavanim_pose_prior PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wavanim_pose_prior PUBLIC wavanim::runtime wavanim::bake Eigen3::Eigen)
+wavanim_warnings(wavanim_pose_prior)

@@ -4,6 +4,7 @@ add_library(wavanim_runtime
   src/local_pose.cpp
   src/rotation.cpp
   src/skeleton.cpp
+  src/wavelet.cpp
 )
 add_library(wavanim::runtime ALIAS wavanim_runtime)
 set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)

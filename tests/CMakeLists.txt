@@ -7,12 +7,15 @@ add_executable(wavanim_tests
   asf_amc_test.cpp
   bvh_test.cpp
   cli_test.cpp
+  fk_jacobian_test.cpp
   gltf_test.cpp
   metrics_test.cpp
+  pose_set_test.cpp
   rotation_test.cpp
   skeleton_fk_test.cpp
+  wavelet_test.cpp
 )
-target_link_libraries(wavanim_tests PRIVATE wavanim::bake GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(wavanim_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
 add_dependencies(wavanim_tests wavanim)
 wavanim_warnings(wavanim_tests)

@@ -1,0 +1,65 @@
+// Pose vectors: the input of the pose prior (docs/pose_prior.md).
+//
+// A pose vector holds every Euler-angle channel of every non-root joint, in
+// the skeleton's channel order: for a CMU ASF skeleton the 56 rotational DOFs
+// of its 30 bones. Root translation and all root rotation (heading, and also
+// pitch and roll) are left out, so the prior describes body shape only and the
+// poser solves for the root freely. Angles are radians, made continuous per
+// DOF: unwrapped along each clip, then each clip shifted by a multiple of 2 pi
+// so its mean lies in (-pi, pi], so no +-pi wrap splits the data set.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "wavanim/runtime/clip.h"
+
+namespace wavanim {
+
+struct PoseDof {
+  std::string joint;
+  ChannelType type = ChannelType::kEulerX;
+  int channel = 0;  // index in the skeleton's channels
+  bool has_limits = false;
+  double lower = 0.0, upper = 0.0;  // radians (ASF `limits`)
+};
+
+class PoseLayout {
+ public:
+  // Throws wavanim::Error if the skeleton has quaternion rotation channels on
+  // non-root joints (glTF, ACL): pose vectors are Euler DOFs.
+  static PoseLayout FromSkeleton(const Skeleton& skeleton);
+
+  int size() const { return static_cast<int>(dofs_.size()); }
+  const std::vector<PoseDof>& dofs() const { return dofs_; }
+  std::string DofName(int i) const;  // "lfemur.rx"
+  // FNV-1a over joint names and channel types: equal for skeletons that
+  // differ only in bone lengths (CMU subjects).
+  std::uint64_t Hash() const;
+  bool SameLayout(const PoseLayout& other) const;
+
+ private:
+  std::vector<PoseDof> dofs_;
+};
+
+struct PoseSetOptions {
+  double sample_rate = 30.0;  // poses per second taken from each clip (120 Hz near-duplicates thinned)
+};
+
+struct PoseSet {
+  PoseLayout layout;
+  Eigen::MatrixXd poses;           // layout.size() x N, one pose per column
+  std::vector<int> clip_of_pose;   // which input clip each column came from
+};
+
+// Throws wavanim::Error naming the clip whose layout differs from the first.
+PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const PoseSetOptions& options = {});
+
+// Per-DOF [lower, upper]: the ASF limits where present, else the
+// `percentile` / (100 - percentile) percentiles of the poses.
+std::vector<std::pair<double, double>> DofLimits(const PoseSet& set, double percentile = 0.5);
+
+}  // namespace wavanim

@@ -1,0 +1,71 @@
+// Pose vectors from clips: layout, subsampling, continuity, limits.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "test_support.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/pose_prior/pose_set.h"
+
+namespace wavanim {
+namespace {
+
+TEST(PoseSet, LayoutIsEveryNonRootEulerChannel) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 10});
+  const PoseLayout layout = PoseLayout::FromSkeleton(*walk.clip.skeleton);
+  EXPECT_EQ(layout.size(), 30 * 3);  // 30 non-root joints x 3 Euler channels; root excluded
+  EXPECT_EQ(layout.DofName(0), "LHipJoint.rz");
+}
+
+TEST(PoseSet, SubsamplesToThePoseRate) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 121});  // 1 s at 120 Hz
+  const PoseSet set = ExtractPoses({&walk.clip});
+  EXPECT_EQ(set.poses.cols(), 31);  // 0, 4, 8, ..., 120
+  const int c = set.layout.dofs()[5].channel;
+  EXPECT_FLOAT_EQ(static_cast<float>(set.poses(5, 3)), walk.clip.value(c, 12));
+}
+
+TEST(PoseSet, AnglesAreContinuousAcrossPi) {
+  // A joint angle that turns through +-pi (stored wrapped) is unwrapped.
+  ImportedClip walk = MakeSyntheticWalk({.frames = 240});
+  const PoseLayout layout = PoseLayout::FromSkeleton(*walk.clip.skeleton);
+  const int c = layout.dofs()[10].channel;
+  for (int f = 0; f < 240; ++f) {
+    const double angle = 2.5 + f * 0.01;  // 2.5 .. 4.9 rad
+    walk.clip.channel(c)[f] = static_cast<float>(std::remainder(angle, 2 * std::numbers::pi));
+  }
+  PoseSetOptions options;
+  options.sample_rate = 120;
+  const PoseSet set = ExtractPoses({&walk.clip}, options);
+  for (Eigen::Index j = 1; j < set.poses.cols(); ++j) EXPECT_LT(std::abs(set.poses(10, j) - set.poses(10, j - 1)), 0.02);
+}
+
+TEST(PoseSet, LimitsComeFromChannelsOrPercentiles) {
+  ImportedClip walk = MakeSyntheticWalk({.frames = 600});
+  auto skeleton = std::make_shared<Skeleton>(*walk.clip.skeleton);
+  skeleton->channels[3 + 3].has_limits = true;  // the first non-root Euler channel
+  skeleton->channels[3 + 3].lower = -1.0f;
+  skeleton->channels[3 + 3].upper = 2.0f;
+  ASSERT_EQ(skeleton->Finalize(), "");
+  walk.clip.skeleton = skeleton;
+  const PoseSet set = ExtractPoses({&walk.clip});
+  const auto limits = DofLimits(set, 0.0);
+  EXPECT_EQ(limits[0].first, -1.0);
+  EXPECT_EQ(limits[0].second, 2.0);
+  EXPECT_DOUBLE_EQ(limits[10].first, set.poses.row(10).minCoeff());
+  EXPECT_DOUBLE_EQ(limits[10].second, set.poses.row(10).maxCoeff());
+}
+
+TEST(PoseSet, DifferentLayoutsAreRefused) {
+  const ImportedClip a = MakeSyntheticWalk({.frames = 10});
+  ImportedClip b = MakeSyntheticWalk({.frames = 10});
+  auto skeleton = std::make_shared<Skeleton>(*b.clip.skeleton);
+  skeleton->joints[5].name = "Renamed";
+  ASSERT_EQ(skeleton->Finalize(), "");
+  b.clip.skeleton = skeleton;
+  EXPECT_THROW(ExtractPoses({&a.clip, &b.clip}), Error);
+}
+
+}  // namespace
+}  // namespace wavanim

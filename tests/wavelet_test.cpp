@@ -1,0 +1,97 @@
+// The lifting transform: perfect reconstruction at every length, exact
+// reproduction of cubics, and the predict stencils' polynomial exactness.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim {
+namespace {
+
+TEST(Wavelet, LevelCounts) {
+  EXPECT_EQ(wavelet::LevelCount(1), 0);
+  EXPECT_EQ(wavelet::LevelCount(2), 1);
+  EXPECT_EQ(wavelet::LevelCount(3), 2);
+  EXPECT_EQ(wavelet::LevelCount(4), 2);
+  EXPECT_EQ(wavelet::LevelCount(5), 3);
+  EXPECT_EQ(wavelet::LevelCount(2751), 12);
+  EXPECT_EQ(wavelet::ApproximationLength(2751, 12), 1);
+}
+
+TEST(Wavelet, PerfectReconstructionForEveryLength1To300) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int n = 1; n <= 300; ++n) {
+    std::vector<float> x(n), y, scratch(n);
+    double scale = 0;
+    for (int i = 0; i < n; ++i) {
+      x[i] = static_cast<float>(std::sin(0.05 * i) * 3 + noise(rng));
+      scale = std::max(scale, std::abs(double(x[i])));
+    }
+    y = x;
+    wavelet::Forward<float>(y, scratch);
+    wavelet::Inverse<float>(y, scratch);
+    for (int i = 0; i < n; ++i) ASSERT_NEAR(y[i], x[i], 1e-6 * scale * 4) << "n=" << n << " i=" << i;
+    std::vector<double> xd(x.begin(), x.end()), yd = xd, sd(n);
+    wavelet::Forward<double>(yd, sd);
+    wavelet::Inverse<double>(yd, sd);
+    for (int i = 0; i < n; ++i) ASSERT_NEAR(yd[i], xd[i], 1e-12 * scale) << "n=" << n;
+  }
+}
+
+TEST(Wavelet, CubicsHaveNoDetailCoefficientsAtTheFinestLevel) {
+  // The predict step is exact for polynomials up to degree 3, boundaries
+  // included: every finest-level detail of a cubic is zero.
+  for (const int n : {8, 9, 16, 31, 100, 257}) {
+    std::vector<double> x(n), scratch(n);
+    for (int i = 0; i < n; ++i) {
+      const double t = i / 10.0;
+      x[i] = 1.0 - 2.0 * t + 0.5 * t * t - 0.1 * t * t * t;
+    }
+    // One level by hand: the finest details are the odd samples minus the prediction.
+    const int evens = (n + 1) / 2, odds = n / 2;
+    for (int i = 0; i < odds; ++i) {
+      int index[4];
+      double weight[4];
+      const int count = wavelet::PredictStencil(i, evens, index, weight);
+      double p = 0;
+      for (int k = 0; k < count; ++k) p += weight[k] * x[2 * index[k]];
+      EXPECT_NEAR(x[2 * i + 1] - p, 0.0, 1e-12) << "n=" << n << " i=" << i;
+    }
+    // And the transform's finest-level details (the last floor(n/2) coefficients) vanish.
+    wavelet::Forward<double>(x, scratch);
+    for (int i = n - odds; i < n; ++i) EXPECT_NEAR(x[i], 0.0, 1e-11) << "n=" << n;
+  }
+}
+
+TEST(Wavelet, InteriorStencilIsTheFourPointDeslauriersDubuc) {
+  int index[4];
+  double weight[4];
+  ASSERT_EQ(wavelet::PredictStencil(5, 20, index, weight), 4);
+  EXPECT_EQ(index[0], 4);
+  EXPECT_DOUBLE_EQ(weight[0], -1.0 / 16);
+  EXPECT_DOUBLE_EQ(weight[1], 9.0 / 16);
+  EXPECT_DOUBLE_EQ(weight[2], 9.0 / 16);
+  EXPECT_DOUBLE_EQ(weight[3], -1.0 / 16);
+  // Left boundary: the one-sided cubic (5, 15, -5, 1)/16.
+  ASSERT_EQ(wavelet::PredictStencil(0, 20, index, weight), 4);
+  EXPECT_DOUBLE_EQ(weight[0], 5.0 / 16);
+  EXPECT_DOUBLE_EQ(weight[1], 15.0 / 16);
+  EXPECT_DOUBLE_EQ(weight[2], -5.0 / 16);
+  EXPECT_DOUBLE_EQ(weight[3], 1.0 / 16);
+}
+
+TEST(Wavelet, ConstantSignalHasOneNonZeroCoefficient) {
+  for (const int n : {1, 2, 7, 64, 100}) {
+    std::vector<float> x(n, 2.5f), scratch(n);
+    wavelet::Forward<float>(x, scratch);
+    EXPECT_NEAR(x[0], 2.5f, 1e-5f);
+    for (int i = 1; i < n; ++i) EXPECT_NEAR(x[i], 0.0f, 1e-5f) << n;
+  }
+}
+
+}  // namespace
+}  // namespace wavanim
