@@ -112,6 +112,13 @@ TEST(Gltf, EveryShortClipLengthRoundTrips) {
   }
 }
 
+TEST(Gltf, ExportIsDeterministic) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 50});
+  EXPECT_EQ(ExportGltf(walk, true), ExportGltf(walk, true));
+  const ImportedClip c = ImportGltf(TwoNodeGltf(), "two.gltf", false);
+  EXPECT_EQ(ExportGltf(c, false), ExportGltf(c, false));
+}
+
 TEST(Gltf, ReExportOntoTheSourceKeepsNodesAndAnimationTargets) {
   const ImportedClip c = ImportGltf(TwoNodeGltf(), "two.gltf", false);
   const std::string bytes = ExportGltf(c, true);

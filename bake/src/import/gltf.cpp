@@ -201,6 +201,29 @@ Transform NodeRest(const tinygltf::Node& node, const std::string& file, int inde
   return x;
 }
 
+// External buffers: regular files only (not devices or fifos), at most 1 GiB.
+bool ReadRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::is_regular_file(status)) {
+    if (err) *err += "external buffer '" + path + "' is not a readable regular file\n";
+    return false;
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > (std::uintmax_t{1} << 30)) {
+    if (err) *err += "external buffer '" + path + "' is larger than 1 GiB\n";
+    return false;
+  }
+  try {
+    const std::string bytes = ReadFileBytes(path);
+    out->assign(bytes.begin(), bytes.end());
+  } catch (const ImportError& e) {
+    if (err) *err += std::string(e.what()) + "\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const std::string& file_name,
@@ -209,6 +232,7 @@ std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const s
   doc->binary = binary;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&KeepImageUndecoded, nullptr);
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &ReadRegularFile, &tinygltf::WriteWholeFile, nullptr});
   std::string err, warn;
   const bool ok = binary ? loader.LoadBinaryFromMemory(&doc->model, &err, &warn,
                                                        reinterpret_cast<const unsigned char*>(bytes.data()),
@@ -383,6 +407,8 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
   }
   const double frames_f = std::round((end - start) * rate) + 1.0;
   if (frames_f > 1e7) throw ImportError(file, "", "animation too long to resample at " + std::to_string(rate) + " Hz");
+  if (frames_f * static_cast<double>(4 * tracks.size() + 1) > double(1 << 28))  // 1 GiB of samples
+    throw ImportError(file, "", "animation too large: " + std::to_string(static_cast<long long>(frames_f)) + " frames");
   const int frames = static_cast<int>(frames_f);
 
   // Channels: per joint, translation, rotation (quaternion), scale.
