@@ -65,6 +65,25 @@ TEST(Rotation, QuatToEulerRoundTripsForAllOrders) {
   }
 }
 
+TEST(Rotation, MatrixConversionsMatchTheReference) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::uniform_real_distribution<double> middle(-M_PI / 2 + 1e-3, M_PI / 2 - 1e-3);
+  for (const RotationOrder order : kOrders) {
+    const auto ax = RotationOrderAxes(order);
+    for (int i = 0; i < 100; ++i) {
+      glm::dvec3 a(angle(rng), angle(rng), angle(rng));
+      a[ax[1]] = middle(rng);
+      const glm::dmat3 expected = Reference(order, a);
+      const glm::dmat3 m = EulerToMatrix(order, a);
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) ASSERT_NEAR(m[c][r], expected[c][r], 1e-12);
+      const glm::dvec3 back = MatrixToEuler(order, expected);
+      for (int k = 0; k < 3; ++k) ASSERT_NEAR(back[k], a[k], 1e-9) << RotationOrderName(order);
+    }
+  }
+}
+
 TEST(Rotation, QuatToEulerHandlesGimbalLock) {
   for (const RotationOrder order : kOrders) {
     const auto ax = RotationOrderAxes(order);

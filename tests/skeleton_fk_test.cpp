@@ -48,6 +48,19 @@ TEST(ForwardKinematics, PlanarChainMatchesHandComputation) {
   EXPECT_NEAR(m[2][0].y, std::sin(0.3), 1e-6);
 }
 
+TEST(ForwardKinematics, WholeClipPositionsMatchPerFrame) {
+  Clip clip = ThreeJointChain(0.1f, 0.2f, 0.3f);
+  clip.Allocate(3);
+  for (int f = 0; f < 3; ++f) clip.channel(1)[f] = 0.5f * static_cast<float>(f);
+  const auto all = ComputeClipJointPositions(clip);
+  ASSERT_EQ(all.size(), 9u);
+  for (int f = 0; f < 3; ++f) {
+    const auto m = testing::ModelMatrices(clip, f);
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(all[f * 3 + j], glm::dvec3(m[j][3])) << f;
+  }
+  EXPECT_NEAR(all[2 * 3 + 2].x, std::cos(1.0) + 1.0, 1e-6);  // joint b at frame 2: a rotated by 1 rad
+}
+
 TEST(ForwardKinematics, PrePostRotationsConjugate) {
   // pre = C, post = C^-1 with C = 90 deg about y: an Euler z rotation then acts about the -x... axis C z.
   auto s = std::make_shared<Skeleton>();

@@ -14,6 +14,19 @@ void ComputeModelMatrices(const Clip& clip, int frame, std::span<glm::dmat4> mod
   LocalToModel<double>(*clip.skeleton, local, model);
 }
 
+std::vector<glm::dvec3> ComputeClipJointPositions(const Clip& clip) {
+  const int joints = clip.skeleton->joint_count();
+  std::vector<glm::dvec3> positions(static_cast<std::size_t>(clip.frame_count) * joints);
+  std::vector<TransformT<double>> local(joints);
+  std::vector<glm::dmat4> model(joints);
+  for (int f = 0; f < clip.frame_count; ++f) {
+    ClipFrameLocalPose<double>(clip, f, local);
+    LocalToModel<double>(*clip.skeleton, local, model);
+    for (int j = 0; j < joints; ++j) positions[static_cast<std::size_t>(f) * joints + j] = Position(model[j]);
+  }
+  return positions;
+}
+
 ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorMetricsOptions& options) {
   const Skeleton& a = *original.skeleton;
   const Skeleton& b = *decoded.skeleton;

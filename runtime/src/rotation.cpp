@@ -65,10 +65,9 @@ glm::qua<T> EulerToQuat(RotationOrder order, const glm::vec<3, T>& angles) {
 // an even permutation of (x, y, z), -1 for an odd one:
 //   b = asin(s * R[i][k]),  a = atan2(-s * R[j][k], R[k][k]),  c = atan2(-s * R[i][j], R[i][i]).
 // At gimbal lock (|R[i][k]| ~ 1) only a +- c is defined: c = 0, a = atan2(s * R[k][j], R[j][j]).
+// m is row-major: m[row][column].
 template <typename T>
-glm::vec<3, T> QuatToEuler(RotationOrder order, const glm::qua<T>& q_in) {
-  const glm::qua<T> q = glm::normalize(q_in);
-  const auto m = QuatToMatrix(q);
+glm::vec<3, T> DecomposeRowMajor(RotationOrder order, const std::array<std::array<T, 3>, 3>& m) {
   const auto ax = RotationOrderAxes(order);
   const int i = ax[0], j = ax[1], k = ax[2];
   const bool even = (j == (i + 1) % 3);
@@ -84,6 +83,24 @@ glm::vec<3, T> QuatToEuler(RotationOrder order, const glm::qua<T>& q_in) {
     out[k] = T(0);
   }
   return out;
+}
+
+template <typename T>
+glm::vec<3, T> QuatToEuler(RotationOrder order, const glm::qua<T>& q) {
+  return DecomposeRowMajor(order, QuatToMatrix(glm::normalize(q)));
+}
+
+template <typename T>
+glm::mat<3, 3, T> EulerToMatrix(RotationOrder order, const glm::vec<3, T>& angles) {
+  return glm::mat3_cast(EulerToQuat<T>(order, angles));
+}
+
+template <typename T>
+glm::vec<3, T> MatrixToEuler(RotationOrder order, const glm::mat<3, 3, T>& rotation) {
+  std::array<std::array<T, 3>, 3> m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[r][c] = rotation[c][r];
+  return DecomposeRowMajor(order, m);
 }
 
 template <typename T>
@@ -123,7 +140,9 @@ glm::vec<3, T> QuatToEulerNear(RotationOrder order, const glm::qua<T>& q, const 
   template glm::qua<T> EulerToQuat<T>(RotationOrder, const glm::vec<3, T>&);                  \
   template glm::vec<3, T> QuatToEuler<T>(RotationOrder, const glm::qua<T>&);                  \
   template glm::vec<3, T> QuatToEulerNear<T>(RotationOrder, const glm::qua<T>&, const glm::vec<3, T>&); \
-  template T UnwrapAngle<T>(T, T);
+  template T UnwrapAngle<T>(T, T);                                                            \
+  template glm::mat<3, 3, T> EulerToMatrix<T>(RotationOrder, const glm::vec<3, T>&);          \
+  template glm::vec<3, T> MatrixToEuler<T>(RotationOrder, const glm::mat<3, 3, T>&);
 WAVANIM_INSTANTIATE_ROTATION(float)
 WAVANIM_INSTANTIATE_ROTATION(double)
 #undef WAVANIM_INSTANTIATE_ROTATION

@@ -46,4 +46,8 @@ ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorM
 // Model-space matrices of every joint at one frame (metres), double precision.
 void ComputeModelMatrices(const Clip& clip, int frame, std::span<glm::dmat4> model);
 
+// Model-space joint positions (metres) of a whole clip: frame-major,
+// positions[f * joints + j].
+std::vector<glm::dvec3> ComputeClipJointPositions(const Clip& clip);
+
 }  // namespace wavanim

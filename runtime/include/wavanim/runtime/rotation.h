@@ -52,6 +52,12 @@ glm::vec<3, T> QuatToEuler(RotationOrder order, const glm::qua<T>& q);
 template <typename T>
 glm::vec<3, T> QuatToEulerNear(RotationOrder order, const glm::qua<T>& q, const glm::vec<3, T>& previous);
 
+// Euler angles <-> rotation matrices (column vectors, glm's m[column][row]).
+template <typename T>
+glm::mat<3, 3, T> EulerToMatrix(RotationOrder order, const glm::vec<3, T>& angles);
+template <typename T>
+glm::vec<3, T> MatrixToEuler(RotationOrder order, const glm::mat<3, 3, T>& rotation);
+
 // x + 2*pi*k with k chosen so that the result is closest to `reference`.
 template <typename T>
 T UnwrapAngle(T x, T reference);
