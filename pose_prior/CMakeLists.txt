@@ -1,6 +1,7 @@
 # wavanim::pose_prior — pose vectors and (issue 5) the MFA prior. Eigen.
-add_library(wavanim_pose_prior src/pose_set.cpp)
+add_library(wavanim_pose_prior src/mfa.cpp src/mfa_em.cpp src/pose_set.cpp)
 add_library(wavanim::pose_prior ALIAS wavanim_pose_prior)
 target_include_directories(wavanim_pose_prior PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(wavanim_pose_prior PUBLIC wavanim::runtime wavanim::bake Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(wavanim_pose_prior PUBLIC wavanim::runtime wavanim::bake Eigen3::Eigen PRIVATE Threads::Threads)
 wavanim_warnings(wavanim_pose_prior)

@@ -1,6 +1,7 @@
 # wavanim::runtime — what an engine links. Standard library + GLM only.
 add_library(wavanim_runtime
   src/clip.cpp
+  src/crc32.cpp
   src/local_pose.cpp
   src/rotation.cpp
   src/skeleton.cpp

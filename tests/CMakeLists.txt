@@ -10,6 +10,7 @@ add_executable(wavanim_tests
   fk_jacobian_test.cpp
   gltf_test.cpp
   metrics_test.cpp
+  mfa_test.cpp
   pose_set_test.cpp
   rotation_test.cpp
   skeleton_fk_test.cpp

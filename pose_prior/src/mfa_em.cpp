@@ -1,0 +1,331 @@
+#include "wavanim/pose_prior/mfa_em.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "wavanim/bake/error.h"
+
+namespace wavanim {
+
+namespace {
+
+constexpr Eigen::Index kBlock = 1024;
+
+int ThreadCount(int requested) {
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return requested > 0 ? requested : hw;
+}
+
+// Runs fn(begin, end, t) on `threads` contiguous ranges of [0, n).
+template <typename Fn>
+void ParallelRanges(Eigen::Index n, int threads, Fn fn) {
+  threads = static_cast<int>(std::max<Eigen::Index>(1, std::min<Eigen::Index>(threads, (n + kBlock - 1) / kBlock)));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    const Eigen::Index begin = n * t / threads, end = n * (t + 1) / threads;
+    if (t + 1 == threads) {
+      fn(begin, end, t);
+    } else {
+      pool.emplace_back([=, &fn] { fn(begin, end, t); });
+    }
+  }
+  for (auto& th : pool) th.join();
+}
+
+// A small deterministic generator (splitmix64): the same numbers on every
+// platform, unlike the standard distributions.
+struct Random {
+  std::uint64_t state;
+  std::uint64_t Next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return static_cast<double>(Next() >> 11) * (1.0 / 9007199254740992.0); }
+  Eigen::Index Index(Eigen::Index n) { return static_cast<Eigen::Index>(Uniform() * static_cast<double>(n)) % n; }
+};
+
+struct Statistics {
+  Eigen::VectorXd s0;                // K: sum of responsibilities
+  Eigen::MatrixXd s1;                // r x K: sum h x
+  Eigen::MatrixXd sxx;               // r x K: sum h x^2 (diagonal of the scatter)
+  Eigen::MatrixXd sxz;               // r x Kq: sum h x E[z]^T
+  Eigen::VectorXd sz;                // Kq: sum h E[z]
+  std::vector<Eigen::MatrixXd> szz;  // K x (q x q): sum h E[z] E[z]^T
+  double log_likelihood = 0.0;
+  double worst = std::numeric_limits<double>::infinity();
+  Eigen::Index worst_index = 0;
+
+  Statistics(int r, int K, int q)
+      : s0(Eigen::VectorXd::Zero(K)), s1(Eigen::MatrixXd::Zero(r, K)), sxx(Eigen::MatrixXd::Zero(r, K)),
+        sxz(Eigen::MatrixXd::Zero(r, static_cast<Eigen::Index>(K) * q)), sz(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(K) * q)),
+        szz(K, Eigen::MatrixXd::Zero(q, q)) {}
+
+  void Add(const Statistics& o) {
+    s0 += o.s0;
+    s1 += o.s1;
+    sxx += o.sxx;
+    sxz += o.sxz;
+    sz += o.sz;
+    for (std::size_t k = 0; k < szz.size(); ++k) szz[k] += o.szz[k];
+    log_likelihood += o.log_likelihood;
+    if (o.worst < worst) worst = o.worst, worst_index = o.worst_index;
+  }
+};
+
+// E-step over columns [begin, end).
+void Accumulate(const MfaModel& model, const Eigen::MatrixXd& poses, Eigen::Index begin, Eigen::Index end,
+                bool with_statistics, Statistics& st) {
+  const int K = model.component_count(), q = model.factor_count();
+  Eigen::MatrixXd L, P, Z, ZR;
+  for (Eigen::Index b = begin; b < end; b += kBlock) {
+    const Eigen::Index nb = std::min(kBlock, end - b);
+    const auto X = poses.middleCols(b, nb);
+    model.ComponentLogDensities(X, L, P);
+    for (Eigen::Index n = 0; n < nb; ++n) {
+      const double m = L.col(n).maxCoeff();
+      const double lse = m + std::log((L.col(n).array() - m).exp().sum());
+      st.log_likelihood += lse;
+      if (lse < st.worst) st.worst = lse, st.worst_index = b + n;
+      L.col(n) = (L.col(n).array() - lse).exp().matrix();  // responsibilities
+    }
+    if (!with_statistics) continue;
+    const Eigen::MatrixXd& R = L;
+    st.s0 += R.rowwise().sum();
+    st.s1.noalias() += X * R.transpose();
+    st.sxx.noalias() += X.array().square().matrix() * R.transpose();
+    if (q == 0) continue;
+    Z.resize(static_cast<Eigen::Index>(K) * q, nb);
+    ZR.resize(Z.rows(), nb);
+    for (int k = 0; k < K; ++k) {
+      const Eigen::Index row = static_cast<Eigen::Index>(k) * q;
+      Z.middleRows(row, q).noalias() = model.posterior_factor_map(k) * P.middleRows(row, q);  // E[z | x]
+      ZR.middleRows(row, q) = Z.middleRows(row, q).array().rowwise() * R.row(k).array();
+      st.szz[k].noalias() += ZR.middleRows(row, q) * Z.middleRows(row, q).transpose();
+    }
+    st.sxz.noalias() += X * ZR.transpose();
+    st.sz += ZR.rowwise().sum();
+  }
+}
+
+Statistics EStep(const MfaModel& model, const Eigen::MatrixXd& poses, int threads, bool with_statistics) {
+  threads = ThreadCount(threads);
+  const int r = model.dimension(), K = model.component_count(), q = model.factor_count();
+  std::vector<Statistics> parts(static_cast<std::size_t>(threads), Statistics(r, K, q));
+  ParallelRanges(poses.cols(), threads, [&](Eigen::Index begin, Eigen::Index end, int t) {
+    Accumulate(model, poses, begin, end, with_statistics, parts[static_cast<std::size_t>(t)]);
+  });
+  Statistics total = parts[0];
+  for (std::size_t t = 1; t < parts.size(); ++t) total.Add(parts[t]);
+  return total;
+}
+
+Eigen::VectorXd PsiFloor(const Eigen::MatrixXd& poses, const EmOptions& options) {
+  const Eigen::VectorXd mean = poses.rowwise().mean();
+  const Eigen::VectorXd variance = ((poses.colwise() - mean).array().square().rowwise().sum() /
+                                    std::max<double>(1.0, static_cast<double>(poses.cols())))
+                                       .matrix();
+  return (variance * options.psi_floor_fraction).cwiseMax(options.psi_floor_absolute);
+}
+
+// Probabilistic PCA of a covariance: A = U_q (Lambda_q - sigma^2)^1/2, Psi = diag(C - A A^T), floored.
+MfaComponent PpcaComponent(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance, int q, double weight,
+                           const Eigen::VectorXd& floor) {
+  const int r = static_cast<int>(mean.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(covariance);
+  const Eigen::VectorXd values = eig.eigenvalues();  // ascending
+  const Eigen::MatrixXd vectors = eig.eigenvectors();
+  double sigma2 = 0.0;
+  for (int i = 0; i < r - q; ++i) sigma2 += std::max(0.0, values[i]);
+  sigma2 = r > q ? sigma2 / (r - q) : 0.0;
+  MfaComponent c;
+  c.weight = weight;
+  c.mean = mean;
+  c.factors.resize(r, q);
+  for (int j = 0; j < q; ++j) {
+    const int idx = r - 1 - j;  // largest first
+    c.factors.col(j) = vectors.col(idx) * std::sqrt(std::max(0.0, values[idx] - sigma2));
+  }
+  c.psi = (covariance.diagonal() - c.factors.rowwise().squaredNorm()).cwiseMax(floor);
+  return c;
+}
+
+}  // namespace
+
+MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
+  const int r = static_cast<int>(poses.rows()), K = options.components, q = options.factors;
+  const Eigen::Index N = poses.cols();
+  if (K < 1 || q < 0 || q >= r) throw Error("MFA: need 1 <= components and 0 <= factors < dimension");
+  if (N < K) throw Error("MFA: " + std::to_string(N) + " poses are fewer than " + std::to_string(K) + " components");
+  Random rng{options.seed};
+  // Subsample for k-means.
+  Eigen::Index m = std::min<Eigen::Index>(N, std::max(options.kmeans_sample, K));
+  Eigen::MatrixXd sample(r, m);
+  for (Eigen::Index i = 0; i < m; ++i) sample.col(i) = poses.col(m == N ? i : rng.Index(N));
+  const Eigen::RowVectorXd sample_norms = sample.colwise().squaredNorm();
+
+  auto assign = [&](const Eigen::MatrixXd& centers, const Eigen::MatrixXd& X, const Eigen::RowVectorXd& norms,
+                    std::vector<int>& label) {
+    Eigen::MatrixXd d = -2.0 * centers.transpose() * X;  // K x n
+    d.colwise() += centers.colwise().squaredNorm().transpose();
+    d.rowwise() += norms;
+    double inertia = 0.0;
+    label.resize(static_cast<std::size_t>(X.cols()));
+    for (Eigen::Index n = 0; n < X.cols(); ++n) {
+      Eigen::Index best;
+      inertia += std::max(0.0, d.col(n).minCoeff(&best));
+      label[static_cast<std::size_t>(n)] = static_cast<int>(best);
+    }
+    return inertia;
+  };
+
+  Eigen::MatrixXd best_centers;
+  double best_inertia = std::numeric_limits<double>::infinity();
+  for (int restart = 0; restart < std::max(1, options.kmeans_restarts); ++restart) {
+    // k-means++ seeding: D^2 sampling.
+    Eigen::MatrixXd centers(r, K);
+    centers.col(0) = sample.col(rng.Index(m));
+    Eigen::VectorXd d2 = (sample.colwise() - centers.col(0)).colwise().squaredNorm().transpose();
+    for (int k = 1; k < K; ++k) {
+      const double total = d2.sum();
+      Eigen::Index pick = rng.Index(m);
+      if (total > 0) {
+        double u = rng.Uniform() * total;
+        for (pick = 0; pick + 1 < m && (u -= d2[pick]) > 0; ++pick) {
+        }
+      }
+      centers.col(k) = sample.col(pick);
+      d2 = d2.cwiseMin((sample.colwise() - centers.col(k)).colwise().squaredNorm().transpose());
+    }
+    std::vector<int> label;
+    double inertia = 0.0;
+    for (int it = 0; it < std::max(1, options.kmeans_iterations); ++it) {
+      inertia = assign(centers, sample, sample_norms, label);
+      Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(r, K);
+      Eigen::VectorXd counts = Eigen::VectorXd::Zero(K);
+      for (Eigen::Index n = 0; n < m; ++n) {
+        sums.col(label[static_cast<std::size_t>(n)]) += sample.col(n);
+        counts[label[static_cast<std::size_t>(n)]] += 1.0;
+      }
+      for (int k = 0; k < K; ++k)
+        if (counts[k] > 0) centers.col(k) = sums.col(k) / counts[k];  // an empty cluster keeps its centre
+    }
+    inertia = assign(centers, sample, sample_norms, label);
+    if (inertia < best_inertia) best_inertia = inertia, best_centers = centers;
+  }
+
+  // Every pose to its nearest centre; per-cluster mean and covariance.
+  std::vector<Eigen::MatrixXd> scatter(K, Eigen::MatrixXd::Zero(r, r));
+  Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(r, K);
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(K);
+  std::vector<int> label;
+  for (Eigen::Index b = 0; b < N; b += kBlock) {
+    const Eigen::Index nb = std::min(kBlock, N - b);
+    const Eigen::MatrixXd X = poses.middleCols(b, nb);
+    assign(best_centers, X, X.colwise().squaredNorm(), label);
+    for (Eigen::Index n = 0; n < nb; ++n) {
+      const int k = label[static_cast<std::size_t>(n)];
+      sums.col(k) += X.col(n);
+      scatter[k].noalias() += X.col(n) * X.col(n).transpose();
+      counts[k] += 1.0;
+    }
+  }
+  const Eigen::VectorXd floor = PsiFloor(poses, options);
+  const Eigen::VectorXd global_mean = poses.rowwise().mean();
+  Eigen::MatrixXd global_cov = Eigen::MatrixXd::Zero(r, r);
+  for (int k = 0; k < K; ++k) global_cov += scatter[k];
+  global_cov = global_cov / static_cast<double>(N) - global_mean * global_mean.transpose();
+  std::vector<MfaComponent> components;
+  for (int k = 0; k < K; ++k) {
+    if (counts[k] < q + 2) {  // too few poses for a covariance: the global one, at the centre
+      components.push_back(PpcaComponent(best_centers.col(k), global_cov, q, std::max(counts[k], 1.0), floor));
+      continue;
+    }
+    const Eigen::VectorXd mean = sums.col(k) / counts[k];
+    const Eigen::MatrixXd cov = scatter[k] / counts[k] - mean * mean.transpose();
+    components.push_back(PpcaComponent(mean, cov, q, counts[k], floor));
+  }
+  return MfaModel(std::move(components));
+}
+
+MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOptions& options, EmIteration* info) {
+  const int r = model.dimension(), K = model.component_count(), q = model.factor_count();
+  const Eigen::Index N = poses.cols();
+  const Statistics st = EStep(model, poses, options.threads, true);
+  const Eigen::VectorXd floor = PsiFloor(poses, options);
+  std::vector<MfaComponent> next;
+  int reseeded = 0;
+  for (int k = 0; k < K; ++k) {
+    const double s0 = st.s0[k];
+    MfaComponent c;
+    if (!(s0 >= q + 2.0)) {
+      // Lost its data: restart at the worst-explained pose with a broad,
+      // factor-free covariance and a small weight.
+      ++reseeded;
+      c.weight = 1.0 / static_cast<double>(N);
+      c.mean = poses.col(st.worst_index);
+      c.factors = Eigen::MatrixXd::Zero(r, q);
+      c.psi = (floor / options.psi_floor_fraction).cwiseMax(floor);
+      next.push_back(std::move(c));
+      continue;
+    }
+    const Eigen::Index row = static_cast<Eigen::Index>(k) * q;
+    Eigen::MatrixXd left(r, q + 1);  // sum h x [E[z]; 1]^T
+    left.leftCols(q) = st.sxz.middleCols(row, q);
+    left.col(q) = st.s1.col(k);
+    Eigen::MatrixXd right(q + 1, q + 1);  // sum h E[[z; 1][z; 1]^T]
+    right.topLeftCorner(q, q) = s0 * model.posterior_covariance(k) + st.szz[k];
+    right.topRightCorner(q, 1) = st.sz.segment(row, q);
+    right.bottomLeftCorner(1, q) = st.sz.segment(row, q).transpose();
+    right(q, q) = s0;
+    const Eigen::MatrixXd augmented = right.ldlt().solve(left.transpose()).transpose();  // [A mu], r x (q+1)
+    c.weight = s0 / static_cast<double>(N);
+    c.factors = augmented.leftCols(q);
+    c.mean = augmented.col(q);
+    c.psi = ((st.sxx.col(k).array() - (augmented.array() * left.array()).rowwise().sum()) / s0).matrix().cwiseMax(floor);
+    next.push_back(std::move(c));
+  }
+  if (info) {
+    info->mean_log_likelihood = st.log_likelihood / static_cast<double>(N);
+    info->reseeded = reseeded;
+  }
+  return MfaModel(std::move(next));
+}
+
+double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads) {
+  if (poses.cols() == 0) return 0.0;
+  return EStep(model, poses, threads, false).log_likelihood / static_cast<double>(poses.cols());
+}
+
+EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
+  if (!poses.allFinite()) throw Error("MFA: poses contain non-finite values");
+  EmResult result;
+  result.model = InitializeMfa(poses, options);
+  double previous = -std::numeric_limits<double>::infinity();
+  for (int it = 0; it < options.max_iterations; ++it) {
+    const auto start = std::chrono::steady_clock::now();
+    EmIteration info;
+    info.iteration = it;
+    MfaModel next = EmStep(result.model, poses, options, &info);
+    info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.history.push_back(info);
+    if (options.progress) options.progress(info);
+    const double change = std::abs(info.mean_log_likelihood - previous) / std::max(1.0, std::abs(info.mean_log_likelihood));
+    previous = info.mean_log_likelihood;
+    if (info.reseeded == 0 && change < options.tolerance) {
+      result.converged = true;  // `model` is the one whose likelihood was measured
+      break;
+    }
+    result.model = std::move(next);
+  }
+  return result;
+}
+
+}  // namespace wavanim

@@ -1,0 +1,165 @@
+// The MFA model and its EM training.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "wavanim/pose_prior/mfa.h"
+#include "wavanim/pose_prior/mfa_em.h"
+
+namespace wavanim {
+namespace {
+
+// A known mixture in r = 6 with K = 3 well-separated components, q = 2.
+std::vector<MfaComponent> TrueComponents() {
+  std::mt19937 rng(42);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<MfaComponent> out;
+  const double weights[3] = {0.5, 0.3, 0.2};
+  for (int k = 0; k < 3; ++k) {
+    MfaComponent c;
+    c.weight = weights[k];
+    c.mean = Eigen::VectorXd::Zero(6);
+    c.mean[k] = 8.0;
+    c.mean[k + 3] = -4.0 * k;
+    c.factors.resize(6, 2);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 2; ++j) c.factors(i, j) = g(rng);
+    c.psi = Eigen::VectorXd::Constant(6, 0.05 + 0.05 * k);
+    out.push_back(c);
+  }
+  return out;
+}
+
+Eigen::MatrixXd Sample(const std::vector<MfaComponent>& components, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::MatrixXd X(6, n);
+  for (int i = 0; i < n; ++i) {
+    double pick = u(rng);
+    std::size_t k = 0;
+    while (k + 1 < components.size() && (pick -= components[k].weight) > 0) ++k;
+    const MfaComponent& c = components[k];
+    Eigen::VectorXd z(2), e(6);
+    for (int j = 0; j < 2; ++j) z[j] = g(rng);
+    for (int j = 0; j < 6; ++j) e[j] = g(rng) * std::sqrt(c.psi[j]);
+    X.col(i) = c.mean + c.factors * z + e;
+  }
+  return X;
+}
+
+double DenseLogDensity(const MfaModel& model, const Eigen::VectorXd& x) {
+  double total = 0.0;
+  for (const MfaComponent& c : model.components()) {
+    const Eigen::MatrixXd sigma = c.factors * c.factors.transpose() + Eigen::MatrixXd(c.psi.asDiagonal());
+    const Eigen::VectorXd d = x - c.mean;
+    const double maha = d.dot(sigma.inverse() * d);
+    total += c.weight * std::exp(-0.5 * (x.size() * std::log(2 * M_PI) + std::log(sigma.determinant()) + maha));
+  }
+  return std::log(total);
+}
+
+TEST(Mfa, WoodburyDensityMatchesDenseFormula) {
+  const MfaModel model(TrueComponents());
+  const Eigen::MatrixXd X = Sample(TrueComponents(), 20, 1);
+  const Eigen::VectorXd log_p = model.LogDensity(X);
+  MfaModel::Workspace w;
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_NEAR(log_p[i], DenseLogDensity(model, X.col(i)), 1e-9);
+    EXPECT_NEAR(-model.NegLogDensity(X.col(i), nullptr, w), log_p[i], 1e-9);
+  }
+}
+
+TEST(Mfa, GradientMatchesFiniteDifferences) {
+  const MfaModel model(TrueComponents());
+  const Eigen::MatrixXd X = Sample(TrueComponents(), 10, 2);
+  MfaModel::Workspace w;
+  for (int i = 0; i < 10; ++i) {
+    Eigen::VectorXd x = X.col(i) * 0.7;  // between components too
+    Eigen::VectorXd g(6);
+    model.NegLogDensity(x, &g, w);
+    for (int d = 0; d < 6; ++d) {
+      const double h = 1e-5;
+      Eigen::VectorXd a = x, b = x;
+      a[d] += h;
+      b[d] -= h;
+      const double numeric = (model.NegLogDensity(a, nullptr, w) - model.NegLogDensity(b, nullptr, w)) / (2 * h);
+      EXPECT_NEAR(g[d], numeric, 1e-5 * (1 + std::abs(numeric))) << i << " " << d;
+    }
+  }
+}
+
+TEST(MfaEm, RecoversAKnownMixture) {
+  const auto truth = TrueComponents();
+  const Eigen::MatrixXd X = Sample(truth, 12000, 3);
+  EmOptions options;
+  options.components = 3;
+  options.factors = 2;
+  options.max_iterations = 200;
+  options.tolerance = 1e-9;
+  options.threads = 2;
+  options.psi_floor_absolute = 1e-6;
+  const EmResult result = TrainMfa(X, options);
+  ASSERT_EQ(result.model.component_count(), 3);
+  for (const MfaComponent& t : truth) {
+    // The learned component nearest this true mean.
+    int best = 0;
+    for (int k = 1; k < 3; ++k)
+      if ((result.model.components()[k].mean - t.mean).norm() < (result.model.components()[best].mean - t.mean).norm()) best = k;
+    const MfaComponent& c = result.model.components()[best];
+    EXPECT_LT((c.mean - t.mean).norm(), 0.1);
+    EXPECT_NEAR(c.weight, t.weight, 0.02);
+    const Eigen::MatrixXd s_true = t.factors * t.factors.transpose() + Eigen::MatrixXd(t.psi.asDiagonal());
+    const Eigen::MatrixXd s = c.factors * c.factors.transpose() + Eigen::MatrixXd(c.psi.asDiagonal());
+    EXPECT_LT((s - s_true).norm() / s_true.norm(), 0.1);
+  }
+}
+
+TEST(MfaEm, LogLikelihoodNeverDecreases) {
+  const Eigen::MatrixXd X = Sample(TrueComponents(), 4000, 4);
+  EmOptions options;
+  options.components = 6;  // more than the truth: harder, overlapping components
+  options.factors = 2;
+  options.max_iterations = 60;
+  options.tolerance = 0;
+  options.kmeans_restarts = 1;
+  options.kmeans_iterations = 2;
+  const EmResult result = TrainMfa(X, options);
+  ASSERT_GT(result.history.size(), 10u);
+  for (std::size_t i = 1; i < result.history.size(); ++i) {
+    if (result.history[i - 1].reseeded) continue;
+    EXPECT_GE(result.history[i].mean_log_likelihood, result.history[i - 1].mean_log_likelihood - 1e-10) << i;
+  }
+  EXPECT_GT(result.history.back().mean_log_likelihood, result.history.front().mean_log_likelihood);
+}
+
+TEST(MfaEm, DeterministicForSeedAndThreads) {
+  const Eigen::MatrixXd X = Sample(TrueComponents(), 3000, 5);
+  EmOptions options;
+  options.components = 4;
+  options.factors = 2;
+  options.max_iterations = 10;
+  options.threads = 2;
+  const EmResult a = TrainMfa(X, options), b = TrainMfa(X, options);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(a.model.components()[k].mean, b.model.components()[k].mean);
+    EXPECT_EQ(a.model.components()[k].factors, b.model.components()[k].factors);
+    EXPECT_EQ(a.model.components()[k].psi, b.model.components()[k].psi);
+  }
+  options.seed = 2;
+  const EmResult c = TrainMfa(X, options);
+  EXPECT_NE(a.history[0].mean_log_likelihood, c.history[0].mean_log_likelihood);
+}
+
+TEST(MfaEm, RejectsTooFewPoses) {
+  EmOptions options;
+  options.components = 10;
+  options.factors = 2;
+  EXPECT_THROW(TrainMfa(Eigen::MatrixXd::Zero(6, 5), options), std::exception);
+}
+
+}  // namespace
+}  // namespace wavanim
