@@ -6,12 +6,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson)
+targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset)
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DWAVANIM_FUZZERS=ON \
   -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON >/dev/null
 cmake --build build/fuzz -j"$(nproc)" --target "${targets[@]}" wavanim
 mkdir -p build/fuzz/crashes build/fuzz/demo
 build/fuzz/bake/wavanim demo --frames 8 --output-dir build/fuzz/demo >/dev/null
+build/fuzz/bake/wavanim demo --frames 240 --output-dir build/fuzz/demo240 >/dev/null
+build/fuzz/bake/wavanim train-prior build/fuzz/demo240/walk.bvh -o build/fuzz/demo/walk.wprior \
+  --components 2 --factors 1 --iterations 3 --quiet 2>/dev/null
 for t in "${targets[@]}"; do
   corpus=build/fuzz/corpus/$t
   mkdir -p "$corpus"
@@ -19,6 +22,7 @@ for t in "${targets[@]}"; do
   case $t in
     fuzz_bvh) cp -n build/fuzz/demo/walk.bvh "$corpus"/ ;;
     fuzz_gltf) cp -n build/fuzz/demo/walk.glb "$corpus"/ ;;
+    fuzz_prior_asset) cp -n build/fuzz/demo/walk.wprior "$corpus"/ ;;
   esac
   echo "-- $t for ${seconds}s"
   ASAN_OPTIONS=detect_leaks=1 build/fuzz/tests/fuzz/"$t" -max_total_time="$seconds" -max_len=65536 -timeout=10 \

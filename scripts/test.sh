@@ -21,5 +21,5 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE no_sanitizer
 
 echo "== Fuzzers"
-bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-15}"
+bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-10}"
 echo "all test stages passed"

@@ -13,5 +13,7 @@ int Demo(const std::vector<std::string>& args);
 int Inspect(const std::vector<std::string>& args);
 int Convert(const std::vector<std::string>& args);
 int Compare(const std::vector<std::string>& args);
+int TrainPrior(const std::vector<std::string>& args);
+int EvalPrior(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

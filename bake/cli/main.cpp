@@ -21,6 +21,8 @@ const char* kUsage =
     "  inspect   print a summary of a clip file as JSON\n"
     "  convert   convert between BVH, ASF/AMC, glTF and ACL clip files\n"
     "  compare   measure the error between two clips of one skeleton (e_p, max joint, max virtual vertex)\n"
+    "  train-prior  learn a pose prior (Mixture of Factor Analyzers) from clips into a .wprior asset\n"
+    "  eval-prior   log-likelihood of other clips' poses under a .wprior (and its Gaussian baseline)\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
       {"inspect", wavanim::cli::Inspect},
       {"convert", wavanim::cli::Convert},
       {"compare", wavanim::cli::Compare},
+      {"train-prior", wavanim::cli::TrainPrior},
+      {"eval-prior", wavanim::cli::EvalPrior},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

@@ -127,14 +127,6 @@ Statistics EStep(const MfaModel& model, const Eigen::MatrixXd& poses, int thread
   return total;
 }
 
-Eigen::VectorXd PsiFloor(const Eigen::MatrixXd& poses, const EmOptions& options) {
-  const Eigen::VectorXd mean = poses.rowwise().mean();
-  const Eigen::VectorXd variance = ((poses.colwise() - mean).array().square().rowwise().sum() /
-                                    std::max<double>(1.0, static_cast<double>(poses.cols())))
-                                       .matrix();
-  return (variance * options.psi_floor_fraction).cwiseMax(options.psi_floor_absolute);
-}
-
 // Probabilistic PCA of a covariance: A = U_q (Lambda_q - sigma^2)^1/2, Psi = diag(C - A A^T), floored.
 MfaComponent PpcaComponent(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance, int q, double weight,
                            const Eigen::VectorXd& floor) {
@@ -158,6 +150,14 @@ MfaComponent PpcaComponent(const Eigen::VectorXd& mean, const Eigen::MatrixXd& c
 }
 
 }  // namespace
+
+Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const EmOptions& options) {
+  const Eigen::VectorXd mean = poses.rowwise().mean();
+  const Eigen::VectorXd variance = ((poses.colwise() - mean).array().square().rowwise().sum() /
+                                    std::max<double>(1.0, static_cast<double>(poses.cols())))
+                                       .matrix();
+  return (variance * options.psi_floor_fraction).cwiseMax(options.psi_floor_absolute);
+}
 
 MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
   const int r = static_cast<int>(poses.rows()), K = options.components, q = options.factors;
@@ -237,7 +237,7 @@ MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
       counts[k] += 1.0;
     }
   }
-  const Eigen::VectorXd floor = PsiFloor(poses, options);
+  const Eigen::VectorXd floor = VarianceFloor(poses, options);
   const Eigen::VectorXd global_mean = poses.rowwise().mean();
   Eigen::MatrixXd global_cov = Eigen::MatrixXd::Zero(r, r);
   for (int k = 0; k < K; ++k) global_cov += scatter[k];
@@ -259,7 +259,7 @@ MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOpt
   const int r = model.dimension(), K = model.component_count(), q = model.factor_count();
   const Eigen::Index N = poses.cols();
   const Statistics st = EStep(model, poses, options.threads, true);
-  const Eigen::VectorXd floor = PsiFloor(poses, options);
+  const Eigen::VectorXd floor = VarianceFloor(poses, options);
   std::vector<MfaComponent> next;
   int reseeded = 0;
   for (int k = 0; k < K; ++k) {

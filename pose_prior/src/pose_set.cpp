@@ -29,6 +29,12 @@ PoseLayout PoseLayout::FromSkeleton(const Skeleton& skeleton) {
   return layout;
 }
 
+PoseLayout PoseLayout::FromDofs(std::vector<PoseDof> dofs) {
+  PoseLayout layout;
+  layout.dofs_ = std::move(dofs);
+  return layout;
+}
+
 std::string PoseLayout::DofName(int i) const {
   return dofs_[i].joint + "." + std::string(ChannelTypeName(dofs_[i].type));
 }

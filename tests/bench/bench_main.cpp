@@ -11,7 +11,11 @@
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
+#include "wavanim/pose_prior/mfa.h"
+#include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/runtime/wavelet.h"
+
+#include <random>
 
 namespace wavanim {
 namespace {
@@ -71,6 +75,64 @@ void BM_WaveletRoundTrip(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 BENCHMARK(BM_WaveletRoundTrip)->Arg(2000);
+
+// A synthetic MFA-like pose set: r = 56, N poses from K = 70 random components
+// (the paper's sizes; the CMU data here has ~90k poses at 120 Hz, fewer at 30).
+const Eigen::MatrixXd& SyntheticPoses(Eigen::Index n) {
+  static Eigen::MatrixXd poses;
+  if (poses.cols() != n) {
+    std::mt19937 rng(9);
+    std::normal_distribution<double> g(0.0, 1.0);
+    Eigen::MatrixXd centres(56, 70);
+    for (Eigen::Index i = 0; i < centres.size(); ++i) centres.data()[i] = g(rng);
+    poses.resize(56, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      poses.col(j) = centres.col(j % 70);
+      for (int i = 0; i < 56; ++i) poses(i, j) += 0.3 * g(rng);
+    }
+  }
+  return poses;
+}
+
+MfaModel SyntheticModel(int r, int K, int q) {
+  std::mt19937 rng(10);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<MfaComponent> components;
+  for (int k = 0; k < K; ++k) {
+    MfaComponent c;
+    c.weight = 1.0 + k % 3;
+    c.mean = Eigen::VectorXd::NullaryExpr(r, [&] { return g(rng); });
+    c.factors = Eigen::MatrixXd::NullaryExpr(r, q, [&] { return 0.3 * g(rng); });
+    c.psi = Eigen::VectorXd::Constant(r, 0.05);
+    components.push_back(c);
+  }
+  return MfaModel(components);
+}
+
+// One EM iteration (E-step on both cores + M-step), r = 56, K = 70, q = 5.
+void BM_EmIteration(benchmark::State& state) {
+  const Eigen::MatrixXd& poses = SyntheticPoses(state.range(0));
+  const MfaModel model = SyntheticModel(56, 70, 5);
+  EmOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    EmIteration info;
+    benchmark::DoNotOptimize(EmStep(model, poses, options, &info));
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_EmIteration)->Args({1000000, 2})->Args({1000000, 1})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// -ln p(x) and its gradient, K = 70, q = 5, r = 56 (the poser's inner loop).
+void BM_PriorValueGradient(benchmark::State& state) {
+  const MfaModel model = SyntheticModel(56, 70, 5);
+  const Eigen::VectorXd x = model.components()[3].mean * 0.9 + model.components()[7].mean * 0.1;
+  MfaModel::Workspace workspace;
+  Eigen::VectorXd gradient(56);
+  for (auto _ : state) benchmark::DoNotOptimize(model.NegLogDensity(x, &gradient, workspace));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PriorValueGradient);
 
 }  // namespace
 }  // namespace wavanim

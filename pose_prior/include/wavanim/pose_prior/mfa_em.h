@@ -64,6 +64,10 @@ MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options);
 // mean log-likelihood of `model` and the number of re-seeded components.
 MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOptions& options, EmIteration* info);
 
+// The per-DOF floor on psi (and on the Gaussian baseline's variances):
+// max(psi_floor_fraction * variance_i, psi_floor_absolute).
+Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const EmOptions& options);
+
 // Mean log-likelihood per pose.
 double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads = 0);
 

@@ -32,6 +32,9 @@ class PoseLayout {
   // Throws wavanim::Error if the skeleton has quaternion rotation channels on
   // non-root joints (glTF, ACL): pose vectors are Euler DOFs.
   static PoseLayout FromSkeleton(const Skeleton& skeleton);
+  // From a stored DOF list (a prior asset); `channel` is then meaningless
+  // until the layout is matched against a skeleton.
+  static PoseLayout FromDofs(std::vector<PoseDof> dofs);
 
   int size() const { return static_cast<int>(dofs_.size()); }
   const std::vector<PoseDof>& dofs() const { return dofs_; }

@@ -1,0 +1,64 @@
+#include "pose_inputs.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/import/import.h"
+
+namespace wavanim::cli {
+
+std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const std::string& input : inputs) {
+    if (!fs::is_directory(input)) {
+      files.push_back(input);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(input)) {
+      std::string ext = e.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      if (e.is_regular_file() && (ext == ".amc" || ext == ".bvh")) found.push_back(e.path().string());
+    }
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOptions& options, const PoseLayout* layout) {
+  PoseInputs out;
+  std::optional<PoseLayout> reference;
+  if (layout) reference = *layout;
+  for (const std::string& file : files) {
+    ImportedClip clip = ImportClip(file, options);
+    PoseLayout clip_layout;
+    try {
+      clip_layout = PoseLayout::FromSkeleton(*clip.clip.skeleton);
+    } catch (const Error& e) {
+      out.skipped.push_back(file + ": " + e.what());
+      continue;
+    }
+    if (!reference) reference = clip_layout;
+    if (!clip_layout.SameLayout(*reference)) {
+      out.skipped.push_back(file + ": pose layout differs (" + std::to_string(clip_layout.size()) + " DOFs, first joint '" +
+                            (clip_layout.size() ? clip_layout.dofs()[0].joint : std::string("-")) + "')");
+      continue;
+    }
+    out.files.push_back(file);
+    out.clips.push_back(std::move(clip));
+  }
+  if (out.clips.empty()) throw Error("no usable clips among the inputs");
+  return out;
+}
+
+std::vector<const Clip*> ClipPointers(const std::vector<ImportedClip>& clips, const std::vector<int>& which) {
+  std::vector<const Clip*> out;
+  for (const int i : which) out.push_back(&clips[static_cast<std::size_t>(i)].clip);
+  return out;
+}
+
+}  // namespace wavanim::cli

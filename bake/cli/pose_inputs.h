@@ -1,0 +1,28 @@
+// Shared by train-prior and eval-prior: INPUTS (files or folders) -> clips of
+// one pose layout -> pose sets.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "wavanim/bake/imported_clip.h"
+#include "wavanim/pose_prior/pose_set.h"
+
+namespace wavanim::cli {
+
+// Files named directly, and every .amc and .bvh under named folders (sorted).
+std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs);
+
+struct PoseInputs {
+  std::vector<std::string> files;      // the clips used, in order
+  std::vector<ImportedClip> clips;
+  std::vector<std::string> skipped;    // files with another layout, with the reason
+};
+
+// Imports `files`; clips whose pose layout differs from `layout` (or, when it
+// is null, from the first clip's) are skipped and listed.
+PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOptions& options, const PoseLayout* layout);
+
+std::vector<const Clip*> ClipPointers(const std::vector<ImportedClip>& clips, const std::vector<int>& which);
+
+}  // namespace wavanim::cli

@@ -1,0 +1,150 @@
+// wavanim train-prior: pose vectors from clips -> MFA by EM -> .wprior.
+#include <chrono>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "arguments.h"
+#include "commands.h"
+#include "pose_inputs.h"
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/pose_prior/mfa_em.h"
+#include "wavanim/pose_prior/prior_asset.h"
+
+namespace wavanim::cli {
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+int TrainPrior(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"output", "components", "factors", "pose-fps", "iterations", "seed", "threads", "report"});
+  const Arguments args(argv, valued, {"cv", "quiet"});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--pose-fps F]\n"
+        "                           [--iterations N] [--seed S] [--threads T] [--cv] [--report FILE.json]\n\n"
+        "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
+        "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
+        "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
+        "trained on the others and the report gives both log-likelihoods per pose, with the single-\n"
+        "Gaussian baseline's. --cv first scores a grid of K and q on the held-out clips and trains the best.\n"
+        "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().empty()) throw UsageError("expected INPUTS");
+  const auto output = args.value("output");
+  if (!output) throw UsageError("missing -o OUT.wprior");
+  EmOptions options;
+  options.components = static_cast<int>(args.number("components", 70));
+  options.factors = static_cast<int>(args.number("factors", 5));
+  options.max_iterations = static_cast<int>(args.number("iterations", 100));
+  options.seed = static_cast<std::uint64_t>(args.number("seed", 1));
+  options.threads = static_cast<int>(args.number("threads", 0));
+  if (options.components < 1 || options.factors < 0 || options.max_iterations < 1) throw UsageError("bad --components, --factors or --iterations");
+  PoseSetOptions pose_options;
+  pose_options.sample_rate = args.number("pose-fps", 30.0);
+  if (!(pose_options.sample_rate > 0)) throw UsageError("--pose-fps must be positive");
+  const bool quiet = args.flag("quiet");
+
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<std::string> files = CollectClipFiles(args.positional());
+  const PoseInputs inputs = LoadPoseInputs(files, ImportOptionsFrom(args), nullptr);
+  for (const std::string& s : inputs.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());
+  std::vector<int> train_clips, held_clips;
+  for (int i = 0; i < static_cast<int>(inputs.clips.size()); ++i)
+    (inputs.clips.size() >= 5 && i % 5 == 4 ? held_clips : train_clips).push_back(i);
+  const PoseSet train = ExtractPoses(ClipPointers(inputs.clips, train_clips), pose_options);
+  std::optional<PoseSet> held;
+  if (!held_clips.empty()) held = ExtractPoses(ClipPointers(inputs.clips, held_clips), pose_options);
+  std::fprintf(stderr, "%zu clips (%zu held out), %lld training poses of %d DOFs, %lld held-out poses; loaded in %.1f s\n",
+               inputs.clips.size(), held_clips.size(), static_cast<long long>(train.poses.cols()), train.layout.size(),
+               held ? static_cast<long long>(held->poses.cols()) : 0LL, Seconds(start));
+
+  nlohmann::ordered_json report;
+  report["inputs"] = inputs.files;
+  report["skipped"] = inputs.skipped;
+  report["dimension"] = train.layout.size();
+  report["training_poses"] = train.poses.cols();
+  report["held_out_poses"] = held ? held->poses.cols() : 0;
+
+  if (args.flag("cv")) {
+    if (!held) throw Error("--cv needs at least 5 clips (every 5th is held out)");
+    nlohmann::ordered_json table = nlohmann::ordered_json::array();
+    double best = -1e300;
+    std::fprintf(stderr, "\n%6s %4s %14s %14s %8s\n", "K", "q", "train ll/pose", "held ll/pose", "seconds");
+    for (const int K : {1, 5, 10, 20, 40, 70}) {
+      for (const int q : {2, 5, 8}) {
+        if (q >= train.layout.size() || train.poses.cols() < K * (q + 2)) continue;
+        EmOptions grid = options;
+        grid.components = K;
+        grid.factors = q;
+        grid.max_iterations = std::min(options.max_iterations, 50);
+        const auto t = std::chrono::steady_clock::now();
+        const EmResult r = TrainMfa(train.poses, grid);
+        const double train_ll = MeanLogLikelihood(r.model, train.poses, options.threads);
+        const double held_ll = MeanLogLikelihood(r.model, held->poses, options.threads);
+        std::fprintf(stderr, "%6d %4d %14.3f %14.3f %8.1f\n", K, q, train_ll, held_ll, Seconds(t));
+        table.push_back({{"components", K}, {"factors", q}, {"train_log_likelihood", train_ll}, {"held_out_log_likelihood", held_ll}});
+        if (held_ll > best && !args.value("components")) best = held_ll, options.components = K, options.factors = q;
+      }
+    }
+    report["cv"] = table;
+    std::fprintf(stderr, "chosen: K = %d, q = %d\n\n", options.components, options.factors);
+  }
+
+  if (train.poses.cols() < options.components * (options.factors + 2))
+    throw Error(std::to_string(train.poses.cols()) + " training poses are too few for K = " + std::to_string(options.components) +
+                ", q = " + std::to_string(options.factors) + " (pass smaller --components)");
+  if (!quiet)
+    options.progress = [](const EmIteration& it) {
+      std::fprintf(stderr, "iteration %3d: log-likelihood %.4f per pose, %.2f s%s\n", it.iteration, it.mean_log_likelihood, it.seconds,
+                   it.reseeded ? " (re-seeded components)" : "");
+    };
+  const auto train_start = std::chrono::steady_clock::now();
+  const EmResult result = TrainMfa(train.poses, options);
+  const double train_seconds = Seconds(train_start);
+
+  PriorAsset asset;
+  std::vector<PoseDof> dofs = train.layout.dofs();
+  const auto limits = DofLimits(train);
+  for (std::size_t i = 0; i < dofs.size(); ++i) {
+    dofs[i].lower = limits[i].first;
+    dofs[i].upper = limits[i].second;
+    dofs[i].has_limits = true;
+  }
+  asset.layout = PoseLayout::FromDofs(std::move(dofs));
+  asset.mfa = result.model;
+  asset.gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
+  asset.training_poses = static_cast<std::uint64_t>(train.poses.cols());
+  WritePriorAssetFile(asset, *output);
+
+  report["components"] = options.components;
+  report["factors"] = options.factors;
+  report["iterations"] = result.history.size();
+  report["converged"] = result.converged;
+  report["train_seconds"] = train_seconds;
+  report["train_log_likelihood"] = MeanLogLikelihood(result.model, train.poses, options.threads);
+  report["train_log_likelihood_gaussian"] = asset.gaussian->LogDensity(train.poses).mean();
+  if (held) {
+    report["held_out_log_likelihood"] = MeanLogLikelihood(result.model, held->poses, options.threads);
+    report["held_out_log_likelihood_gaussian"] = asset.gaussian->LogDensity(held->poses).mean();
+  }
+  nlohmann::ordered_json history = nlohmann::ordered_json::array();
+  for (const EmIteration& it : result.history) history.push_back({{"log_likelihood", it.mean_log_likelihood}, {"seconds", it.seconds}});
+  report["history"] = history;
+  std::fprintf(stderr, "trained K = %d, q = %d in %.1f s (%zu iterations%s): train %.3f, held-out %s per pose; wrote %s\n",
+               options.components, options.factors, train_seconds, result.history.size(), result.converged ? ", converged" : "",
+               report["train_log_likelihood"].get<double>(),
+               held ? std::to_string(report["held_out_log_likelihood"].get<double>()).c_str() : "-", output->c_str());
+  if (const auto path = args.value("report")) WriteFileAtomically(*path, report.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace wavanim::cli

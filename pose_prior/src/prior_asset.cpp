@@ -1,0 +1,182 @@
+#include "wavanim/pose_prior/prior_asset.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/binary_io.h"
+#include "wavanim/bake/text_scanner.h"
+#include "wavanim/runtime/crc32.h"
+
+namespace wavanim {
+
+namespace {
+
+constexpr char kMagic[8] = {'W', 'A', 'V', 'P', 'R', 'I', 'O', 'R'};
+constexpr std::uint32_t kHeaderBytes = 64;
+constexpr std::uint32_t kFlagGaussian = 1;
+constexpr std::uint32_t kMaxDimension = 4096, kMaxComponents = 100000, kMaxName = 256;
+
+void WriteVector(ByteWriter& w, const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) w.F64(v[i]);
+}
+void WriteMatrix(ByteWriter& w, const Eigen::MatrixXd& m) {  // column-major
+  for (Eigen::Index i = 0; i < m.size(); ++i) w.F64(m.data()[i]);
+}
+
+}  // namespace
+
+std::string WritePriorAsset(const PriorAsset& asset) {
+  const MfaModel& mfa = asset.mfa;
+  const int r = mfa.dimension(), K = mfa.component_count(), q = mfa.factor_count();
+  if (asset.layout.size() != r) throw Error("prior asset: layout has " + std::to_string(asset.layout.size()) + " DOFs, model " + std::to_string(r));
+  ByteWriter w;
+  for (const char c : kMagic) w.U8(static_cast<std::uint8_t>(c));
+  w.U32(kPriorFormatVersion);
+  w.U32(kHeaderBytes);
+  w.U64(0);  // total bytes, patched below
+  w.U64(asset.layout.Hash());
+  w.U32(static_cast<std::uint32_t>(r));
+  w.U32(static_cast<std::uint32_t>(K));
+  w.U32(static_cast<std::uint32_t>(q));
+  w.U32(asset.gaussian ? kFlagGaussian : 0);
+  w.U64(asset.training_poses);
+  w.U64(0);
+  for (const PoseDof& dof : asset.layout.dofs()) {
+    w.String(dof.joint);
+    w.U8(static_cast<std::uint8_t>(dof.type));
+    w.PadTo(8);
+    w.F64(dof.lower);
+    w.F64(dof.upper);
+  }
+  for (int k = 0; k < K; ++k) {
+    const MfaComponent& c = mfa.components()[k];
+    w.F64(c.weight);
+    w.F64(mfa.log_det(k));
+    WriteVector(w, c.mean);
+    WriteVector(w, c.psi);
+    WriteMatrix(w, c.factors);
+  }
+  if (asset.gaussian) {
+    w.F64(asset.gaussian->log_det());
+    WriteVector(w, asset.gaussian->mean());
+    WriteMatrix(w, asset.gaussian->covariance());
+  }
+  w.PatchU64(16, w.size() + 8);
+  const std::uint32_t crc = Crc32(w.bytes().data(), w.size());
+  w.U32(crc);
+  w.U32(0);
+  return std::move(w.bytes());
+}
+
+void WritePriorAssetFile(const PriorAsset& asset, const std::string& path) { WriteFileAtomically(path, WritePriorAsset(asset)); }
+
+PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
+  ByteReader in(bytes, file);
+  if (bytes.size() < kHeaderBytes + 8) in.Fail(0, "too small for a .wprior file (" + std::to_string(bytes.size()) + " bytes)");
+  if (std::memcmp(bytes.data(), kMagic, 8) != 0) in.Fail(0, "not a .wprior file (bad magic)");
+  in.Skip(8, "magic");
+  const std::uint32_t version = in.U32("version");
+  if (version != kPriorFormatVersion)
+    in.Fail(8, "format version " + std::to_string(version) + " is not supported (expected " + std::to_string(kPriorFormatVersion) + ")");
+  if (in.U32("header size") != kHeaderBytes) in.Fail(12, "header size must be 64");
+  const std::uint64_t total = in.U64("total size");
+  if (total != bytes.size()) in.Fail(16, "total size " + std::to_string(total) + " but the file has " + std::to_string(bytes.size()) + " bytes (truncated?)");
+  const std::uint64_t hash = in.U64("layout hash");
+  const std::uint32_t r = in.U32("dimension"), K = in.U32("component count"), q = in.U32("factor count");
+  const std::uint32_t flags = in.U32("flags");
+  if (r < 1 || r > kMaxDimension) in.Fail(32, "dimension " + std::to_string(r) + " out of range");
+  if (K < 1 || K > kMaxComponents) in.Fail(36, "component count " + std::to_string(K) + " out of range");
+  if (q >= r) in.Fail(40, "factor count must be below the dimension");
+  if (flags & ~kFlagGaussian) in.Fail(44, "unknown flags");
+  // The arrays' size, known before reading any of them (no allocation from
+  // untrusted counts before the size and checksum agree).
+  const std::uint64_t component_bytes = 8ull * (2 + 2ull * r + std::uint64_t(r) * q) * K;
+  const std::uint64_t gaussian_bytes = (flags & kFlagGaussian) ? 8ull * (1 + r + std::uint64_t(r) * r) : 0;
+  if (component_bytes + gaussian_bytes + kHeaderBytes + 8 > bytes.size()) in.Fail(36, "sizes in the header exceed the file");
+  const std::uint32_t crc = Crc32(bytes.data(), bytes.size() - 8);
+  std::uint32_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 4);
+  if (crc != stored) in.Fail(bytes.size() - 8, "checksum mismatch (the file is corrupt)");
+
+  PriorAsset asset;
+  asset.training_poses = in.U64("training pose count");
+  in.Skip(8, "reserved");
+  std::vector<PoseDof> dofs;
+  for (std::uint32_t i = 0; i < r; ++i) {
+    PoseDof dof;
+    dof.joint = in.String("DOF joint name", kMaxName);
+    const std::size_t at = in.position();
+    const std::uint8_t type = in.U8("DOF type");
+    if (type < static_cast<int>(ChannelType::kEulerX) || type > static_cast<int>(ChannelType::kEulerZ)) in.Fail(at, "DOF type must be an Euler channel");
+    dof.type = static_cast<ChannelType>(type);
+    in.Skip((8 - in.position() % 8) % 8, "padding");
+    const std::size_t limits_at = in.position();
+    dof.lower = in.Finite("DOF lower limit");
+    dof.upper = in.Finite("DOF upper limit");
+    if (dof.lower > dof.upper) in.Fail(limits_at, "DOF lower limit above upper limit");
+    dof.has_limits = true;
+    dofs.push_back(std::move(dof));
+  }
+  asset.layout = PoseLayout::FromDofs(std::move(dofs));
+  if (asset.layout.Hash() != hash) in.Fail(24, "layout hash does not match the DOF table");
+  if (in.remaining() != component_bytes + gaussian_bytes + 8) in.Fail(in.position(), "section sizes do not add up to the file size");
+
+  auto read_vector = [&](Eigen::Index n, const char* what) {
+    Eigen::VectorXd v(n);
+    for (Eigen::Index i = 0; i < n; ++i) v[i] = in.Finite(what);
+    return v;
+  };
+  std::vector<MfaComponent> components;
+  std::vector<std::pair<std::size_t, double>> stored_log_dets;
+  double weight_sum = 0.0;
+  for (std::uint32_t k = 0; k < K; ++k) {
+    MfaComponent c;
+    const std::size_t at = in.position();
+    c.weight = in.Finite("component weight");
+    if (!(c.weight > 0.0)) in.Fail(at, "component " + std::to_string(k) + " weight must be positive");
+    weight_sum += c.weight;
+    stored_log_dets.emplace_back(in.position(), in.Finite("component log-determinant"));
+    c.mean = read_vector(r, "component mean");
+    const std::size_t psi_at = in.position();
+    c.psi = read_vector(r, "component psi");
+    if ((c.psi.array() <= 0.0).any()) in.Fail(psi_at, "component " + std::to_string(k) + " psi must be positive");
+    c.factors.resize(r, q);
+    for (Eigen::Index i = 0; i < c.factors.size(); ++i) c.factors.data()[i] = in.Finite("component factors");
+    components.push_back(std::move(c));
+  }
+  if (std::abs(weight_sum - 1.0) > 1e-9) in.Fail(kHeaderBytes, "component weights do not sum to 1");
+  try {
+    asset.mfa = MfaModel(std::move(components));
+  } catch (const Error& e) {
+    in.Fail(kHeaderBytes, e.what());
+  }
+  for (std::uint32_t k = 0; k < K; ++k) {
+    const double expected = asset.mfa.log_det(static_cast<int>(k)), got = stored_log_dets[k].second;
+    if (std::abs(expected - got) > 1e-8 * (1.0 + std::abs(expected)))
+      in.Fail(stored_log_dets[k].first, "component " + std::to_string(k) + " log-determinant disagrees with its parameters");
+  }
+  if (flags & kFlagGaussian) {
+    const std::size_t at = in.position();
+    const double log_det = in.Finite("Gaussian log-determinant");
+    Eigen::VectorXd mean = read_vector(r, "Gaussian mean");
+    Eigen::MatrixXd cov(r, r);
+    for (Eigen::Index i = 0; i < cov.size(); ++i) cov.data()[i] = in.Finite("Gaussian covariance");
+    if (!cov.isApprox(cov.transpose(), 1e-12)) in.Fail(at, "Gaussian covariance is not symmetric");
+    try {
+      asset.gaussian = GaussianPrior(std::move(mean), std::move(cov));
+    } catch (const Error& e) {
+      in.Fail(at, e.what());
+    }
+    if (std::abs(asset.gaussian->log_det() - log_det) > 1e-8 * (1.0 + std::abs(log_det)))
+      in.Fail(at, "Gaussian log-determinant disagrees with its covariance");
+  }
+  return asset;
+}
+
+PriorAsset ReadPriorAssetFile(const std::string& path) {
+  const std::string bytes = ReadFileBytes(path);
+  return ReadPriorAsset(bytes, path);
+}
+
+}  // namespace wavanim

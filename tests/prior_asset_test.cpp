@@ -1,0 +1,140 @@
+// The .wprior asset: bit-exact round trip, and rejection of corrupt files.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/pose_prior/prior_asset.h"
+#include "wavanim/runtime/crc32.h"
+
+namespace wavanim {
+namespace {
+
+PriorAsset SmallAsset(bool with_gaussian = true) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int r = 6, K = 3, q = 2;
+  std::vector<MfaComponent> components;
+  for (int k = 0; k < K; ++k) {
+    MfaComponent c;
+    c.weight = 1.0 + k;
+    c.mean = Eigen::VectorXd::NullaryExpr(r, [&] { return g(rng); });
+    c.factors = Eigen::MatrixXd::NullaryExpr(r, q, [&] { return g(rng); });
+    c.psi = Eigen::VectorXd::Constant(r, 0.1 + k);
+    components.push_back(c);
+  }
+  std::vector<PoseDof> dofs;
+  for (int i = 0; i < r; ++i) {
+    PoseDof d;
+    d.joint = "joint" + std::to_string(i / 3);
+    d.type = static_cast<ChannelType>(static_cast<int>(ChannelType::kEulerX) + i % 3);
+    d.has_limits = true;
+    d.lower = -1.0 - i;
+    d.upper = 1.0 + i;
+    dofs.push_back(d);
+  }
+  PriorAsset asset;
+  asset.layout = PoseLayout::FromDofs(dofs);
+  asset.mfa = MfaModel(components);
+  if (with_gaussian) {
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(r, r) * 2.0;
+    cov(0, 1) = cov(1, 0) = 0.5;
+    asset.gaussian = GaussianPrior(Eigen::VectorXd::Zero(r), cov);
+  }
+  asset.training_poses = 1234;
+  return asset;
+}
+
+void RefreshChecksum(std::string& bytes) {
+  const std::uint32_t crc = Crc32(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &crc, 4);
+}
+
+TEST(Crc32, CheckValue) { EXPECT_EQ(Crc32("123456789", 9), 0xCBF43926u); }
+
+TEST(PriorAsset, RoundTripIsBitExact) {
+  for (const bool gaussian : {true, false}) {
+    const PriorAsset asset = SmallAsset(gaussian);
+    const std::string bytes = WritePriorAsset(asset);
+    EXPECT_EQ(bytes.size() % 8, 0u);
+    const PriorAsset back = ReadPriorAsset(bytes, "p.wprior");
+    EXPECT_EQ(WritePriorAsset(back), bytes);
+    EXPECT_EQ(back.training_poses, 1234u);
+    EXPECT_EQ(back.layout.DofName(4), "joint1.ry");
+    EXPECT_EQ(back.layout.dofs()[5].upper, 6.0);
+    EXPECT_EQ(back.gaussian.has_value(), gaussian);
+    const Eigen::VectorXd x = Eigen::VectorXd::Constant(6, 0.3);
+    EXPECT_EQ(back.mfa.LogDensity(x)[0], asset.mfa.LogDensity(x)[0]);
+  }
+}
+
+TEST(PriorAsset, HeaderLayoutIsAsDocumented) {
+  const std::string bytes = WritePriorAsset(SmallAsset());
+  EXPECT_EQ(bytes.substr(0, 8), "WAVPRIOR");
+  std::uint32_t u32;
+  std::uint64_t u64;
+  std::memcpy(&u32, bytes.data() + 8, 4);
+  EXPECT_EQ(u32, 1u);  // version
+  std::memcpy(&u32, bytes.data() + 12, 4);
+  EXPECT_EQ(u32, 64u);  // header size
+  std::memcpy(&u64, bytes.data() + 16, 8);
+  EXPECT_EQ(u64, bytes.size());
+  std::memcpy(&u32, bytes.data() + 32, 4);
+  EXPECT_EQ(u32, 6u);  // r
+  std::memcpy(&u32, bytes.data() + 36, 4);
+  EXPECT_EQ(u32, 3u);  // K
+  std::memcpy(&u32, bytes.data() + 40, 4);
+  EXPECT_EQ(u32, 2u);  // q
+  std::memcpy(&u32, bytes.data() + bytes.size() - 8, 4);
+  EXPECT_EQ(u32, Crc32(bytes.data(), bytes.size() - 8));
+}
+
+TEST(PriorAsset, EveryTruncationIsRejected) {
+  const std::string bytes = WritePriorAsset(SmallAsset());
+  for (std::size_t cut = 0; cut < bytes.size(); ++cut)
+    EXPECT_THROW(ReadPriorAsset(bytes.substr(0, cut), "cut.wprior"), ImportError) << cut;
+}
+
+TEST(PriorAsset, EveryFlippedByteIsRejected) {
+  const std::string bytes = WritePriorAsset(SmallAsset());
+  for (std::size_t i = 0; i < bytes.size() - 4; ++i) {  // the last 4 bytes are padding
+    std::string bad = bytes;
+    bad[i] = static_cast<char>(bad[i] ^ 0x10);
+    EXPECT_THROW(ReadPriorAsset(bad, "flip.wprior"), ImportError) << i;
+  }
+}
+
+TEST(PriorAsset, InconsistentFieldsWithAValidChecksumAreRejected) {
+  const std::string good = WritePriorAsset(SmallAsset());
+  auto expect = [&](std::size_t offset, const void* value, std::size_t size, const std::string& fragment) {
+    std::string bad = good;
+    std::memcpy(bad.data() + offset, value, size);
+    RefreshChecksum(bad);
+    try {
+      ReadPriorAsset(bad, "bad.wprior");
+      ADD_FAILURE() << fragment;
+    } catch (const ImportError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.wprior:byte "), std::string::npos) << e.what();
+    }
+  };
+  const std::uint32_t big = 1u << 30, seven = 7, two = 2;
+  expect(8, &seven, 4, "version 7");
+  expect(32, &big, 4, "dimension");
+  expect(36, &big, 4, "component count");
+  expect(40, &seven, 4, "factor count");
+  expect(36, &two, 4, "do not add up");
+  const double nan = std::nan(""), negative = -1.0;
+  // The first component's weight sits after the DOF table.
+  const std::size_t first_component = good.size() - 8 - 8 * (1 + 6 + 36) - 3 * 8 * (2 + 12 + 12);
+  expect(first_component, &nan, 8, "not finite");
+  expect(first_component, &negative, 8, "weight must be positive");
+  expect(first_component + 8, &negative, 8, "log-determinant disagrees");
+  const std::uint64_t wrong_hash = 99;
+  expect(24, &wrong_hash, 8, "layout hash");
+  expect(0, "WAVPRIOX", 8, "bad magic");
+}
+
+}  // namespace
+}  // namespace wavanim
