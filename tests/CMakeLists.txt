@@ -27,8 +27,9 @@ gtest_discover_tests(wavanim_tests DISCOVERY_TIMEOUT 60)
 add_executable(wavanim_data_tests
   data_asf_amc_vs_bvh_test.cpp
   data_import_test.cpp
+  data_pose_prior_test.cpp
 )
-target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior GTest::gtest_main nlohmann_json::nlohmann_json)
 # The same tinygltf configuration as bake/ (the tests read files with tinygltf directly).
 target_compile_definitions(wavanim_data_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -82,6 +82,38 @@ TEST_F(Cli, ConvertAndCompare) {
   EXPECT_LT(j["max_virtual_vertex_error_cm"].get<double>(), 1e-3);
 }
 
+TEST_F(Cli, TrainAndEvaluateAPosePrior) {
+  ASSERT_EQ(RunTool("demo --frames 1200 --output-dir " + Path("d")).exit_code, 0);
+  const Result train = RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("walk.wprior") +
+                               " --components 3 --factors 2 --iterations 20 --report " + Path("report.json"));
+  ASSERT_EQ(train.exit_code, 0) << train.out;
+  EXPECT_NE(train.out.find("iteration"), std::string::npos);
+  std::ifstream report_file(Path("report.json"));
+  const auto report = nlohmann::json::parse(report_file);
+  EXPECT_EQ(report["dimension"], 90);
+  EXPECT_EQ(report["training_poses"], 300);
+  EXPECT_GT(report["train_log_likelihood"].get<double>(), report["train_log_likelihood_gaussian"].get<double>());
+  const Result eval = RunTool("eval-prior " + Path("walk.wprior") + " " + Path("d/walk.bvh") + " --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.out;
+  const auto j = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(j["poses"], 300);
+  EXPECT_NEAR(j["mfa_log_likelihood"].get<double>(), report["train_log_likelihood"].get<double>(), 1e-6);
+  // Same inputs and seed: the same bytes.
+  ASSERT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("again.wprior") +
+                    " --components 3 --factors 2 --iterations 20 --quiet").exit_code, 0);
+  std::ifstream a(Path("walk.wprior"), std::ios::binary), b(Path("again.wprior"), std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+  // Errors: a corrupt prior, too many components.
+  {
+    std::ofstream bad(Path("bad.wprior"));
+    bad << "WAVPRIOR but not really";
+  }
+  EXPECT_EQ(RunTool("eval-prior " + Path("bad.wprior") + " " + Path("d/walk.bvh")).exit_code, 1);
+  EXPECT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("x.wprior") + " --components 500").exit_code, 1);
+  EXPECT_FALSE(fs::exists(Path("x.wprior")));
+  EXPECT_EQ(RunTool("train-prior " + Path("d/walk.bvh")).exit_code, 2);
+}
+
 TEST_F(Cli, BadInputFailsWithOneLineAndLeavesNothingBehind) {
   {
     std::ofstream bad(Path("bad.bvh"));

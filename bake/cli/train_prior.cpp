@@ -23,17 +23,18 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "components", "factors", "pose-fps", "iterations", "seed", "threads", "report"});
+  valued.insert({"output", "components", "factors", "pose-fps", "iterations", "seed", "threads", "report", "psi-floor"});
   const Arguments args(argv, valued, {"cv", "quiet"});
   if (args.help()) {
     std::printf(
         "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--pose-fps F]\n"
-        "                           [--iterations N] [--seed S] [--threads T] [--cv] [--report FILE.json]\n\n"
+        "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--cv] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
         "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
         "trained on the others and the report gives both log-likelihoods per pose, with the single-\n"
         "Gaussian baseline's. --cv first scores a grid of K and q on the held-out clips and trains the best.\n"
+        "--psi-floor F: each psi_i is at least F times the data's variance of DOF i (see docs/pose_prior.md).\n"
         "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -47,6 +48,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
   options.max_iterations = static_cast<int>(args.number("iterations", 100));
   options.seed = static_cast<std::uint64_t>(args.number("seed", 1));
   options.threads = static_cast<int>(args.number("threads", 0));
+  options.psi_floor_fraction = args.number("psi-floor", options.psi_floor_fraction);
+  if (!(options.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
   if (options.components < 1 || options.factors < 0 || options.max_iterations < 1) throw UsageError("bad --components, --factors or --iterations");
   PoseSetOptions pose_options;
   pose_options.sample_rate = args.number("pose-fps", 30.0);
