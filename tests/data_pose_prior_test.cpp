@@ -66,7 +66,9 @@ TEST(DataPosePrior, MfaBeatsASingleGaussianOnAnUnseenWalkingSubject) {
     ASSERT_TRUE(test.layout.SameLayout(train.layout));
     const double mfa_ll = MeanLogLikelihood(mfa.model, test.poses), gaussian_ll = gaussian.LogDensity(test.poses).mean();
     std::printf("subject %s (unseen): MFA %.3f, Gaussian %.3f log-likelihood per pose\n", subject.c_str(), mfa_ll, gaussian_ll);
-    if (subject == "35") EXPECT_GT(mfa_ll, gaussian_ll);
+    if (subject == "35") {
+      EXPECT_GT(mfa_ll, gaussian_ll);
+    }
   }
 }
 
