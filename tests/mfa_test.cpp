@@ -92,6 +92,28 @@ TEST(Mfa, GradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(Mfa, FrozenResidualsReproduceTheGradient) {
+  // With w_k frozen, E = 1/2 sum_k |sqrt(w_k) U_k (x - mu_k)|^2 has gradient
+  // sum_k w_k Sigma_k^-1 (x - mu_k) = the gradient of -ln p at x.
+  const MfaModel model(TrueComponents());
+  const Eigen::MatrixXd X = Sample(TrueComponents(), 5, 6);
+  MfaModel::Workspace w;
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::VectorXd x = X.col(i) * 0.8;
+    Eigen::VectorXd g(6), weights;
+    model.NegLogDensity(x, &g, w);
+    model.Responsibilities(x, weights, w);
+    EXPECT_NEAR(weights.sum(), 1.0, 1e-12);
+    Eigen::VectorXd from_residuals = Eigen::VectorXd::Zero(6);
+    for (int k = 0; k < model.component_count(); ++k) {
+      const Eigen::MatrixXd& u = model.precision_factor(k);
+      const Eigen::VectorXd residual = std::sqrt(weights[k]) * u * (x - model.components()[k].mean);
+      from_residuals += std::sqrt(weights[k]) * u.transpose() * residual;  // J^T r
+    }
+    EXPECT_LT((from_residuals - g).norm(), 1e-8 * (1 + g.norm()));
+  }
+}
+
 TEST(MfaEm, RecoversAKnownMixture) {
   const auto truth = TrueComponents();
   const Eigen::MatrixXd X = Sample(truth, 12000, 3);

@@ -35,6 +35,7 @@ MfaModel::MfaModel(std::vector<MfaComponent> components) : components_(std::move
   log_det_.resize(K);
   l_inv_t_.resize(K);
   m_inv_.resize(K);
+  precision_factor_.resize(K);
   const double log_two_pi = std::log(2.0 * std::numbers::pi);
   for (int k = 0; k < K; ++k) {
     MfaComponent& c = components_[k];
@@ -60,7 +61,19 @@ MfaModel::MfaModel(std::vector<MfaComponent> components) : components_(std::move
     for (int j = 0; j < q; ++j) log_det += 2.0 * std::log(l(j, j));
     log_det_[k] = log_det;
     log_norm_[k] = std::log(c.weight) - 0.5 * (r * log_two_pi + log_det);
+    // Sigma^-1 = Psi^-1 - B B^T, factored as U^T U.
+    Eigen::MatrixXd precision = -b * b.transpose();
+    precision.diagonal() += inv_psi;
+    Eigen::LLT<Eigen::MatrixXd> precision_llt(precision);
+    if (precision_llt.info() != Eigen::Success) throw Error("MFA component " + std::to_string(k) + ": precision is not positive definite");
+    precision_factor_[k] = precision_llt.matrixU();
   }
+}
+
+void MfaModel::Responsibilities(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& weights, Workspace& w) const {
+  Eigen::VectorXd gradient_unused;
+  NegLogDensity(x, &gradient_unused, w);
+  weights = w.weights;
 }
 
 void MfaModel::ComponentLogDensities(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& log_density,

@@ -57,6 +57,14 @@ class MfaModel {
   // posterior responsibilities, when `gradient` is not null.
   double NegLogDensity(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* gradient, Workspace& workspace) const;
 
+  // Posterior responsibilities w_k(x) = pi_k N_k(x) / p(x) into `weights` (K).
+  void Responsibilities(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& weights, Workspace& workspace) const;
+
+  // U_k, upper triangular with U_k^T U_k = Sigma_k^-1: the whitening of
+  // component k, for the poser's residual form (docs/pose_prior.md#residuals):
+  // r_k = sqrt(w_k) U_k (x - mu_k) with responsibilities w_k frozen.
+  const Eigen::MatrixXd& precision_factor(int k) const { return precision_factor_[k]; }
+
   // E[z | x] = L_k^-T * projection_k.
   const Eigen::MatrixXd& posterior_factor_map(int k) const { return l_inv_t_[k]; }
   // M_k^-1 (q x q): Cov[z | x] for component k.
@@ -72,7 +80,7 @@ class MfaModel {
   Eigen::MatrixXd bt_;             // K q x r: stacked B_k^T
   Eigen::VectorXd bt_mean_;        // K q: B_k^T mu_k
   Eigen::VectorXd log_norm_;       // K: log pi_k - (r log 2 pi + log|Sigma_k|) / 2
-  std::vector<Eigen::MatrixXd> l_inv_t_, m_inv_;
+  std::vector<Eigen::MatrixXd> l_inv_t_, m_inv_, precision_factor_;
 };
 
 }  // namespace wavanim
