@@ -12,6 +12,7 @@ add_executable(wavanim_tests
   metrics_test.cpp
   mfa_test.cpp
   pose_set_test.cpp
+  poser_test.cpp
   prior_asset_test.cpp
   rotation_test.cpp
   skeleton_fk_test.cpp

@@ -51,14 +51,14 @@ double Arguments::number(const std::string& name, double fallback) const {
   return *parsed;
 }
 
-const std::set<std::string> kImportOptionNames = {"unit", "asf", "fps", "animation", "gltf-fps"};
+const std::set<std::string> kImportOptionNames = {"unit", "asf", "amc-fps", "animation", "gltf-fps"};
 
 const char* kImportOptionsHelp =
     "import options:\n"
     "  --unit U         BVH length unit: m, cm, mm, in, ft, asf (1/0.45 inch) or metres per unit;\n"
     "                   default: guessed from the skeleton's height (inspect says which and why)\n"
     "  --asf PATH       the ASF skeleton of an AMC file (default: SS.asf beside SS_TT.amc)\n"
-    "  --fps F          AMC sample rate (default 120, CMU's capture rate)\n"
+    "  --amc-fps F      AMC sample rate (default 120, CMU's capture rate)\n"
     "  --animation A    glTF animation name or index (default: the first)\n"
     "  --gltf-fps F     glTF resampling rate (default: the densest key rate)\n";
 
@@ -71,8 +71,8 @@ ImportOptions ImportOptionsFrom(const Arguments& args) {
     options.unit_name = parsed->second;
   }
   if (const auto asf = args.value("asf")) options.asf_path = *asf;
-  options.amc_sample_rate = args.number("fps", 120.0);
-  if (!(options.amc_sample_rate > 0)) throw UsageError("--fps must be positive");
+  options.amc_sample_rate = args.number("amc-fps", 120.0);
+  if (!(options.amc_sample_rate > 0)) throw UsageError("--amc-fps must be positive");
   if (const auto animation = args.value("animation")) options.gltf_animation = *animation;
   options.gltf_sample_rate = args.number("gltf-fps", 0.0);
   if (options.gltf_sample_rate < 0) throw UsageError("--gltf-fps must be positive");

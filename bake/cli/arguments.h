@@ -32,7 +32,7 @@ class Arguments {
 };
 
 // The import options shared by every command that reads clips:
-// --unit, --asf, --fps, --animation, --gltf-fps.
+// --unit, --asf, --amc-fps, --animation, --gltf-fps.
 extern const std::set<std::string> kImportOptionNames;
 extern const char* kImportOptionsHelp;
 ImportOptions ImportOptionsFrom(const Arguments& args);

@@ -13,10 +13,10 @@ namespace wavanim::cli {
 
 int EvalPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"pose-fps", "threads"});
+  valued.insert({"fps", "threads"});
   const Arguments args(argv, valued, {"json"});
   if (args.help()) {
-    std::printf("usage: wavanim eval-prior P.wprior INPUTS... [--json] [--pose-fps F]\n\n"
+    std::printf("usage: wavanim eval-prior P.wprior INPUTS... [--json] [--fps F]\n\n"
                 "Mean log-likelihood per pose of the poses in INPUTS (files or folders, e.g. subjects the prior\n"
                 "never saw) under the prior and under the single-Gaussian baseline stored with it. Clips whose\n"
                 "pose layout differs from the prior's are skipped with a warning.\n\n%s",
@@ -26,7 +26,7 @@ int EvalPrior(const std::vector<std::string>& argv) {
   if (args.positional().size() < 2) throw UsageError("expected P.wprior and INPUTS");
   const PriorAsset prior = ReadPriorAssetFile(args.positional()[0]);
   PoseSetOptions pose_options;
-  pose_options.sample_rate = args.number("pose-fps", 30.0);
+  pose_options.sample_rate = args.number("fps", 30.0);
   const std::vector<std::string> files = CollectClipFiles({args.positional().begin() + 1, args.positional().end()});
   const PoseInputs inputs = LoadPoseInputs(files, ImportOptionsFrom(args), &prior.layout);
   for (const std::string& s : inputs.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());

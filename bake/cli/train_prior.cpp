@@ -23,18 +23,19 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "components", "factors", "pose-fps", "iterations", "seed", "threads", "report", "psi-floor"});
+  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor"});
   const Arguments args(argv, valued, {"cv", "quiet"});
   if (args.help()) {
     std::printf(
-        "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--pose-fps F]\n"
+        "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--fps F]\n"
         "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--cv] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
         "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
         "trained on the others and the report gives both log-likelihoods per pose, with the single-\n"
         "Gaussian baseline's. --cv first scores a grid of K and q on the held-out clips and trains the best.\n"
-        "--psi-floor F: each psi_i is at least F times the data's variance of DOF i (see docs/pose_prior.md).\n"
+        "--fps F: poses taken per second of each clip (default 30). --psi-floor F: each psi_i is at least\n"
+        "F times the data's variance of DOF i (default 0.001, docs/pose_prior.md).\n"
         "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -52,8 +53,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
   if (!(options.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
   if (options.components < 1 || options.factors < 0 || options.max_iterations < 1) throw UsageError("bad --components, --factors or --iterations");
   PoseSetOptions pose_options;
-  pose_options.sample_rate = args.number("pose-fps", 30.0);
-  if (!(pose_options.sample_rate > 0)) throw UsageError("--pose-fps must be positive");
+  pose_options.sample_rate = args.number("fps", 30.0);
+  if (!(pose_options.sample_rate > 0)) throw UsageError("--fps must be positive");
   const bool quiet = args.flag("quiet");
 
   const auto start = std::chrono::steady_clock::now();

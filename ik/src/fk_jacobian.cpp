@@ -6,13 +6,15 @@
 namespace wavanim {
 
 FkJacobian::FkJacobian(const Skeleton& skeleton)
-    : skeleton_(skeleton), values_(skeleton.channels.size(), 0.0f), model_(skeleton.joints.size(), glm::dmat4(1.0)) {}
+    : skeleton_(skeleton),
+      values_(skeleton.channels.size(), 0.0f),
+      local_(skeleton.joints.size()),
+      model_(skeleton.joints.size(), glm::dmat4(1.0)) {}
 
 void FkJacobian::SetPose(std::span<const float> values) {
-  values_.assign(values.begin(), values.end());
-  std::vector<TransformT<double>> local(skeleton_.joints.size());
-  ComputeLocalPose<double>(skeleton_, values_.data(), 1, local);
-  LocalToModel<double>(skeleton_, local, model_);
+  std::copy(values.begin(), values.end(), values_.begin());
+  ComputeLocalPose<double>(skeleton_, values_.data(), 1, local_);
+  LocalToModel<double>(skeleton_, local_, model_);
 }
 
 glm::dvec3 FkJacobian::PointPosition(int joint, const glm::dvec3& local_point) const {

@@ -19,6 +19,7 @@
 #include <glm/glm.hpp>
 
 #include "wavanim/runtime/skeleton.h"
+#include "wavanim/runtime/transform.h"
 
 namespace wavanim {
 
@@ -40,6 +41,7 @@ class FkJacobian {
  private:
   const Skeleton& skeleton_;
   std::vector<float> values_;
+  std::vector<TransformT<double>> local_;
   std::vector<glm::dmat4> model_;
 };
 

@@ -1,0 +1,64 @@
+// Levenberg-Marquardt with box constraints, on normal equations
+// (docs/poser.md#solver). Our own implementation on Eigen (levmar is GPL).
+//
+// The problem supplies the true energy E(x) and, at the current point, its
+// gradient g and a Gauss-Newton matrix H (J^T J of the residuals; for the
+// mixture prior, the frozen-responsibility form). Each iteration:
+//   free set   F = { i : not (x_i at a bound and the gradient pushes outward) }
+//   step       (H_FF + mu diag(H_FF)) d_F = -g_F,   d_i = 0 outside F
+//   candidate  x' = clamp(x + d, lower, upper)           (projection)
+//   accept     if E(x') < E(x); mu shrinks by max(1/3, 1 - (2 rho - 1)^3)
+//   reject     otherwise; mu grows by nu, nu doubles
+// with rho = (E(x) - E(x')) / (predicted decrease of the quadratic model).
+// Iterates are always inside the box; the energy never increases over
+// accepted steps. Stops on a small projected gradient, a small step, the
+// iteration cap or the time budget.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace wavanim {
+
+class BoundedProblem {
+ public:
+  virtual ~BoundedProblem() = default;
+  // E(x). When `gradient` and `gauss_newton` are not null, also fills them at x
+  // (they are pre-sized n and n x n).
+  virtual double Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Eigen::MatrixXd* gauss_newton) = 0;
+};
+
+enum class LmStatus { kConverged, kSmallStep, kIterationCap, kTimeBudget };
+const char* LmStatusName(LmStatus status);
+
+struct LmOptions {
+  int max_iterations = 100;
+  double time_budget_ms = 0.0;          // 0: no budget
+  double gradient_tolerance = 1e-9;     // on the projected gradient, infinity norm
+  double step_tolerance = 1e-12;        // relative to |x|
+  double initial_damping = 1e-3;        // mu0 as a fraction of max diag(H)
+};
+
+struct LmResult {
+  LmStatus status = LmStatus::kIterationCap;
+  int iterations = 0;
+  int accepted = 0;
+  double initial_energy = 0.0;
+  double final_energy = 0.0;
+};
+
+// Reusable buffers: with one per solver, iterations allocate nothing once
+// the sizes are set.
+struct LmWorkspace {
+  Eigen::VectorXd gradient, step, candidate, rhs, solution;
+  Eigen::MatrixXd hessian, system;
+  Eigen::VectorXi free;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+};
+
+// `x` starts inside or is projected into [lower, upper] and ends at the
+// solution.
+LmResult SolveBoundedLm(BoundedProblem& problem, Eigen::VectorXd& x, const Eigen::VectorXd& lower,
+                        const Eigen::VectorXd& upper, const LmOptions& options, LmWorkspace& workspace);
+
+}  // namespace wavanim

@@ -1,0 +1,81 @@
+// The MAP poser (docs/poser.md): the most probable pose under a pose prior
+// that satisfies a set of constraints,
+//
+//   argmin_x  sum_c w_type(c) w_c 1/2 |r_c(x)|^2  +  lambda (-ln p(x_pose))   s.t. l <= x <= u
+//
+// x: every channel of the skeleton (root translation and rotation free,
+// unbounded; the pose DOFs bounded by the prior's limits, else the channel
+// limits); p: the MFA prior, whose responsibilities are frozen per
+// iteration for the Gauss-Newton matrix while the true energy decides
+// acceptance (bounded_lm.h). lambda = 0, or no prior, is plain bounded IK.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wavanim/ik/bounded_lm.h"
+#include "wavanim/ik/constraints.h"
+#include "wavanim/pose_prior/prior_asset.h"
+
+namespace wavanim {
+
+// Weights per constraint type; the defaults are the paper's (1, 1000, 10, 100)
+// for distance, orientation, fixed and prior, with point constraints at 1.
+struct PoserWeights {
+  double point = 1.0;
+  double distance = 1.0;
+  double orientation = 1000.0;
+  double fixed = 10.0;
+  double look_at = 10.0;
+  double prior = 100.0;
+};
+
+struct PoserOptions {
+  PoserWeights weights;
+  LmOptions lm;
+  ScreenCamera camera;
+};
+
+struct PoseSolution {
+  std::vector<float> values;  // one per skeleton channel
+  LmResult lm;
+  double energy = 0.0;
+  double prior_energy = 0.0;          // -ln p of the solution (0 without a prior)
+  double max_point_residual_mm = 0.0; // largest 3D point / fixed constraint miss
+};
+
+class Poser {
+ public:
+  // `prior` may be null (plain IK). Throws wavanim::Error if the skeleton has
+  // quaternion or scale channels, or if the prior's DOF layout does not match.
+  Poser(std::shared_ptr<const Skeleton> skeleton, std::shared_ptr<const PriorAsset> prior);
+
+  const Skeleton& skeleton() const { return *skeleton_; }
+  // Throws wavanim::Error naming the first invalid constraint.
+  void SetConstraints(std::vector<Constraint> constraints);
+  const std::vector<Constraint>& constraints() const { return constraints_; }
+
+  // Solve from `initial` (one value per channel; projected into the bounds).
+  PoseSolution Solve(std::span<const float> initial, const PoserOptions& options);
+
+  // The start the paper uses: `current` with its pose DOFs replaced by the
+  // prior component mean of lowest constraint energy (current if no prior).
+  std::vector<float> BestComponentMeanStart(std::span<const float> current, const PoserOptions& options);
+
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+
+ private:
+  friend class PoserProblem;
+  std::shared_ptr<const Skeleton> skeleton_;
+  std::shared_ptr<const PriorAsset> prior_;
+  std::vector<int> pose_channel_;  // prior DOF i -> channel index
+  std::vector<Constraint> constraints_;
+  Eigen::VectorXd lower_, upper_;
+  std::vector<Eigen::MatrixXd> component_precision_;  // Sigma_k^-1
+  LmWorkspace workspace_;
+};
+
+}  // namespace wavanim

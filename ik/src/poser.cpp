@@ -1,0 +1,184 @@
+#include "wavanim/ik/poser.h"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "wavanim/bake/error.h"
+
+namespace wavanim {
+
+namespace {
+double TypeWeight(const PoserWeights& w, ConstraintType t) {
+  switch (t) {
+    case ConstraintType::kPoint: return w.point;
+    case ConstraintType::kDistance: return w.distance;
+    case ConstraintType::kOrientation: return w.orientation;
+    case ConstraintType::kFixed: return w.fixed;
+    case ConstraintType::kLookAt: return w.look_at;
+  }
+  return 1.0;
+}
+constexpr double kFrozenWeightThreshold = 1e-6;
+}  // namespace
+
+// The energy of docs/poser.md as a BoundedProblem over all channel values.
+class PoserProblem : public BoundedProblem {
+ public:
+  PoserProblem(Poser& poser, const PoserOptions& options)
+      : poser_(poser), options_(options), fk_(*poser.skeleton_), values_(poser.skeleton_->channels.size()) {
+    const int n = poser.skeleton_->channel_count();
+    ja_.resize(3, n);
+    jb_.resize(3, n);
+    for (int m = 1; m <= 3; ++m) jc_[m].resize(m, n);  // one per residual size: no allocation per evaluation
+    if (poser.prior_) {
+      pose_.resize(poser.prior_->mfa.dimension());
+      prior_gradient_.resize(pose_.size());
+    }
+  }
+
+  double Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Eigen::MatrixXd* gn) override {
+    for (Eigen::Index i = 0; i < x.size(); ++i) values_[static_cast<std::size_t>(i)] = static_cast<float>(x[i]);
+    fk_.SetPose(values_);
+    if (gradient) {
+      gradient->setZero();
+      gn->setZero();
+    }
+    double energy = 0.0;
+    max_point_mm_ = 0.0;
+    for (const Constraint& c : poser_.constraints_) {
+      const int m = ResidualCount(c);
+      Eigen::Map<Eigen::VectorXd> r(residual_, m);
+      Eigen::MatrixXd& jc = jc_[m];
+      EvaluateConstraint(c, fk_, options_.camera, r, gradient ? &jc : nullptr, ja_, jb_);
+      const double w = TypeWeight(options_.weights, c.type) * c.weight;
+      energy += 0.5 * w * r.squaredNorm();
+      if ((c.type == ConstraintType::kPoint || c.type == ConstraintType::kFixed) && c.space == ConstraintSpace::kWorld)
+        max_point_mm_ = std::max(max_point_mm_, 10.0 * r.norm());  // residuals are in cm
+      if (gradient) {
+        gradient->noalias() += w * jc.transpose() * r;
+        gn->noalias() += w * jc.transpose() * jc;
+      }
+    }
+    prior_energy_ = 0.0;
+    const double lambda = options_.weights.prior;
+    if (poser_.prior_ && lambda > 0) {
+      const MfaModel& mfa = poser_.prior_->mfa;
+      for (std::size_t i = 0; i < poser_.pose_channel_.size(); ++i) pose_[static_cast<Eigen::Index>(i)] = x[poser_.pose_channel_[i]];
+      prior_energy_ = mfa.NegLogDensity(pose_, gradient ? &prior_gradient_ : nullptr, workspace_);
+      energy += lambda * prior_energy_;
+      if (gradient) {
+        // Gradient exact; Gauss-Newton matrix with the responsibilities frozen:
+        // lambda sum_k w_k Sigma_k^-1 on the pose DOFs.
+        const Eigen::VectorXd& weights = workspace_.weights;  // normalised by NegLogDensity
+        for (std::size_t i = 0; i < poser_.pose_channel_.size(); ++i)
+          (*gradient)[poser_.pose_channel_[i]] += lambda * prior_gradient_[static_cast<Eigen::Index>(i)];
+        for (int k = 0; k < mfa.component_count(); ++k) {
+          if (weights[k] < kFrozenWeightThreshold) continue;
+          const Eigen::MatrixXd& precision = poser_.component_precision_[k];
+          for (std::size_t i = 0; i < poser_.pose_channel_.size(); ++i)
+            for (std::size_t j = 0; j < poser_.pose_channel_.size(); ++j)
+              (*gn)(poser_.pose_channel_[i], poser_.pose_channel_[j]) +=
+                  lambda * weights[k] * precision(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        }
+      }
+    }
+    return energy;
+  }
+
+  double prior_energy() const { return prior_energy_; }
+  double max_point_mm() const { return max_point_mm_; }
+
+ private:
+  Poser& poser_;
+  const PoserOptions& options_;
+  FkJacobian fk_;
+  std::vector<float> values_;
+  double residual_[3];
+  Eigen::Matrix<double, 3, Eigen::Dynamic> ja_, jb_;
+  std::array<Eigen::MatrixXd, 4> jc_;
+  Eigen::VectorXd pose_, prior_gradient_;
+  MfaModel::Workspace workspace_;
+  double prior_energy_ = 0.0, max_point_mm_ = 0.0;
+};
+
+Poser::Poser(std::shared_ptr<const Skeleton> skeleton, std::shared_ptr<const PriorAsset> prior)
+    : skeleton_(std::move(skeleton)), prior_(std::move(prior)) {
+  const Skeleton& s = *skeleton_;
+  const int n = s.channel_count();
+  lower_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+  upper_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  for (int c = 0; c < n; ++c) {
+    const Channel& ch = s.channels[c];
+    if (IsQuaternion(ch.type) || IsScale(ch.type))
+      throw Error("the poser drives Euler and translation channels; joint '" + s.joints[ch.joint].name + "' has " +
+                  std::string(ChannelTypeName(ch.type)));
+    if (ch.has_limits) lower_[c] = ch.lower, upper_[c] = ch.upper;
+  }
+  if (prior_) {
+    const PoseLayout layout = PoseLayout::FromSkeleton(s);
+    if (!layout.SameLayout(prior_->layout))
+      throw Error("the prior is for another skeleton (" + std::to_string(prior_->layout.size()) + " DOFs, this skeleton has " +
+                  std::to_string(layout.size()) + ")");
+    for (int i = 0; i < layout.size(); ++i) {
+      const int c = layout.dofs()[i].channel;
+      pose_channel_.push_back(c);
+      const PoseDof& dof = prior_->layout.dofs()[i];
+      if (dof.has_limits) lower_[c] = dof.lower, upper_[c] = dof.upper;
+    }
+    for (int k = 0; k < prior_->mfa.component_count(); ++k) {
+      const Eigen::MatrixXd& u = prior_->mfa.precision_factor(k);
+      component_precision_.push_back(u.transpose() * u);
+    }
+  }
+}
+
+void Poser::SetConstraints(std::vector<Constraint> constraints) {
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const std::string problem = ValidateConstraint(constraints[i], skeleton_->joint_count());
+    if (!problem.empty()) throw Error("constraint " + std::to_string(i) + ": " + problem);
+  }
+  constraints_ = std::move(constraints);
+}
+
+PoseSolution Poser::Solve(std::span<const float> initial, const PoserOptions& options) {
+  if (static_cast<int>(initial.size()) != skeleton_->channel_count()) throw Error("initial pose: one value per channel expected");
+  if (constraints_.empty() && !(prior_ && options.weights.prior > 0)) throw Error("nothing to solve: no constraints and no prior");
+  Eigen::VectorXd x(initial.size());
+  for (std::size_t i = 0; i < initial.size(); ++i) {
+    if (!std::isfinite(initial[i])) throw Error("initial pose has a non-finite value");
+    x[static_cast<Eigen::Index>(i)] = initial[i];
+  }
+  PoserProblem problem(*this, options);
+  PoseSolution out;
+  out.lm = SolveBoundedLm(problem, x, lower_, upper_, options.lm, workspace_);
+  out.energy = problem.Evaluate(x, nullptr, nullptr);
+  out.prior_energy = problem.prior_energy();
+  out.max_point_residual_mm = problem.max_point_mm();
+  out.values.resize(initial.size());
+  for (std::size_t i = 0; i < initial.size(); ++i) out.values[i] = static_cast<float>(x[static_cast<Eigen::Index>(i)]);
+  return out;
+}
+
+std::vector<float> Poser::BestComponentMeanStart(std::span<const float> current, const PoserOptions& options) {
+  std::vector<float> best(current.begin(), current.end());
+  if (!prior_) return best;
+  PoserOptions constraints_only = options;
+  constraints_only.weights.prior = 0.0;
+  PoserProblem problem(*this, constraints_only);
+  double best_energy = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd x(current.size());
+  for (const MfaComponent& c : prior_->mfa.components()) {
+    for (std::size_t i = 0; i < current.size(); ++i) x[static_cast<Eigen::Index>(i)] = current[i];
+    for (std::size_t i = 0; i < pose_channel_.size(); ++i) x[pose_channel_[i]] = c.mean[static_cast<Eigen::Index>(i)];
+    x = x.cwiseMax(lower_).cwiseMin(upper_);
+    const double e = problem.Evaluate(x, nullptr, nullptr);
+    if (e < best_energy) {
+      best_energy = e;
+      for (std::size_t i = 0; i < current.size(); ++i) best[i] = static_cast<float>(x[static_cast<Eigen::Index>(i)]);
+    }
+  }
+  return best;
+}
+
+}  // namespace wavanim

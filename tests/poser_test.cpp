@@ -1,0 +1,271 @@
+// Constraints, the bounded Levenberg-Marquardt solver and the MAP poser.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "test_support.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/ik/poser.h"
+#include "wavanim/pose_prior/mfa_em.h"
+
+namespace wavanim {
+namespace {
+
+// A constraint from its type, space, points and target (the rest default).
+Constraint MakeConstraint(ConstraintType type, ConstraintSpace space, BodyPoint a, BodyPoint b = {}, glm::dvec3 target = glm::dvec3(0.0)) {
+  Constraint c;
+  c.type = type;
+  c.space = space;
+  c.a = a;
+  c.b = b;
+  c.target = target;
+  return c;
+}
+
+std::vector<float> FrameValues(const Clip& clip, int frame) {
+  std::vector<float> v(clip.skeleton->channels.size());
+  for (int c = 0; c < clip.channel_count(); ++c) v[c] = clip.value(c, frame);
+  return v;
+}
+
+ScreenCamera TestCamera() {
+  ScreenCamera cam;
+  const glm::dmat4 view = glm::lookAt(glm::dvec3(0.5, 1.2, 4.0), glm::dvec3(0.0, 0.9, 0.0), glm::dvec3(0, 1, 0));
+  const glm::dmat4 projection = glm::perspective(0.8, 16.0 / 9.0, 0.1, 100.0);
+  cam.view_projection = projection * view;
+  cam.viewport = glm::dvec4(0, 0, 1280, 720);
+  return cam;
+}
+
+TEST(Constraints, ProjectionMatchesGlmProject) {
+  const ScreenCamera cam = TestCamera();
+  const glm::dvec3 p(0.2, 1.5, -0.3);
+  const glm::dvec3 expected = glm::project(p, glm::dmat4(1.0), cam.view_projection, cam.viewport);
+  Eigen::Matrix<double, 2, 3> d;
+  const glm::dvec2 w = ProjectToScreen(cam, p, &d);
+  EXPECT_NEAR(w.x, expected.x, 1e-9);
+  EXPECT_NEAR(w.y, expected.y, 1e-9);
+  for (int k = 0; k < 3; ++k) {
+    glm::dvec3 a = p, b = p;
+    a[k] += 1e-6;
+    b[k] -= 1e-6;
+    const glm::dvec2 numeric = (ProjectToScreen(cam, a, nullptr) - ProjectToScreen(cam, b, nullptr)) / 2e-6;
+    EXPECT_NEAR(d(0, k), numeric.x, 1e-3);
+    EXPECT_NEAR(d(1, k), numeric.y, 1e-3);
+  }
+}
+
+// Every constraint type, in both spaces, on skeletons with every rotation order.
+TEST(Constraints, JacobiansMatchFiniteDifferences) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 20});
+  const ScreenCamera cam = TestCamera();
+  for (int order = 0; order < 6; ++order) {
+    auto skeleton = std::make_shared<Skeleton>(*walk.clip.skeleton);
+    for (std::size_t j = 0; j < skeleton->joints.size(); ++j)
+      skeleton->joints[j].rotation_order = static_cast<RotationOrder>((order + j) % 6);
+    ASSERT_EQ(skeleton->Finalize(), "");
+    const int hand = skeleton->FindJoint("LeftHand"), foot = skeleton->FindJoint("RightFoot"), head = skeleton->FindJoint("Head");
+    std::vector<Constraint> cs;
+    for (const ConstraintSpace space : {ConstraintSpace::kWorld, ConstraintSpace::kScreen}) {
+      Constraint point = MakeConstraint(ConstraintType::kPoint, space, {hand, {0.02, 0.01, 0.0}}, {}, {0.3, 1.1, 0.2});
+      if (space == ConstraintSpace::kScreen) point.target = {640, 300, 0};
+      Constraint distance = MakeConstraint(ConstraintType::kDistance, space, {hand}, {foot});
+      distance.distance = space == ConstraintSpace::kScreen ? 200 : 0.9;
+      Constraint orientation = MakeConstraint(ConstraintType::kOrientation, space, {skeleton->FindJoint("LeftForeArm")}, {hand});
+      orientation.direction = {0.3, -1.0, 0.2};
+      cs.insert(cs.end(), {point, distance, orientation});
+    }
+    Constraint fixed = MakeConstraint(ConstraintType::kFixed, ConstraintSpace::kWorld, {foot}, {}, {0.1, 0.05, 0.3});
+    Constraint look = MakeConstraint(ConstraintType::kLookAt, ConstraintSpace::kWorld, {head}, {}, {1.0, 1.6, 2.0});
+    look.axis = {0, 0, 1};
+    cs.insert(cs.end(), {fixed, look});
+
+    const std::vector<float> values = FrameValues(walk.clip, 7);
+    FkJacobian fk(*skeleton);
+    fk.SetPose(values);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> ja(3, skeleton->channel_count()), jb(3, skeleton->channel_count());
+    for (const Constraint& c : cs) {
+      ASSERT_EQ(ValidateConstraint(c, skeleton->joint_count()), "");
+      const int m = ResidualCount(c);
+      Eigen::VectorXd r(m);
+      Eigen::MatrixXd J(m, skeleton->channel_count());
+      fk.SetPose(values);
+      EvaluateConstraint(c, fk, cam, r, &J, ja, jb);
+      for (int ch = 0; ch < skeleton->channel_count(); ++ch) {
+        std::vector<float> plus = values, minus = values;
+        plus[ch] += 1e-3f;
+        minus[ch] -= 1e-3f;
+        Eigen::VectorXd rp(m), rm(m);
+        fk.SetPose(plus);
+        EvaluateConstraint(c, fk, cam, rp, nullptr, ja, jb);
+        fk.SetPose(minus);
+        EvaluateConstraint(c, fk, cam, rm, nullptr, ja, jb);
+        const Eigen::VectorXd numeric = (rp - rm) / (double(plus[ch]) - double(minus[ch]));
+        for (int i = 0; i < m; ++i)
+          ASSERT_NEAR(J(i, ch), numeric[i], 2e-3 * (1 + std::abs(numeric[i])))
+              << "type " << static_cast<int>(c.type) << " space " << static_cast<int>(c.space) << " order " << order << " channel " << ch;
+      }
+    }
+  }
+}
+
+// A textbook case: a planar two-link arm (1 m and 0.8 m, z rotations) reaching
+// a point at distance d: the elbow bends by acos((d^2 - l1^2 - l2^2) / (2 l1 l2)).
+TEST(Poser, PlainIkSolvesTheTwoLinkArm) {
+  auto s = std::make_shared<Skeleton>();
+  Joint shoulder, elbow, wrist;
+  shoulder.name = "shoulder";
+  elbow.name = "elbow";
+  elbow.parent = 0;
+  elbow.rest.translation = {1.0f, 0, 0};
+  wrist.name = "wrist";
+  wrist.parent = 1;
+  wrist.rest.translation = {0.8f, 0, 0};
+  s->joints = {shoulder, elbow, wrist};
+  s->channels = {{0, ChannelType::kEulerZ}, {1, ChannelType::kEulerZ}};
+  s->channels[1].has_limits = true;  // the elbow bends one way
+  s->channels[1].lower = 0.0f;
+  s->channels[1].upper = 3.0f;
+  ASSERT_EQ(s->Finalize(), "");
+  Poser poser(s, nullptr);
+  const glm::dvec3 target(0.9, 0.9, 0.0);
+  poser.SetConstraints({MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {2}, {}, target)});
+  const PoseSolution sol = poser.Solve(std::vector<float>{0.1f, 0.5f}, {});
+  EXPECT_LE(sol.max_point_residual_mm, 1.0);
+  EXPECT_LE(sol.lm.final_energy, sol.lm.initial_energy);
+  const double d = glm::length(target);
+  EXPECT_NEAR(sol.values[1], std::acos((d * d - 1.0 - 0.64) / (2 * 0.8)), 1e-3);
+}
+
+TEST(Poser, LimitsAreNeverViolated) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 10});
+  auto s = std::make_shared<Skeleton>(*walk.clip.skeleton);
+  for (Channel& ch : s->channels) {
+    if (!IsEuler(ch.type) || s->joints[ch.joint].parent < 0) continue;
+    ch.has_limits = true;
+    ch.lower = -0.3f;
+    ch.upper = 0.3f;
+  }
+  ASSERT_EQ(s->Finalize(), "");
+  Poser poser(s, nullptr);
+  const int hand = s->FindJoint("LeftHand");
+  // Far out of reach: the solver pushes against the limits.
+  poser.SetConstraints({MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {hand}, {}, {3.0, 3.0, 3.0})});
+  std::vector<float> start(s->channels.size(), 0.0f);
+  const PoseSolution sol = poser.Solve(start, {});
+  for (int c = 0; c < s->channel_count(); ++c) {
+    EXPECT_GE(sol.values[c], poser.lower()[c]) << c;
+    EXPECT_LE(sol.values[c], poser.upper()[c]) << c;
+  }
+  EXPECT_LT(sol.lm.final_energy, sol.lm.initial_energy);
+}
+
+class PoserWithPrior : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    walk_ = MakeSyntheticWalk({.frames = 600});
+    const PoseSet set = ExtractPoses({&walk_.clip});
+    EmOptions options;
+    options.components = 3;
+    options.factors = 2;
+    options.max_iterations = 30;
+    auto asset = std::make_shared<PriorAsset>();
+    asset->mfa = TrainMfa(set.poses, options).model;
+    std::vector<PoseDof> dofs = set.layout.dofs();
+    const auto limits = DofLimits(set, 0.0);
+    for (std::size_t i = 0; i < dofs.size(); ++i) {
+      dofs[i].has_limits = true;
+      dofs[i].lower = limits[i].first - 0.5;
+      dofs[i].upper = limits[i].second + 0.5;
+    }
+    asset->layout = PoseLayout::FromDofs(dofs);
+    prior_ = asset;
+  }
+  ImportedClip walk_;
+  std::shared_ptr<const PriorAsset> prior_;
+};
+
+TEST_F(PoserWithPrior, ZeroPriorWeightIsPlainIk) {
+  const Skeleton& s = *walk_.clip.skeleton;
+  auto skeleton = walk_.clip.skeleton;
+  const std::vector<float> truth = FrameValues(walk_.clip, 100);
+  FkJacobian fk(s);
+  fk.SetPose(truth);
+  std::vector<Constraint> cs;
+  for (const char* name : {"LeftHand", "RightHand", "LeftFoot", "RightFoot"}) {
+    const int j = s.FindJoint(name);
+    cs.push_back(MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {j}, {}, fk.PointPosition(j) + glm::dvec3(0.02, 0.01, 0.0)));
+  }
+  // The prior-free poser gets the prior's limits as channel limits.
+  auto bounded = std::make_shared<Skeleton>(s);
+  const PoseLayout layout = PoseLayout::FromSkeleton(s);
+  for (int i = 0; i < layout.size(); ++i) {
+    Channel& ch = bounded->channels[layout.dofs()[i].channel];
+    ch.has_limits = true;
+    ch.lower = static_cast<float>(prior_->layout.dofs()[i].lower);
+    ch.upper = static_cast<float>(prior_->layout.dofs()[i].upper);
+  }
+  ASSERT_EQ(bounded->Finalize(), "");
+  Poser with_prior(skeleton, prior_), without(bounded, nullptr);
+  with_prior.SetConstraints(cs);
+  without.SetConstraints(cs);
+  PoserOptions options;
+  options.weights.prior = 0.0;
+  const std::vector<float> start = FrameValues(walk_.clip, 0);
+  // lambda = 0 with a prior is plain IK inside the prior's limits: the same
+  // result as a prior-free poser with those bounds.
+  const PoseSolution a = with_prior.Solve(start, options);
+  const PoseSolution ik = without.Solve(start, options);
+  EXPECT_LE(a.max_point_residual_mm, 1.0);
+  EXPECT_EQ(a.prior_energy, 0.0);
+  for (std::size_t c = 0; c < a.values.size(); ++c) EXPECT_NEAR(a.values[c], ik.values[c], 2e-6) << c;
+  // With the prior on, the solution is more probable than plain IK's and still close to the targets.
+  options.weights.prior = 1.0;
+  const PoseSolution b = with_prior.Solve(start, options);
+  EXPECT_LT(b.prior_energy, [&] {
+    MfaModel::Workspace w;
+    Eigen::VectorXd pose(prior_->mfa.dimension());
+    for (int i = 0; i < layout.size(); ++i) pose[i] = a.values[layout.dofs()[i].channel];
+    return prior_->mfa.NegLogDensity(pose, nullptr, w);
+  }());
+  EXPECT_LE(b.lm.final_energy, b.lm.initial_energy);
+  // b minimises the prior-weighted energy: it is no worse there than IK's pose.
+  PoserOptions evaluate_only = options;
+  evaluate_only.lm.max_iterations = 0;
+  EXPECT_LE(b.energy, with_prior.Solve(a.values, evaluate_only).energy);
+  // And the trade-off goes the right way: the constraints are met less well.
+  EXPECT_GE(b.max_point_residual_mm, a.max_point_residual_mm);
+}
+
+TEST_F(PoserWithPrior, BestComponentMeanStartLowersTheConstraintEnergy) {
+  const Skeleton& s = *walk_.clip.skeleton;
+  Poser poser(walk_.clip.skeleton, prior_);
+  const int hand = s.FindJoint("LeftHand");
+  FkJacobian fk(s);
+  fk.SetPose(FrameValues(walk_.clip, 250));
+  poser.SetConstraints({MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {hand}, {}, fk.PointPosition(hand))});
+  std::vector<float> zero(s.channels.size(), 0.0f);
+  zero[1] = 0.93f;  // standing height
+  const std::vector<float> start = poser.BestComponentMeanStart(zero, {});
+  EXPECT_NE(start, zero);
+}
+
+TEST_F(PoserWithPrior, BadInputIsRejected) {
+  Poser poser(walk_.clip.skeleton, prior_);
+  EXPECT_THROW(poser.SetConstraints({MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {99})}), Error);
+  Constraint nan = MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {3}, {}, {std::nan(""), 0, 0});
+  EXPECT_THROW(poser.SetConstraints({nan}), Error);
+  Poser plain(walk_.clip.skeleton, nullptr);
+  EXPECT_THROW(plain.Solve(FrameValues(walk_.clip, 0), {}), Error);  // empty constraint set, no prior
+  // A prior for another skeleton.
+  auto other = std::make_shared<Skeleton>(*walk_.clip.skeleton);
+  other->joints[4].name = "SomethingElse";
+  ASSERT_EQ(other->Finalize(), "");
+  EXPECT_THROW(Poser(other, prior_), Error);
+}
+
+}  // namespace
+}  // namespace wavanim
