@@ -76,30 +76,20 @@ TEST(Sjson, ParsesTheDialect) {
 }
 
 void ExpectError(const std::string& text, const std::string& fragment) {
-  try {
-    ImportAclSjson(text, "bad.sjson");
-    ADD_FAILURE() << "no error: " << fragment;
-  } catch (const ImportError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  testing::ExpectImportError([&] { ImportAclSjson(text, "bad.sjson"); }, fragment);
 }
 
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  return s.replace(p, from.size(), to);
-}
 
 TEST(AclSjson, BadInputsGiveErrors) {
   const std::string good = kClip;
-  ExpectError(Replace(good, "version = 1", "version = 7"), "unsupported ACL clip version");
-  ExpectError(Replace(good, "num_samples = 2", "num_samples = 3"), "expected num_samples = 3");
-  ExpectError(Replace(good, "parent = \"root\"", "parent = \"nobody\""), "parent 'nobody'");
-  ExpectError(Replace(good, "name = \"child\"", "name = \"root\""), "duplicate bone name");
-  ExpectError(Replace(good, "[ 200.0, 0.0, 0.0 ]", "[ 200.0, 0.0 ]"), "bad.sjson:35:");
-  ExpectError(Replace(good, "[ 200.0, 0.0, 0.0 ]", "[ 200.0, nan, 0.0 ]"), "expected a value");
-  ExpectError(Replace(good, "bind_rotation = [ 0.0, 0.0, 0.0, 1.0 ]", "bind_rotation = [ 0.0, 0.0, 0.0, 0.0 ]"), "zero quaternion");
-  ExpectError(Replace(good, "name = \"root\"\n\t\ttranslations", "name = \"ghost\"\n\t\ttranslations"), "unknown bone 'ghost'");
+  ExpectError(testing::ReplaceOnce(good, "version = 1", "version = 7"), "unsupported ACL clip version");
+  ExpectError(testing::ReplaceOnce(good, "num_samples = 2", "num_samples = 3"), "expected num_samples = 3");
+  ExpectError(testing::ReplaceOnce(good, "parent = \"root\"", "parent = \"nobody\""), "parent 'nobody'");
+  ExpectError(testing::ReplaceOnce(good, "name = \"child\"", "name = \"root\""), "duplicate bone name");
+  ExpectError(testing::ReplaceOnce(good, "[ 200.0, 0.0, 0.0 ]", "[ 200.0, 0.0 ]"), "bad.sjson:35:");
+  ExpectError(testing::ReplaceOnce(good, "[ 200.0, 0.0, 0.0 ]", "[ 200.0, nan, 0.0 ]"), "expected a value");
+  ExpectError(testing::ReplaceOnce(good, "bind_rotation = [ 0.0, 0.0, 0.0, 1.0 ]", "bind_rotation = [ 0.0, 0.0, 0.0, 0.0 ]"), "zero quaternion");
+  ExpectError(testing::ReplaceOnce(good, "name = \"root\"\n\t\ttranslations", "name = \"ghost\"\n\t\ttranslations"), "unknown bone 'ghost'");
   ExpectError("a = " + std::string(200, '['), "nesting deeper");
   ExpectError("version = 1\nclip = { name = \"x\"", "missing '}'");
 }

@@ -128,35 +128,25 @@ TEST(AsfAmc, AsfAloneIsTheRestPose) {
 }
 
 void ExpectError(const std::string& asf, const std::string& amc, const std::string& fragment) {
-  try {
-    ImportAsfAmc(asf, "t.asf", amc, "t.amc");
-    ADD_FAILURE() << "no error: " << fragment;
-  } catch (const ImportError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  testing::ExpectImportError([&] { ImportAsfAmc(asf, "t.asf", amc, "t.amc"); }, fragment);
 }
 
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  return s.replace(p, from.size(), to);
-}
 
 TEST(AsfAmc, BadInputsGiveErrors) {
   const std::string asf = kAsf, amc = kAmc;
-  ExpectError(asf, Replace(amc, "lower 90", "elbow 90"), "t.amc:10: unknown bone 'elbow'");
-  ExpectError(asf, Replace(amc, "upper 0 0 0", "upper 0 0"), "needs 3 values");
-  ExpectError(asf, Replace(amc, "upper 0 0 0", "upper 0 0 0 0"), "more than 3 values");
-  ExpectError(asf, Replace(amc, "lower 90", "lower nan"), "finite number");
-  ExpectError(asf, Replace(amc, "\r\n2\r\n", "\r\n5\r\n"), "frame 5 follows frame 1");
+  ExpectError(asf, testing::ReplaceOnce(amc, "lower 90", "elbow 90"), "t.amc:10: unknown bone 'elbow'");
+  ExpectError(asf, testing::ReplaceOnce(amc, "upper 0 0 0", "upper 0 0"), "needs 3 values");
+  ExpectError(asf, testing::ReplaceOnce(amc, "upper 0 0 0", "upper 0 0 0 0"), "more than 3 values");
+  ExpectError(asf, testing::ReplaceOnce(amc, "lower 90", "lower nan"), "finite number");
+  ExpectError(asf, testing::ReplaceOnce(amc, "\r\n2\r\n", "\r\n5\r\n"), "frame 5 follows frame 1");
   ExpectError(asf, ":FULLY-SPECIFIED\n", "no frames");
-  ExpectError(Replace(asf, "    upper lower\n", ""), amc, "not connected to the root");
-  ExpectError(Replace(asf, "name lower", "name upper"), amc, "duplicate bone name 'upper'");
-  ExpectError(Replace(asf, "dof rz", "dof rz l"), amc, "not supported");
-  ExpectError(Replace(asf, "length 10", "length -1"), amc, "negative bone length");
-  ExpectError(Replace(asf, "axis 0 0 90 XYZ", "axis 0 0 90 XYQ"), amc, "axis order");
-  ExpectError(Replace(asf, "direction 0 1 0", "direction 0 x 0"), amc, "t.asf:19:");
-  ExpectError(Replace(asf, "root upper", "root upper upper"), amc, "two parents");
+  ExpectError(testing::ReplaceOnce(asf, "    upper lower\n", ""), amc, "not connected to the root");
+  ExpectError(testing::ReplaceOnce(asf, "name lower", "name upper"), amc, "duplicate bone name 'upper'");
+  ExpectError(testing::ReplaceOnce(asf, "dof rz", "dof rz l"), amc, "not supported");
+  ExpectError(testing::ReplaceOnce(asf, "length 10", "length -1"), amc, "negative bone length");
+  ExpectError(testing::ReplaceOnce(asf, "axis 0 0 90 XYZ", "axis 0 0 90 XYQ"), amc, "axis order");
+  ExpectError(testing::ReplaceOnce(asf, "direction 0 1 0", "direction 0 x 0"), amc, "t.asf:19:");
+  ExpectError(testing::ReplaceOnce(asf, "root upper", "root upper upper"), amc, "two parents");
 }
 
 TEST(AsfAmc, TruncatedFilesNeverCrash) {

@@ -114,42 +114,31 @@ TEST(Bvh, UnitIsGuessedFromHeightOrGiven) {
 }
 
 void ExpectImportError(const std::string& text, const std::string& expected_fragment) {
-  try {
-    ImportBvh(text, "bad.bvh");
-    ADD_FAILURE() << "no error for input containing: " << expected_fragment;
-  } catch (const ImportError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("bad.bvh:", 0), 0u) << what;
-    EXPECT_NE(what.find(expected_fragment), std::string::npos) << what;
-  }
+  testing::ExpectImportError([&] { ImportBvh(text, "bad.bvh"); }, expected_fragment);
+  testing::ExpectImportError([&] { ImportBvh(text, "bad.bvh"); }, "bad.bvh:");
 }
 
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  return s.replace(p, from.size(), to);
-}
 
 TEST(Bvh, BadInputsGiveErrorsWithFileAndLine) {
   const std::string good = kHandWritten;
-  ExpectImportError(Replace(good, "Frames:\t2", "Frames:\t3"), "file ends in frame 2");
-  ExpectImportError(Replace(good, "10 20\r\n", "10 20 30\r\n"), "more values than Frames x channels");
-  ExpectImportError(Replace(good, "5 70 0", "5 nan 0"), "expected a finite number, found 'nan'");
-  ExpectImportError(Replace(good, "5 70 0", "5 inf 0"), "found 'inf'");
-  ExpectImportError(Replace(good, "5 70 0", "5 7x0 0"), "found '7x0'");
-  ExpectImportError(Replace(good, "JOINT neck", "JOINT spine"), "duplicate joint name 'spine'");
-  ExpectImportError(Replace(good, "CHANNELS 2 Xrotation Zrotation", "CHANNELS 3 Xrotation Zrotation"), "channel names");
-  ExpectImportError(Replace(good, "CHANNELS 2 Xrotation Zrotation", "CHANNELS 2 Xrotation Xrotation"), "twice");
-  ExpectImportError(Replace(good, "CHANNELS 2", "CHANNELS 9"), "0 to 6 channels");
-  ExpectImportError(Replace(good, "Frame Time: 1e-2", "Frame Time: 0"), "Frame Time must be positive");
-  ExpectImportError(Replace(good, "Frames:\t2", "Frames:\t0"), "no frames");
-  ExpectImportError(Replace(good, "Frames:\t2", "Frames:\t99999999999"), "more than the file can hold");
-  ExpectImportError(Replace(good, "\t\t\tOFFSET 0 80 0\r\n", ""), "has no OFFSET");
-  ExpectImportError(Replace(good, "OFFSET 0 10 0", "OFFSET 0 1e999 0"), "finite number");
+  ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t3"), "file ends in frame 2");
+  ExpectImportError(testing::ReplaceOnce(good, "10 20\r\n", "10 20 30\r\n"), "more values than Frames x channels");
+  ExpectImportError(testing::ReplaceOnce(good, "5 70 0", "5 nan 0"), "expected a finite number, found 'nan'");
+  ExpectImportError(testing::ReplaceOnce(good, "5 70 0", "5 inf 0"), "found 'inf'");
+  ExpectImportError(testing::ReplaceOnce(good, "5 70 0", "5 7x0 0"), "found '7x0'");
+  ExpectImportError(testing::ReplaceOnce(good, "JOINT neck", "JOINT spine"), "duplicate joint name 'spine'");
+  ExpectImportError(testing::ReplaceOnce(good, "CHANNELS 2 Xrotation Zrotation", "CHANNELS 3 Xrotation Zrotation"), "channel names");
+  ExpectImportError(testing::ReplaceOnce(good, "CHANNELS 2 Xrotation Zrotation", "CHANNELS 2 Xrotation Xrotation"), "twice");
+  ExpectImportError(testing::ReplaceOnce(good, "CHANNELS 2", "CHANNELS 9"), "0 to 6 channels");
+  ExpectImportError(testing::ReplaceOnce(good, "Frame Time: 1e-2", "Frame Time: 0"), "Frame Time must be positive");
+  ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t0"), "no frames");
+  ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t99999999999"), "more than the file can hold");
+  ExpectImportError(testing::ReplaceOnce(good, "\t\t\tOFFSET 0 80 0\r\n", ""), "has no OFFSET");
+  ExpectImportError(testing::ReplaceOnce(good, "OFFSET 0 10 0", "OFFSET 0 1e999 0"), "finite number");
   ExpectImportError("", "expected 'HIERARCHY'");
   ExpectImportError("HIERARCHY\nMOTION\n", "expected 'ROOT'");
   // Line numbers point at the offending line.
-  ExpectImportError(Replace(good, "5 70 0", "5 bad 0"), "bad.bvh:25:");
+  ExpectImportError(testing::ReplaceOnce(good, "5 70 0", "5 bad 0"), "bad.bvh:25:");
 }
 
 TEST(Bvh, TruncatedFilesNeverCrashAndFailBeforeTheLastLine) {

@@ -20,6 +20,15 @@ std::vector<ImportedClip> AmcClips(const std::string& data, const std::vector<st
   return clips;
 }
 
+// K = 10, q = 5 (the held-out optimum on this data, docs/pose_prior.md), 30 iterations.
+EmOptions SmallPriorOptions() {
+  EmOptions options;
+  options.components = 10;
+  options.factors = 5;
+  options.max_iterations = 30;
+  return options;
+}
+
 PoseSet Poses(const std::vector<ImportedClip>& clips) {
   std::vector<const Clip*> pointers;
   for (const ImportedClip& c : clips) pointers.push_back(&c.clip);
@@ -35,10 +44,7 @@ TEST(DataPosePrior, MfaBeatsASingleGaussianOnHeldOutClips) {
   for (std::size_t i = 0; i < clips.size(); ++i) (i % 5 == 4 ? test_clips : train_clips).push_back(&clips[i].clip);
   const PoseSet train = ExtractPoses(train_clips), test = ExtractPoses(test_clips);
   ASSERT_EQ(train.layout.size(), 56);
-  EmOptions options;
-  options.components = 10;
-  options.factors = 5;
-  options.max_iterations = 30;
+  const EmOptions options = SmallPriorOptions();
   const EmResult mfa = TrainMfa(train.poses, options);
   const GaussianPrior gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
   const double mfa_ll = MeanLogLikelihood(mfa.model, test.poses), gaussian_ll = gaussian.LogDensity(test.poses).mean();
@@ -55,10 +61,7 @@ TEST(DataPosePrior, MfaBeatsASingleGaussianOnAnUnseenWalkingSubject) {
   WAVANIM_REQUIRE_DATA(data);
   const auto train_clips = AmcClips(data, {"01", "02", "03", "05", "07"});
   const PoseSet train = Poses(train_clips);
-  EmOptions options;
-  options.components = 10;
-  options.factors = 5;
-  options.max_iterations = 30;
+  const EmOptions options = SmallPriorOptions();
   const EmResult mfa = TrainMfa(train.poses, options);
   const GaussianPrior gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
   for (const std::string subject : {"35", "49"}) {

@@ -129,13 +129,8 @@ TEST(Gltf, ReExportOntoTheSourceKeepsNodesAndAnimationTargets) {
 }
 
 void ExpectError(const std::string& json, const std::string& fragment) {
-  try {
-    ImportGltf(json, "bad.gltf", false);
-    ADD_FAILURE() << "no error: " << fragment;
-  } catch (const ImportError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).rfind("bad.gltf", 0), 0u);
-  }
+  testing::ExpectImportError([&] { ImportGltf(json, "bad.gltf", false); }, fragment);
+  testing::ExpectImportError([&] { ImportGltf(json, "bad.gltf", false); }, "bad.gltf");
 }
 
 TEST(Gltf, BadFilesGiveErrorsWithJsonPaths) {

@@ -1,6 +1,7 @@
 // Shared helpers of the test suite.
 #pragma once
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "wavanim/bake/error.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/runtime/clip.h"
 
@@ -57,6 +59,24 @@ inline glm::dmat3 RotationPart(const glm::dmat4& m) {
   glm::dmat3 r(m);
   for (int c = 0; c < 3; ++c) r[c] = glm::normalize(r[c]);
   return r;
+}
+
+// `s` with the first `from` replaced by `to` (which must occur).
+inline std::string ReplaceOnce(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return p == std::string::npos ? s : s.replace(p, from.size(), to);
+}
+
+// `load()` must throw ImportError whose message contains `fragment`.
+template <typename Load>
+void ExpectImportError(Load load, const std::string& fragment) {
+  try {
+    load();
+    ADD_FAILURE() << "no error; expected one containing: " << fragment;
+  } catch (const ImportError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace wavanim::testing
