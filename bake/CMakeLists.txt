@@ -25,8 +25,8 @@ target_link_libraries(wavanim_bake PUBLIC wavanim::runtime PRIVATE nlohmann_json
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
 
-add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_prior.cpp
+add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
   cli/inspect.cpp cli/pose_inputs.cpp cli/train_prior.cpp)
-target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik nlohmann_json::nlohmann_json)
 wavanim_warnings(wavanim)
 install(TARGETS wavanim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

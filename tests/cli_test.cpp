@@ -114,6 +114,24 @@ TEST_F(Cli, TrainAndEvaluateAPosePrior) {
   EXPECT_EQ(RunTool("train-prior " + Path("d/walk.bvh")).exit_code, 2);
 }
 
+TEST_F(Cli, EvalPoserReportsEveryMethod) {
+  ASSERT_EQ(RunTool("demo --frames 1200 --output-dir " + Path("train")).exit_code, 0);
+  ASSERT_EQ(RunTool("demo --frames 300 --output-dir " + Path("test")).exit_code, 0);
+  const Result r = RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") +
+                           " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["poses"], 4);
+  for (const char* method : {"ik", "pca", "ppca", "lpca", "mfa"}) {
+    ASSERT_TRUE(j["methods"].contains(method)) << method;
+    EXPECT_EQ(j["methods"][method]["limit_violations"], 0) << method;
+    EXPECT_GE(j["methods"][method]["mean_cm"].get<double>(), 0.0);
+  }
+  // Plain IK from a good start reaches exact six-point constraints.
+  EXPECT_LT(j["methods"]["ik"]["residual_mm"].get<double>(), 1.0);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train")).exit_code, 2);
+}
+
 TEST_F(Cli, BadInputFailsWithOneLineAndLeavesNothingBehind) {
   {
     std::ofstream bad(Path("bad.bvh"));

@@ -15,5 +15,6 @@ int Convert(const std::vector<std::string>& args);
 int Compare(const std::vector<std::string>& args);
 int TrainPrior(const std::vector<std::string>& args);
 int EvalPrior(const std::vector<std::string>& args);
+int EvalPoser(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

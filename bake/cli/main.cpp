@@ -23,6 +23,7 @@ const char* kUsage =
     "  compare   measure the error between two clips of one skeleton (e_p, max joint, max virtual vertex)\n"
     "  train-prior  learn a pose prior (Mixture of Factor Analyzers) from clips into a .wprior asset\n"
     "  eval-prior   log-likelihood of other clips' poses under a .wprior (and its Gaussian baseline)\n"
+    "  eval-poser   cross-validate the MAP poser against IK, PCA, PPCA and LPCA on held-out poses\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
       {"compare", wavanim::cli::Compare},
       {"train-prior", wavanim::cli::TrainPrior},
       {"eval-prior", wavanim::cli::EvalPrior},
+      {"eval-poser", wavanim::cli::EvalPoser},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

@@ -32,7 +32,7 @@ class PoserProblem : public BoundedProblem {
     jb_.resize(3, n);
     for (int m = 1; m <= 3; ++m) jc_[m].resize(m, n);  // one per residual size: no allocation per evaluation
     if (poser.prior_) {
-      pose_.resize(poser.prior_->mfa.dimension());
+      pose_.resize(static_cast<Eigen::Index>(poser.pose_channel_.size()));
       prior_gradient_.resize(pose_.size());
     }
   }
@@ -58,6 +58,20 @@ class PoserProblem : public BoundedProblem {
       if (gradient) {
         gradient->noalias() += w * jc.transpose() * r;
         gn->noalias() += w * jc.transpose() * jc;
+      }
+    }
+    if (poser_.subspace_) {
+      // stiffness/2 |P (x_pose - mean)|^2 with P = I - B B^T (a projector, so P^T P = P).
+      const std::vector<int>& pc = poser_.pose_channel_;
+      for (std::size_t i = 0; i < pc.size(); ++i) pose_[static_cast<Eigen::Index>(i)] = x[pc[i]] - poser_.subspace_->mean[static_cast<Eigen::Index>(i)];
+      const Eigen::VectorXd force = poser_.subspace_complement_ * pose_;
+      energy += 0.5 * pose_.dot(force);
+      if (gradient) {
+        for (std::size_t i = 0; i < pc.size(); ++i) {
+          (*gradient)[pc[i]] += force[static_cast<Eigen::Index>(i)];
+          for (std::size_t j = 0; j < pc.size(); ++j)
+            (*gn)(pc[i], pc[j]) += poser_.subspace_complement_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        }
       }
     }
     prior_energy_ = 0.0;
@@ -130,6 +144,16 @@ Poser::Poser(std::shared_ptr<const Skeleton> skeleton, std::shared_ptr<const Pri
       const Eigen::MatrixXd& u = prior_->mfa.precision_factor(k);
       component_precision_.push_back(u.transpose() * u);
     }
+  }
+}
+
+void Poser::SetSubspace(std::shared_ptr<const PcaSubspace> subspace, double stiffness) {
+  if (subspace && (!prior_ || subspace->mean.size() != static_cast<Eigen::Index>(pose_channel_.size())))
+    throw Error("a PCA subspace needs a prior layout of the same dimension");
+  subspace_ = std::move(subspace);
+  if (subspace_) {
+    const Eigen::Index r = subspace_->mean.size();
+    subspace_complement_ = stiffness * (Eigen::MatrixXd::Identity(r, r) - subspace_->basis * subspace_->basis.transpose());
   }
 }
 

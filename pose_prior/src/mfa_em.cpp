@@ -299,6 +299,14 @@ MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOpt
   return MfaModel(std::move(next));
 }
 
+MfaModel FitFactorAnalyzer(const Eigen::MatrixXd& poses, int factors, const Eigen::VectorXd& floor) {
+  if (poses.cols() < 2 || factors < 0 || factors >= poses.rows()) throw Error("factor analyzer: too few poses or bad factor count");
+  const Eigen::VectorXd mean = poses.rowwise().mean();
+  const Eigen::MatrixXd centred = poses.colwise() - mean;
+  const Eigen::MatrixXd cov = centred * centred.transpose() / static_cast<double>(poses.cols());
+  return MfaModel({PpcaComponent(mean, cov, factors, 1.0, floor)});
+}
+
 double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads) {
   if (poses.cols() == 0) return 0.0;
   return EStep(model, poses, threads, false).log_likelihood / static_cast<double>(poses.cols());

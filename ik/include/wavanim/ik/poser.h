@@ -64,6 +64,14 @@ class Poser {
   // prior component mean of lowest constraint energy (current if no prior).
   std::vector<float> BestComponentMeanStart(std::span<const float> current, const PoserOptions& options);
 
+  // Optimisation in a PCA subspace (a baseline): the pose DOFs are held to
+  // mean + basis c by the penalty stiffness/2 |(I - basis basis^T)(x_pose - mean)|^2
+  // (null to remove). The subspace must have the prior layout's dimension.
+  void SetSubspace(std::shared_ptr<const PcaSubspace> subspace, double stiffness = 1e6);
+
+  // The channel index of each pose DOF (the prior's layout order), or empty without a prior.
+  const std::vector<int>& pose_channels() const { return pose_channel_; }
+
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
 
@@ -75,6 +83,8 @@ class Poser {
   std::vector<Constraint> constraints_;
   Eigen::VectorXd lower_, upper_;
   std::vector<Eigen::MatrixXd> component_precision_;  // Sigma_k^-1
+  std::shared_ptr<const PcaSubspace> subspace_;
+  Eigen::MatrixXd subspace_complement_;                // stiffness * (I - B B^T)
   LmWorkspace workspace_;
 };
 

@@ -68,6 +68,11 @@ MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOpt
 // max(psi_floor_fraction * variance_i, psi_floor_absolute).
 Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const EmOptions& options);
 
+// One factor analyzer (K = 1) fitted by probabilistic PCA to `poses`: the
+// local-PCA prior of LPCA (Chai & Hodgins 2005) when given a pose's nearest
+// neighbours.
+MfaModel FitFactorAnalyzer(const Eigen::MatrixXd& poses, int factors, const Eigen::VectorXd& floor);
+
 // Mean log-likelihood per pose.
 double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads = 0);
 

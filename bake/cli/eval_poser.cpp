@@ -1,0 +1,287 @@
+// wavanim eval-poser: cross-validation of the poser against baselines
+// (docs/poser.md#evaluation). For every test pose, constraints are taken from
+// the true pose, each method solves from the same start with the same LM, and
+// the solved joints are compared with the true ones on the test subject's own
+// skeleton.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <nlohmann/json.hpp>
+
+#include "arguments.h"
+#include "commands.h"
+#include "pose_inputs.h"
+#include "wavanim/bake/metrics.h"
+#include "wavanim/ik/poser.h"
+#include "wavanim/pose_prior/mfa_em.h"
+#include "wavanim/pose_prior/prior_asset.h"
+
+namespace wavanim::cli {
+
+namespace {
+
+// Constraint points by set: CMU ASF bone names, with the MB-BVH names as alternatives.
+std::vector<std::vector<std::string>> ConstraintJoints(const std::string& set) {
+  const std::vector<std::string> lhand = {"lhand", "LeftHand", "lHand"}, rhand = {"rhand", "RightHand", "rHand"},
+                                 lfoot = {"lfoot", "LeftFoot", "lFoot"}, rfoot = {"rfoot", "RightFoot", "rFoot"},
+                                 lshoulder = {"lhumerus", "LeftArm", "lShldr"}, rshoulder = {"rhumerus", "RightArm", "rShldr"},
+                                 chest = {"thorax", "Spine1", "chest"}, head = {"head", "Head"};
+  if (set == "six") return {lshoulder, rshoulder, lhand, rhand, lfoot, rfoot};
+  if (set == "five") return {chest, lhand, rhand, lfoot, rfoot};
+  if (set == "three") return {head, lhand, rhand};
+  throw UsageError("--constraints must be six, five or three");
+}
+
+int FindAny(const Skeleton& s, const std::vector<std::string>& names) {
+  for (const std::string& n : names)
+    if (const int j = s.FindJoint(n); j >= 0) return j;
+  throw Error("the test skeleton has none of the joints " + names[0] + "/" + names[1]);
+}
+
+// Rigidly moves the root so that the start pose's constrained points best fit
+// the targets (Kabsch), writing the root's translation and Euler channels.
+void AlignRoot(const Skeleton& s, std::vector<float>& values, const std::vector<int>& joints, const std::vector<glm::dvec3>& targets) {
+  FkJacobian fk(s);
+  fk.SetPose(values);
+  glm::dvec3 cs(0.0), ct(0.0);
+  for (std::size_t i = 0; i < joints.size(); ++i) cs += fk.PointPosition(joints[i]), ct += targets[i];
+  cs /= double(joints.size());
+  ct /= double(joints.size());
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const glm::dvec3 a = fk.PointPosition(joints[i]) - cs, b = targets[i] - ct;
+    h += Eigen::Vector3d(a.x, a.y, a.z) * Eigen::Vector3d(b.x, b.y, b.z).transpose();
+  }
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  glm::dmat3 rg;
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k) rg[c][k] = r(k, c);
+  const glm::dmat4& root = fk.model()[0];
+  const glm::dvec3 t = rg * glm::dvec3(root[3]) + (ct - rg * cs);
+  const glm::dquat rotation = glm::quat_cast(rg * glm::dmat3(root));
+  const Joint& joint = s.joints[0];
+  const glm::dquat euler_part = glm::inverse(glm::dquat(joint.pre_rotation)) * rotation * glm::inverse(glm::dquat(joint.post_rotation));
+  const glm::dvec3 angles = QuatToEuler(joint.rotation_order, euler_part);
+  const JointChannelIndices& idx = s.joint_channels(0);
+  for (int a = 0; a < 3; ++a) {
+    if (idx[static_cast<int>(ChannelType::kTranslationX) + a] >= 0) values[idx[static_cast<int>(ChannelType::kTranslationX) + a]] = static_cast<float>(t[a]);
+    if (idx[static_cast<int>(ChannelType::kEulerX) + a] >= 0) values[idx[static_cast<int>(ChannelType::kEulerX) + a]] = static_cast<float>(angles[a]);
+  }
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double x = p / 100.0 * double(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(x), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (x - double(lo)) * (v[hi] - v[lo]);
+}
+
+struct MethodStats {
+  std::string name;
+  std::vector<double> error_cm, residual_mm, ms;
+  long limit_violations = 0;
+};
+
+}  // namespace
+
+int EvalPoser(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"train", "test", "prior", "constraints", "noise", "max-poses", "components", "factors", "subspace", "neighbours", "test-fps", "prior-weight"});
+  const Arguments args(argv, valued, {"json"});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim eval-poser --train DIR[,DIR...] --test DIR[,DIR...] [--prior P.wprior] [--constraints six|five|three]\n"
+        "                          [--noise CM] [--max-poses N] [--components K] [--factors q] [--prior-weight W] [--json]\n\n"
+        "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
+        "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
+        "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; --noise adds Gaussian noise\n"
+        "of that many cm to each target), and solves with every method from the same start (the prior component\n"
+        "mean of lowest constraint energy, root aligned to the targets) with the same LM:\n"
+        "  ik    no prior              pca   optimisation in a --subspace (default 10) PCA subspace\n"
+        "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
+        "  mfa   the MFA prior\n"
+        "--prior-weight W is lambda_prior (default 100, the paper's; constraint residuals are in cm).\n"
+        "Prints per method the mean / median / p90 joint error (cm, all joints), the largest constraint miss\n"
+        "(mm), joint-limit violations and ms per solve (median, p99); --json for machines.\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  auto split = [](const std::string& list) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', start), list.size());
+      if (comma > start) out.push_back(list.substr(start, comma - start));
+      start = comma + 1;
+    }
+    return out;
+  };
+  const auto train_arg = args.value("train"), test_arg = args.value("test");
+  if (!train_arg || !test_arg) throw UsageError("--train and --test are required");
+  const std::string set = args.value("constraints").value_or("six");
+  const auto joint_names = ConstraintJoints(set);
+  const double noise_cm = args.number("noise", 0.0);
+  const int max_poses = static_cast<int>(args.number("max-poses", 1000));
+  const int subspace_dims = static_cast<int>(args.number("subspace", 10));
+  const int neighbours = static_cast<int>(args.number("neighbours", 64));
+  const ImportOptions import_options = ImportOptionsFrom(args);
+
+  // Training poses and priors.
+  const PoseInputs train = LoadPoseInputs(CollectClipFiles(split(*train_arg)), import_options, nullptr);
+  std::vector<int> all(train.clips.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const PoseSet train_set = ExtractPoses(ClipPointers(train.clips, all));
+  EmOptions em;
+  em.components = static_cast<int>(args.number("components", 10));
+  em.factors = static_cast<int>(args.number("factors", 5));
+  em.max_iterations = 50;
+  const Eigen::VectorXd floor = VarianceFloor(train_set.poses, em);
+  std::vector<PoseDof> dofs = train_set.layout.dofs();
+  const auto limits = DofLimits(train_set);
+  for (std::size_t i = 0; i < dofs.size(); ++i) dofs[i].has_limits = true, dofs[i].lower = limits[i].first, dofs[i].upper = limits[i].second;
+  auto make_asset = [&](MfaModel model) {
+    auto a = std::make_shared<PriorAsset>();
+    a->layout = PoseLayout::FromDofs(dofs);
+    a->mfa = std::move(model);
+    return std::shared_ptr<const PriorAsset>(a);
+  };
+  std::shared_ptr<const PriorAsset> mfa;
+  if (const auto path = args.value("prior")) {
+    auto read = std::make_shared<PriorAsset>(ReadPriorAssetFile(*path));
+    mfa = read;
+    if (!mfa->layout.SameLayout(train_set.layout)) throw Error(*path + ": the prior's layout differs from the training clips'");
+  } else {
+    mfa = make_asset(TrainMfa(train_set.poses, em).model);
+  }
+  const auto ppca = make_asset(FitFactorAnalyzer(train_set.poses, std::min(subspace_dims, train_set.layout.size() - 1), floor));
+  const auto pca = std::make_shared<const PcaSubspace>(PcaSubspace::Fit(train_set.poses, std::min(subspace_dims, train_set.layout.size())));
+
+  // Test poses: 4 per second of every test clip, each on its own skeleton.
+  const PoseInputs test = LoadPoseInputs(CollectClipFiles(split(*test_arg)), import_options, &train_set.layout);
+  for (const std::string& s : test.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());
+  struct TestPose { int clip; int frame; };
+  std::vector<TestPose> poses;
+  for (std::size_t c = 0; c < test.clips.size(); ++c) {
+    const Clip& clip = test.clips[c].clip;
+    const double step = std::max(1.0, clip.sample_rate * (1.0 / args.number("test-fps", 4.0)));
+    for (double f = 0; f < clip.frame_count; f += step) poses.push_back({static_cast<int>(c), static_cast<int>(f)});
+  }
+  if (static_cast<int>(poses.size()) > max_poses) {
+    std::vector<TestPose> kept;
+    for (int i = 0; i < max_poses; ++i) kept.push_back(poses[static_cast<std::size_t>(i) * poses.size() / max_poses]);
+    poses = kept;
+  }
+  std::fprintf(stderr, "%lld training poses (%d DOFs), %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
+               static_cast<long long>(train_set.poses.cols()), train_set.layout.size(), poses.size(), test.clips.size(), set.c_str(), noise_cm);
+
+  std::vector<MethodStats> stats;
+  for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {
+    stats.emplace_back();
+    stats.back().name = name;
+  }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  PoserOptions options;
+  options.lm.max_iterations = 100;
+  options.weights.prior = args.number("prior-weight", options.weights.prior);
+  for (const TestPose& tp : poses) {
+    const Clip& clip = test.clips[static_cast<std::size_t>(tp.clip)].clip;
+    const Skeleton& s = *clip.skeleton;
+    std::vector<float> truth(s.channels.size());
+    for (int c = 0; c < clip.channel_count(); ++c) truth[c] = clip.value(c, tp.frame);
+    FkJacobian fk(s);
+    fk.SetPose(truth);
+    std::vector<int> joints;
+    std::vector<glm::dvec3> targets;
+    std::vector<Constraint> constraints;
+    for (const auto& names : joint_names) {
+      Constraint c;
+      c.type = ConstraintType::kPoint;
+      c.a.joint = FindAny(s, names);
+      c.target = fk.PointPosition(c.a.joint) + 0.01 * noise_cm * glm::dvec3(gauss(rng), gauss(rng), gauss(rng));
+      joints.push_back(c.a.joint);
+      targets.push_back(c.target);
+      constraints.push_back(c);
+    }
+    std::vector<glm::dvec3> true_positions(s.joints.size());
+    for (int j = 0; j < s.joint_count(); ++j) true_positions[j] = fk.PointPosition(j);
+
+    // The shared start: the MFA component mean of lowest constraint energy, root aligned.
+    Poser mfa_poser(clip.skeleton, mfa);
+    mfa_poser.SetConstraints(constraints);
+    std::vector<float> zero(s.channels.size(), 0.0f);
+    AlignRoot(s, zero, joints, targets);
+    std::vector<float> start = mfa_poser.BestComponentMeanStart(zero, options);
+    AlignRoot(s, start, joints, targets);
+
+    // LPCA: the nearest training poses to the start's pose DOFs.
+    const std::vector<int>& pc = mfa_poser.pose_channels();
+    Eigen::VectorXd start_pose(static_cast<Eigen::Index>(pc.size()));
+    for (std::size_t i = 0; i < pc.size(); ++i) start_pose[static_cast<Eigen::Index>(i)] = start[pc[i]];
+    const Eigen::VectorXd d2 = (train_set.poses.colwise() - start_pose).colwise().squaredNorm();
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(d2.size()));
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(neighbours), order.size());
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(), [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
+    Eigen::MatrixXd local(train_set.poses.rows(), static_cast<Eigen::Index>(k));
+    for (std::size_t i = 0; i < k; ++i) local.col(static_cast<Eigen::Index>(i)) = train_set.poses.col(order[i]);
+    const auto lpca = make_asset(FitFactorAnalyzer(local, std::min<int>(subspace_dims, static_cast<int>(k) - 1), floor));
+
+    for (MethodStats& m : stats) {
+      std::shared_ptr<const PriorAsset> prior = m.name == "ppca" ? ppca : m.name == "lpca" ? lpca : mfa;
+      Poser poser(clip.skeleton, prior);
+      poser.SetConstraints(constraints);
+      PoserOptions o = options;
+      if (m.name == "ik" || m.name == "pca") o.weights.prior = 0.0;
+      if (m.name == "pca") poser.SetSubspace(pca);
+      const auto t0 = std::chrono::steady_clock::now();
+      const PoseSolution sol = poser.Solve(start, o);
+      m.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      FkJacobian solved(s);
+      solved.SetPose(sol.values);
+      double sum = 0.0;
+      for (int j = 0; j < s.joint_count(); ++j) sum += 100.0 * glm::length(solved.PointPosition(j) - true_positions[j]);
+      m.error_cm.push_back(sum / s.joint_count());
+      m.residual_mm.push_back(sol.max_point_residual_mm);
+      for (int c = 0; c < s.channel_count(); ++c)
+        m.limit_violations += sol.values[c] < poser.lower()[c] - 1e-6 || sol.values[c] > poser.upper()[c] + 1e-6;
+    }
+  }
+
+  nlohmann::ordered_json out;
+  out["poses"] = poses.size();
+  out["constraints"] = set;
+  out["noise_cm"] = noise_cm;
+  if (!args.flag("json"))
+    std::printf("%-6s %9s %9s %9s %12s %10s %10s %10s\n", "method", "mean cm", "median", "p90", "residual mm", "limit viol", "ms median",
+                "ms p99");
+  for (const MethodStats& m : stats) {
+    double mean = 0;
+    for (const double e : m.error_cm) mean += e;
+    mean /= std::max<std::size_t>(1, m.error_cm.size());
+    const nlohmann::ordered_json row = {{"mean_cm", mean},
+                                        {"median_cm", Percentile(m.error_cm, 50)},
+                                        {"p90_cm", Percentile(m.error_cm, 90)},
+                                        {"residual_mm", Percentile(m.residual_mm, 50)},
+                                        {"limit_violations", m.limit_violations},
+                                        {"ms_median", Percentile(m.ms, 50)},
+                                        {"ms_p99", Percentile(m.ms, 99)}};
+    out["methods"][m.name] = row;
+    if (!args.flag("json"))
+      std::printf("%-6s %9.2f %9.2f %9.2f %12.2f %10ld %10.2f %10.2f\n", m.name.c_str(), mean, row["median_cm"].get<double>(),
+                  row["p90_cm"].get<double>(), row["residual_mm"].get<double>(), m.limit_violations, row["ms_median"].get<double>(),
+                  row["ms_p99"].get<double>());
+  }
+  if (args.flag("json")) std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace wavanim::cli
