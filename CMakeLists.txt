@@ -47,6 +47,7 @@ if(WAVANIM_BUILD_TOOLS)
   add_subdirectory(bake)
   add_subdirectory(pose_prior)
   add_subdirectory(ik)
+  add_subdirectory(examples)
 endif()
 
 if(WAVANIM_BUILD_TESTS AND WAVANIM_BUILD_TOOLS)

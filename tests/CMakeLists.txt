@@ -49,3 +49,7 @@ if(NOT WAVANIM_SANITIZE)
                    ${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory)
   set_tests_properties(consumer_find_package consumer_add_subdirectory PROPERTIES LABELS consumer)
 endif()
+
+# The scripted drag runs headless with a few steps.
+add_test(NAME example_drag COMMAND wavanim-drag --steps 5 --pin-steps 3 --quiet)
+set_tests_properties(example_drag PROPERTIES PASS_REGULAR_EXPRESSION "8 steps:")

@@ -132,6 +132,41 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train")).exit_code, 2);
 }
 
+TEST_F(Cli, PoseSolvesAConstraintFile) {
+  ASSERT_EQ(RunTool("demo --frames 600 --output-dir " + Path("d")).exit_code, 0);
+  ASSERT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("p.wprior") + " --components 2 --factors 2 --quiet").exit_code, 0);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream f(Path(name));
+    f << text;
+  };
+  write("c.json", R"({"weights": {"prior": 0},
+    "constraints": [{"type": "point", "joint": "LeftHand", "target": [0.4, 1.0, 0.3]},
+                    {"type": "fixed", "joint": "RightFoot"},
+                    {"type": "distance", "joint": "LeftFoot", "joint_b": "RightFoot", "distance": 0.3}]})");
+  const Result r = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("c.json") + " --prior " + Path("p.wprior") +
+                           " -o " + Path("pose.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream f(Path("pose.json"));
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_LT(j["max_point_residual_mm"].get<double>(), 1.0);  // lambda = 0: plain IK reaches it
+  EXPECT_EQ(j["channels"].size(), 96u);
+  ASSERT_EQ(RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("c.json") + " -o " + Path("pose.bvh")).exit_code, 0);
+  const Result inspect = RunTool("inspect " + Path("pose.bvh"));
+  EXPECT_EQ(nlohmann::json::parse(inspect.out)["frames"], 1);
+  // Bad constraint files name the file and the JSON path.
+  write("bad.json", R"({"constraints": [{"type": "point", "joint": "LeftHnd", "target": [0, 0, 0]}]})");
+  Result bad = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("bad.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("bad.json:constraints[0].joint: unknown joint 'LeftHnd'"), std::string::npos) << bad.out;
+  write("empty.json", R"({"constraints": []})");
+  bad = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("empty.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("empty"), std::string::npos) << bad.out;
+  write("nan.json", R"({"constraints": [{"type": "point", "joint": "LeftHand", "target": [0, "x", 0]}]})");
+  EXPECT_EQ(RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("nan.json")).exit_code, 1);
+  EXPECT_EQ(RunTool("pose --skeleton " + Path("d/walk.bvh")).exit_code, 2);
+}
+
 TEST_F(Cli, BadInputFailsWithOneLineAndLeavesNothingBehind) {
   {
     std::ofstream bad(Path("bad.bvh"));

@@ -16,5 +16,6 @@ int Compare(const std::vector<std::string>& args);
 int TrainPrior(const std::vector<std::string>& args);
 int EvalPrior(const std::vector<std::string>& args);
 int EvalPoser(const std::vector<std::string>& args);
+int Pose(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

@@ -24,6 +24,7 @@ const char* kUsage =
     "  train-prior  learn a pose prior (Mixture of Factor Analyzers) from clips into a .wprior asset\n"
     "  eval-prior   log-likelihood of other clips' poses under a .wprior (and its Gaussian baseline)\n"
     "  eval-poser   cross-validate the MAP poser against IK, PCA, PPCA and LPCA on held-out poses\n"
+    "  pose         one MAP solve from a JSON constraint file\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
       {"train-prior", wavanim::cli::TrainPrior},
       {"eval-prior", wavanim::cli::EvalPrior},
       {"eval-poser", wavanim::cli::EvalPoser},
+      {"pose", wavanim::cli::Pose},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);
