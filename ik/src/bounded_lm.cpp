@@ -73,8 +73,13 @@ LmResult SolveBoundedLm(BoundedProblem& problem, Eigen::VectorXd& x, const Eigen
       for (Eigen::Index b = 0; b < m; ++b) w.system(a, b) = w.hessian(w.free[a], w.free[b]);
       w.system(a, a) += mu * std::max(w.hessian(w.free[a], w.free[a]), 1e-9);
     }
-    w.ldlt.compute(w.system.topLeftCorner(m, m));
-    w.solution.head(m) = w.ldlt.solve(w.rhs.head(m));
+    w.llt.compute(w.system.topLeftCorner(m, m));
+    if (w.llt.info() != Eigen::Success) {  // not positive definite (H indefinite, tiny mu): damp harder
+      mu *= nu;
+      nu *= 2.0;
+      continue;
+    }
+    w.solution.head(m) = w.llt.solve(w.rhs.head(m));
     w.step.setZero();
     for (Eigen::Index a = 0; a < m; ++a) w.step[w.free[a]] = w.solution[a];
     w.candidate = (x + w.step).cwiseMax(lower).cwiseMin(upper);
@@ -94,6 +99,11 @@ LmResult SolveBoundedLm(BoundedProblem& problem, Eigen::VectorXd& x, const Eigen
       const double rho = predicted > 0 ? actual / predicted : 1.0;
       mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       nu = 2.0;
+      if (actual <= options.energy_tolerance * std::abs(energy + actual)) {
+        result.status = LmStatus::kConverged;
+        ++result.iterations;
+        break;
+      }
     } else {
       mu *= nu;
       nu *= 2.0;

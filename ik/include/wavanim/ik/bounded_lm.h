@@ -11,8 +11,9 @@
 //   reject     otherwise; mu grows by nu, nu doubles
 // with rho = (E(x) - E(x')) / (predicted decrease of the quadratic model).
 // Iterates are always inside the box; the energy never increases over
-// accepted steps. Stops on a small projected gradient, a small step, the
-// iteration cap or the time budget.
+// accepted steps. Stops on a small projected gradient, a small step, an
+// accepted step that gains less than energy_tolerance * E, the iteration cap
+// or the time budget.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -36,6 +37,7 @@ struct LmOptions {
   double time_budget_ms = 0.0;          // 0: no budget
   double gradient_tolerance = 1e-9;     // on the projected gradient, infinity norm
   double step_tolerance = 1e-12;        // relative to |x|
+  double energy_tolerance = 1e-10;      // converged when an accepted step gains less than this, relative to E
   double initial_damping = 1e-3;        // mu0 as a fraction of max diag(H)
 };
 
@@ -53,7 +55,7 @@ struct LmWorkspace {
   Eigen::VectorXd gradient, step, candidate, rhs, solution;
   Eigen::MatrixXd hessian, system;
   Eigen::VectorXi free;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  Eigen::LLT<Eigen::MatrixXd> llt;  // H + mu D is positive definite for mu > 0
 };
 
 // `x` starts inside or is projected into [lower, upper] and ends at the
