@@ -172,17 +172,7 @@ class PoserWithPrior : public ::testing::Test {
     options.components = 3;
     options.factors = 2;
     options.max_iterations = 30;
-    auto asset = std::make_shared<PriorAsset>();
-    asset->mfa = TrainMfa(set.poses, options).model;
-    std::vector<PoseDof> dofs = set.layout.dofs();
-    const auto limits = DofLimits(set, 0.0);
-    for (std::size_t i = 0; i < dofs.size(); ++i) {
-      dofs[i].has_limits = true;
-      dofs[i].lower = limits[i].first - 0.5;
-      dofs[i].upper = limits[i].second + 0.5;
-    }
-    asset->layout = PoseLayout::FromDofs(dofs);
-    prior_ = asset;
+    prior_ = std::make_shared<PriorAsset>(MakePriorAsset(set, TrainMfa(set.poses, options).model, 0.0, 0.5));
   }
   ImportedClip walk_;
   std::shared_ptr<const PriorAsset> prior_;

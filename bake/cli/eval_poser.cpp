@@ -144,14 +144,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
   em.factors = static_cast<int>(args.number("factors", 5));
   em.max_iterations = 50;
   const Eigen::VectorXd floor = VarianceFloor(train_set.poses, em);
-  std::vector<PoseDof> dofs = train_set.layout.dofs();
-  const auto limits = DofLimits(train_set);
-  for (std::size_t i = 0; i < dofs.size(); ++i) dofs[i].has_limits = true, dofs[i].lower = limits[i].first, dofs[i].upper = limits[i].second;
   auto make_asset = [&](MfaModel model) {
-    auto a = std::make_shared<PriorAsset>();
-    a->layout = PoseLayout::FromDofs(dofs);
-    a->mfa = std::move(model);
-    return std::shared_ptr<const PriorAsset>(a);
+    return std::shared_ptr<const PriorAsset>(std::make_shared<PriorAsset>(MakePriorAsset(train_set, std::move(model))));
   };
   std::shared_ptr<const PriorAsset> mfa;
   if (const auto path = args.value("prior")) {

@@ -115,18 +115,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
   const EmResult result = TrainMfa(train.poses, options);
   const double train_seconds = Seconds(train_start);
 
-  PriorAsset asset;
-  std::vector<PoseDof> dofs = train.layout.dofs();
-  const auto limits = DofLimits(train);
-  for (std::size_t i = 0; i < dofs.size(); ++i) {
-    dofs[i].lower = limits[i].first;
-    dofs[i].upper = limits[i].second;
-    dofs[i].has_limits = true;
-  }
-  asset.layout = PoseLayout::FromDofs(std::move(dofs));
-  asset.mfa = result.model;
+  PriorAsset asset = MakePriorAsset(train, result.model);
   asset.gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
-  asset.training_poses = static_cast<std::uint64_t>(train.poses.cols());
   WritePriorAssetFile(asset, *output);
 
   report["components"] = options.components;

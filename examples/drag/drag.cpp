@@ -63,12 +63,8 @@ int main(int argc, char** argv) {
       em.components = 3;
       em.factors = 2;
       em.max_iterations = 20;
-      auto asset = std::make_shared<PriorAsset>();
-      asset->mfa = TrainMfa(set.poses, em).model;
-      std::vector<PoseDof> dofs = set.layout.dofs();
-      for (PoseDof& d : dofs) d.has_limits = true, d.lower = -3.2, d.upper = 3.2;
-      asset->layout = PoseLayout::FromDofs(dofs);
-      prior = asset;
+      // Limits: the walk's own range widened by 0.5 rad, so the arm can leave it.
+      prior = std::make_shared<PriorAsset>(MakePriorAsset(set, TrainMfa(set.poses, em).model, 0.0, 0.5));
     } else {
       clip = ImportClip(o.skeleton_path);
       prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(o.prior_path));

@@ -26,6 +26,21 @@ void WriteMatrix(ByteWriter& w, const Eigen::MatrixXd& m) {  // column-major
 
 }  // namespace
 
+PriorAsset MakePriorAsset(const PoseSet& set, MfaModel mfa, double percentile, double margin) {
+  std::vector<PoseDof> dofs = set.layout.dofs();
+  const auto limits = DofLimits(set, percentile);
+  for (std::size_t i = 0; i < dofs.size(); ++i) {
+    dofs[i].has_limits = true;
+    dofs[i].lower = limits[i].first - margin;
+    dofs[i].upper = limits[i].second + margin;
+  }
+  PriorAsset asset;
+  asset.layout = PoseLayout::FromDofs(std::move(dofs));
+  asset.mfa = std::move(mfa);
+  asset.training_poses = static_cast<std::uint64_t>(set.poses.cols());
+  return asset;
+}
+
 std::string WritePriorAsset(const PriorAsset& asset) {
   const MfaModel& mfa = asset.mfa;
   const int r = mfa.dimension(), K = mfa.component_count(), q = mfa.factor_count();

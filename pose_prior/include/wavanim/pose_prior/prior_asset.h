@@ -24,6 +24,11 @@ struct PriorAsset {
   std::uint64_t training_poses = 0;
 };
 
+// The asset for a model trained on `set`: its layout, with every DOF limited
+// to the data's [percentile, 100 - percentile] range widened by `margin`
+// radians (ASF limits where the layout has them), and no Gaussian baseline.
+PriorAsset MakePriorAsset(const PoseSet& set, MfaModel mfa, double percentile = 0.5, double margin = 0.0);
+
 std::string WritePriorAsset(const PriorAsset& asset);
 void WritePriorAssetFile(const PriorAsset& asset, const std::string& path);  // atomic
 // Throws ImportError("file", "byte N", what) on any problem.
