@@ -9,11 +9,17 @@ seconds=${1:-60}
 targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset)
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DWAVANIM_FUZZERS=ON \
   -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON >/dev/null
-cmake --build build/fuzz -j"$(nproc)" --target "${targets[@]}" wavanim
+cmake --build build/fuzz -j"$(nproc)" --target "${targets[@]}"
+# Seeds from the tool of the Release build (built first when missing).
+tool=build/release/bake/wavanim
+if [ ! -x "$tool" ]; then
+  cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build/release -j"$(nproc)" --target wavanim
+fi
 mkdir -p build/fuzz/crashes build/fuzz/demo
-build/fuzz/bake/wavanim demo --frames 8 --output-dir build/fuzz/demo >/dev/null
-build/fuzz/bake/wavanim demo --frames 240 --output-dir build/fuzz/demo240 >/dev/null
-build/fuzz/bake/wavanim train-prior build/fuzz/demo240/walk.bvh -o build/fuzz/demo/walk.wprior \
+"$tool" demo --frames 8 --output-dir build/fuzz/demo >/dev/null
+"$tool" demo --frames 240 --output-dir build/fuzz/demo240 >/dev/null
+"$tool" train-prior build/fuzz/demo240/walk.bvh -o build/fuzz/demo/walk.wprior \
   --components 2 --factors 1 --iterations 3 --quiet 2>/dev/null
 for t in "${targets[@]}"; do
   corpus=build/fuzz/corpus/$t
