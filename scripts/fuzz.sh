@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset)
-CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DWAVANIM_FUZZERS=ON \
+CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DWAVANIM_FUZZERS=ON \
   -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON >/dev/null
 cmake --build build/fuzz -j"$(nproc)" --target "${targets[@]}"
 # Seeds from the tool of the Release build (built first when missing).
