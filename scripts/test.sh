@@ -1,25 +1,27 @@
 #!/usr/bin/env bash
 # Quick start, command 2: the whole test suite.
-#   1. Release build (-Werror), ctest
-#   2. AddressSanitizer + UndefinedBehaviorSanitizer build, ctest
-#   3. libFuzzer targets (clang), each run briefly (WAVANIM_FUZZ_SECONDS, default 15)
+#   1. Release build with g++ (-Werror), ctest
+#   2. AddressSanitizer + UndefinedBehaviorSanitizer build with clang (-Werror),
+#      also instrumented for libFuzzer, ctest
+#   3. every libFuzzer target from that build, WAVANIM_FUZZ_SECONDS each (default 10)
 # Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 jobs=$(nproc)
 
-echo "== Release build and tests"
+echo "== Release build and tests (g++)"
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
 cmake --build build/release -j"$jobs"
 ctest --test-dir build/release --output-on-failure -j"$jobs"
 
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DWAVANIM_SANITIZE=ON -DWAVANIM_WERROR=ON
-cmake --build build/asan -j"$jobs"
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests (clang)"
+CC=clang CXX=clang++ cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DWAVANIM_SANITIZE=ON -DWAVANIM_FUZZERS=ON -DWAVANIM_BUILD_TESTS=ON -DWAVANIM_WERROR=ON
+cmake --build build/sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE no_sanitizer
+  ctest --test-dir build/sanitize --output-on-failure -j"$jobs"
 
 echo "== Fuzzers"
-bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-10}"
+bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-10}" build/sanitize
 echo "all test stages passed"
