@@ -91,6 +91,12 @@ TEST(AclSjson, BadInputsGiveErrors) {
   ExpectError(testing::ReplaceOnce(good, "bind_rotation = [ 0.0, 0.0, 0.0, 1.0 ]", "bind_rotation = [ 0.0, 0.0, 0.0, 0.0 ]"), "zero quaternion");
   ExpectError(testing::ReplaceOnce(good, "name = \"root\"\n\t\ttranslations", "name = \"ghost\"\n\t\ttranslations"), "unknown bone 'ghost'");
   ExpectError("a = " + std::string(200, '['), "nesting deeper");
+  // Beyond float range (found by the fuzzer: loaded, then not a valid clip).
+  ExpectError(testing::ReplaceOnce(good, "[ 200.0, 0.0, 0.0 ]", "[ 2e300, 0.0, 0.0 ]"), "out of range");
+  ExpectError(testing::ReplaceOnce(good, "bind_translation = [ 0.0, 10.0, 0.0 ]", "bind_translation = [ 0.0, 1e300, 0.0 ]"), "out of range");
+  const ImportedClip big_quaternion = ImportAclSjson(
+      testing::ReplaceOnce(good, "[ 0.0, 0.0, 0.0, 1.0 ]", "[ 0.0, 0.0, 0.0, 1e300 ]"), "big.sjson");
+  EXPECT_EQ(big_quaternion.clip.skeleton->joints[0].rest.rotation.w, 1.0f);
   ExpectError("version = 1\nclip = { name = \"x\"", "missing '}'");
 }
 

@@ -138,6 +138,7 @@ TEST(AsfAmc, BadInputsGiveErrors) {
   ExpectError(asf, testing::ReplaceOnce(amc, "upper 0 0 0", "upper 0 0"), "needs 3 values");
   ExpectError(asf, testing::ReplaceOnce(amc, "upper 0 0 0", "upper 0 0 0 0"), "more than 3 values");
   ExpectError(asf, testing::ReplaceOnce(amc, "lower 90", "lower nan"), "finite number");
+  ExpectError(asf, testing::ReplaceOnce(amc, "lower 90", "lower 1e307"), "out of range");
   ExpectError(asf, testing::ReplaceOnce(amc, "\r\n2\r\n", "\r\n5\r\n"), "frame 5 follows frame 1");
   ExpectError(asf, ":FULLY-SPECIFIED\n", "no frames");
   ExpectError(testing::ReplaceOnce(asf, "    upper lower\n", ""), amc, "not connected to the root");

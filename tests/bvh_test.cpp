@@ -135,6 +135,8 @@ TEST(Bvh, BadInputsGiveErrorsWithFileAndLine) {
   ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t99999999999"), "more than the file can hold");
   ExpectImportError(testing::ReplaceOnce(good, "\t\t\tOFFSET 0 80 0\r\n", ""), "has no OFFSET");
   ExpectImportError(testing::ReplaceOnce(good, "OFFSET 0 10 0", "OFFSET 0 1e999 0"), "finite number");
+  ExpectImportError(testing::ReplaceOnce(good, "5 70 0", "5 1e300 0"), "out of range");
+  ExpectImportError(testing::ReplaceOnce(good, "OFFSET 0 10 0", "OFFSET 0 1e300 0"), "non-finite");
   ExpectImportError("", "expected 'HIERARCHY'");
   ExpectImportError("HIERARCHY\nMOTION\n", "expected 'ROOT'");
   // Line numbers point at the offending line.

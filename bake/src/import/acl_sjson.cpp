@@ -1,5 +1,6 @@
 #include "wavanim/bake/import/acl_sjson.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -150,15 +151,21 @@ class AclReader {
   }
 
   glm::quat Quaternion(const SjsonValue& v) const {
-    const auto q = Numbers(v, 4);  // [x, y, z, w]
+    auto q = Numbers(v, 4);  // [x, y, z, w]
+    // Normalise without overflow: divide by the largest component first.
+    const double largest = std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2]), std::abs(q[3])});
+    if (largest < 1e-30) Fail(v, "zero quaternion");
+    for (double& c : q) c /= largest;
     const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (len < 1e-6) Fail(v, "zero quaternion");
+    if (len * largest < 1e-6) Fail(v, "zero quaternion");
     return glm::quat(static_cast<float>(q[3] / len), static_cast<float>(q[0] / len), static_cast<float>(q[1] / len),
                      static_cast<float>(q[2] / len));
   }
 
   glm::vec3 Vector(const SjsonValue& v, double scale) const {
     const auto x = Numbers(v, 3);
+    for (const double c : x)
+      if (!(std::abs(c * scale) <= 3.0e38)) Fail(v, "value out of range");
     return glm::vec3(static_cast<float>(x[0] * scale), static_cast<float>(x[1] * scale), static_cast<float>(x[2] * scale));
   }
 

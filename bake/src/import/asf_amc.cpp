@@ -428,7 +428,9 @@ ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name
         const auto parsed = ParseFiniteDouble(v.text);
         if (!parsed) scan.Fail(v.line, "bone '" + it->first + "': expected a finite number, found '" + std::string(v.text.substr(0, 40)) + "'");
         const ChannelType type = sk.channels[first + k].type;
-        current[first + k] = static_cast<float>(*parsed * (IsTranslation(type) ? built.metres_per_unit : angle_scale));
+        const double value = *parsed * (IsTranslation(type) ? built.metres_per_unit : angle_scale);
+        if (!(std::abs(value) <= 3.0e38)) scan.Fail(v.line, "bone '" + it->first + "': value " + std::string(v.text.substr(0, 40)) + " out of range");
+        current[first + k] = static_cast<float>(value);
       }
       if (scan.MoreOnLine())
         scan.Fail(name.line, "bone '" + it->first + "' has more than " + std::to_string(count) + " values");

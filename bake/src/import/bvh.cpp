@@ -84,6 +84,8 @@ class BvhReader {
     // float(value * unit), the rounding the BVH writer inverts exactly.
     for (int j = 0; j < skeleton_->joint_count(); ++j) skeleton_->joints[j].rest.translation = glm::vec3(joint_offsets_[j] * unit);
     for (std::size_t e = 0; e < site_offsets_.size(); ++e) skeleton_->end_sites[e].offset = glm::vec3(site_offsets_[e] * unit);
+    if (const std::string problem = skeleton_->Finalize(); !problem.empty())  // offsets beyond float range
+      throw ImportError(scan_.file_name(), "", problem);
 
     Clip& clip = result.clip;
     clip.skeleton = skeleton_;
@@ -101,6 +103,8 @@ class BvhReader {
           scan_.Fail(t.line, "frame " + std::to_string(f) + ", channel " + std::to_string(c) + ": expected a finite number, found '" +
                                  std::string(t.text) + "'");
         const double scale = IsTranslation(skeleton_->channels[c].type) ? unit : kDegrees;
+        if (!(std::abs(*v * scale) <= 3.0e38))
+          scan_.Fail(t.line, "frame " + std::to_string(f) + ", channel " + std::to_string(c) + ": value " + std::string(t.text) + " out of range");
         clip.channel(static_cast<int>(c))[f] = static_cast<float>(*v * scale);
       }
     }
