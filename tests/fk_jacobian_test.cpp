@@ -12,8 +12,7 @@ namespace {
 
 void CheckAgainstFiniteDifferences(const Clip& clip, int frame, int joint, const glm::dvec3& point) {
   const Skeleton& s = *clip.skeleton;
-  std::vector<float> values(s.channels.size());
-  for (int c = 0; c < s.channel_count(); ++c) values[c] = clip.value(c, frame);
+  const std::vector<float> values = clip.FrameValues(frame);
   FkJacobian fk(s);
   fk.SetPose(values);
   Eigen::Matrix<double, 3, Eigen::Dynamic> j(3, s.channel_count());

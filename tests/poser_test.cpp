@@ -25,11 +25,6 @@ Constraint MakeConstraint(ConstraintType type, ConstraintSpace space, BodyPoint 
   return c;
 }
 
-std::vector<float> FrameValues(const Clip& clip, int frame) {
-  std::vector<float> v(clip.skeleton->channels.size());
-  for (int c = 0; c < clip.channel_count(); ++c) v[c] = clip.value(c, frame);
-  return v;
-}
 
 ScreenCamera TestCamera() {
   ScreenCamera cam;
@@ -83,7 +78,7 @@ TEST(Constraints, JacobiansMatchFiniteDifferences) {
     look.axis = {0, 0, 1};
     cs.insert(cs.end(), {fixed, look});
 
-    const std::vector<float> values = FrameValues(walk.clip, 7);
+    const std::vector<float> values = walk.clip.FrameValues(7);
     FkJacobian fk(*skeleton);
     fk.SetPose(values);
     Eigen::Matrix<double, 3, Eigen::Dynamic> ja(3, skeleton->channel_count()), jb(3, skeleton->channel_count());
@@ -181,7 +176,7 @@ class PoserWithPrior : public ::testing::Test {
 TEST_F(PoserWithPrior, ZeroPriorWeightIsPlainIk) {
   const Skeleton& s = *walk_.clip.skeleton;
   auto skeleton = walk_.clip.skeleton;
-  const std::vector<float> truth = FrameValues(walk_.clip, 100);
+  const std::vector<float> truth = walk_.clip.FrameValues(100);
   FkJacobian fk(s);
   fk.SetPose(truth);
   std::vector<Constraint> cs;
@@ -204,7 +199,7 @@ TEST_F(PoserWithPrior, ZeroPriorWeightIsPlainIk) {
   without.SetConstraints(cs);
   PoserOptions options;
   options.weights.prior = 0.0;
-  const std::vector<float> start = FrameValues(walk_.clip, 0);
+  const std::vector<float> start = walk_.clip.FrameValues(0);
   // lambda = 0 with a prior is plain IK inside the prior's limits: the same
   // result as a prior-free poser with those bounds.
   const PoseSolution a = with_prior.Solve(start, options);
@@ -235,7 +230,7 @@ TEST_F(PoserWithPrior, BestComponentMeanStartLowersTheConstraintEnergy) {
   Poser poser(walk_.clip.skeleton, prior_);
   const int hand = s.FindJoint("LeftHand");
   FkJacobian fk(s);
-  fk.SetPose(FrameValues(walk_.clip, 250));
+  fk.SetPose(walk_.clip.FrameValues(250));
   poser.SetConstraints({MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {hand}, {}, fk.PointPosition(hand))});
   std::vector<float> zero(s.channels.size(), 0.0f);
   zero[1] = 0.93f;  // standing height
@@ -249,7 +244,7 @@ TEST_F(PoserWithPrior, BadInputIsRejected) {
   Constraint nan = MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {3}, {}, {std::nan(""), 0, 0});
   EXPECT_THROW(poser.SetConstraints({nan}), Error);
   Poser plain(walk_.clip.skeleton, nullptr);
-  EXPECT_THROW(plain.Solve(FrameValues(walk_.clip, 0), {}), Error);  // empty constraint set, no prior
+  EXPECT_THROW(plain.Solve(walk_.clip.FrameValues(0), {}), Error);  // empty constraint set, no prior
   // A prior for another skeleton.
   auto other = std::make_shared<Skeleton>(*walk_.clip.skeleton);
   other->joints[4].name = "SomethingElse";

@@ -189,8 +189,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
   for (const TestPose& tp : poses) {
     const Clip& clip = test.clips[static_cast<std::size_t>(tp.clip)].clip;
     const Skeleton& s = *clip.skeleton;
-    std::vector<float> truth(s.channels.size());
-    for (int c = 0; c < clip.channel_count(); ++c) truth[c] = clip.value(c, tp.frame);
+    const std::vector<float> truth = clip.FrameValues(tp.frame);
     FkJacobian fk(s);
     fk.SetPose(truth);
     std::vector<int> joints;

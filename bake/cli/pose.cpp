@@ -158,8 +158,7 @@ int Pose(const std::vector<std::string>& argv) {
   ImportedClip clip = ImportClip(*skeleton_path, ImportOptionsFrom(args));
   const int frame = static_cast<int>(args.number("frame", 0));
   if (frame < 0 || frame >= clip.clip.frame_count) throw UsageError("--frame is outside the clip");
-  std::vector<float> current(clip.clip.skeleton->channels.size());
-  for (int c = 0; c < clip.clip.channel_count(); ++c) current[c] = clip.clip.value(c, frame);
+  const std::vector<float> current = clip.clip.FrameValues(frame);
   std::shared_ptr<const PriorAsset> prior;
   if (const auto p = args.value("prior")) prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(*p));
   Poser poser(clip.clip.skeleton, prior);

@@ -76,8 +76,7 @@ int main(int argc, char** argv) {
       throw Error("the skeleton has no joint named like a hand or foot");
     };
     const int hand = find({"LeftHand", "lhand", "lHand"}), foot = find({"RightFoot", "rfoot", "rFoot"});
-    std::vector<float> pose(s.channels.size());
-    for (int c = 0; c < clip.clip.channel_count(); ++c) pose[c] = clip.clip.value(c, 0);
+    std::vector<float> pose = clip.clip.FrameValues(0);
 
     Poser poser(clip.clip.skeleton, prior);
     PoserOptions options;

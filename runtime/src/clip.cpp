@@ -9,6 +9,12 @@ void Clip::Allocate(int frames) {
   samples.assign(static_cast<std::size_t>(channel_count()) * static_cast<std::size_t>(frames), 0.0f);
 }
 
+std::vector<float> Clip::FrameValues(int frame) const {
+  std::vector<float> values(static_cast<std::size_t>(channel_count()));
+  for (int c = 0; c < channel_count(); ++c) values[static_cast<std::size_t>(c)] = value(c, frame);
+  return values;
+}
+
 std::string Clip::Validate() const {
   if (!skeleton) return "clip has no skeleton";
   if (!(std::isfinite(sample_rate) && sample_rate > 0.0)) return "sample rate must be positive and finite";

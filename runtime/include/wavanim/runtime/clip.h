@@ -34,6 +34,10 @@ class Clip {
   }
   float value(int c, int f) const { return samples[static_cast<std::size_t>(c) * frame_count + f]; }
 
+  // Every channel's value at one frame, in channel order (one pose vector;
+  // allocates: for tools and tests, not the per-frame path).
+  std::vector<float> FrameValues(int frame) const;
+
   // Resizes `samples` for the skeleton's channel count and `frames`.
   void Allocate(int frames);
 
