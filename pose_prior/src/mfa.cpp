@@ -71,9 +71,8 @@ MfaModel::MfaModel(std::vector<MfaComponent> components) : components_(std::move
 }
 
 void MfaModel::Responsibilities(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& weights, Workspace& w) const {
-  Eigen::VectorXd gradient_unused;
-  NegLogDensity(x, &gradient_unused, w);
-  weights = w.weights;
+  NegLogDensity(x, nullptr, w);  // leaves exp(l_k - max l) in w.weights
+  weights = w.weights / w.weights.sum();
 }
 
 void MfaModel::ComponentLogDensities(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& log_density,
