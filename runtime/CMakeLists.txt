@@ -6,6 +6,7 @@ add_library(wavanim_runtime
   src/rotation.cpp
   src/skeleton.cpp
   src/wavelet.cpp
+  src/wavelet_synthesis.cpp
 )
 add_library(wavanim::runtime ALIAS wavanim_runtime)
 set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)

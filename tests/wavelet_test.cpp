@@ -2,11 +2,13 @@
 // reproduction of cubics, and the predict stencils' polynomial exactness.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "wavanim/runtime/wavelet.h"
+#include "wavanim/runtime/wavelet_synthesis.h"
 
 namespace wavanim {
 namespace {
@@ -91,6 +93,69 @@ TEST(Wavelet, ConstantSignalHasOneNonZeroCoefficient) {
     EXPECT_NEAR(x[0], 2.5f, 1e-5f);
     for (int i = 1; i < n; ++i) EXPECT_NEAR(x[i], 0.0f, 1e-5f) << n;
   }
+}
+
+}  // namespace
+}  // namespace wavanim
+
+namespace wavanim {
+namespace {
+
+TEST(Wavelet, PartialLevelsReconstructAndLeaveTheApproximationFirst) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const int n : {1, 2, 7, 33, 100, 257}) {
+    for (int levels = 0; levels <= wavelet::LevelCount(n); ++levels) {
+      std::vector<double> x(n), scratch(n);
+      for (double& v : x) v = noise(rng);
+      // A constant offset lands only in the approximation (the update keeps the mean).
+      std::vector<double> y = x, c(n, 7.0);
+      wavelet::Forward<double>(y, scratch, levels);
+      wavelet::Forward<double>(c, scratch, levels);
+      for (int i = wavelet::ApproximationLength(n, levels); i < n; ++i) ASSERT_NEAR(c[i], 0.0, 1e-12);
+      wavelet::Inverse<double>(y, scratch, levels);
+      for (int i = 0; i < n; ++i) ASSERT_NEAR(y[i], x[i], 1e-12) << "n=" << n << " levels=" << levels;
+    }
+  }
+}
+
+TEST(WaveletSynthesis, RowTimesCoefficientsIsTheInverseTransformAtEverySample) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  int widest = 0;
+  for (int n = 1; n <= 700; n += (n < 80 ? 1 : 37)) {
+    for (int levels = 0; levels <= std::min(wavelet::LevelCount(n), wavelet::kMaxLevels); ++levels) {
+      std::vector<double> c(n), x, scratch(n);
+      for (double& v : c) v = noise(rng);
+      x = c;
+      wavelet::Inverse<double>(x, scratch, levels);
+      const int approximation = wavelet::ApproximationLength(n, levels);
+      for (int t = 0; t < n; ++t) {
+        wavelet::SynthesisRow row;
+        wavelet::SynthesisWeights(n, levels, t, &row);
+        widest = std::max(widest, row.count);
+        ASSERT_EQ(row.segment_end[levels], row.count);
+        double sum = 0;
+        for (int k = 0; k < row.count; ++k) {
+          ASSERT_LT(row.index[k], static_cast<unsigned>(n));
+          if (k > 0) { ASSERT_LT(row.index[k - 1], row.index[k]); }
+          sum += row.weight[k] * c[row.index[k]];
+        }
+        // Segment 0 is the approximation, segment s the details d_{L-s+1}.
+        for (int k = 0; k < row.segment_end[0]; ++k) ASSERT_LT(row.index[k], static_cast<unsigned>(approximation));
+        for (int s = 1; s <= levels; ++s) {
+          const unsigned begin = wavelet::ApproximationLength(n, levels - s + 1), end = wavelet::ApproximationLength(n, levels - s);
+          for (int k = row.segment_end[s - 1]; k < row.segment_end[s]; ++k) {
+            ASSERT_GE(row.index[k], begin);
+            ASSERT_LT(row.index[k], end);
+          }
+        }
+        ASSERT_NEAR(sum, x[t], 1e-5 * (1 + std::abs(x[t]))) << "n=" << n << " levels=" << levels << " t=" << t;
+      }
+    }
+  }
+  EXPECT_LE(widest, wavelet::kMaxSynthesisTerms);
+  RecordProperty("widest_row", widest);
 }
 
 }  // namespace

@@ -39,6 +39,15 @@ int PredictStencil(int i, int evens, int* index, double* weight) {
   return count;
 }
 
+int UpdateStencil(int i, int odds, int* index, double* weight) {
+  const bool has_left = i - 1 >= 0 && i - 1 < odds, has_right = i < odds;
+  int count = 0;
+  const double w = has_left && has_right ? 0.25 : 0.5;
+  if (has_left) index[count] = i - 1, weight[count++] = w;
+  if (has_right) index[count] = i, weight[count++] = w;
+  return count;
+}
+
 namespace {
 
 template <typename T>
@@ -54,18 +63,27 @@ T Predict(const T* s, int i, int evens) {
 
 template <typename T>
 T Update(const T* d, int i, int odds) {
-  const bool has_left = i - 1 >= 0 && i - 1 < odds, has_right = i < odds;
-  if (has_left && has_right) return (d[i - 1] + d[i]) * T(0.25);
-  if (has_left) return d[i - 1] * T(0.5);
-  if (has_right) return d[i] * T(0.5);
-  return T(0);
+  int index[2];
+  double weight[2];
+  const int count = UpdateStencil(i, odds, index, weight);
+  T sum = T(0);
+  for (int k = 0; k < count; ++k) sum += static_cast<T>(weight[k]) * d[index[k]];
+  return sum;
+}
+
+int ClampLevels(int n, int levels) {
+  const int all = LevelCount(n);
+  return levels < 0 || levels > all ? all : levels;
 }
 
 }  // namespace
 
+
 template <typename T>
-void Forward(std::span<T> x, std::span<T> scratch) {
-  for (int m = static_cast<int>(x.size()); m > 1; m = (m + 1) / 2) {
+void Forward(std::span<T> x, std::span<T> scratch, int levels) {
+  levels = ClampLevels(static_cast<int>(x.size()), levels);
+  int m = static_cast<int>(x.size());
+  for (int level = 0; level < levels; ++level, m = (m + 1) / 2) {
     const int evens = (m + 1) / 2, odds = m / 2;
     T* s = scratch.data();
     T* d = scratch.data() + evens;
@@ -78,9 +96,9 @@ void Forward(std::span<T> x, std::span<T> scratch) {
 }
 
 template <typename T>
-void Inverse(std::span<T> x, std::span<T> scratch) {
+void Inverse(std::span<T> x, std::span<T> scratch, int levels) {
   const int n = static_cast<int>(x.size());
-  const int levels = LevelCount(n);
+  levels = ClampLevels(n, levels);
   for (int level = levels - 1; level >= 0; --level) {
     int m = n;
     for (int l = 0; l < level; ++l) m = (m + 1) / 2;  // the length this level split
@@ -95,9 +113,9 @@ void Inverse(std::span<T> x, std::span<T> scratch) {
   }
 }
 
-template void Forward<float>(std::span<float>, std::span<float>);
-template void Forward<double>(std::span<double>, std::span<double>);
-template void Inverse<float>(std::span<float>, std::span<float>);
-template void Inverse<double>(std::span<double>, std::span<double>);
+template void Forward<float>(std::span<float>, std::span<float>, int);
+template void Forward<double>(std::span<double>, std::span<double>, int);
+template void Inverse<float>(std::span<float>, std::span<float>, int);
+template void Inverse<double>(std::span<double>, std::span<double>, int);
 
 }  // namespace wavanim::wavelet

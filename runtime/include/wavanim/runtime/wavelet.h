@@ -23,11 +23,18 @@ int LevelCount(int n);
 // Length of the approximation after `levels` levels of a length-n signal.
 int ApproximationLength(int n, int levels);
 
-// In-place transforms. `scratch` holds at least x.size() elements.
+// In-place transforms over `levels` levels (-1 or more than LevelCount: all),
+// which leave an approximation of ApproximationLength(n, levels) coefficients:
+//   [ s_L | d_L | ... | d_1 ],  d_l occupying [ApproximationLength(n, l), ApproximationLength(n, l - 1)).
+// `scratch` holds at least x.size() elements.
 template <typename T>
-void Forward(std::span<T> x, std::span<T> scratch);
+void Forward(std::span<T> x, std::span<T> scratch, int levels = -1);
 template <typename T>
-void Inverse(std::span<T> x, std::span<T> scratch);
+void Inverse(std::span<T> x, std::span<T> scratch, int levels = -1);
+
+// The update weights of even sample i of a level with `odds` odd samples:
+// writes up to 2 (index, weight) pairs, returns how many.
+int UpdateStencil(int i, int odds, int* index, double* weight);
 
 // The predict weights for odd sample i of a level with `evens` even samples:
 // writes up to 4 (index, weight) pairs, returns how many. Exposed for the

@@ -1,0 +1,36 @@
+// Point evaluation of the inverse wavelet transform (docs/wavelets.md#point-evaluation).
+//
+// The inverse transform is linear, x = S c, so one reconstructed sample x_t is
+// the dot product of row t of S with the coefficients. Row t is sparse: a
+// handful of coefficients per level (the synthesis basis functions whose
+// support covers t). It depends only on (n, levels, t), never on the signal, so
+// a sampler computes it once per sample time and applies it to every channel
+// of the clip. It is computed by running the transposed inverse lifting steps
+// on the unit vector e_t, finest level to coarsest: O(levels).
+#pragma once
+
+#include <cstdint>
+
+namespace wavanim::wavelet {
+
+// Upper bound on the non-zero entries of a row (checked by tests for every
+// n <= 5000 and every level count): the predict (4 taps) and update (2 taps)
+// stencils keep at most 7 entries per level plus the approximation.
+inline constexpr int kMaxLevels = 15;
+inline constexpr int kMaxSynthesisTerms = 8 * (kMaxLevels + 1);
+
+struct SynthesisRow {
+  // Entries sorted by coefficient index; `segment_end[s]` is the end of the
+  // entries of segment s (0 = approximation s_L, 1 = d_L, ..., L = d_1), so
+  // segment s holds entries [segment_end[s - 1], segment_end[s]).
+  int count = 0;
+  std::uint32_t index[kMaxSynthesisTerms];
+  float weight[kMaxSynthesisTerms];
+  std::uint8_t segment_end[kMaxLevels + 1];
+};
+
+// Row t (0 <= t < n) of the synthesis matrix for `levels` levels
+// (0 <= levels <= min(LevelCount(n), kMaxLevels)).
+void SynthesisWeights(int n, int levels, int t, SynthesisRow* row);
+
+}  // namespace wavanim::wavelet

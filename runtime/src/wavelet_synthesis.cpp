@@ -1,0 +1,96 @@
+#include "wavanim/runtime/wavelet_synthesis.h"
+
+#include <cassert>
+
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim::wavelet {
+
+namespace {
+
+// A small sparse vector over indices of one level, kept sorted.
+struct SparseVector {
+  static constexpr int kCapacity = 16;
+  int count = 0;
+  int index[kCapacity];
+  double value[kCapacity];
+
+  void Add(int i, double v) {
+    int k = 0;
+    while (k < count && index[k] < i) ++k;
+    if (k < count && index[k] == i) {
+      value[k] += v;
+      return;
+    }
+    assert(count < kCapacity);
+    for (int m = count; m > k; --m) index[m] = index[m - 1], value[m] = value[m - 1];
+    index[k] = i;
+    value[k] = v;
+    ++count;
+  }
+};
+
+}  // namespace
+
+void SynthesisWeights(int n, int levels, int t, SynthesisRow* row) {
+  // Lengths of the signal each level splits: m[0] = n, m[l] = ceil(m[l-1] / 2).
+  int length[kMaxLevels + 1];
+  length[0] = n;
+  for (int l = 1; l <= levels; ++l) length[l] = (length[l - 1] + 1) / 2;
+
+  // g: the adjoint at the current level's output (sample positions 0..m-1).
+  SparseVector g;
+  g.Add(t, 1.0);
+  // Detail weights collected finest level first; emitted coarsest first below.
+  SparseVector details[kMaxLevels];
+  for (int l = 0; l < levels; ++l) {
+    const int m = length[l];
+    const int evens = (m + 1) / 2, odds = m / 2;
+    SparseVector gs, gd;  // over evens / odds
+    // Interleave, transposed: out[2i] = s_i, out[2i+1] = o_i.
+    SparseVector go;
+    for (int k = 0; k < g.count; ++k) {
+      const int p = g.index[k];
+      if (p % 2 == 0) gs.Add(p / 2, g.value[k]);
+      else go.Add(p / 2, g.value[k]);
+    }
+    // o = d + P(s), transposed.
+    for (int k = 0; k < go.count; ++k) {
+      gd.Add(go.index[k], go.value[k]);
+      int index[4];
+      double weight[4];
+      const int taps = PredictStencil(go.index[k], evens, index, weight);
+      for (int a = 0; a < taps; ++a) gs.Add(index[a], weight[a] * go.value[k]);
+    }
+    // s = s' - U(d), transposed: g_s' = g_s, g_d -= U^T g_s.
+    for (int k = 0; k < gs.count; ++k) {
+      int index[2];
+      double weight[2];
+      const int taps = UpdateStencil(gs.index[k], odds, index, weight);
+      for (int a = 0; a < taps; ++a) gd.Add(index[a], -weight[a] * gs.value[k]);
+    }
+    details[l] = gd;
+    g = gs;  // the coarser level's output
+  }
+
+  // Emit: approximation (indices 0..), then d_L .. d_1 at their offsets.
+  int count = 0;
+  for (int k = 0; k < g.count; ++k) {
+    row->index[count] = static_cast<std::uint32_t>(g.index[k]);
+    row->weight[count++] = static_cast<float>(g.value[k]);
+  }
+  row->segment_end[0] = static_cast<std::uint8_t>(count);
+  for (int s = 1; s <= levels; ++s) {
+    const int l = levels - s;  // 0-based level index of d_{l+1}
+    const int offset = length[l + 1];
+    for (int k = 0; k < details[l].count; ++k) {
+      if (details[l].value[k] == 0.0) continue;
+      row->index[count] = static_cast<std::uint32_t>(offset + details[l].index[k]);
+      row->weight[count++] = static_cast<float>(details[l].value[k]);
+    }
+    row->segment_end[s] = static_cast<std::uint8_t>(count);
+  }
+  row->count = count;
+}
+
+}  // namespace wavanim::wavelet
