@@ -7,6 +7,9 @@ add_library(wavanim_runtime
   src/skeleton.cpp
   src/wavelet.cpp
   src/wavelet_synthesis.cpp
+  src/wavelet_clip.cpp
+  src/sampling_job.cpp
+  src/signal_pose.cpp
 )
 add_library(wavanim::runtime ALIAS wavanim_runtime)
 set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)

@@ -17,5 +17,6 @@ int TrainPrior(const std::vector<std::string>& args);
 int EvalPrior(const std::vector<std::string>& args);
 int EvalPoser(const std::vector<std::string>& args);
 int Pose(const std::vector<std::string>& args);
+int Bake(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

@@ -25,6 +25,7 @@ const char* kUsage =
     "  eval-prior   log-likelihood of other clips' poses under a .wprior (and its Gaussian baseline)\n"
     "  eval-poser   cross-validate the MAP poser against IK, PCA, PPCA and LPCA on held-out poses\n"
     "  pose         one MAP solve from a JSON constraint file\n"
+    "  bake         compress a clip into a wavelet clip asset (.wclip)\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
       {"eval-prior", wavanim::cli::EvalPrior},
       {"eval-poser", wavanim::cli::EvalPoser},
       {"pose", wavanim::cli::Pose},
+      {"bake", wavanim::cli::Bake},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

@@ -1,0 +1,69 @@
+// Bakes a clip into a .wclip (docs/compression.md): signals, cubic lifting
+// wavelets over `levels` levels, error-driven quantisation, a search of the
+// global tolerance for the requested target, then (optimized selection) a
+// per-signal greedy coarsening that keeps the target.
+//
+// Quantisation. Signal i of joint j gets the step
+//     step_i = tau * m_i / w_i,
+// where tau is the global tolerance (metres), w_i how far a unit change of the
+// signal moves the points it drives (1 for a translation; for an angle or a
+// scale, the longest chain from the joint to a point below it plus the shell
+// distance, each point's distance divided by its joint's error scale), and m_i
+// >= 1 the per-signal factor the optimized pass finds. A signal whose samples
+// all lie within tau / (2 w_i) of one value is stored as that constant, and
+// left out when the constant is its default.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wavanim/bake/metrics.h"
+#include "wavanim/runtime/clip.h"
+
+namespace wavanim {
+
+enum class BakeTarget {
+  kMaxVirtualVertexError,  // --max-error CM (the shell distance from `shell_cm`)
+  kPositionalDistortion,   // --ep CM
+  kRatio,                  // --ratio R (raw = frames x channels x 4 bytes)
+};
+
+enum class Selection {
+  kStandard,   // one global tolerance
+  kOptimized,  // then per-signal coarsening while the target holds
+};
+
+struct BakeSettings {
+  BakeTarget target = BakeTarget::kMaxVirtualVertexError;
+  double value = 0.01;  // cm, or the ratio
+  Selection selection = Selection::kOptimized;
+  double shell_cm = 3.0;
+  std::vector<double> per_joint_shell_cm;  // optional (ACL's vertex_distance)
+  // Joint name -> multiplier of the error target for that joint and its
+  // reach (0.5 = twice as precise, 4 = looser).
+  std::vector<std::pair<std::string, double>> joint_error_scale;
+  int levels = 5;  // clamped to [0, min(LevelCount(n), 7)]
+  bool embed_skeleton = true;
+  // Foot correction (foot_correction.h): joints to correct; empty = none.
+  std::vector<int> foot_joints;
+  double foot_error_cm = 0.0;  // target max error of the foot correction signals (0 = the clip's target error / 2)
+};
+
+struct BakeResult {
+  std::string bytes;            // the asset
+  ErrorReport error;            // measured by decoding `bytes` (reference decoder, foot correction applied)
+  double tolerance_cm = 0.0;    // the global tau found
+  bool target_met = false;
+  int evaluations = 0;          // encode + decode + measure rounds
+  int animated_signals = 0, constant_signals = 0, dropped_signals = 0;
+  double bake_ms = 0.0;
+};
+
+// Throws wavanim::Error on an invalid clip or settings.
+BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings);
+
+// The raw size the ratio is measured against: frames x channels x 4 bytes.
+double RawClipBytes(const Clip& clip);
+
+}  // namespace wavanim

@@ -1,0 +1,57 @@
+// Serialises quantised signals into a .wclip (docs/format.md#wclip). The
+// encoder (wavelet_clip_encoder.h) decides what to store; this writes it,
+// byte for byte as the format says, deterministically.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "wavanim/runtime/skeleton.h"
+#include "wavanim/runtime/wavelet_clip_format.h"
+
+namespace wavanim {
+
+struct QuantisedSignal {
+  float step = 1.0f;                // of segment s: step * segment_gain[s]
+  std::int32_t approximation_bias = 0;
+  std::uint8_t width[wclip::kMaxSegments] = {};
+  std::vector<std::int32_t> q;      // n quantised coefficients, layout [s_L | d_L | ... | d_1]
+};
+
+struct WaveletClipContents {
+  const Skeleton* skeleton = nullptr;
+  bool embed_skeleton = true;
+  int frame_count = 0;
+  float sample_rate = 30.0f;
+  int levels = 0;
+  float segment_gain[wclip::kMaxSegments] = {1, 1, 1, 1, 1, 1, 1, 1};
+  std::vector<wclip::RotationSource> rotation_source;  // per joint
+  struct Signal {
+    int joint = 0;
+    wclip::SignalKind kind = wclip::SignalKind::kTranslationX;
+    bool animated = false;
+    float constant = 0.0f;
+    int animated_index = 0;
+  };
+  std::vector<Signal> signals;         // sorted by joint, then kind
+  std::vector<QuantisedSignal> animated;
+  struct Foot {
+    int joint = 0;
+    int first_animated = 0;  // 3 entries of `animated`
+  };
+  std::vector<Foot> feet;
+};
+
+// The smallest width holding every detail value q in [-2^(w-1), 2^(w-1) - 1]
+// (0 when all are zero), and the width and bias of an approximation segment.
+int DetailWidth(const std::int32_t* q, int count);
+int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
+
+// The asset bytes. Throws wavanim::Error when a width exceeds the format's limit.
+std::string WriteWaveletClip(const WaveletClipContents& contents);
+
+// The skeleton section alone (docs/format.md#skeleton-section).
+std::string WriteSkeletonSection(const Skeleton& skeleton);
+
+}  // namespace wavanim

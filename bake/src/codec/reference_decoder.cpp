@@ -1,0 +1,51 @@
+#include "wavanim/bake/codec/reference_decoder.h"
+
+#include "wavanim/bake/error.h"
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim {
+
+std::vector<double> DequantisedCoefficients(const WaveletClip& clip, int a) {
+  const wclip::AnimatedEntry& e = clip.animated()[a];
+  std::vector<double> c(clip.frame_count());
+  for (int s = 0; s <= clip.levels(); ++s) {
+    const double step = static_cast<double>(e.step) * clip.header().segment_gain[s];
+    for (int i = 0; i < clip.SegmentLength(s); ++i) c[clip.SegmentBegin(s) + i] = step * clip.Coefficient(e, s, i);
+  }
+  return c;
+}
+
+ClipSignals DecodeSignals(const WaveletClip& clip, const Skeleton& skeleton) {
+  if (std::string why = clip.CheckSkeleton(skeleton); !why.empty()) throw Error("cannot decode the clip: " + why);
+  const int n = clip.frame_count();
+  ClipSignals out = SignalLayout(skeleton);
+  out.frame_count = n;
+  std::vector<double> scratch(n);
+  for (ClipSignal& s : out.signals) s.values.assign(n, DefaultSignalValue(skeleton, s.joint, s.kind));
+  // Each stored signal replaces the layout signal of the same joint and kind.
+  for (const wclip::SignalEntry& e : clip.signals()) {
+    ClipSignal* target = nullptr;
+    for (ClipSignal& s : out.signals)
+      if (s.joint == e.joint && static_cast<int>(s.kind) == e.kind) target = &s;
+    if (target == nullptr) throw Error("cannot decode the clip: it stores a signal its skeleton has no channel for (joint " + std::to_string(e.joint) + ")");
+    if (e.flags & wclip::kAnimated) {
+      target->values = DequantisedCoefficients(clip, static_cast<int>(e.value));
+      wavelet::Inverse<double>(target->values, scratch, clip.levels());
+    } else {
+      target->values.assign(n, WaveletClip::ConstantValue(e));
+    }
+  }
+  return out;
+}
+
+Clip DecodeWaveletClip(const WaveletClip& clip, std::shared_ptr<const Skeleton> skeleton) {
+  const ClipSignals signals = DecodeSignals(clip, *skeleton);
+  Clip out;
+  out.skeleton = std::move(skeleton);
+  out.sample_rate = clip.sample_rate();
+  out.Allocate(clip.frame_count());
+  SignalsToClip(signals, &out);
+  return out;
+}
+
+}  // namespace wavanim

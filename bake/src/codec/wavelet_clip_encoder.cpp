@@ -1,0 +1,308 @@
+#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "wavanim/bake/codec/clip_signals.h"
+#include "wavanim/bake/codec/reference_decoder.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim {
+
+double RawClipBytes(const Clip& clip) { return 4.0 * clip.frame_count * clip.channel_count(); }
+
+namespace {
+
+// Everything about a clip that does not depend on the tolerance.
+struct PreparedSignal {
+  int joint = 0;
+  wclip::SignalKind kind = wclip::SignalKind::kTranslationX;
+  double weight = 1.0;      // metres of point motion per unit of the signal
+  double lo = 0, hi = 0;    // sample range
+  double fallback = 0;      // DefaultSignalValue
+  std::vector<double> coefficients;  // forward transform of the samples
+};
+
+struct Prepared {
+  const Clip* clip = nullptr;
+  int levels = 0;
+  std::vector<wclip::RotationSource> rotation_source;
+  std::vector<PreparedSignal> signals;
+  std::vector<double> joint_scale;  // error scale per joint
+};
+
+bool IsAngleOrScale(wclip::SignalKind k) { return k >= wclip::SignalKind::kEulerX; }
+
+Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
+  const Skeleton& skeleton = *clip.skeleton;
+  const int n = clip.frame_count, J = skeleton.joint_count();
+  Prepared p;
+  p.clip = &clip;
+  p.levels = std::clamp(settings.levels, 0, std::min(wavelet::LevelCount(n), wclip::kMaxSegments - 1));
+  p.joint_scale.assign(J, 1.0);
+  for (const auto& [name, scale] : settings.joint_error_scale) {
+    const int j = skeleton.FindJoint(name);
+    if (j < 0) throw Error("--joint-error: no joint named '" + name + "'");
+    if (!(scale > 0) || !std::isfinite(scale)) throw Error("--joint-error: scale of '" + name + "' must be positive");
+    // The scale applies to the joint and everything below it unless overridden there.
+    for (int k = j; k < J; ++k) {
+      bool below = k == j;
+      for (int a = skeleton.joints[k].parent; a >= 0 && !below; a = skeleton.joints[a].parent) below = a == j;
+      if (below) p.joint_scale[k] = scale;
+    }
+  }
+  const double shell = settings.shell_cm / 100.0;
+  // reach[j]: max over points below j of (chain length from j + shell) / scale of the point's joint.
+  std::vector<double> reach(J, 0.0);
+  for (int j = 0; j < J; ++j) {
+    double chain = 0;  // accumulate up the ancestors
+    for (int a = j; a >= 0; a = skeleton.joints[a].parent) {
+      const double per_joint_shell = settings.per_joint_shell_cm.empty() ? shell : settings.per_joint_shell_cm[j] / 100.0;
+      reach[a] = std::max(reach[a], (chain + per_joint_shell) / p.joint_scale[j]);
+      chain += glm::length(glm::dvec3(skeleton.joints[a].rest.translation));
+    }
+  }
+  for (const EndSite& e : skeleton.end_sites) {
+    double chain = glm::length(glm::dvec3(e.offset));
+    for (int a = e.parent; a >= 0; a = skeleton.joints[a].parent) {
+      reach[a] = std::max(reach[a], chain / p.joint_scale[e.parent]);
+      chain += glm::length(glm::dvec3(skeleton.joints[a].rest.translation));
+    }
+  }
+  // A translation moves every point below by the same amount.
+  std::vector<double> finest_scale(J, 1e300);
+  for (int j = J - 1; j >= 0; --j) {
+    finest_scale[j] = std::min(finest_scale[j], p.joint_scale[j]);
+    const int parent = skeleton.joints[j].parent;
+    if (parent >= 0) finest_scale[parent] = std::min(finest_scale[parent], finest_scale[j]);
+  }
+
+  ClipSignals signals = ExtractSignals(clip);
+  p.rotation_source = signals.rotation_source;
+  std::vector<double> scratch(n);
+  for (ClipSignal& s : signals.signals) {
+    PreparedSignal ps;
+    ps.joint = s.joint;
+    ps.kind = s.kind;
+    ps.weight = IsAngleOrScale(s.kind) ? std::max(reach[s.joint], 1e-4) : 1.0 / finest_scale[s.joint];
+    const auto [lo, hi] = std::minmax_element(s.values.begin(), s.values.end());
+    ps.lo = *lo;
+    ps.hi = *hi;
+    ps.fallback = DefaultSignalValue(skeleton, s.joint, s.kind);
+    ps.coefficients = std::move(s.values);
+    wavelet::Forward<double>(ps.coefficients, scratch, p.levels);
+    p.signals.push_back(std::move(ps));
+  }
+  // A joint whose three rotation-vector signals all collapse to the rest
+  // rotation is handled in Quantise (the joint then uses its rest rotation).
+  return p;
+}
+
+// The asset contents for tolerance tau (metres) and per-signal step factors.
+WaveletClipContents Quantise(const Prepared& p, double tau, const std::vector<double>& factor, bool embed_skeleton) {
+  const Clip& clip = *p.clip;
+  const int n = clip.frame_count, L = p.levels;
+  WaveletClipContents c;
+  c.skeleton = clip.skeleton.get();
+  c.embed_skeleton = embed_skeleton;
+  c.frame_count = n;
+  c.sample_rate = static_cast<float>(clip.sample_rate);
+  c.levels = L;
+  c.rotation_source = p.rotation_source;
+  int begin[wclip::kMaxSegments + 1];
+  begin[0] = 0;
+  for (int s = 1; s <= L + 1; ++s) begin[s] = wavelet::ApproximationLength(n, L - s + 1);
+  begin[L + 1] = n;
+
+  // First decide constant / dropped per signal.
+  struct Choice { bool animated; bool dropped; float constant; };
+  std::vector<Choice> choice(p.signals.size());
+  for (std::size_t i = 0; i < p.signals.size(); ++i) {
+    const PreparedSignal& s = p.signals[i];
+    const double half = 0.5 * tau * factor[i] / s.weight;
+    const double mid = 0.5 * (s.lo + s.hi);
+    choice[i].animated = 0.5 * (s.hi - s.lo) > half;
+    choice[i].constant = static_cast<float>(mid);
+    choice[i].dropped = !choice[i].animated && std::abs(mid - s.fallback) <= half;
+  }
+  // Rotation vectors go all three or none (a joint either uses them or its rest rotation).
+  for (std::size_t i = 0; i < p.signals.size(); ++i) {
+    if (p.signals[i].kind != wclip::SignalKind::kRotationVectorX) continue;
+    const bool all = choice[i].dropped && choice[i + 1].dropped && choice[i + 2].dropped;
+    for (int a = 0; a < 3; ++a) choice[i + a].dropped = all;
+    if (all) c.rotation_source[p.signals[i].joint] = wclip::RotationSource::kRest;
+  }
+
+  for (std::size_t i = 0; i < p.signals.size(); ++i) {
+    const PreparedSignal& s = p.signals[i];
+    if (choice[i].dropped) continue;
+    WaveletClipContents::Signal out;
+    out.joint = s.joint;
+    out.kind = s.kind;
+    out.animated = choice[i].animated;
+    out.constant = choice[i].constant;
+    if (out.animated) {
+      QuantisedSignal q;
+      double step = tau * factor[i] / s.weight;
+      for (;;) {  // widen the step in the (rare) case a coefficient would need more than kMaxWidth bits
+        q.step = static_cast<float>(step);
+        q.q.resize(n);
+        for (int k = 0; k < n; ++k) {
+          const double v = std::round(s.coefficients[k] / q.step);
+          q.q[k] = static_cast<std::int32_t>(std::clamp(v, -1.0e9, 1.0e9));
+        }
+        bool fits = true;
+        for (int seg = 0; seg <= L; ++seg) {
+          const int w = seg == 0 ? ApproximationWidth(q.q.data(), begin[1], &q.approximation_bias)
+                                 : DetailWidth(q.q.data() + begin[seg], begin[seg + 1] - begin[seg]);
+          q.width[seg] = static_cast<std::uint8_t>(std::min(w, 255));
+          fits = fits && w <= wclip::kMaxWidth;
+        }
+        if (fits) break;
+        step *= 2.0;
+      }
+      out.animated_index = static_cast<int>(c.animated.size());
+      c.animated.push_back(std::move(q));
+    }
+    c.signals.push_back(out);
+  }
+  return c;
+}
+
+struct Evaluation {
+  std::string bytes;
+  ErrorReport error;
+  double score = 0;  // the target's measure (cm or ratio)
+  bool met = false;
+};
+
+}  // namespace
+
+BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  if (std::string e = clip.Validate(); !e.empty()) throw Error("cannot bake: " + e);
+  if (clip.frame_count < 1) throw Error("cannot bake: the clip has no frames");
+  if (clip.skeleton->joint_count() > 0xFFFF || clip.skeleton->channel_count() > 0xFFFF) throw Error("cannot bake: more than 65535 joints or channels");
+  if (!(settings.value > 0) || !std::isfinite(settings.value)) throw Error("cannot bake: the target must be a positive number");
+  if (!settings.per_joint_shell_cm.empty() && settings.per_joint_shell_cm.size() != static_cast<std::size_t>(clip.skeleton->joint_count()))
+    throw Error("cannot bake: per-joint shell distances do not match the joint count");
+  const Prepared p = Prepare(clip, settings);
+
+  ErrorMetricsOptions metric_options;
+  metric_options.shell_distance_cm = settings.shell_cm;
+  metric_options.per_joint_shell_cm = settings.per_joint_shell_cm;
+  const double raw = RawClipBytes(clip);
+
+  BakeResult result;
+  auto evaluate = [&](double tau, const std::vector<double>& factor) {
+    ++result.evaluations;
+    Evaluation e;
+    e.bytes = WriteWaveletClip(Quantise(p, tau, factor, settings.embed_skeleton));
+    WaveletClipFile file;
+    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(e.bytes.data()), e.bytes.size()}, "baked clip"); !why.empty())
+      throw Error("internal: the baked clip does not load: " + why);
+    const Clip decoded = DecodeWaveletClip(file.clip(), clip.skeleton);
+    e.error = MeasureError(clip, decoded, metric_options);
+    switch (settings.target) {
+      case BakeTarget::kMaxVirtualVertexError: {
+        double worst = 0;
+        for (std::size_t j = 0; j < e.error.per_joint_max_virtual_vertex_error_cm.size(); ++j)
+          worst = std::max(worst, e.error.per_joint_max_virtual_vertex_error_cm[j] / p.joint_scale[j]);
+        e.score = worst;
+        e.met = worst <= settings.value;
+        break;
+      }
+      case BakeTarget::kPositionalDistortion:
+        e.score = e.error.positional_distortion_cm;
+        e.met = e.score <= settings.value;
+        break;
+      case BakeTarget::kRatio:
+        e.score = raw / static_cast<double>(e.bytes.size());
+        e.met = e.score >= settings.value;
+        break;
+    }
+    return e;
+  };
+
+  // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
+  std::vector<double> factor(p.signals.size(), 1.0);
+  const double start_tau = settings.target == BakeTarget::kRatio ? 0.001 : settings.value / 100.0;
+  double good = 0, bad = 0;
+  Evaluation best;
+  bool have_best = false;
+  auto consider = [&](double tau, Evaluation&& e) {
+    if (e.met && (!have_best || e.bytes.size() < best.bytes.size() || (e.bytes.size() == best.bytes.size() && tau > result.tolerance_cm / 100.0))) {
+      best = std::move(e);
+      have_best = true;
+      result.tolerance_cm = tau * 100.0;
+      return true;
+    }
+    return e.met;
+  };
+  double tau = start_tau;
+  if (consider(tau, evaluate(tau, factor))) {
+    good = tau;
+    for (int k = 0; k < 30; ++k) {
+      tau *= 2.0;
+      if (!consider(tau, evaluate(tau, factor))) { bad = tau; break; }
+      good = tau;
+    }
+  } else {
+    bad = tau;
+    for (int k = 0; k < 40; ++k) {
+      tau *= 0.5;
+      if (consider(tau, evaluate(tau, factor))) { good = tau; break; }
+      bad = tau;
+    }
+  }
+  if (good > 0 && bad > 0) {
+    for (int k = 0; k < 10; ++k) {
+      const double mid = std::sqrt(good * bad);
+      if (consider(mid, evaluate(mid, factor))) good = mid;
+      else bad = mid;
+    }
+  }
+  if (!have_best) {  // the target cannot be met (e.g. a ratio beyond reach): the finest result, flagged
+    best = evaluate(good > 0 ? good : tau, factor);
+    result.tolerance_cm = (good > 0 ? good : tau) * 100.0;
+  }
+
+  // 2. Optimized: coarsen one signal at a time (largest first) while the target holds.
+  if (have_best && settings.selection == Selection::kOptimized && settings.target != BakeTarget::kRatio) {
+    const double base_tau = result.tolerance_cm / 100.0;
+    std::vector<int> order;
+    for (std::size_t i = 0; i < p.signals.size(); ++i)
+      if (0.5 * (p.signals[i].hi - p.signals[i].lo) > 0.5 * base_tau / p.signals[i].weight) order.push_back(static_cast<int>(i));
+    // Most weighted (most bits) first; ties by index, so the order is deterministic.
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return (p.signals[a].hi - p.signals[a].lo) * p.signals[a].weight > (p.signals[b].hi - p.signals[b].lo) * p.signals[b].weight;
+    });
+    for (const double multiplier : {4.0, 2.0, 1.41421356}) {
+      for (const int i : order) {
+        std::vector<double> trial = factor;
+        trial[i] *= multiplier;
+        Evaluation e = evaluate(base_tau, trial);
+        if (e.met && e.bytes.size() < best.bytes.size()) {
+          best = std::move(e);
+          factor = std::move(trial);
+        }
+      }
+    }
+  }
+
+  result.bytes = std::move(best.bytes);
+  result.error = std::move(best.error);
+  result.target_met = best.met;
+  WaveletClipFile file;
+  (void)file.Assign({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, "baked clip");
+  for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
+  result.dropped_signals = static_cast<int>(p.signals.size()) - result.animated_signals - result.constant_signals;
+  result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace wavanim

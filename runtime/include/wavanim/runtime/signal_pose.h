@@ -1,0 +1,31 @@
+// Decoded clip signals -> local joint transforms (docs/runtime.md#signals).
+//
+// Per joint, starting from the rest transform:
+//   translation / scale components are replaced by their signals;
+//   rotation = rest                              (RotationSource::kRest)
+//            | pre * EulerToQuat(order, e) * post (kEuler; absent angles are 0)
+//            | exp(v) = (cos |v|/2, sin |v|/2 v/|v|) (kRotationVector)
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "wavanim/runtime/skeleton.h"
+#include "wavanim/runtime/transform.h"
+#include "wavanim/runtime/wavelet_clip.h"
+
+namespace wavanim {
+
+// The rotation of a rotation vector (axis * angle, radians).
+glm::quat RotationVectorToQuat(const glm::vec3& v);
+// Its inverse, with the angle in [0, pi] (the caller makes sequences continuous).
+glm::vec3 QuatToRotationVector(const glm::quat& q);
+
+// values0[i] (and values1[i] when not null, blended with weight alpha) is the
+// value of signal i of the clip. Joints where `mask` is zero are skipped.
+void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1,
+                        float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output);
+
+}  // namespace wavanim

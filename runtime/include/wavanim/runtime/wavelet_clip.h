@@ -1,0 +1,117 @@
+// A baked wavelet clip (.wclip, docs/format.md#wclip) used in place from a
+// caller-owned buffer. Load() validates everything the samplers rely on —
+// sizes, offsets, table contents, value ranges, checksum — so that sampling
+// a loaded clip cannot fail or read out of bounds. The clip is immutable and
+// may be shared by any number of threads and characters.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wavanim/runtime/skeleton.h"
+#include "wavanim/runtime/wavelet_clip_format.h"
+
+namespace wavanim {
+
+class WaveletClip {
+ public:
+  // Validates `bytes` (16-byte aligned; it must outlive the clip and not
+  // change) and, on success, makes *out view it. Returns an empty string on
+  // success, otherwise what is wrong and where (byte offset); *out is then
+  // left empty.
+  static std::string Load(std::span<const std::byte> bytes, WaveletClip* out);
+
+  bool empty() const { return header_ == nullptr; }
+  const wclip::Header& header() const { return *header_; }
+  int frame_count() const { return static_cast<int>(header_->frame_count); }
+  float sample_rate() const { return header_->sample_rate; }
+  float duration() const { return frame_count() > 1 ? static_cast<float>(frame_count() - 1) / sample_rate() : 0.0f; }
+  int levels() const { return header_->levels; }
+  int joint_count() const { return header_->joint_count; }
+  std::uint64_t skeleton_hash() const { return header_->skeleton_hash; }
+  std::uint64_t content_id() const { return header_->content_id; }
+  std::size_t size_bytes() const { return header_->total_size; }
+
+  std::span<const wclip::JointEntry> joints() const { return {At<wclip::JointEntry>(header_->joint_table_offset), header_->joint_count}; }
+  std::span<const wclip::SignalEntry> signals() const { return {At<wclip::SignalEntry>(header_->signal_table_offset), header_->signal_count}; }
+  std::span<const wclip::AnimatedEntry> animated() const { return {At<wclip::AnimatedEntry>(header_->animated_table_offset), header_->animated_count}; }
+  std::span<const wclip::FootEntry> feet() const { return {At<wclip::FootEntry>(header_->foot_table_offset), header_->foot_count}; }
+  const std::uint8_t* payload() const { return base_ + header_->payload_offset; }
+  std::span<const std::byte> skeleton_section() const {
+    return {reinterpret_cast<const std::byte*>(base_) + header_->skeleton_offset, header_->skeleton_size};
+  }
+
+  // Empty when the clip can play on `skeleton` (same layout hash and joint
+  // count, every corrected foot has a parent and a grandparent), else why not.
+  std::string CheckSkeleton(const Skeleton& skeleton) const;
+
+  // The length of segment s (0 = approximation, 1..L = d_L..d_1).
+  int SegmentLength(int s) const { return segment_begin_[s + 1] - segment_begin_[s]; }
+  int SegmentBegin(int s) const { return segment_begin_[s]; }
+
+  // Bit position of segment s of signal a relative to a.bit_offset.
+  std::uint64_t SegmentBitOffset(const wclip::AnimatedEntry& a, int segment) const {
+    std::uint64_t bits = 0;
+    for (int s = 0; s < segment; ++s) bits += static_cast<std::uint64_t>(a.width[s]) * SegmentLength(s);
+    return bits;
+  }
+  std::uint64_t SignalBits(const wclip::AnimatedEntry& a) const { return SegmentBitOffset(a, levels() + 1); }
+
+  // `width` bits (1..kMaxWidth) at bit position `bit` of the payload, as an
+  // unsigned value. No bounds check: Load() proved every coefficient of every
+  // signal lies inside the payload, and the padding covers the 8-byte load.
+  std::uint32_t ReadBits(std::uint64_t bit, int width) const {
+    std::uint64_t word;
+    std::memcpy(&word, payload() + (bit >> 3), 8);
+    return static_cast<std::uint32_t>(word >> (bit & 7)) & ((1u << width) - 1u);
+  }
+  // The quantised integer of coefficient i of segment s of signal a (for
+  // tools and the reference decoder; samplers walk the segments themselves).
+  std::int32_t Coefficient(const wclip::AnimatedEntry& a, int segment, int i) const {
+    const int width = a.width[segment];
+    const std::int32_t bias = segment == 0 ? a.approximation_bias : (width ? -(1 << (width - 1)) : 0);
+    if (width == 0) return bias;
+    const std::uint64_t bit = a.bit_offset + SegmentBitOffset(a, segment) + static_cast<std::uint64_t>(i) * width;
+    return static_cast<std::int32_t>(ReadBits(bit, width)) + bias;
+  }
+  float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * header_->segment_gain[segment]; }
+
+  static float ConstantValue(const wclip::SignalEntry& s) {
+    float v;
+    std::memcpy(&v, &s.value, 4);
+    return v;
+  }
+
+ private:
+  template <typename T>
+  const T* At(std::uint32_t offset) const { return reinterpret_cast<const T*>(base_ + offset); }
+
+  const std::uint8_t* base_ = nullptr;
+  const wclip::Header* header_ = nullptr;
+  int segment_begin_[wclip::kMaxSegments + 1] = {};
+};
+
+// The skeleton section of a clip baked with one (for tools: export, inspect).
+// Allocates; not for the per-frame path. Returns an empty string on success.
+std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out);
+
+// Owns a 16-byte aligned copy of a .wclip file and its loaded view.
+class WaveletClipFile {
+ public:
+  // Reads and validates `path`; returns an empty string on success, else a
+  // message that starts with the path.
+  std::string Open(const std::string& path);
+  std::string Assign(std::span<const std::byte> bytes, const std::string& name);
+  const WaveletClip& clip() const { return clip_; }
+
+ private:
+  struct alignas(16) Block { std::byte bytes[16]; };
+  std::vector<Block> storage_;
+  WaveletClip clip_;
+};
+
+}  // namespace wavanim

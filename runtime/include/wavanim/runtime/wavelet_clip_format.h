@@ -1,0 +1,105 @@
+// The .wclip binary layout (docs/format.md#wclip), shared by the baker that
+// writes it and the runtime that reads it in place. Little-endian, every
+// section 16-byte aligned, every offset relative to the start of the file, so
+// a loaded buffer is used as is (relocatable: no pointers inside).
+#pragma once
+
+#include <cstdint>
+
+namespace wavanim::wclip {
+
+inline constexpr char kMagic[4] = {'W', 'C', 'L', 'P'};
+inline constexpr std::uint16_t kVersion = 1;
+inline constexpr std::uint16_t kByteOrderMark = 0xFEFF;  // bytes FF FE on disk
+inline constexpr std::uint32_t kAlignment = 16;
+inline constexpr int kMaxSegments = 8;  // approximation + up to 7 detail levels
+inline constexpr int kMaxWidth = 24;    // bits per quantised coefficient
+// The payload ends with this many zero bytes so that the 8-byte unaligned
+// loads of the bit reader never leave the buffer.
+inline constexpr std::uint32_t kPayloadPadding = 8;
+
+// What a signal drives (the component of a joint's local transform).
+enum class SignalKind : std::uint8_t {
+  kTranslationX, kTranslationY, kTranslationZ,  // metres
+  kEulerX, kEulerY, kEulerZ,                    // radians, unwrapped
+  kRotationVectorX, kRotationVectorY, kRotationVectorZ,  // axis * angle (radians) of the local rotation
+  kScaleX, kScaleY, kScaleZ,
+};
+inline constexpr int kSignalKindCount = 12;
+
+// How a joint's local rotation is formed (joint table).
+enum class RotationSource : std::uint8_t {
+  kRest = 0,            // the skeleton's rest rotation
+  kEuler = 1,           // pre * EulerToQuat(order, angles) * post; absent angles are 0
+  kRotationVector = 2,  // exp of the three rotation-vector signals
+};
+
+enum HeaderFlags : std::uint8_t {
+  kHasSkeleton = 1,         // a skeleton section describes the hierarchy (for tools)
+  kHasFootCorrection = 2,
+};
+
+struct Header {            // 128 bytes
+  char magic[4];
+  std::uint16_t version;
+  std::uint16_t byte_order;
+  std::uint32_t total_size;      // bytes of the whole file
+  std::uint32_t checksum;        // CRC-32 of bytes [16, total_size)
+  std::uint64_t skeleton_hash;   // Skeleton::LayoutHash() of the skeleton it was baked for
+  std::uint64_t content_id;      // FNV-1a 64 of bytes [32, total_size): identity for caches
+  std::uint32_t frame_count;     // >= 1
+  float sample_rate;             // frames per second, > 0
+  std::uint16_t joint_count;
+  std::uint16_t signal_count;    // entries of the signal table
+  std::uint16_t animated_count;  // entries of the animated table (signals + foot corrections)
+  std::uint8_t levels;           // wavelet levels L (segments = L + 1 <= kMaxSegments)
+  std::uint8_t flags;            // HeaderFlags
+  std::uint32_t joint_table_offset;     // joint_count x JointEntry
+  std::uint32_t signal_table_offset;    // signal_count x SignalEntry
+  std::uint32_t animated_table_offset;  // animated_count x AnimatedEntry
+  std::uint32_t payload_offset;
+  std::uint32_t payload_size;           // includes kPayloadPadding zero bytes at the end
+  std::uint32_t skeleton_offset;        // 0 when absent
+  std::uint32_t skeleton_size;
+  std::uint32_t foot_table_offset;      // foot_count x FootEntry, 0 when absent
+  std::uint32_t foot_count;
+  float segment_gain[kMaxSegments];     // step of segment s = animated step * segment_gain[s]
+  std::uint8_t reserved[12];
+};
+static_assert(sizeof(Header) == 128);
+
+struct JointEntry {  // 4 bytes
+  std::uint16_t first_signal;  // signals of a joint are contiguous in the signal table
+  std::uint8_t signal_count;
+  std::uint8_t rotation_source;  // RotationSource
+};
+static_assert(sizeof(JointEntry) == 4);
+
+enum SignalFlags : std::uint8_t { kAnimated = 1 };
+
+struct SignalEntry {  // 8 bytes
+  std::uint16_t joint;
+  std::uint8_t kind;   // SignalKind
+  std::uint8_t flags;  // SignalFlags
+  std::uint32_t value;  // kAnimated: index into the animated table; else the bits of the constant (float)
+};
+static_assert(sizeof(SignalEntry) == 8);
+
+struct AnimatedEntry {  // 24 bytes
+  float step;                 // quantisation step of segment s: step * segment_gain[s]
+  std::int32_t approximation_bias;  // segment 0 value = bias + stored unsigned
+  std::uint32_t bit_offset;   // first bit of this signal's coefficients in the payload
+  std::uint32_t reserved;
+  std::uint8_t width[kMaxSegments];  // bits per coefficient of each segment, 0..kMaxWidth
+  // Detail segments (s >= 1) store q + 2^(width-1); width 0 means every q is 0.
+};
+static_assert(sizeof(AnimatedEntry) == 24);
+
+struct FootEntry {  // 8 bytes: foot joint, and its 3 correction signals (model-space x, y, z offsets, metres)
+  std::uint16_t joint;
+  std::uint16_t reserved;
+  std::uint32_t first_animated;
+};
+static_assert(sizeof(FootEntry) == 8);
+
+}  // namespace wavanim::wclip

@@ -1,0 +1,281 @@
+#include "wavanim/runtime/wavelet_clip.h"
+
+#include <bit>
+#include <cmath>
+#include <fstream>
+
+#include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim {
+
+namespace {
+
+using namespace wclip;
+
+std::string Where(std::size_t offset, const std::string& what) { return "byte " + std::to_string(offset) + ": " + what; }
+
+// A table [offset, offset + count * entry) must be aligned and inside the file.
+std::string CheckTable(const Header& h, std::uint32_t offset, std::uint64_t count, std::size_t entry, const char* name) {
+  if (count == 0) return {};
+  if (offset % kAlignment) return Where(offset, std::string(name) + " offset is not " + std::to_string(kAlignment) + "-byte aligned");
+  if (offset < sizeof(Header) || offset > h.total_size || count * entry > h.total_size - offset)
+    return Where(offsetof(Header, joint_table_offset), std::string(name) + " [" + std::to_string(offset) + ", +" +
+                                                        std::to_string(count * entry) + ") lies outside the " +
+                                                        std::to_string(h.total_size) + "-byte file");
+  return {};
+}
+
+bool IsRotationVector(SignalKind k) { return k >= SignalKind::kRotationVectorX && k <= SignalKind::kRotationVectorZ; }
+bool IsEulerKind(SignalKind k) { return k >= SignalKind::kEulerX && k <= SignalKind::kEulerZ; }
+
+// Largest |value| a decoded signal may take (metres, radians): far beyond any
+// real clip, small enough that every sum the samplers form stays finite.
+constexpr double kMaxMagnitude = 1.0e6;
+
+}  // namespace
+
+std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out) {
+  *out = WaveletClip();
+  const auto* base = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  if (reinterpret_cast<std::uintptr_t>(base) % kAlignment) return "the buffer is not 16-byte aligned";
+  if (bytes.size() < sizeof(Header)) return "file of " + std::to_string(bytes.size()) + " bytes is shorter than the 128-byte header";
+  const Header& h = *reinterpret_cast<const Header*>(base);
+  if (std::memcmp(h.magic, kMagic, 4) != 0) return Where(0, "not a .wclip file (magic is not 'WCLP')");
+  if (h.byte_order != kByteOrderMark) return Where(6, "byte-order mark is not FF FE (big-endian or corrupt)");
+  if (h.version != kVersion) return Where(4, "format version " + std::to_string(h.version) + ", this runtime reads " + std::to_string(kVersion));
+  if (h.total_size != bytes.size())
+    return Where(8, "header says " + std::to_string(h.total_size) + " bytes, the buffer holds " + std::to_string(bytes.size()) + " (truncated or padded)");
+  const std::uint32_t crc = Crc32(base + 16, h.total_size - 16);
+  if (crc != h.checksum) return Where(12, "checksum mismatch (file is corrupt)");
+  if (h.frame_count < 1 || h.frame_count > (1u << 24)) return Where(32, "frame count " + std::to_string(h.frame_count) + " is not in [1, 2^24]");
+  if (!std::isfinite(h.sample_rate) || h.sample_rate <= 0.0f || h.sample_rate > 1.0e5f) return Where(36, "sample rate is not a positive finite number");
+  if (h.joint_count < 1) return Where(40, "no joints");
+  const int n = static_cast<int>(h.frame_count);
+  const int max_levels = std::min(wavelet::LevelCount(n), kMaxSegments - 1);
+  if (h.levels > max_levels) return Where(46, "level count " + std::to_string(h.levels) + " exceeds " + std::to_string(max_levels) + " for " + std::to_string(n) + " frames");
+  for (int s = 0; s < kMaxSegments; ++s) {
+    const float g = h.segment_gain[s];
+    if (!std::isfinite(g) || g <= 0.0f || g > 1.0e6f) return Where(offsetof(Header, segment_gain) + 4 * s, "segment gain is not a positive finite number");
+  }
+  if (std::string e = CheckTable(h, h.joint_table_offset, h.joint_count, sizeof(JointEntry), "joint table"); !e.empty()) return e;
+  if (std::string e = CheckTable(h, h.signal_table_offset, h.signal_count, sizeof(SignalEntry), "signal table"); !e.empty()) return e;
+  if (std::string e = CheckTable(h, h.animated_table_offset, h.animated_count, sizeof(AnimatedEntry), "animated table"); !e.empty()) return e;
+  if (std::string e = CheckTable(h, h.foot_table_offset, h.foot_count, sizeof(FootEntry), "foot table"); !e.empty()) return e;
+  if (std::string e = CheckTable(h, h.payload_offset, h.payload_size, 1, "payload"); !e.empty()) return e;
+  if (h.payload_size < kPayloadPadding) return Where(offsetof(Header, payload_size), "payload is shorter than its 8 bytes of padding");
+  if ((h.flags & kHasSkeleton) != 0) {
+    if (std::string e = CheckTable(h, h.skeleton_offset, h.skeleton_size, 1, "skeleton section"); !e.empty()) return e;
+  } else if (h.skeleton_offset != 0 || h.skeleton_size != 0) {
+    return Where(offsetof(Header, skeleton_offset), "skeleton section given without the skeleton flag");
+  }
+  if (((h.flags & kHasFootCorrection) != 0) != (h.foot_count != 0)) return Where(47, "foot-correction flag disagrees with the foot count");
+
+  WaveletClip clip;
+  clip.base_ = base;
+  clip.header_ = &h;
+  const int L = h.levels;
+  clip.segment_begin_[0] = 0;
+  for (int s = 1; s <= L + 1; ++s) clip.segment_begin_[s] = wavelet::ApproximationLength(n, L - s + 1);
+  clip.segment_begin_[L + 1] = n;
+
+  // Joint table: contiguous signal ranges covering the signal table in order.
+  std::uint32_t next_signal = 0;
+  for (int j = 0; j < h.joint_count; ++j) {
+    const JointEntry& e = clip.joints()[j];
+    const std::size_t where = h.joint_table_offset + sizeof(JointEntry) * j;
+    if (e.first_signal != next_signal || e.first_signal + e.signal_count > h.signal_count)
+      return Where(where, "joint " + std::to_string(j) + ": signal range does not continue the previous joint's");
+    next_signal += e.signal_count;
+    if (e.rotation_source > static_cast<std::uint8_t>(RotationSource::kRotationVector))
+      return Where(where + 3, "joint " + std::to_string(j) + ": unknown rotation source " + std::to_string(e.rotation_source));
+    int seen = 0, rotation_vector = 0, euler = 0;
+    for (int k = e.first_signal; k < e.first_signal + e.signal_count; ++k) {
+      const SignalEntry& s = clip.signals()[k];
+      const std::size_t sw = h.signal_table_offset + sizeof(SignalEntry) * k;
+      if (s.joint != j) return Where(sw, "signal " + std::to_string(k) + " belongs to joint " + std::to_string(s.joint) + ", listed under joint " + std::to_string(j));
+      if (s.kind >= kSignalKindCount) return Where(sw + 2, "signal " + std::to_string(k) + ": unknown kind " + std::to_string(s.kind));
+      if (seen & (1 << s.kind)) return Where(sw + 2, "signal " + std::to_string(k) + ": joint " + std::to_string(j) + " has this kind twice");
+      seen |= 1 << s.kind;
+      const auto kind = static_cast<SignalKind>(s.kind);
+      rotation_vector += IsRotationVector(kind);
+      euler += IsEulerKind(kind);
+      if (s.flags & ~kAnimated) return Where(sw + 3, "signal " + std::to_string(k) + ": unknown flags");
+      if (s.flags & kAnimated) {
+        if (s.value >= h.animated_count) return Where(sw + 4, "signal " + std::to_string(k) + ": animated index out of range");
+      } else {
+        const float v = ConstantValue(s);
+        if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) return Where(sw + 4, "signal " + std::to_string(k) + ": constant is not a finite value");
+      }
+    }
+    const auto source = static_cast<RotationSource>(e.rotation_source);
+    if ((source == RotationSource::kRotationVector) != (rotation_vector > 0) || (rotation_vector != 0 && rotation_vector != 3))
+      return Where(where + 3, "joint " + std::to_string(j) + ": rotation-vector signals must be exactly x, y, z with that rotation source");
+    if (euler > 0 && source != RotationSource::kEuler)
+      return Where(where + 3, "joint " + std::to_string(j) + ": Euler signals without the Euler rotation source");
+  }
+  if (next_signal != h.signal_count) return Where(h.joint_table_offset, "joint table covers " + std::to_string(next_signal) + " of " + std::to_string(h.signal_count) + " signals");
+
+  // Animated entries: steps, widths, value range and bits inside the payload.
+  const std::uint64_t payload_bits = static_cast<std::uint64_t>(h.payload_size - kPayloadPadding) * 8;
+  for (int a = 0; a < h.animated_count; ++a) {
+    const AnimatedEntry& e = clip.animated()[a];
+    const std::size_t where = h.animated_table_offset + sizeof(AnimatedEntry) * a;
+    if (!std::isfinite(e.step) || e.step <= 0.0f) return Where(where, "animated signal " + std::to_string(a) + ": step is not positive and finite");
+    double largest = 0.0;
+    for (int s = 0; s < kMaxSegments; ++s) {
+      if (e.width[s] > kMaxWidth) return Where(where + 16 + s, "animated signal " + std::to_string(a) + ": width " + std::to_string(e.width[s]) + " exceeds " + std::to_string(kMaxWidth));
+      if (s > L && e.width[s] != 0) return Where(where + 16 + s, "animated signal " + std::to_string(a) + ": width given for a segment beyond the level count");
+      if (s > L) continue;
+      const double q = s == 0 ? std::max(std::abs(double(e.approximation_bias)), std::abs(double(e.approximation_bias) + std::ldexp(1.0, e.width[s]) - 1.0))
+                              : std::ldexp(1.0, e.width[s]);
+      largest += q * e.step * h.segment_gain[s] * clip.SegmentLength(s);
+    }
+    // A generous bound on any reconstructed value: every coefficient at its
+    // largest, weights below 4 in magnitude.
+    if (!(largest * 4.0 <= kMaxMagnitude * n)) return Where(where, "animated signal " + std::to_string(a) + ": coefficient range exceeds the decodable magnitude");
+    const std::uint64_t bits = clip.SignalBits(e);
+    if (e.bit_offset > payload_bits || bits > payload_bits - e.bit_offset)
+      return Where(where + 8, "animated signal " + std::to_string(a) + ": its " + std::to_string(bits) + " bits at bit " + std::to_string(e.bit_offset) + " run past the payload");
+  }
+  for (std::uint32_t f = 0; f < h.foot_count; ++f) {
+    const FootEntry& e = clip.feet()[f];
+    const std::size_t where = h.foot_table_offset + sizeof(FootEntry) * f;
+    if (e.joint >= h.joint_count) return Where(where, "foot " + std::to_string(f) + ": joint out of range");
+    if (e.first_animated > h.animated_count || h.animated_count - e.first_animated < 3)
+      return Where(where + 4, "foot " + std::to_string(f) + ": correction signals out of range");
+  }
+  *out = clip;
+  return {};
+}
+
+std::string WaveletClip::CheckSkeleton(const Skeleton& skeleton) const {
+  if (skeleton.joint_count() != joint_count())
+    return "clip has " + std::to_string(joint_count()) + " joints, skeleton " + std::to_string(skeleton.joint_count());
+  if (skeleton.LayoutHash() != skeleton_hash()) return "clip was baked for another skeleton (layout hash differs)";
+  for (const wclip::FootEntry& foot : feet()) {
+    const int knee = skeleton.joints[foot.joint].parent;
+    if (knee < 0 || skeleton.joints[knee].parent < 0)
+      return "corrected foot " + skeleton.joints[foot.joint].name + " has no knee and hip above it";
+  }
+  return {};
+}
+
+namespace {
+
+// Bounds-checked little-endian reads of the skeleton section.
+class SectionReader {
+ public:
+  explicit SectionReader(std::span<const std::byte> bytes) : bytes_(bytes) {}
+  template <typename T>
+  T Read() {
+    T v{};
+    if (!ok_ || bytes_.size() - pos_ < sizeof(T)) {
+      ok_ = false;
+      return v;
+    }
+    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  float Finite() {
+    const float v = Read<float>();
+    if (!std::isfinite(v)) ok_ = false;
+    return v;
+  }
+  std::string String(std::size_t n) {
+    if (!ok_ || bytes_.size() - pos_ < n) {
+      ok_ = false;
+      return {};
+    }
+    std::string s(reinterpret_cast<const char*>(bytes_.data()) + pos_, n);
+    pos_ += n;
+    return s;
+  }
+  glm::quat Quat() {
+    const float x = Finite(), y = Finite(), z = Finite(), w = Finite();
+    return glm::quat(w, x, y, z);
+  }
+  glm::vec3 Vec3() {
+    const float x = Finite(), y = Finite(), z = Finite();
+    return glm::vec3(x, y, z);
+  }
+  bool ok() const { return ok_; }
+  std::size_t position() const { return pos_; }
+
+ private:
+  std::span<const std::byte> bytes_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+}  // namespace
+
+std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out) {
+  if (clip.empty() || (clip.header().flags & wclip::kHasSkeleton) == 0) return "the clip has no skeleton section";
+  SectionReader r(clip.skeleton_section());
+  const std::uint32_t joints = r.Read<std::uint32_t>(), end_sites = r.Read<std::uint32_t>(), channels = r.Read<std::uint32_t>();
+  r.Read<std::uint32_t>();
+  const std::size_t size = clip.skeleton_section().size();
+  // Each record takes at least a few bytes: a count beyond the section is corrupt.
+  if (!r.ok() || joints > size / 4 || end_sites > size / 16 || channels > size / 14) return "skeleton section: counts exceed its size";
+  Skeleton s;
+  s.joints.resize(joints);
+  for (Joint& j : s.joints) {
+    j.name = r.String(r.Read<std::uint16_t>());
+    j.parent = r.Read<std::int32_t>();
+    j.rest.translation = r.Vec3();
+    j.rest.rotation = r.Quat();
+    j.rest.scale = r.Vec3();
+    const std::uint8_t order = r.Read<std::uint8_t>();
+    if (order > static_cast<std::uint8_t>(RotationOrder::ZYX)) return "skeleton section: joint " + j.name + " has an unknown rotation order";
+    j.rotation_order = static_cast<RotationOrder>(order);
+    if (r.Read<std::uint8_t>() != 0) {
+      j.pre_rotation = r.Quat();
+      j.post_rotation = r.Quat();
+    }
+  }
+  s.end_sites.resize(end_sites);
+  for (EndSite& e : s.end_sites) {
+    e.parent = r.Read<std::int32_t>();
+    e.offset = r.Vec3();
+  }
+  s.channels.resize(channels);
+  for (Channel& c : s.channels) {
+    c.joint = r.Read<std::int32_t>();
+    const std::uint8_t type = r.Read<std::uint8_t>();
+    if (type >= kChannelTypeCount) return "skeleton section: unknown channel type " + std::to_string(type);
+    c.type = static_cast<ChannelType>(type);
+    c.has_limits = r.Read<std::uint8_t>() != 0;
+    c.lower = r.Finite();
+    c.upper = r.Finite();
+  }
+  if (!r.ok()) return "skeleton section: truncated or holds a non-finite value (at section byte " + std::to_string(r.position()) + ")";
+  for (const EndSite& e : s.end_sites)
+    if (e.parent < 0 || e.parent >= static_cast<int>(joints)) return "skeleton section: end site parent out of range";
+  if (std::string e = s.Finalize(); !e.empty()) return "skeleton section: " + e;
+  if (s.LayoutHash() != clip.skeleton_hash()) return "skeleton section does not match the clip's skeleton hash";
+  *out = std::move(s);
+  return {};
+}
+
+std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std::string& name) {
+  storage_.assign((bytes.size() + sizeof(Block) - 1) / sizeof(Block), Block{});
+  if (!bytes.empty()) std::memcpy(storage_.data(), bytes.data(), bytes.size());
+  const std::string error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), bytes.size()}, &clip_);
+  if (!error.empty()) {
+    storage_.clear();
+    return name + ": " + error;
+  }
+  return {};
+}
+
+std::string WaveletClipFile::Open(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return path + ": cannot open";
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return path + ": read error";
+  return Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, path);
+}
+
+}  // namespace wavanim
