@@ -7,6 +7,8 @@ add_executable(wavanim_tests
   asf_amc_test.cpp
   bvh_test.cpp
   cli_test.cpp
+  codec_support.cpp
+  codec_test.cpp
   fk_jacobian_test.cpp
   gltf_test.cpp
   metrics_test.cpp

@@ -1,0 +1,26 @@
+// Helpers for the codec and runtime tests: synthetic clips with every kind of
+// rotation channel, and loading baked bytes.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/runtime/wavelet_clip.h"
+
+namespace wavanim::testing {
+
+// The synthetic walk with every Euler joint turned into quaternion channels
+// (as glTF and ACL clips store them), same motion.
+ImportedClip QuaternionWalk(int frames);
+
+inline WaveletClipFile LoadBaked(const std::string& bytes) {
+  WaveletClipFile file;
+  const std::string error = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked");
+  if (!error.empty()) ADD_FAILURE() << error;
+  return file;
+}
+
+}  // namespace wavanim::testing

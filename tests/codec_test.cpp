@@ -1,0 +1,355 @@
+// The wavelet clip codec: error targets are met as measured by an independent
+// decode, bytes are deterministic, the sampler agrees with the reference
+// decoder, and the reader rejects every corruption.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "codec_support.h"
+#include "wavanim/bake/codec/clip_signals.h"
+#include "wavanim/bake/codec/reference_decoder.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/metrics.h"
+#include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/sampling_job.h"
+
+namespace wavanim {
+namespace {
+
+using testing::LoadBaked;
+
+ImportedClip Walk(int frames) {
+  SyntheticWalkOptions options;
+  options.frames = frames;
+  return MakeSyntheticWalk(options);
+}
+
+TEST(ClipSignals, RoundTripThroughSignalsIsExactForEulerAndQuaternionClips) {
+  for (const ImportedClip& clip : {Walk(300), testing::QuaternionWalk(300)}) {
+    const ClipSignals signals = ExtractSignals(clip.clip);
+    Clip back;
+    back.skeleton = clip.clip.skeleton;
+    back.sample_rate = clip.clip.sample_rate;
+    back.Allocate(clip.clip.frame_count);
+    SignalsToClip(signals, &back);
+    const ErrorReport r = MeasureError(clip.clip, back);
+    EXPECT_LT(r.max_virtual_vertex_error_cm, 1e-4);
+    // Unwrapped: no sample-to-sample jump of an angle signal beyond a few degrees.
+    for (const ClipSignal& s : signals.signals) {
+      if (s.kind < wclip::SignalKind::kEulerX || s.kind > wclip::SignalKind::kRotationVectorZ) continue;
+      for (std::size_t f = 1; f < s.values.size(); ++f) ASSERT_LT(std::abs(s.values[f] - s.values[f - 1]), 0.2) << f;
+    }
+  }
+}
+
+TEST(Codec, EveryTargetIsMetAsMeasuredByTheReferenceDecoder) {
+  const ImportedClip walk = Walk(400);
+  for (const BakeTarget target : {BakeTarget::kMaxVirtualVertexError, BakeTarget::kPositionalDistortion}) {
+    for (const double value : {0.01, 0.1, 1.0}) {
+      BakeSettings s;
+      s.target = target;
+      s.value = value;
+      const BakeResult r = BakeWaveletClip(walk.clip, s);
+      ASSERT_TRUE(r.target_met) << value;
+      WaveletClipFile file = LoadBaked(r.bytes);
+      const ErrorReport e = MeasureError(walk.clip, DecodeWaveletClip(file.clip(), walk.clip.skeleton));
+      const double measured = target == BakeTarget::kPositionalDistortion ? e.positional_distortion_cm : e.max_virtual_vertex_error_cm;
+      EXPECT_LE(measured, value) << value;
+      // The search does not stop far below the target (it would waste bytes).
+      EXPECT_GT(measured, 0.3 * value) << value;
+    }
+  }
+}
+
+TEST(Codec, LooserTargetsGiveSmallerFilesAndRatioTargetsAreReached) {
+  const ImportedClip walk = Walk(400);
+  std::size_t previous = SIZE_MAX;
+  for (const double value : {0.005, 0.05, 0.5}) {
+    BakeSettings s;
+    s.value = value;
+    const std::size_t size = BakeWaveletClip(walk.clip, s).bytes.size();
+    EXPECT_LT(size, previous);
+    previous = size;
+  }
+  BakeSettings s;
+  s.target = BakeTarget::kRatio;
+  s.value = 20;
+  const BakeResult r = BakeWaveletClip(walk.clip, s);
+  EXPECT_TRUE(r.target_met);
+  EXPECT_GE(RawClipBytes(walk.clip) / r.bytes.size(), 20.0);
+}
+
+TEST(Codec, OptimizedSelectionIsNeverLargerThanStandard) {
+  const ImportedClip walk = Walk(300);
+  BakeSettings s;
+  s.value = 0.05;
+  s.selection = Selection::kStandard;
+  const BakeResult standard = BakeWaveletClip(walk.clip, s);
+  s.selection = Selection::kOptimized;
+  const BakeResult optimized = BakeWaveletClip(walk.clip, s);
+  EXPECT_TRUE(optimized.target_met);
+  EXPECT_LE(optimized.bytes.size(), standard.bytes.size());
+}
+
+TEST(Codec, SameInputSameBytes) {
+  const ImportedClip walk = Walk(250);
+  BakeSettings s;
+  s.value = 0.02;
+  EXPECT_EQ(BakeWaveletClip(walk.clip, s).bytes, BakeWaveletClip(walk.clip, s).bytes);
+}
+
+TEST(Codec, PerJointErrorScaleTightensThatSubtree) {
+  const ImportedClip walk = Walk(300);
+  BakeSettings s;
+  s.value = 0.5;
+  const BakeResult plain = BakeWaveletClip(walk.clip, s);
+  s.joint_error_scale = {{"LeftHand", 0.1}};
+  const BakeResult tight = BakeWaveletClip(walk.clip, s);
+  const int hand = walk.clip.skeleton->FindJoint("LeftHand");
+  EXPECT_LE(tight.error.per_joint_max_virtual_vertex_error_cm[hand], 0.05 + 1e-9);
+  EXPECT_GT(plain.error.per_joint_max_virtual_vertex_error_cm[hand], 0.05);
+  s.joint_error_scale = {{"NoSuchJoint", 0.1}};
+  EXPECT_THROW(BakeWaveletClip(walk.clip, s), Error);
+}
+
+TEST(Codec, QuaternionClipsWithHemisphereFlipsCompress) {
+  const ImportedClip walk = testing::QuaternionWalk(300);
+  BakeSettings s;
+  s.value = 0.01;
+  const BakeResult r = BakeWaveletClip(walk.clip, s);
+  EXPECT_TRUE(r.target_met);
+  // The sign flips cost nothing: the asset is about as small as the Euler clip's.
+  const BakeResult euler = BakeWaveletClip(Walk(300).clip, s);
+  EXPECT_LT(r.bytes.size(), 1.5 * euler.bytes.size());
+}
+
+TEST(Codec, SingleFrameAndTinyClips) {
+  for (const int frames : {1, 2, 3, 5}) {
+    const ImportedClip walk = Walk(frames);
+    BakeSettings s;
+    const BakeResult r = BakeWaveletClip(walk.clip, s);
+    EXPECT_TRUE(r.target_met) << frames;
+    WaveletClipFile file = LoadBaked(r.bytes);
+    EXPECT_EQ(file.clip().frame_count(), frames);
+  }
+}
+
+// ---- the runtime sampler against the reference decoder ----
+
+void ExpectSamplerMatchesReference(const ImportedClip& clip, const BakeSettings& settings) {
+  const BakeResult r = BakeWaveletClip(clip.clip, settings);
+  WaveletClipFile file = LoadBaked(r.bytes);
+  const WaveletClip& wc = file.clip();
+  const Skeleton& skeleton = *clip.clip.skeleton;
+  ASSERT_EQ(wc.CheckSkeleton(skeleton), "");
+  const Clip reference = DecodeWaveletClip(wc, clip.clip.skeleton);
+  SamplingContext context(static_cast<int>(wc.signals().size()));
+  std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
+  SamplingJob job;
+  job.clip = &wc;
+  job.skeleton = &skeleton;
+  job.context = &context;
+  job.output = sampled;
+  auto compare = [&](const char* what, float t) {
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+      const float d = std::abs(glm::dot(sampled[j].rotation, expected[j].rotation));
+      ASSERT_GT(d, 1.0f - 1e-5f) << what << " t=" << t << " joint " << skeleton.joints[j].name;
+      for (int a = 0; a < 3; ++a)
+        ASSERT_NEAR(sampled[j].translation[a], expected[j].translation[a], 1e-5f * (1.0f + std::abs(expected[j].translation[a])))
+            << what << " t=" << t << " joint " << j;
+    }
+  };
+  // Every stored frame, forward (the cursor cache path), then backward.
+  for (const bool backward : {false, true}) {
+    for (int i = 0; i < wc.frame_count(); ++i) {
+      const int f = backward ? wc.frame_count() - 1 - i : i;
+      job.time = static_cast<float>(f / static_cast<double>(wc.sample_rate()));
+      ASSERT_TRUE(job.Run());
+      ClipFrameLocalPose<float>(reference, f, expected);
+      compare(backward ? "backward" : "forward", job.time);
+    }
+  }
+  // Random non-integer times: linear interpolation of the reference's signals.
+  const ClipSignals signals = DecodeSignals(wc, skeleton);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> uniform(0.0f, wc.duration());
+  for (int k = 0; k < 200; ++k) {
+    job.time = uniform(rng);
+    ASSERT_TRUE(job.Run());
+    int f;
+    float alpha;
+    ClipFrameAt(wc, job.time, false, &f, &alpha);
+    const int g = std::min(f + 1, wc.frame_count() - 1);
+    ClipSignals mix = signals;
+    for (ClipSignal& s : mix.signals) s.values = {s.values[f] + alpha * (s.values[g] - s.values[f])};
+    Clip one;
+    one.skeleton = clip.clip.skeleton;
+    one.Allocate(1);
+    SignalsToClip(mix, &one);
+    ClipFrameLocalPose<float>(one, 0, expected);
+    compare("random", job.time);
+  }
+}
+
+TEST(Sampler, AgreesWithTheReferenceDecoderAtEveryFrameAndRandomTimes) {
+  BakeSettings s;
+  s.value = 0.01;
+  ExpectSamplerMatchesReference(Walk(333), s);
+  ExpectSamplerMatchesReference(testing::QuaternionWalk(97), s);
+  s.levels = 7;
+  ExpectSamplerMatchesReference(Walk(1000), s);
+  s.levels = 0;
+  ExpectSamplerMatchesReference(Walk(50), s);
+}
+
+TEST(Sampler, MaskedJointsAreNotWrittenAndLoopingWraps) {
+  const ImportedClip walk = Walk(121);
+  const BakeResult r = BakeWaveletClip(walk.clip, {});
+  WaveletClipFile file = LoadBaked(r.bytes);
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  SamplingContext context(static_cast<int>(file.clip().signals().size()));
+  std::vector<Transform> out(skeleton.joint_count()), full(skeleton.joint_count());
+  std::vector<std::uint8_t> mask(skeleton.joint_count(), 0);
+  mask[skeleton.FindJoint("LeftUpLeg")] = 1;
+  Transform sentinel;
+  sentinel.translation = glm::vec3(123.0f);
+  std::fill(out.begin(), out.end(), sentinel);
+  SamplingJob job;
+  job.clip = &file.clip();
+  job.skeleton = &skeleton;
+  job.context = &context;
+  job.output = out;
+  job.joint_mask = mask;
+  job.time = 0.3f;
+  ASSERT_TRUE(job.Run());
+  job.joint_mask = {};
+  job.output = full;
+  ASSERT_TRUE(job.Run());  // same frame: the unmasked joints are decoded now
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    if (mask[j]) {
+      EXPECT_EQ(out[j].rotation, full[j].rotation);
+    } else {
+      EXPECT_EQ(out[j].translation, sentinel.translation) << j;
+    }
+  }
+  // Looping: t + period samples as t.
+  std::vector<Transform> wrapped(skeleton.joint_count());
+  job.output = wrapped;
+  job.loop = true;
+  job.time = 0.3f + file.clip().duration();
+  ASSERT_TRUE(job.Run());
+  for (int j = 0; j < skeleton.joint_count(); ++j) EXPECT_GT(std::abs(glm::dot(wrapped[j].rotation, full[j].rotation)), 1.0f - 1e-4f);
+  // Validate rejects a short output and a context too small for the clip.
+  job.output = std::span<Transform>(wrapped).first(3);
+  EXPECT_FALSE(job.Validate());
+  SamplingContext small(2);
+  job.output = wrapped;
+  job.context = &small;
+  EXPECT_FALSE(job.Run());
+}
+
+// ---- the reader rejects corrupt assets ----
+
+std::string FixChecksum(std::string bytes) {
+  if (bytes.size() >= 16) {
+    const std::uint32_t crc = Crc32(bytes.data() + 16, bytes.size() - 16);
+    std::memcpy(bytes.data() + 12, &crc, 4);
+  }
+  return bytes;
+}
+
+std::string LoadError(const std::string& bytes) {
+  WaveletClipFile file;
+  return file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "x.wclip");
+}
+
+TEST(WclipReader, RejectsEveryTruncationAndEveryFlippedByte) {
+  const ImportedClip walk = Walk(60);
+  BakeSettings s;
+  s.value = 0.05;
+  const std::string bytes = BakeWaveletClip(walk.clip, s).bytes;
+  ASSERT_EQ(LoadError(bytes), "");
+  for (std::size_t n = 0; n < bytes.size(); ++n) ASSERT_NE(LoadError(bytes.substr(0, n)), "") << n;
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    std::string bad = bytes;
+    bad[i] = static_cast<char>(bad[i] ^ 0x40);
+    ASSERT_NE(LoadError(bad), "") << "flipped byte " << i << " went unnoticed";
+  }
+}
+
+TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
+  const ImportedClip walk = Walk(60);
+  const std::string bytes = BakeWaveletClip(walk.clip, {}).bytes;
+  auto patched = [&](std::size_t offset, const void* value, std::size_t size) {
+    std::string b = bytes;
+    std::memcpy(b.data() + offset, value, size);
+    return LoadError(FixChecksum(b));
+  };
+  const std::uint32_t huge = 0x7FFFFFF0u, zero = 0;
+  const std::uint8_t levels = 9, wide = 30;
+  const float nan = std::nanf("");
+  EXPECT_NE(patched(32, &zero, 4).find("frame count"), std::string::npos);
+  EXPECT_NE(patched(36, &nan, 4).find("sample rate"), std::string::npos);
+  EXPECT_NE(patched(46, &levels, 1).find("level count"), std::string::npos);
+  EXPECT_NE(patched(offsetof(wclip::Header, payload_offset), &huge, 4).find("payload"), std::string::npos);
+  EXPECT_NE(patched(offsetof(wclip::Header, signal_table_offset), &huge, 4).find("signal table"), std::string::npos);
+  EXPECT_NE(patched(offsetof(wclip::Header, segment_gain), &nan, 4).find("segment gain"), std::string::npos);
+  wclip::Header h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  ASSERT_GT(h.animated_count, 0);
+  EXPECT_NE(patched(h.animated_table_offset + 16, &wide, 1).find("width"), std::string::npos);
+  EXPECT_NE(patched(h.animated_table_offset + 8, &huge, 4).find("past the payload"), std::string::npos);
+  EXPECT_NE(patched(h.animated_table_offset, &nan, 4).find("step"), std::string::npos);
+  EXPECT_NE(patched(6, "\xFE\xFF", 2).find("byte-order"), std::string::npos);
+  // Misaligned buffers are refused rather than read.
+  std::vector<std::byte> storage(bytes.size() + 16);
+  std::byte* odd = storage.data() + (16 - reinterpret_cast<std::uintptr_t>(storage.data()) % 16) % 16 + 1;
+  std::memcpy(odd, bytes.data(), bytes.size());
+  WaveletClip view;
+  EXPECT_NE(WaveletClip::Load({odd, bytes.size()}, &view).find("aligned"), std::string::npos);
+}
+
+TEST(WclipReader, RefusesTheWrongSkeletonAndReadsTheEmbeddedOne) {
+  const ImportedClip walk = Walk(60);
+  const std::string bytes = BakeWaveletClip(walk.clip, {}).bytes;
+  WaveletClipFile file = LoadBaked(bytes);
+  Skeleton embedded;
+  ASSERT_EQ(ReadEmbeddedSkeleton(file.clip(), &embedded), "");
+  EXPECT_EQ(embedded.LayoutHash(), walk.clip.skeleton->LayoutHash());
+  EXPECT_EQ(embedded.joints[5].rest.translation, walk.clip.skeleton->joints[5].rest.translation);
+  Skeleton renamed = *walk.clip.skeleton;
+  renamed.joints[3].name = "Other";
+  ASSERT_EQ(renamed.Finalize(), "");
+  EXPECT_NE(file.clip().CheckSkeleton(renamed), "");
+  EXPECT_THROW(DecodeWaveletClip(file.clip(), std::make_shared<Skeleton>(renamed)), Error);
+  BakeSettings stripped;
+  stripped.embed_skeleton = false;
+  WaveletClipFile bare = LoadBaked(BakeWaveletClip(walk.clip, stripped).bytes);
+  EXPECT_NE(ReadEmbeddedSkeleton(bare.clip(), &embedded), "");
+  EXPECT_LT(bare.clip().size_bytes(), file.clip().size_bytes());
+}
+
+TEST(WclipWriter, WidthsAreTheSmallestThatHoldTheValues) {
+  const std::int32_t a[] = {0, 0, 0};
+  EXPECT_EQ(DetailWidth(a, 3), 0);
+  const std::int32_t b[] = {-1, 0};
+  EXPECT_EQ(DetailWidth(b, 2), 1);
+  const std::int32_t c[] = {1};
+  EXPECT_EQ(DetailWidth(c, 1), 2);
+  const std::int32_t d[] = {-128, 127};
+  EXPECT_EQ(DetailWidth(d, 2), 8);
+  std::int32_t bias;
+  const std::int32_t e[] = {5, 5};
+  EXPECT_EQ(ApproximationWidth(e, 2, &bias), 0);
+  EXPECT_EQ(bias, 5);
+  const std::int32_t f[] = {-3, 4};
+  EXPECT_EQ(ApproximationWidth(f, 2, &bias), 3);
+  EXPECT_EQ(bias, -3);
+}
+
+}  // namespace
+}  // namespace wavanim
