@@ -99,14 +99,14 @@ void DecodeFrame(const WaveletClip& clip, int frame, std::span<const std::uint8_
       word |= bit;
       const wclip::SignalEntry& s = signals[i];
       if (!(s.flags & wclip::kAnimated)) {
-        values[i] = WaveletClip::ConstantValue(s);
+        values[i] = clip.ConstantValue(s);
         continue;
       }
       if (!have_row) {
         wavelet::SynthesisWeights(clip.frame_count(), clip.levels(), frame, &row);
         have_row = true;
       }
-      values[i] = DecodeSignal(clip, animated[s.value], row);
+      values[i] = DecodeSignal(clip, animated[s.index], row);
     }
   }
 }

@@ -61,6 +61,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   if (std::string e = CheckTable(h, h.joint_table_offset, h.joint_count, sizeof(JointEntry), "joint table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.signal_table_offset, h.signal_count, sizeof(SignalEntry), "signal table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.animated_table_offset, h.animated_count, sizeof(AnimatedEntry), "animated table"); !e.empty()) return e;
+  if (std::string e = CheckTable(h, h.constant_table_offset, h.constant_count, sizeof(float), "constant table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.foot_table_offset, h.foot_count, sizeof(FootEntry), "foot table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.payload_offset, h.payload_size, 1, "payload"); !e.empty()) return e;
   if (h.payload_size < kPayloadPadding) return Where(offsetof(Header, payload_size), "payload is shorter than its 8 bytes of padding");
@@ -93,19 +94,17 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     for (int k = e.first_signal; k < e.first_signal + e.signal_count; ++k) {
       const SignalEntry& s = clip.signals()[k];
       const std::size_t sw = h.signal_table_offset + sizeof(SignalEntry) * k;
-      if (s.joint != j) return Where(sw, "signal " + std::to_string(k) + " belongs to joint " + std::to_string(s.joint) + ", listed under joint " + std::to_string(j));
-      if (s.kind >= kSignalKindCount) return Where(sw + 2, "signal " + std::to_string(k) + ": unknown kind " + std::to_string(s.kind));
-      if (seen & (1 << s.kind)) return Where(sw + 2, "signal " + std::to_string(k) + ": joint " + std::to_string(j) + " has this kind twice");
+      if (s.kind >= kSignalKindCount) return Where(sw, "signal " + std::to_string(k) + ": unknown kind " + std::to_string(s.kind));
+      if (seen & (1 << s.kind)) return Where(sw, "signal " + std::to_string(k) + ": joint " + std::to_string(j) + " has this kind twice");
       seen |= 1 << s.kind;
       const auto kind = static_cast<SignalKind>(s.kind);
       rotation_vector += IsRotationVector(kind);
       euler += IsEulerKind(kind);
-      if (s.flags & ~kAnimated) return Where(sw + 3, "signal " + std::to_string(k) + ": unknown flags");
+      if (s.flags & ~kAnimated) return Where(sw + 1, "signal " + std::to_string(k) + ": unknown flags");
       if (s.flags & kAnimated) {
-        if (s.value >= h.animated_count) return Where(sw + 4, "signal " + std::to_string(k) + ": animated index out of range");
-      } else {
-        const float v = ConstantValue(s);
-        if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) return Where(sw + 4, "signal " + std::to_string(k) + ": constant is not a finite value");
+        if (s.index >= h.animated_count) return Where(sw + 2, "signal " + std::to_string(k) + ": animated index out of range");
+      } else if (s.index >= h.constant_count) {
+        return Where(sw + 2, "signal " + std::to_string(k) + ": constant index out of range");
       }
     }
     const auto source = static_cast<RotationSource>(e.rotation_source);
@@ -115,6 +114,11 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
       return Where(where + 3, "joint " + std::to_string(j) + ": Euler signals without the Euler rotation source");
   }
   if (next_signal != h.signal_count) return Where(h.joint_table_offset, "joint table covers " + std::to_string(next_signal) + " of " + std::to_string(h.signal_count) + " signals");
+
+  for (std::uint32_t c = 0; c < h.constant_count; ++c) {
+    const float v = clip.constants()[c];
+    if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) return Where(h.constant_table_offset + 4 * c, "constant " + std::to_string(c) + " is not a finite value in range");
+  }
 
   // Animated entries: steps, widths, value range and bits inside the payload.
   const std::uint64_t payload_bits = static_cast<std::uint64_t>(h.payload_size - kPayloadPadding) * 8;

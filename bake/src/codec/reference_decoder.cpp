@@ -23,16 +23,20 @@ ClipSignals DecodeSignals(const WaveletClip& clip, const Skeleton& skeleton) {
   std::vector<double> scratch(n);
   for (ClipSignal& s : out.signals) s.values.assign(n, DefaultSignalValue(skeleton, s.joint, s.kind));
   // Each stored signal replaces the layout signal of the same joint and kind.
-  for (const wclip::SignalEntry& e : clip.signals()) {
-    ClipSignal* target = nullptr;
-    for (ClipSignal& s : out.signals)
-      if (s.joint == e.joint && static_cast<int>(s.kind) == e.kind) target = &s;
-    if (target == nullptr) throw Error("cannot decode the clip: it stores a signal its skeleton has no channel for (joint " + std::to_string(e.joint) + ")");
-    if (e.flags & wclip::kAnimated) {
-      target->values = DequantisedCoefficients(clip, static_cast<int>(e.value));
-      wavelet::Inverse<double>(target->values, scratch, clip.levels());
-    } else {
-      target->values.assign(n, WaveletClip::ConstantValue(e));
+  for (int j = 0; j < clip.joint_count(); ++j) {
+    const wclip::JointEntry& je = clip.joints()[j];
+    for (int i = je.first_signal; i < je.first_signal + je.signal_count; ++i) {
+      const wclip::SignalEntry& e = clip.signals()[i];
+      ClipSignal* target = nullptr;
+      for (ClipSignal& s : out.signals)
+        if (s.joint == j && static_cast<int>(s.kind) == e.kind) target = &s;
+      if (target == nullptr) throw Error("cannot decode the clip: it stores a signal joint " + skeleton.joints[j].name + " has no channel for");
+      if (e.flags & wclip::kAnimated) {
+        target->values = DequantisedCoefficients(clip, e.index);
+        wavelet::Inverse<double>(target->values, scratch, clip.levels());
+      } else {
+        target->values.assign(n, clip.ConstantValue(e));
+      }
     }
   }
   return out;

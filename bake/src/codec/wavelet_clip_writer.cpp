@@ -156,6 +156,12 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
   at = align(at + sizeof(SignalEntry) * h.signal_count);
   h.animated_table_offset = c.animated.empty() ? 0 : at;
   at = align(at + sizeof(AnimatedEntry) * h.animated_count);
+  std::vector<float> constants;
+  for (const auto& sig : c.signals)
+    if (!sig.animated) constants.push_back(sig.constant);
+  h.constant_count = static_cast<std::uint32_t>(constants.size());
+  h.constant_table_offset = constants.empty() ? 0 : at;
+  at = align(at + sizeof(float) * h.constant_count);
   h.foot_table_offset = c.feet.empty() ? 0 : at;
   h.foot_count = static_cast<std::uint32_t>(c.feet.size());
   at = align(at + sizeof(FootEntry) * h.foot_count);
@@ -183,15 +189,15 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
     put(h.joint_table_offset + sizeof(JointEntry) * j, &e, sizeof e);
   }
   if (signal != static_cast<int>(c.signals.size())) throw Error("wavelet clip writer: signals are not sorted by joint");
+  std::uint16_t next_constant = 0;
   for (std::size_t i = 0; i < c.signals.size(); ++i) {
     SignalEntry e{};
-    e.joint = static_cast<std::uint16_t>(c.signals[i].joint);
     e.kind = static_cast<std::uint8_t>(c.signals[i].kind);
     e.flags = c.signals[i].animated ? kAnimated : 0;
-    if (c.signals[i].animated) e.value = static_cast<std::uint32_t>(c.signals[i].animated_index);
-    else std::memcpy(&e.value, &c.signals[i].constant, 4);
+    e.index = c.signals[i].animated ? static_cast<std::uint16_t>(c.signals[i].animated_index) : next_constant++;
     put(h.signal_table_offset + sizeof(SignalEntry) * i, &e, sizeof e);
   }
+  if (!constants.empty()) put(h.constant_table_offset, constants.data(), sizeof(float) * constants.size());
   for (std::size_t a = 0; a < c.animated.size(); ++a) {
     AnimatedEntry e{};
     e.step = c.animated[a].step;

@@ -40,6 +40,7 @@ class WaveletClip {
   std::span<const wclip::SignalEntry> signals() const { return {At<wclip::SignalEntry>(header_->signal_table_offset), header_->signal_count}; }
   std::span<const wclip::AnimatedEntry> animated() const { return {At<wclip::AnimatedEntry>(header_->animated_table_offset), header_->animated_count}; }
   std::span<const wclip::FootEntry> feet() const { return {At<wclip::FootEntry>(header_->foot_table_offset), header_->foot_count}; }
+  std::span<const float> constants() const { return {At<float>(header_->constant_table_offset), header_->constant_count}; }
   const std::uint8_t* payload() const { return base_ + header_->payload_offset; }
   std::span<const std::byte> skeleton_section() const {
     return {reinterpret_cast<const std::byte*>(base_) + header_->skeleton_offset, header_->skeleton_size};
@@ -80,11 +81,7 @@ class WaveletClip {
   }
   float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * header_->segment_gain[segment]; }
 
-  static float ConstantValue(const wclip::SignalEntry& s) {
-    float v;
-    std::memcpy(&v, &s.value, 4);
-    return v;
-  }
+  float ConstantValue(const wclip::SignalEntry& s) const { return constants()[s.index]; }
 
  private:
   template <typename T>

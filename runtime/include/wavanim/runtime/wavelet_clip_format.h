@@ -64,7 +64,9 @@ struct Header {            // 128 bytes
   std::uint32_t foot_table_offset;      // foot_count x FootEntry, 0 when absent
   std::uint32_t foot_count;
   float segment_gain[kMaxSegments];     // step of segment s = animated step * segment_gain[s]
-  std::uint8_t reserved[12];
+  std::uint32_t constant_table_offset;  // constant_count x float
+  std::uint32_t constant_count;
+  std::uint8_t reserved[4];
 };
 static_assert(sizeof(Header) == 128);
 
@@ -77,13 +79,12 @@ static_assert(sizeof(JointEntry) == 4);
 
 enum SignalFlags : std::uint8_t { kAnimated = 1 };
 
-struct SignalEntry {  // 8 bytes
-  std::uint16_t joint;
-  std::uint8_t kind;   // SignalKind
-  std::uint8_t flags;  // SignalFlags
-  std::uint32_t value;  // kAnimated: index into the animated table; else the bits of the constant (float)
+struct SignalEntry {  // 4 bytes; the joint is the one whose range of the signal table holds it
+  std::uint8_t kind;    // SignalKind
+  std::uint8_t flags;   // SignalFlags
+  std::uint16_t index;  // kAnimated: into the animated table; else into the constant table
 };
-static_assert(sizeof(SignalEntry) == 8);
+static_assert(sizeof(SignalEntry) == 4);
 
 struct AnimatedEntry {  // 24 bytes
   float step;                 // quantisation step of segment s: step * segment_gain[s]
