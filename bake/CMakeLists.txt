@@ -15,10 +15,12 @@ add_library(wavanim_bake
   src/import/asf_amc.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp
+  src/import/wclip.cpp
   src/export/bvh.cpp
   src/export/export.cpp
   src/export/gltf.cpp
   src/codec/clip_signals.cpp
+  src/codec/foot_correction.cpp
   src/codec/reference_decoder.cpp
   src/codec/wavelet_clip_encoder.cpp
   src/codec/wavelet_clip_writer.cpp

@@ -1,1 +1,4 @@
-add_subdirectory(drag)
+if(TARGET wavanim::ik)
+  add_subdirectory(drag)
+endif()
+add_subdirectory(crowd)

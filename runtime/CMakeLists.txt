@@ -10,6 +10,9 @@ add_library(wavanim_runtime
   src/wavelet_clip.cpp
   src/sampling_job.cpp
   src/signal_pose.cpp
+  src/blending_job.cpp
+  src/joint_mask.cpp
+  src/two_bone_ik.cpp
 )
 add_library(wavanim::runtime ALIAS wavanim_runtime)
 set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)

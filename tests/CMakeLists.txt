@@ -17,6 +17,7 @@ add_executable(wavanim_tests
   poser_test.cpp
   prior_asset_test.cpp
   rotation_test.cpp
+  runtime_test.cpp
   skeleton_fk_test.cpp
   wavelet_test.cpp
 )
@@ -55,3 +56,7 @@ endif()
 # The scripted drag runs headless with a few steps.
 add_test(NAME example_drag COMMAND wavanim-drag --steps 5 --pin-steps 3 --quiet)
 set_tests_properties(example_drag PROPERTIES PASS_REGULAR_EXPRESSION "8 steps:")
+
+# The crowd runs headless with a few characters.
+add_test(NAME example_crowd COMMAND wavanim-crowd --characters 8 --frames 20 --threads 2 --quiet)
+set_tests_properties(example_crowd PROPERTIES PASS_REGULAR_EXPRESSION "20 frames done")

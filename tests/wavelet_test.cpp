@@ -160,3 +160,27 @@ TEST(WaveletSynthesis, RowTimesCoefficientsIsTheInverseTransformAtEverySample) {
 
 }  // namespace
 }  // namespace wavanim
+
+namespace wavanim {
+namespace {
+
+TEST(WaveletSynthesis, FastRowsEqualTheTransposedLiftingForEveryTime) {
+  for (const int n : {1, 2, 40, 159, 160, 161, 333, 500, 1001, 2048}) {
+    for (int levels = 0; levels <= std::min(wavelet::LevelCount(n), wavelet::kMaxTableLevels); ++levels) {
+      for (int t = 0; t < n; ++t) {
+        wavelet::SynthesisRow a, b;
+        wavelet::SynthesisWeights(n, levels, t, &a);
+        wavelet::SynthesisWeightsFast(n, levels, t, &b);
+        ASSERT_EQ(a.count, b.count) << "n=" << n << " L=" << levels << " t=" << t;
+        for (int s = 0; s <= levels; ++s) ASSERT_EQ(a.segment_end[s], b.segment_end[s]);
+        for (int k = 0; k < a.count; ++k) {
+          ASSERT_EQ(a.index[k], b.index[k]) << "n=" << n << " L=" << levels << " t=" << t;
+          ASSERT_NEAR(a.weight[k], b.weight[k], 1e-6f);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wavanim

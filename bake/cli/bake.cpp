@@ -7,6 +7,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
 
@@ -24,9 +25,12 @@ const char* kBakeHelp =
     "Options:\n"
     "  --selection standard|optimized   one global tolerance, or then per-signal coarsening (default)\n"
     "  --shell CM        shell distance of the virtual vertices (default 3; ACL clips: their vertex_distance)\n"
-    "  --levels N        wavelet levels (default 5, at most 7)\n"
+    "  --levels N        wavelet levels (default 3, at most 7)\n"
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
+    "  --foot-ik         store foot-correction signals, applied by two-bone IK at decode\n"
+    "  --foot NAME[,NAME...]  the feet to correct (default: detected by name)\n"
+    "  --foot-error CM   max error of the correction signals (default: the global tolerance)\n"
     "  --report FILE.json  write the bake report\n";
 
 std::vector<std::pair<std::string, double>> ParseJointErrors(const std::string& text) {
@@ -60,10 +64,28 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   else if (selection != "optimized") throw UsageError("--selection must be standard or optimized");
   s.shell_cm = args.number("shell", 3.0);
   if (!args.value("shell") && !clip.source.acl_vertex_distance_cm.empty()) s.per_joint_shell_cm = clip.source.acl_vertex_distance_cm;
-  s.levels = static_cast<int>(args.number("levels", 5));
+  s.levels = static_cast<int>(args.number("levels", 3));
   if (s.levels < 0 || s.levels > 7) throw UsageError("--levels must be in [0, 7]");
   if (auto j = args.value("joint-error")) s.joint_error_scale = ParseJointErrors(*j);
   s.embed_skeleton = !args.flag("strip-skeleton");
+  s.source_unit_in_metres = clip.source.unit_in_metres;
+  if (args.flag("foot-ik") || args.value("foot")) {
+    const Skeleton& skeleton = *clip.clip.skeleton;
+    if (auto names = args.value("foot")) {
+      std::stringstream in(*names);
+      std::string name;
+      while (std::getline(in, name, ',')) {
+        const int j = skeleton.FindJoint(name);
+        if (j < 0) throw UsageError("--foot: no joint named '" + name + "'");
+        if (std::string why = CheckFootChain(skeleton, j); !why.empty()) throw UsageError("--foot: " + why);
+        s.foot_joints.push_back(j);
+      }
+    } else {
+      s.foot_joints = DetectFeet(skeleton);
+      if (s.foot_joints.empty()) throw UsageError("--foot-ik: no joint is named like a foot; name them with --foot");
+    }
+    s.foot_error_cm = args.number("foot-error", 0.0);
+  }
   return s;
 }
 
@@ -89,13 +111,17 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["tolerance_cm"] = r.tolerance_cm;
   j["evaluations"] = r.evaluations;
   j["bake_ms"] = r.bake_ms;
+  j["foot_ik"] = !settings.foot_joints.empty();
+  j["foot_contact_frames"] = r.foot_contact.contact_frames;
+  j["foot_contact_error_cm"] = r.foot_contact.mean_error_cm;
+  j["foot_contact_max_error_cm"] = r.foot_contact.max_error_cm;
   return j.dump(2);
 }
 
 int Bake(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report"}) valued.insert(v);
-  const Arguments args(argv, valued, {"strip-skeleton", "quiet"});
+  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads"}) valued.insert(v);
+  const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik"});
   if (args.help()) {
     std::printf("%s\n%s", kBakeHelp, kImportOptionsHelp);
     return 0;

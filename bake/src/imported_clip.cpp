@@ -11,6 +11,7 @@ const char* SourceFormatName(SourceFormat format) {
     case SourceFormat::kGltf: return "gltf";
     case SourceFormat::kAclSjson: return "acl-sjson";
     case SourceFormat::kSynthetic: return "synthetic";
+    case SourceFormat::kWaveletClip: return "wclip";
   }
   return "unknown";
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "wavanim/runtime/signal_pose.h"
+#include "wavanim/runtime/two_bone_ik.h"
 #include "wavanim/runtime/wavelet_synthesis.h"
 
 namespace wavanim {
@@ -82,32 +83,85 @@ float DecodeSignal(const WaveletClip& clip, const wclip::AnimatedEntry& a, const
 
 bool Masked(std::span<const std::uint8_t> mask, int joint) { return !mask.empty() && mask[joint] == 0; }
 
-// Decodes into values[] every signal of the masked joints not yet decoded.
-void DecodeFrame(const WaveletClip& clip, int frame, std::span<const std::uint8_t> mask, float* values, std::uint64_t* decoded) {
+// A foot is corrected only when it, its knee, its hip and every joint above are sampled.
+bool FootChainSampled(const Skeleton& skeleton, std::span<const std::uint8_t> mask, int foot) {
+  if (mask.empty()) return true;
+  for (int j = foot; j >= 0; j = skeleton.joints[j].parent)
+    if (mask[j] == 0) return false;
+  return true;
+}
+
+// Decodes one value slot if not yet decoded.
+template <typename Decode>
+void DecodeSlot(int slot, float* values, std::uint64_t* decoded, Decode decode) {
+  std::uint64_t& word = decoded[slot >> 6];
+  const std::uint64_t bit = std::uint64_t{1} << (slot & 63);
+  if (word & bit) return;
+  word |= bit;
+  values[slot] = decode();
+}
+
+// Decodes into values[] every signal of the sampled joints not yet decoded,
+// then the foot-correction signals of the sampled feet (slots after the
+// signal table's, three per foot).
+void DecodeFrame(const WaveletClip& clip, const Skeleton& skeleton, int frame, std::span<const std::uint8_t> mask, float* values,
+                 std::uint64_t* decoded) {
   wavelet::SynthesisRow row;
   bool have_row = false;
+  auto decode_animated = [&](int a) {
+    if (!have_row) {
+      wavelet::SynthesisWeightsFast(clip.frame_count(), clip.levels(), frame, &row);
+      have_row = true;
+    }
+    return DecodeSignal(clip, clip.animated()[a], row);
+  };
   const auto joints = clip.joints();
   const auto signals = clip.signals();
-  const auto animated = clip.animated();
   for (int j = 0; j < clip.joint_count(); ++j) {
     if (Masked(mask, j)) continue;
     const wclip::JointEntry& je = joints[j];
     for (int i = je.first_signal; i < je.first_signal + je.signal_count; ++i) {
-      std::uint64_t& word = decoded[i >> 6];
-      const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-      if (word & bit) continue;
-      word |= bit;
       const wclip::SignalEntry& s = signals[i];
-      if (!(s.flags & wclip::kAnimated)) {
-        values[i] = clip.ConstantValue(s);
-        continue;
-      }
-      if (!have_row) {
-        wavelet::SynthesisWeights(clip.frame_count(), clip.levels(), frame, &row);
-        have_row = true;
-      }
-      values[i] = DecodeSignal(clip, animated[s.index], row);
+      if (s.flags & wclip::kAnimated) DecodeSlot(i, values, decoded, [&] { return decode_animated(s.index); });
+      else DecodeSlot(i, values, decoded, [&] { return clip.ConstantValue(s); });
     }
+  }
+  const int first_foot_slot = static_cast<int>(signals.size());
+  for (std::size_t f = 0; f < clip.feet().size(); ++f) {
+    const wclip::FootEntry& foot = clip.feet()[f];
+    if (!FootChainSampled(skeleton, mask, foot.joint)) continue;
+    for (int a = 0; a < 3; ++a)
+      DecodeSlot(first_foot_slot + 3 * static_cast<int>(f) + a, values, decoded, [&] { return decode_animated(static_cast<int>(foot.first_animated) + a); });
+  }
+}
+
+// parent * local, for rigid chains (scale multiplies, no shear).
+Transform Compose(const Transform& parent, const Transform& local) {
+  Transform out;
+  out.rotation = parent.rotation * local.rotation;
+  out.translation = parent.translation + parent.rotation * (parent.scale * local.translation);
+  out.scale = parent.scale * local.scale;
+  return out;
+}
+
+// Moves each sampled, corrected foot onto (decoded foot position + correction).
+void ApplyFootCorrections(const WaveletClip& clip, const Skeleton& skeleton, std::span<const std::uint8_t> mask, const float* v0,
+                          const float* v1, float alpha, std::span<Transform> pose) {
+  const int first_foot_slot = static_cast<int>(clip.signals().size());
+  for (std::size_t f = 0; f < clip.feet().size(); ++f) {
+    const int foot = clip.feet()[f].joint;
+    if (!FootChainSampled(skeleton, mask, foot)) continue;
+    const int knee = skeleton.joints[foot].parent, hip = skeleton.joints[knee].parent;
+    const int up = skeleton.joints[hip].parent;
+    Transform parent;  // model-space transform of the hip's parent: compose upwards
+    for (int j = up; j >= 0; j = skeleton.joints[j].parent) parent = Compose(pose[j], parent);
+    const Transform foot_model = Compose(Compose(Compose(parent, pose[hip]), pose[knee]), pose[foot]);
+    glm::vec3 correction;
+    for (int a = 0; a < 3; ++a) {
+      const int slot = first_foot_slot + 3 * static_cast<int>(f) + a;
+      correction[a] = v1 ? v0[slot] + alpha * (v1[slot] - v0[slot]) : v0[slot];
+    }
+    TwoBoneIk<float>(parent, &pose[hip], &pose[knee], pose[foot], foot_model.translation + correction);
   }
 }
 
@@ -118,7 +172,7 @@ bool SamplingJob::Validate() const {
   if (skeleton->joint_count() != clip->joint_count()) return false;
   if (output.size() < static_cast<std::size_t>(clip->joint_count())) return false;
   if (!joint_mask.empty() && joint_mask.size() < static_cast<std::size_t>(clip->joint_count())) return false;
-  return static_cast<std::size_t>(context->max_signals()) >= clip->signals().size();
+  return static_cast<std::size_t>(context->max_signals()) >= clip->signals().size() + 3 * clip->feet().size();
 }
 
 bool SamplingJob::Run() const {
@@ -128,7 +182,7 @@ bool SamplingJob::Run() const {
   float alpha;
   ClipFrameAt(*clip, time, loop, &frame, &alpha);
   const int next = std::min(frame + 1, clip->frame_count() - 1);
-  const std::size_t words = (clip->signals().size() + 63) / 64;
+  const std::size_t words = (clip->signals().size() + 3 * clip->feet().size() + 63) / 64;
   if (ctx.clip_id_ != clip->content_id()) {
     ctx.Invalidate();
     ctx.clip_id_ = clip->content_id();
@@ -143,10 +197,11 @@ bool SamplingJob::Run() const {
     }
     ctx.frame_ = frame;
   }
-  DecodeFrame(*clip, frame, joint_mask, ctx.values_[0].data(), ctx.decoded_[0].data());
-  if (alpha > 0.0f) DecodeFrame(*clip, next, joint_mask, ctx.values_[1].data(), ctx.decoded_[1].data());
-  SignalsToLocalPose(*clip, *skeleton, ctx.values_[0].data(), alpha > 0.0f ? ctx.values_[1].data() : nullptr, alpha,
-                     joint_mask, output);
+  DecodeFrame(*clip, *skeleton, frame, joint_mask, ctx.values_[0].data(), ctx.decoded_[0].data());
+  if (alpha > 0.0f) DecodeFrame(*clip, *skeleton, next, joint_mask, ctx.values_[1].data(), ctx.decoded_[1].data());
+  const float* v1 = alpha > 0.0f ? ctx.values_[1].data() : nullptr;
+  SignalsToLocalPose(*clip, *skeleton, ctx.values_[0].data(), v1, alpha, joint_mask, output);
+  if (!clip->feet().empty()) ApplyFootCorrections(*clip, *skeleton, joint_mask, ctx.values_[0].data(), v1, alpha, output);
   return true;
 }
 

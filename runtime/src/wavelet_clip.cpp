@@ -215,11 +215,12 @@ class SectionReader {
 
 }  // namespace
 
-std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out) {
+std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, float* source_unit_in_metres) {
   if (clip.empty() || (clip.header().flags & wclip::kHasSkeleton) == 0) return "the clip has no skeleton section";
   SectionReader r(clip.skeleton_section());
   const std::uint32_t joints = r.Read<std::uint32_t>(), end_sites = r.Read<std::uint32_t>(), channels = r.Read<std::uint32_t>();
-  r.Read<std::uint32_t>();
+  const float unit = r.Finite();
+  if (r.ok() && !(unit > 0.0f)) return "skeleton section: source unit is not positive";
   const std::size_t size = clip.skeleton_section().size();
   // Each record takes at least a few bytes: a count beyond the section is corrupt.
   if (!r.ok() || joints > size / 4 || end_sites > size / 16 || channels > size / 14) return "skeleton section: counts exceed its size";
@@ -260,6 +261,7 @@ std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out) {
   if (std::string e = s.Finalize(); !e.empty()) return "skeleton section: " + e;
   if (s.LayoutHash() != clip.skeleton_hash()) return "skeleton section does not match the clip's skeleton hash";
   *out = std::move(s);
+  if (source_unit_in_metres) *source_unit_in_metres = unit;
   return {};
 }
 

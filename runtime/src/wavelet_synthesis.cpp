@@ -1,6 +1,9 @@
 #include "wavanim/runtime/wavelet_synthesis.h"
 
+#include <array>
 #include <cassert>
+#include <memory>
+#include <vector>
 
 #include "wavanim/runtime/wavelet.h"
 
@@ -91,6 +94,69 @@ void SynthesisWeights(int n, int levels, int t, SynthesisRow* row) {
     row->segment_end[s] = static_cast<std::uint8_t>(count);
   }
   row->count = count;
+}
+
+namespace {
+
+// Canonical rows for one level count: rows for t = kCentre * P + r, r in [0, P),
+// P = 2^levels, in a signal long enough that they are all interior.
+struct CanonicalRows {
+  static constexpr int kCentre = 16;
+  int period = 1;
+  int n = 0;
+  std::vector<SynthesisRow> rows;
+};
+
+const CanonicalRows& Canonical(int levels) {
+  static const std::array<std::unique_ptr<CanonicalRows>, kMaxTableLevels + 1> tables = [] {
+    std::array<std::unique_ptr<CanonicalRows>, kMaxTableLevels + 1> t;
+    for (int l = 0; l <= kMaxTableLevels; ++l) {
+      auto c = std::make_unique<CanonicalRows>();
+      c->period = 1 << l;
+      c->n = 2 * CanonicalRows::kCentre * c->period;
+      c->rows.resize(c->period);
+      for (int r = 0; r < c->period; ++r) SynthesisWeights(c->n, l, CanonicalRows::kCentre * c->period + r, &c->rows[r]);
+      t[l] = std::move(c);
+    }
+    return t;
+  }();
+  return *tables[levels];
+}
+
+}  // namespace
+
+// Rows are interior when t is at least kMargin periods from either end
+// (tests check the fast path against SynthesisWeights for every t of many n).
+void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row) {
+  constexpr int kMargin = 5;
+  const int period = 1 << levels;
+  if (levels > kMaxTableLevels || t < kMargin * period || t >= n - kMargin * period) {
+    SynthesisWeights(n, levels, t, row);
+    return;
+  }
+  const CanonicalRows& c = Canonical(levels);
+  const int q = t / period, r = t % period;
+  const SynthesisRow& src = c.rows[r];
+  const int shift_periods = q - CanonicalRows::kCentre;
+  // Segment s covers level l = levels - s + 1 (s >= 1) or the approximation (s = 0,
+  // level `levels`); its coefficients move by shift_periods * 2^(levels - l)
+  // positions, and the segment itself starts elsewhere in a length-n signal.
+  int canonical_length[kMaxTableLevels + 2], length[kMaxTableLevels + 2];
+  canonical_length[0] = c.n, length[0] = n;
+  for (int l = 1; l <= levels; ++l) canonical_length[l] = (canonical_length[l - 1] + 1) / 2, length[l] = (length[l - 1] + 1) / 2;
+  row->count = src.count;
+  int k = 0;
+  for (int s = 0; s <= levels; ++s) {
+    const int l = s == 0 ? levels : levels - s + 1;          // level of this segment
+    const int from = s == 0 ? 0 : canonical_length[l];      // segment start, canonical signal
+    const int to = s == 0 ? 0 : length[l];                  // segment start, this signal
+    const int move = shift_periods * (period >> l);
+    for (; k < src.segment_end[s]; ++k) {
+      row->index[k] = static_cast<std::uint32_t>(static_cast<int>(src.index[k]) - from + to + move);
+      row->weight[k] = src.weight[k];
+    }
+    row->segment_end[s] = src.segment_end[s];
+  }
 }
 
 }  // namespace wavanim::wavelet

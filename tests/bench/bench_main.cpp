@@ -16,6 +16,9 @@
 #include "wavanim/runtime/wavelet.h"
 
 #include <random>
+#include <string>
+
+#include "runtime_bench.h"
 
 namespace wavanim {
 namespace {
@@ -137,4 +140,24 @@ BENCHMARK(BM_PriorValueGradient);
 }  // namespace
 }  // namespace wavanim
 
-BENCHMARK_MAIN();
+// --data DIR chooses the clips of the runtime benchmarks (runtime_bench.cpp);
+// every other argument goes to Google Benchmark.
+int main(int argc, char** argv) {
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--data" && i + 1 < argc) {
+      wavanim::bench::SetDataDir(argv[++i]);
+    } else if (a.rfind("--data=", 0) == 0) {
+      wavanim::bench::SetDataDir(a.substr(7));
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int count = static_cast<int>(rest.size());
+  benchmark::Initialize(&count, rest.data());
+  wavanim::bench::RegisterRuntimeBenchmarks();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

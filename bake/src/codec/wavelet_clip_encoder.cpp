@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "wavanim/bake/codec/clip_signals.h"
+#include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/bake/error.h"
@@ -29,6 +30,7 @@ struct PreparedSignal {
 
 struct Prepared {
   const Clip* clip = nullptr;
+  double source_unit_in_metres = 1.0;
   int levels = 0;
   std::vector<wclip::RotationSource> rotation_source;
   std::vector<PreparedSignal> signals;
@@ -42,6 +44,7 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
   const int n = clip.frame_count, J = skeleton.joint_count();
   Prepared p;
   p.clip = &clip;
+  p.source_unit_in_metres = settings.source_unit_in_metres;
   p.levels = std::clamp(settings.levels, 0, std::min(wavelet::LevelCount(n), wclip::kMaxSegments - 1));
   p.joint_scale.assign(J, 1.0);
   for (const auto& [name, scale] : settings.joint_error_scale) {
@@ -102,21 +105,60 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
   return p;
 }
 
-// The asset contents for tolerance tau (metres) and per-signal step factors.
-WaveletClipContents Quantise(const Prepared& p, double tau, const std::vector<double>& factor, bool embed_skeleton) {
+// Quantises one transformed signal: q = round(c / (step * gain[segment])),
+// with the smallest widths that hold it (the step doubles in the rare case a
+// width would exceed the format's limit).
+QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, double step, const float* gain, int levels) {
+  const int n = static_cast<int>(coefficients.size());
+  int begin[wclip::kMaxSegments + 1];
+  begin[0] = 0;
+  for (int seg = 1; seg <= levels + 1; ++seg) begin[seg] = wavelet::ApproximationLength(n, levels - seg + 1);
+  begin[levels + 1] = n;
+  QuantisedSignal q;
+  for (;;) {
+    q.step = static_cast<float>(step);
+    q.q.resize(n);
+    for (int seg = 0; seg <= levels; ++seg) {
+      const double segment_step = static_cast<double>(q.step) * gain[seg];
+      for (int k = begin[seg]; k < begin[seg + 1]; ++k) {
+        const double v = std::round(coefficients[k] / segment_step);
+        q.q[k] = static_cast<std::int32_t>(std::clamp(v, -1.0e9, 1.0e9));
+      }
+    }
+    bool fits = true;
+    for (int seg = 0; seg <= levels; ++seg) {
+      const int w = seg == 0 ? ApproximationWidth(q.q.data(), begin[1], &q.approximation_bias)
+                             : DetailWidth(q.q.data() + begin[seg], begin[seg + 1] - begin[seg]);
+      q.width[seg] = static_cast<std::uint8_t>(std::min(w, 255));
+      fits = fits && w <= wclip::kMaxWidth;
+    }
+    if (fits) return q;
+    step *= 2.0;
+  }
+}
+
+// What the search varies: the global tolerance, per-signal step factors and per-segment gains.
+struct Plan {
+  double tau = 0;  // metres
+  std::vector<double> factor;
+  float gain[wclip::kMaxSegments] = {1, 1, 1, 1, 1, 1, 1, 1};
+};
+
+// The asset contents of a plan.
+WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_skeleton) {
+  const double tau = plan.tau;
+  const std::vector<double>& factor = plan.factor;
   const Clip& clip = *p.clip;
   const int n = clip.frame_count, L = p.levels;
   WaveletClipContents c;
   c.skeleton = clip.skeleton.get();
   c.embed_skeleton = embed_skeleton;
+  c.source_unit_in_metres = static_cast<float>(p.source_unit_in_metres);
   c.frame_count = n;
   c.sample_rate = static_cast<float>(clip.sample_rate);
   c.levels = L;
   c.rotation_source = p.rotation_source;
-  int begin[wclip::kMaxSegments + 1];
-  begin[0] = 0;
-  for (int s = 1; s <= L + 1; ++s) begin[s] = wavelet::ApproximationLength(n, L - s + 1);
-  begin[L + 1] = n;
+  for (int seg = 0; seg < wclip::kMaxSegments; ++seg) c.segment_gain[seg] = plan.gain[seg];
 
   // First decide constant / dropped per signal.
   struct Choice { bool animated; bool dropped; float constant; };
@@ -146,25 +188,7 @@ WaveletClipContents Quantise(const Prepared& p, double tau, const std::vector<do
     out.animated = choice[i].animated;
     out.constant = choice[i].constant;
     if (out.animated) {
-      QuantisedSignal q;
-      double step = tau * factor[i] / s.weight;
-      for (;;) {  // widen the step in the (rare) case a coefficient would need more than kMaxWidth bits
-        q.step = static_cast<float>(step);
-        q.q.resize(n);
-        for (int k = 0; k < n; ++k) {
-          const double v = std::round(s.coefficients[k] / q.step);
-          q.q[k] = static_cast<std::int32_t>(std::clamp(v, -1.0e9, 1.0e9));
-        }
-        bool fits = true;
-        for (int seg = 0; seg <= L; ++seg) {
-          const int w = seg == 0 ? ApproximationWidth(q.q.data(), begin[1], &q.approximation_bias)
-                                 : DetailWidth(q.q.data() + begin[seg], begin[seg + 1] - begin[seg]);
-          q.width[seg] = static_cast<std::uint8_t>(std::min(w, 255));
-          fits = fits && w <= wclip::kMaxWidth;
-        }
-        if (fits) break;
-        step *= 2.0;
-      }
+      QuantisedSignal q = QuantiseCoefficients(s.coefficients, tau * factor[i] / s.weight, plan.gain, L);
       out.animated_index = static_cast<int>(c.animated.size());
       c.animated.push_back(std::move(q));
     }
@@ -198,14 +222,41 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   const double raw = RawClipBytes(clip);
 
   BakeResult result;
-  auto evaluate = [&](double tau, const std::vector<double>& factor) {
+  // The foot-correction signals of a plan are computed from its own decoded
+  // clip (closed loop), then quantised with their own tolerance.
+  const std::vector<int>& feet = settings.foot_joints;
+  for (const int f : feet) {
+    if (f < 0 || f >= clip.skeleton->joint_count()) throw Error("cannot bake: foot joint index out of range");
+    if (std::string why = CheckFootChain(*clip.skeleton, f); !why.empty()) throw Error("cannot bake: " + why);
+  }
+  auto decode = [&](const std::string& bytes) {
+    WaveletClipFile file;
+    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
+      throw Error("internal: the baked clip does not load: " + why);
+    Clip decoded = DecodeWaveletClip(file.clip(), clip.skeleton);
+    ApplyFootCorrection(file.clip(), &decoded);
+    return decoded;
+  };
+  auto evaluate = [&](const Plan& plan) {
     ++result.evaluations;
     Evaluation e;
-    e.bytes = WriteWaveletClip(Quantise(p, tau, factor, settings.embed_skeleton));
-    WaveletClipFile file;
-    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(e.bytes.data()), e.bytes.size()}, "baked clip"); !why.empty())
-      throw Error("internal: the baked clip does not load: " + why);
-    const Clip decoded = DecodeWaveletClip(file.clip(), clip.skeleton);
+    WaveletClipContents contents = Quantise(p, plan, settings.embed_skeleton);
+    if (!feet.empty()) {
+      const Clip uncorrected = decode(WriteWaveletClip(contents));
+      const std::vector<std::vector<double>> d = FootCorrectionSignals(clip, uncorrected, feet);
+      const double foot_tau = settings.foot_error_cm > 0 ? settings.foot_error_cm / 100.0 : plan.tau;
+      std::vector<double> scratch(clip.frame_count);
+      for (std::size_t f = 0; f < feet.size(); ++f) {
+        contents.feet.push_back({feet[f], static_cast<int>(contents.animated.size())});
+        for (int a = 0; a < 3; ++a) {
+          std::vector<double> coefficients = d[3 * f + a];
+          wavelet::Forward<double>(coefficients, scratch, p.levels);
+          contents.animated.push_back(QuantiseCoefficients(coefficients, foot_tau, plan.gain, p.levels));
+        }
+      }
+    }
+    e.bytes = WriteWaveletClip(contents);
+    const Clip decoded = decode(e.bytes);
     e.error = MeasureError(clip, decoded, metric_options);
     switch (settings.target) {
       case BakeTarget::kMaxVirtualVertexError: {
@@ -229,71 +280,91 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   };
 
   // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
-  std::vector<double> factor(p.signals.size(), 1.0);
-  const double start_tau = settings.target == BakeTarget::kRatio ? 0.001 : settings.value / 100.0;
-  double good = 0, bad = 0;
+  Plan plan;
+  plan.factor.assign(p.signals.size(), 1.0);
   Evaluation best;
   bool have_best = false;
-  auto consider = [&](double tau, Evaluation&& e) {
-    if (e.met && (!have_best || e.bytes.size() < best.bytes.size() || (e.bytes.size() == best.bytes.size() && tau > result.tolerance_cm / 100.0))) {
+  // Keeps the smallest asset that meets the target.
+  auto consider = [&](const Plan& candidate) {
+    Evaluation e = evaluate(candidate);
+    const bool met = e.met;
+    if (met && (!have_best || e.bytes.size() < best.bytes.size())) {
       best = std::move(e);
       have_best = true;
-      result.tolerance_cm = tau * 100.0;
+      result.tolerance_cm = candidate.tau * 100.0;
       return true;
     }
-    return e.met;
+    return met;
   };
-  double tau = start_tau;
-  if (consider(tau, evaluate(tau, factor))) {
+  auto with_tau = [&](double tau) {
+    Plan q = plan;
+    q.tau = tau;
+    return q;
+  };
+  double good = 0, bad = 0;
+  double tau = settings.target == BakeTarget::kRatio ? 0.001 : settings.value / 100.0;
+  if (consider(with_tau(tau))) {
     good = tau;
     for (int k = 0; k < 30; ++k) {
       tau *= 2.0;
-      if (!consider(tau, evaluate(tau, factor))) { bad = tau; break; }
+      if (!consider(with_tau(tau))) { bad = tau; break; }
       good = tau;
     }
   } else {
     bad = tau;
     for (int k = 0; k < 40; ++k) {
       tau *= 0.5;
-      if (consider(tau, evaluate(tau, factor))) { good = tau; break; }
+      if (consider(with_tau(tau))) { good = tau; break; }
       bad = tau;
     }
   }
   if (good > 0 && bad > 0) {
     for (int k = 0; k < 10; ++k) {
       const double mid = std::sqrt(good * bad);
-      if (consider(mid, evaluate(mid, factor))) good = mid;
+      if (consider(with_tau(mid))) good = mid;
       else bad = mid;
     }
   }
+  plan.tau = good > 0 ? good : tau;
   if (!have_best) {  // the target cannot be met (e.g. a ratio beyond reach): the finest result, flagged
-    best = evaluate(good > 0 ? good : tau, factor);
-    result.tolerance_cm = (good > 0 ? good : tau) * 100.0;
+    best = evaluate(plan);
+    result.tolerance_cm = plan.tau * 100.0;
   }
 
-  // 2. Optimized: coarsen one signal at a time (largest first) while the target holds.
   if (have_best && settings.selection == Selection::kOptimized && settings.target != BakeTarget::kRatio) {
-    const double base_tau = result.tolerance_cm / 100.0;
+    // 2. Per-segment gains: coarser or finer steps per level, kept when the
+    //    target holds with fewer bytes (one pass, coarsest segment first).
+    for (int seg = 0; seg <= p.levels; ++seg) {
+      for (const float g : {2.0f, 1.41421356f, 0.70710678f}) {
+        Plan trial = plan;
+        trial.gain[seg] *= g;
+        if (consider(trial)) {
+          plan = trial;
+          break;
+        }
+      }
+    }
+    // 3. Per-signal coarsening, largest contribution first, while the target holds.
     std::vector<int> order;
     for (std::size_t i = 0; i < p.signals.size(); ++i)
-      if (0.5 * (p.signals[i].hi - p.signals[i].lo) > 0.5 * base_tau / p.signals[i].weight) order.push_back(static_cast<int>(i));
-    // Most weighted (most bits) first; ties by index, so the order is deterministic.
+      if (0.5 * (p.signals[i].hi - p.signals[i].lo) > 0.5 * plan.tau / p.signals[i].weight) order.push_back(static_cast<int>(i));
+    // Ties keep the index order, so the result is deterministic.
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       return (p.signals[a].hi - p.signals[a].lo) * p.signals[a].weight > (p.signals[b].hi - p.signals[b].lo) * p.signals[b].weight;
     });
     for (const double multiplier : {4.0, 2.0, 1.41421356}) {
       for (const int i : order) {
-        std::vector<double> trial = factor;
-        trial[i] *= multiplier;
-        Evaluation e = evaluate(base_tau, trial);
-        if (e.met && e.bytes.size() < best.bytes.size()) {
-          best = std::move(e);
-          factor = std::move(trial);
-        }
+        Plan trial = plan;
+        trial.factor[i] *= multiplier;
+        if (consider(trial)) plan = std::move(trial);
       }
     }
   }
 
+  {
+    const std::vector<int> measured_feet = feet.empty() ? DetectFeet(*clip.skeleton) : feet;
+    result.foot_contact = MeasureFootContact(clip, decode(best.bytes), measured_feet);
+  }
   result.bytes = std::move(best.bytes);
   result.error = std::move(best.error);
   result.target_met = best.met;

@@ -72,12 +72,12 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias) {
   return w;
 }
 
-std::string WriteSkeletonSection(const Skeleton& skeleton) {
+std::string WriteSkeletonSection(const Skeleton& skeleton, float source_unit_in_metres) {
   ByteWriter w;
   w.U32(static_cast<std::uint32_t>(skeleton.joints.size()));
   w.U32(static_cast<std::uint32_t>(skeleton.end_sites.size()));
   w.U32(static_cast<std::uint32_t>(skeleton.channels.size()));
-  w.U32(0);
+  F32(w, source_unit_in_metres);
   for (const Joint& j : skeleton.joints) {
     if (j.name.size() > 0xFFFF) throw Error("joint name longer than 65535 bytes");
     U16(w, static_cast<std::uint16_t>(j.name.size()));
@@ -135,7 +135,7 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
   payload.append(kPayloadPadding, '\0');
   if (bits.bit() > 0xFFFFFFFFull) throw Error("clip payload exceeds 512 MiB");
 
-  const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(skeleton) : std::string();
+  const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(skeleton, c.source_unit_in_metres) : std::string();
   auto align = [](std::uint32_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; };
   Header h{};
   std::memcpy(h.magic, kMagic, 4);

@@ -8,6 +8,7 @@
 #include "wavanim/bake/import/asf_amc.h"
 #include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/import/gltf.h"
+#include "wavanim/bake/import/wclip.h"
 
 namespace wavanim {
 
@@ -26,7 +27,8 @@ ImportedClip ImportClip(const std::string& path, const ImportOptions& options) {
   if (ext == ".asf") return ImportAsfFile(path, options);
   if (ext == ".sjson") return ImportAclSjsonFile(path, options);
   if (ext == ".gltf" || ext == ".glb") return ImportGltfFile(path, options);
-  throw ImportError(path, "", "unknown file type '" + ext + "' (expected .bvh, .amc, .asf, .gltf, .glb or .sjson)");
+  if (ext == ".wclip") return ImportWclipFile(path, options);
+  throw ImportError(path, "", "unknown file type '" + ext + "' (expected .bvh, .amc, .asf, .gltf, .glb, .sjson or .wclip)");
 }
 
 }  // namespace wavanim

@@ -11,8 +11,8 @@
 
 namespace wavanim {
 
-enum class SourceFormat { kBvh, kAsfAmc, kGltf, kAclSjson, kSynthetic };
-const char* SourceFormatName(SourceFormat format);  // "bvh", "asf/amc", "gltf", "acl-sjson", "synthetic"
+enum class SourceFormat { kBvh, kAsfAmc, kGltf, kAclSjson, kSynthetic, kWaveletClip };
+const char* SourceFormatName(SourceFormat format);  // "bvh", "asf/amc", "gltf", "acl-sjson", "synthetic", "wclip"
 
 struct GltfDocument;  // the parsed source glTF (bake/src/import/gltf_document.h)
 
@@ -52,6 +52,8 @@ struct ImportOptions {
   // rate (0 = the densest key rate of that animation).
   std::string gltf_animation;
   double gltf_sample_rate = 0.0;
+  // .wclip baked without its skeleton: a clip file with the same skeleton (--skeleton).
+  std::string wclip_skeleton_path;
 };
 
 // Parses "m", "cm", "mm", "in", "inch", "ft", "asf" (1/0.45 inch) or a number of metres.

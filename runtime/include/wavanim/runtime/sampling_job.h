@@ -32,8 +32,11 @@ class SamplingContext {
  public:
   SamplingContext() = default;
   explicit SamplingContext(int max_signals) { Resize(max_signals); }
-  // Allocates for clips of up to `max_signals` signals (the only allocation).
+  // Allocates for clips of up to `max_signals` value slots (the only
+  // allocation): a clip needs signals().size() + 3 * feet().size()
+  // (RequiredSlots).
   void Resize(int max_signals);
+  static int RequiredSlots(const WaveletClip& clip) { return static_cast<int>(clip.signals().size() + 3 * clip.feet().size()); }
   void Invalidate();
   int max_signals() const { return static_cast<int>(values_[0].size()); }
   std::size_t size_bytes() const;
@@ -57,7 +60,8 @@ struct SamplingJob {
   float time = 0.0f;
   bool loop = false;
   // Optional, one byte per joint: non-zero = sample this joint. Joints left
-  // out cost nothing and their output entries are not written.
+  // out cost nothing and their output entries are not written. A corrected
+  // foot (foot IK) is corrected only when its whole chain up to the root is sampled.
   std::span<const std::uint8_t> joint_mask;
   SamplingContext* context = nullptr;
   std::span<Transform> output;  // >= joint count

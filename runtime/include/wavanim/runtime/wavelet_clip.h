@@ -92,9 +92,10 @@ class WaveletClip {
   int segment_begin_[wclip::kMaxSegments + 1] = {};
 };
 
-// The skeleton section of a clip baked with one (for tools: export, inspect).
+// The skeleton section of a clip baked with one (for tools: export, inspect),
+// and the length unit of the source file (metres per unit) when wanted.
 // Allocates; not for the per-frame path. Returns an empty string on success.
-std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out);
+std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, float* source_unit_in_metres = nullptr);
 
 // Owns a 16-byte aligned copy of a .wclip file and its loaded view.
 class WaveletClipFile {

@@ -30,7 +30,15 @@ struct SynthesisRow {
 };
 
 // Row t (0 <= t < n) of the synthesis matrix for `levels` levels
-// (0 <= levels <= min(LevelCount(n), kMaxLevels)).
+// (0 <= levels <= min(LevelCount(n), kMaxLevels)), by the transposed lifting.
 void SynthesisWeights(int n, int levels, int t, SynthesisRow* row);
+
+// The same row, fast: away from the ends every stencil is the interior one,
+// so row t is row (t mod 2^L) of a precomputed canonical table with its
+// indices shifted (by (t - t') / 2^l in the segment of level l). Rows within
+// a margin of the ends are computed by SynthesisWeights. Thread-safe; the
+// table (for levels <= kMaxTableLevels) is built once per process.
+inline constexpr int kMaxTableLevels = 7;
+void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row);
 
 }  // namespace wavanim::wavelet

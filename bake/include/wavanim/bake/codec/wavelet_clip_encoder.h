@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/runtime/clip.h"
 
@@ -43,8 +44,9 @@ struct BakeSettings {
   // Joint name -> multiplier of the error target for that joint and its
   // reach (0.5 = twice as precise, 4 = looser).
   std::vector<std::pair<std::string, double>> joint_error_scale;
-  int levels = 5;  // clamped to [0, min(LevelCount(n), 7)]
+  int levels = 3;  // clamped to [0, min(LevelCount(n), 7)]
   bool embed_skeleton = true;
+  double source_unit_in_metres = 1.0;  // recorded for exports (BVH in the source's unit)
   // Foot correction (foot_correction.h): joints to correct; empty = none.
   std::vector<int> foot_joints;
   double foot_error_cm = 0.0;  // target max error of the foot correction signals (0 = the clip's target error / 2)
@@ -58,6 +60,9 @@ struct BakeResult {
   int evaluations = 0;          // encode + decode + measure rounds
   int animated_signals = 0, constant_signals = 0, dropped_signals = 0;
   double bake_ms = 0.0;
+  // Footskate on the contact frames of the feet (the corrected ones, or the
+  // detected ones when not correcting), measured on the decoded result.
+  FootContactReport foot_contact;
 };
 
 // Throws wavanim::Error on an invalid clip or settings.

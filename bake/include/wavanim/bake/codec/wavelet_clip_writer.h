@@ -22,6 +22,7 @@ struct QuantisedSignal {
 struct WaveletClipContents {
   const Skeleton* skeleton = nullptr;
   bool embed_skeleton = true;
+  float source_unit_in_metres = 1.0f;  // recorded in the skeleton section, for exports
   int frame_count = 0;
   float sample_rate = 30.0f;
   int levels = 0;
@@ -52,6 +53,6 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
 std::string WriteWaveletClip(const WaveletClipContents& contents);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
-std::string WriteSkeletonSection(const Skeleton& skeleton);
+std::string WriteSkeletonSection(const Skeleton& skeleton, float source_unit_in_metres);
 
 }  // namespace wavanim

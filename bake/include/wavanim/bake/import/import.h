@@ -1,5 +1,6 @@
 // Import any supported file, chosen by extension: .bvh, .amc (with its .asf),
-// .asf (skeleton only: one rest frame), .gltf/.glb, .sjson (ACL clip).
+// .asf (skeleton only: one rest frame), .gltf/.glb, .sjson (ACL clip), .wclip
+// (a baked wavelet clip, decoded).
 #pragma once
 
 #include <string>

@@ -1,0 +1,42 @@
+#include "wavanim/bake/import/wclip.h"
+
+#include <memory>
+
+#include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/reference_decoder.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/runtime/wavelet_clip.h"
+
+namespace wavanim {
+
+ImportedClip ImportWclipFile(const std::string& path, const ImportOptions& options) {
+  WaveletClipFile file;
+  if (std::string e = file.Open(path); !e.empty()) throw ImportError(path, "", e.substr(e.find(": ") == std::string::npos ? 0 : e.find(": ") + 2));
+  ImportedClip out;
+  out.source.format = SourceFormat::kWaveletClip;
+  out.source.path = path;
+  std::shared_ptr<Skeleton> skeleton = std::make_shared<Skeleton>();
+  if (!options.wclip_skeleton_path.empty()) {
+    ImportOptions inner = options;
+    inner.wclip_skeleton_path.clear();
+    const ImportedClip other = ImportClip(options.wclip_skeleton_path, inner);
+    *skeleton = *other.clip.skeleton;
+    out.source.unit_in_metres = other.source.unit_in_metres;
+    out.source.unit_name = other.source.unit_name;
+    out.source.unit_reason = "the unit of " + options.wclip_skeleton_path;
+  } else {
+    float unit = 1.0f;
+    if (std::string e = ReadEmbeddedSkeleton(file.clip(), skeleton.get(), &unit); !e.empty())
+      throw ImportError(path, "skeleton section", e + " (for a clip baked with --strip-skeleton, give --skeleton FILE)");
+    out.source.unit_in_metres = unit;
+    out.source.unit_name = unit == 0.01f ? "cm" : unit == 1.0f ? "m" : std::to_string(unit) + " m";
+    out.source.unit_reason = "recorded in the asset";
+  }
+  if (std::string e = file.clip().CheckSkeleton(*skeleton); !e.empty()) throw ImportError(path, "", e);
+  out.clip = DecodeWaveletClip(file.clip(), skeleton);
+  ApplyFootCorrection(file.clip(), &out.clip);
+  return out;
+}
+
+}  // namespace wavanim

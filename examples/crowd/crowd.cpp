@@ -1,0 +1,238 @@
+// wavanim-crowd: N characters, each playing two wavelet clips at its own
+// times — legs and hips from one, the upper body overridden by the other —
+// sampled, blended and converted to model space on every core, every frame.
+// Prints the per-frame cost. Runtime API only (plus the baker, when built
+// with it, to generate the two default clips).
+//
+//   wavanim-crowd [--characters N] [--frames F] [--threads T] [--clips A.wclip,B.wclip]
+//                 [--write-clips DIR] [--quiet]
+#include <algorithm>
+#include <barrier>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "wavanim/runtime/blending_job.h"
+#include "wavanim/runtime/joint_mask.h"
+#include "wavanim/runtime/local_to_model.h"
+#include "wavanim/runtime/sampling_job.h"
+#include "wavanim/runtime/wavelet_clip.h"
+
+#ifdef WAVANIM_CROWD_CAN_BAKE
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/synthetic_walk.h"
+#endif
+
+namespace {
+
+using namespace wavanim;
+
+struct Options {
+  int characters = 1000;
+  int frames = 300;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string clips;
+  std::string write_clips;
+  bool quiet = false;
+};
+
+[[noreturn]] void Usage(const char* why) {
+  std::fprintf(stderr, "wavanim-crowd: %s\nusage: wavanim-crowd [--characters N] [--frames F] [--threads T] "
+                       "[--clips A.wclip,B.wclip] [--write-clips DIR] [--quiet]\n", why);
+  std::exit(2);
+}
+
+Options Parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) Usage(("missing value after " + a).c_str());
+      return argv[++i];
+    };
+    auto number = [&](int lo, int hi) {
+      const std::string v = next();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (*end != '\0' || n < lo || n > hi) Usage((a + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]").c_str());
+      return static_cast<int>(n);
+    };
+    if (a == "--characters") o.characters = number(1, 1000000);
+    else if (a == "--frames") o.frames = number(1, 1000000);
+    else if (a == "--threads") o.threads = number(1, 256);
+    else if (a == "--clips") o.clips = next();
+    else if (a == "--write-clips") o.write_clips = next();
+    else if (a == "--quiet") o.quiet = true;
+    else Usage(("unknown option " + a).c_str());
+  }
+  return o;
+}
+
+// The two clips' bytes: from files, or generated (a walk and a faster, longer-strided "run").
+std::vector<std::string> ClipBytes(const Options& o) {
+  std::vector<std::string> out;
+  if (!o.clips.empty()) {
+    const auto comma = o.clips.find(',');
+    if (comma == std::string::npos) Usage("--clips takes two files separated by a comma");
+    for (const std::string& path : {o.clips.substr(0, comma), o.clips.substr(comma + 1)}) {
+      std::ifstream in(path, std::ios::binary);
+      if (!in) {
+        std::fprintf(stderr, "wavanim-crowd: %s: cannot open\n", path.c_str());
+        std::exit(1);
+      }
+      out.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }
+    return out;
+  }
+#ifdef WAVANIM_CROWD_CAN_BAKE
+  SyntheticWalkOptions walk;
+  walk.frames = 480;
+  SyntheticWalkOptions run = walk;
+  run.speed = 3.0;
+  run.stride_frequency = 1.4;
+  run.turn_degrees_per_second = -35;
+  BakeSettings settings;
+  settings.value = 0.01;
+  for (const auto& w : {walk, run}) out.push_back(BakeWaveletClip(MakeSyntheticWalk(w).clip, settings).bytes);
+  if (!o.write_clips.empty()) {
+    WriteFileAtomically(o.write_clips + "/walk.wclip", out[0]);
+    WriteFileAtomically(o.write_clips + "/run.wclip", out[1]);
+  }
+  return out;
+#else
+  Usage("this build has no baker: pass --clips A.wclip,B.wclip");
+#endif
+}
+
+struct Character {
+  float time[2] = {0, 0};
+  float speed[2] = {1, 1};
+  SamplingContext context[2];
+  std::vector<Transform> sampled[2];
+  std::vector<Transform> blended;
+  std::vector<glm::mat4> model;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = Parse(argc, argv);
+  const std::vector<std::string> bytes = ClipBytes(o);
+  WaveletClipFile files[2];
+  for (int c = 0; c < 2; ++c) {
+    if (std::string e = files[c].Assign({reinterpret_cast<const std::byte*>(bytes[c].data()), bytes[c].size()}, "clip " + std::to_string(c)); !e.empty()) {
+      std::fprintf(stderr, "wavanim-crowd: %s\n", e.c_str());
+      return 1;
+    }
+  }
+  Skeleton skeleton;
+  if (std::string e = ReadEmbeddedSkeleton(files[0].clip(), &skeleton); !e.empty()) {
+    std::fprintf(stderr, "wavanim-crowd: clip 0: %s\n", e.c_str());
+    return 1;
+  }
+  for (const auto& f : files) {
+    if (std::string e = f.clip().CheckSkeleton(skeleton); !e.empty()) {
+      std::fprintf(stderr, "wavanim-crowd: %s\n", e.c_str());
+      return 1;
+    }
+  }
+  const int n = skeleton.joint_count();
+  // Upper body (Spine and below it) from clip 1, everything else from clip 0.
+  std::vector<float> upper(n, 0.0f), lower(n, 1.0f);
+  const char* spine = skeleton.FindJoint("Spine") >= 0 ? "Spine" : skeleton.joints[std::min(1, n - 1)].name.c_str();
+  SetSubtreeWeight(skeleton, spine, 1.0f, upper);
+  SetSubtreeWeight(skeleton, spine, 0.0f, lower);
+  std::vector<std::uint8_t> mask[2] = {std::vector<std::uint8_t>(n), std::vector<std::uint8_t>(n)};
+  const std::span<const float> lower_set[] = {lower}, upper_set[] = {upper};
+  SamplingMaskFromWeights(lower_set, mask[0]);
+  SamplingMaskFromWeights(upper_set, mask[1]);
+  std::vector<Transform> rest(n);
+  RestPose(skeleton, rest);
+
+  std::vector<Character> crowd(o.characters);
+  std::uint32_t seed = 12345;
+  auto random = [&seed]() { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0f; };
+  for (Character& ch : crowd) {
+    for (int c = 0; c < 2; ++c) {
+      ch.context[c].Resize(static_cast<int>(files[c].clip().signals().size() + 3 * files[c].clip().feet().size()));
+      ch.sampled[c].assign(n, Transform{});
+      ch.time[c] = random() * files[c].clip().duration();
+      ch.speed[c] = 0.8f + 0.4f * random();
+    }
+    ch.blended.assign(n, Transform{});
+    ch.model.assign(n, glm::mat4(1.0f));
+  }
+
+  const float dt = 1.0f / 60.0f;
+  const int threads = std::min(o.threads, o.characters);
+  std::vector<double> frame_us(o.frames);
+  std::chrono::steady_clock::time_point frame_start;
+  int frame = 0;
+  std::barrier sync(threads, [&]() noexcept {
+    // Runs once per phase, between frames: time the frame that just finished, start the next.
+    const auto now = std::chrono::steady_clock::now();
+    if (frame > 0) frame_us[frame - 1] = std::chrono::duration<double, std::micro>(now - frame_start).count();
+    frame_start = now;
+    ++frame;
+  });
+  auto worker = [&](int t) {
+    const std::size_t begin = crowd.size() * t / threads, end = crowd.size() * (t + 1) / threads;
+    BlendLayer base, overlay;
+    SamplingJob sample;
+    sample.skeleton = &skeleton;
+    sample.loop = true;
+    BlendingJob blend;
+    blend.rest_pose = rest;
+    sync.arrive_and_wait();  // start together
+    for (int f = 0; f < o.frames; ++f) {
+      for (std::size_t i = begin; i < end; ++i) {
+        Character& ch = crowd[i];
+        for (int c = 0; c < 2; ++c) {
+          ch.time[c] += dt * ch.speed[c];
+          sample.clip = &files[c].clip();
+          sample.time = ch.time[c];
+          sample.joint_mask = mask[c];
+          sample.context = &ch.context[c];
+          sample.output = ch.sampled[c];
+          sample.Run();
+        }
+        base = {ch.sampled[0], 1.0f, lower};
+        overlay = {ch.sampled[1], 1.0f, upper};
+        blend.layers = {&base, 1};
+        blend.override_layers = {&overlay, 1};
+        blend.output = ch.blended;
+        blend.Run();
+        LocalToModel<float>(skeleton, ch.blended, ch.model);
+      }
+      sync.arrive_and_wait();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
+
+  std::vector<double> sorted = frame_us;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  for (const double v : frame_us) sum += v;
+  const double mean = sum / o.frames;
+  // A checksum of the final poses, so the work cannot be optimised away and runs can be compared.
+  double check = 0;
+  for (const Character& ch : crowd) check += ch.model[n - 1][3][0] + ch.model[n - 1][3][2];
+  if (!o.quiet) {
+    std::printf("%d characters x %d frames on %d threads, %d joints, clips %zu + %zu bytes\n", o.characters, o.frames, threads, n,
+                files[0].clip().size_bytes(), files[1].clip().size_bytes());
+    std::printf("per frame: mean %.1f us, median %.1f us, p99 %.1f us; per character: %.3f us (%.3f us x %d threads)\n", mean,
+                sorted[sorted.size() / 2], sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)], mean / o.characters,
+                mean * threads / o.characters, threads);
+    std::printf("context memory per character: %zu bytes (2 clip slots)\n", crowd[0].context[0].size_bytes() + crowd[0].context[1].size_bytes());
+  }
+  std::printf("%d frames done, checksum %.6f\n", o.frames, check);
+  return 0;
+}
