@@ -32,7 +32,7 @@ target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_N
 wavanim_warnings(wavanim_bake)
 
 add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
-  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/train_prior.cpp)
+  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/train_prior.cpp cli/wclip_commands.cpp)
 target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik nlohmann_json::nlohmann_json)
 wavanim_warnings(wavanim)
 install(TARGETS wavanim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

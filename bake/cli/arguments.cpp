@@ -51,7 +51,7 @@ double Arguments::number(const std::string& name, double fallback) const {
   return *parsed;
 }
 
-const std::set<std::string> kImportOptionNames = {"unit", "asf", "amc-fps", "animation", "gltf-fps"};
+const std::set<std::string> kImportOptionNames = {"unit", "asf", "amc-fps", "animation", "gltf-fps", "skeleton-from"};
 
 const char* kImportOptionsHelp =
     "import options:\n"
@@ -60,7 +60,8 @@ const char* kImportOptionsHelp =
     "  --asf PATH       the ASF skeleton of an AMC file (default: SS.asf beside SS_TT.amc)\n"
     "  --amc-fps F      AMC sample rate (default 120, CMU's capture rate)\n"
     "  --animation A    glTF animation name or index (default: the first)\n"
-    "  --gltf-fps F     glTF resampling rate (default: the densest key rate)\n";
+    "  --gltf-fps F     glTF resampling rate (default: the densest key rate)\n"
+    "  --skeleton-from FILE  a clip with the skeleton of a .wclip baked with --strip-skeleton\n";
 
 ImportOptions ImportOptionsFrom(const Arguments& args) {
   ImportOptions options;
@@ -76,6 +77,7 @@ ImportOptions ImportOptionsFrom(const Arguments& args) {
   if (const auto animation = args.value("animation")) options.gltf_animation = *animation;
   options.gltf_sample_rate = args.number("gltf-fps", 0.0);
   if (options.gltf_sample_rate < 0) throw UsageError("--gltf-fps must be positive");
+  if (const auto s = args.value("skeleton-from")) options.wclip_skeleton_path = *s;
   return options;
 }
 

@@ -1,12 +1,18 @@
 // `wavanim bake`: clips -> .wclip assets (docs/compression.md).
+#include <atomic>
 #include <cstdio>
+#include <filesystem>
+#include <mutex>
 #include <sstream>
+#include <thread>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "arguments.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/error.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
@@ -16,8 +22,12 @@ namespace wavanim::cli {
 namespace {
 
 const char* kBakeHelp =
-    "usage: wavanim bake IN -o OUT.wclip [--max-error CM | --ep CM | --ratio R] [options] [import options]\n\n"
-    "Compresses a clip (BVH, ASF/AMC, glTF, ACL sjson) into a wavelet clip asset.\n"
+    "usage: wavanim bake IN -o OUT.wclip [--max-error CM | --ep CM | --ratio R] [options] [import options]\n"
+    "       wavanim bake DIR -o OUTDIR [same options] [--threads N]\n\n"
+    "Compresses a clip (BVH, ASF/AMC, glTF, ACL sjson) into a wavelet clip asset; or every clip under DIR\n"
+    "on all cores into OUTDIR (same relative paths, .wclip), with a summary table and OUTDIR/bake_report.json\n"
+    "and .csv (per clip: input, frames, channels, animated_channels, sample_rate, raw_bytes, compressed_bytes,\n"
+    "ratio, ep_cm, max_joint_error_cm, max_vv_error_cm, foot_contact_error_cm, bake_ms).\n"
     "Target (one of):\n"
     "  --max-error CM   max virtual-vertex error (default 0.01 cm; ACL clips: their error_threshold)\n"
     "  --ep CM          positional distortion e_p\n"
@@ -28,6 +38,7 @@ const char* kBakeHelp =
     "  --levels N        wavelet levels (default 3, at most 7)\n"
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
+    "  --coding range|packed  range-coded payload (default; expanded on load) or the packed form, used in place\n"
     "  --foot-ik         store foot-correction signals, applied by two-bone IK at decode\n"
     "  --foot NAME[,NAME...]  the feet to correct (default: detected by name)\n"
     "  --foot-error CM   max error of the correction signals (default: the global tolerance)\n"
@@ -68,6 +79,9 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   if (s.levels < 0 || s.levels > 7) throw UsageError("--levels must be in [0, 7]");
   if (auto j = args.value("joint-error")) s.joint_error_scale = ParseJointErrors(*j);
   s.embed_skeleton = !args.flag("strip-skeleton");
+  const std::string coding = args.value("coding").value_or("range");
+  if (coding == "packed") s.entropy_coded = false;
+  else if (coding != "range") throw UsageError("--coding must be range or packed");
   s.source_unit_in_metres = clip.source.unit_in_metres;
   if (args.flag("foot-ik") || args.value("foot")) {
     const Skeleton& skeleton = *clip.clip.skeleton;
@@ -100,6 +114,8 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["sample_rate"] = clip.clip.sample_rate;
   j["raw_bytes"] = RawClipBytes(clip.clip);
   j["compressed_bytes"] = r.bytes.size();
+  j["coding"] = settings.entropy_coded ? "range" : "packed";
+  j["runtime_bytes"] = r.runtime_bytes;
   j["ratio"] = RawClipBytes(clip.clip) / static_cast<double>(r.bytes.size());
   j["target"] = settings.target == BakeTarget::kRatio ? "ratio" : settings.target == BakeTarget::kPositionalDistortion ? "ep_cm" : "max_vv_error_cm";
   j["target_value"] = settings.value;
@@ -118,17 +134,126 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   return j.dump(2);
 }
 
+namespace {
+
+bool IsClipFile(const std::filesystem::path& p) {
+  const std::string name = p.filename().string();
+  const std::string ext = p.extension().string();
+  return ext == ".bvh" || ext == ".amc" || ext == ".gltf" || ext == ".glb" || (name.size() > 11 && name.ends_with(".acl.sjson"));
+}
+
+struct DirRow {
+  std::string input;
+  std::string error;
+  nlohmann::ordered_json report;
+};
+
+int BakeDirectory(const Arguments& args, const std::string& dir, const std::string& out_dir) {
+  std::vector<std::filesystem::path> inputs;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && IsClipFile(e.path())) inputs.push_back(e.path());
+  std::sort(inputs.begin(), inputs.end());
+  if (inputs.empty()) throw UsageError("no clip files (.bvh, .amc, .gltf, .glb, .acl.sjson) under " + dir);
+  const int threads = static_cast<int>(args.number("threads", std::max(1u, std::thread::hardware_concurrency())));
+  if (threads < 1 || threads > 256) throw UsageError("--threads must be in [1, 256]");
+  std::vector<DirRow> rows(inputs.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  const bool quiet = args.flag("quiet");
+  auto worker = [&]() {
+    for (std::size_t i; (i = next++) < inputs.size();) {
+      DirRow& row = rows[i];
+      const std::filesystem::path rel = std::filesystem::relative(inputs[i], dir);
+      row.input = rel.string();
+      try {
+        const ImportedClip clip = ImportClip(inputs[i].string(), ImportOptionsFrom(args));
+        const BakeSettings settings = BakeSettingsFrom(args, clip);
+        const BakeResult r = BakeWaveletClip(clip.clip, settings);
+        std::filesystem::path out = std::filesystem::path(out_dir) / rel;
+        std::string stem = out.filename().string();
+        if (stem.ends_with(".acl.sjson")) stem.resize(stem.size() - 10);
+        else stem = out.stem().string();
+        out.replace_filename(stem + ".wclip");
+        std::filesystem::create_directories(out.parent_path());
+        WriteFileAtomically(out.string(), r.bytes);
+        row.report = nlohmann::ordered_json::parse(BakeReportJson(clip, settings, r));
+        row.report["input"] = row.input;
+        if (!r.target_met) row.error = "target not met";
+      } catch (const std::exception& e) {
+        row.error = e.what();
+      }
+      const std::size_t k = ++done;
+      if (quiet) continue;
+      std::lock_guard<std::mutex> lock(print);
+      if (terminal) {
+        const int width = 30, filled = static_cast<int>(width * k / inputs.size());
+        std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu %-40.40s", filled, "##############################", width - filled, "", k, inputs.size(), row.input.c_str());
+        if (k == inputs.size()) std::fputc('\n', stderr);
+      } else {
+        std::fprintf(stderr, "[%zu/%zu] %s%s%s\n", k, inputs.size(), row.input.c_str(), row.error.empty() ? "" : ": ", row.error.c_str());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  // Summary, JSON and CSV.
+  static const char* kColumns[] = {"input", "frames", "channels", "animated_channels", "sample_rate", "raw_bytes", "compressed_bytes", "ratio",
+                                   "ep_cm", "max_joint_error_cm", "max_vv_error_cm", "foot_contact_error_cm", "bake_ms"};
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  std::string csv;
+  for (const char* c : kColumns) csv += std::string(csv.empty() ? "" : ",") + c;
+  csv += ",error\n";
+  int failures = 0;
+  double raw = 0, compressed = 0;
+  std::printf("%-34s %7s %5s %10s %10s %8s %8s %8s %8s\n", "clip", "frames", "chan", "raw", "bytes", "ratio", "e_p cm", "vv cm", "ms");
+  for (const DirRow& row : rows) {
+    if (!row.error.empty() && row.report.is_null()) {
+      ++failures;
+      std::printf("%-34.34s  error: %s\n", row.input.c_str(), row.error.c_str());
+      csv += row.input + std::string(12, ',') + ",\"" + row.error + "\"\n";
+      all.push_back({{"input", row.input}, {"error", row.error}});
+      continue;
+    }
+    if (!row.error.empty()) ++failures;
+    const auto& j = row.report;
+    raw += j["raw_bytes"].get<double>();
+    compressed += j["compressed_bytes"].get<double>();
+    std::printf("%-34.34s %7d %5d %10.0f %10zu %8.2f %8.4f %8.4f %8.0f%s\n", row.input.c_str(), j["frames"].get<int>(), j["channels"].get<int>(),
+                j["raw_bytes"].get<double>(), j["compressed_bytes"].get<std::size_t>(), j["ratio"].get<double>(), j["ep_cm"].get<double>(),
+                j["max_vv_error_cm"].get<double>(), j["bake_ms"].get<double>(), row.error.empty() ? "" : "  (target not met)");
+    std::string line;
+    for (const char* c : kColumns) {
+      if (!line.empty()) line += ",";
+      line += j[c].is_string() ? j[c].get<std::string>() : j[c].dump();
+    }
+    csv += line + "," + row.error + "\n";
+    all.push_back(j);
+  }
+  std::printf("%zu clips, %d failed; total %.0f -> %.0f bytes, ratio %.2f\n", rows.size(), failures, raw, compressed, compressed > 0 ? raw / compressed : 0.0);
+  std::filesystem::create_directories(out_dir);
+  WriteFileAtomically((std::filesystem::path(out_dir) / "bake_report.json").string(), all.dump(2) + "\n");
+  WriteFileAtomically((std::filesystem::path(out_dir) / "bake_report.csv").string(), csv);
+  return failures ? 1 : 0;
+}
+
+}  // namespace
+
 int Bake(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads"}) valued.insert(v);
+  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding"}) valued.insert(v);
   const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik"});
   if (args.help()) {
     std::printf("%s\n%s", kBakeHelp, kImportOptionsHelp);
     return 0;
   }
-  if (args.positional().size() != 1) throw UsageError("expected one input clip");
+  if (args.positional().size() != 1) throw UsageError("expected one input clip or folder");
   const auto output = args.value("output");
-  if (!output) throw UsageError("-o OUT.wclip is required");
+  if (!output) throw UsageError("-o OUT is required");
+  if (std::filesystem::is_directory(args.positional()[0])) return BakeDirectory(args, args.positional()[0], *output);
   const ImportedClip clip = ImportClip(args.positional()[0], ImportOptionsFrom(args));
   const BakeSettings settings = BakeSettingsFrom(args, clip);
   const BakeResult result = BakeWaveletClip(clip.clip, settings);

@@ -18,5 +18,7 @@ int EvalPrior(const std::vector<std::string>& args);
 int EvalPoser(const std::vector<std::string>& args);
 int Pose(const std::vector<std::string>& args);
 int Bake(const std::vector<std::string>& args);
+int Export(const std::vector<std::string>& args);
+int Eval(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

@@ -25,7 +25,9 @@ const char* kUsage =
     "  eval-prior   log-likelihood of other clips' poses under a .wprior (and its Gaussian baseline)\n"
     "  eval-poser   cross-validate the MAP poser against IK, PCA, PPCA and LPCA on held-out poses\n"
     "  pose         one MAP solve from a JSON constraint file\n"
-    "  bake         compress a clip into a wavelet clip asset (.wclip)\n"
+    "  bake         compress a clip (or a folder of clips) into wavelet clip assets (.wclip)\n"
+    "  export       decode a .wclip to BVH or glTF\n"
+    "  eval         the metrics of a .wclip against its original, as JSON\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
       {"eval-poser", wavanim::cli::EvalPoser},
       {"pose", wavanim::cli::Pose},
       {"bake", wavanim::cli::Bake},
+      {"export", wavanim::cli::Export},
+      {"eval", wavanim::cli::Eval},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

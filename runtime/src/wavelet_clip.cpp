@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "wavanim/runtime/coefficient_coding.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet.h"
 
@@ -71,6 +72,8 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     return Where(offsetof(Header, skeleton_offset), "skeleton section given without the skeleton flag");
   }
   if (((h.flags & kHasFootCorrection) != 0) != (h.foot_count != 0)) return Where(47, "foot-correction flag disagrees with the foot count");
+  if (h.flags & ~(kHasSkeleton | kHasFootCorrection | kEntropyCoded)) return Where(47, "unknown flags");
+  const bool coded = (h.flags & kEntropyCoded) != 0;
 
   WaveletClip clip;
   clip.base_ = base;
@@ -138,6 +141,13 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     // A generous bound on any reconstructed value: every coefficient at its
     // largest, weights below 4 in magnitude.
     if (!(largest * 4.0 <= kMaxMagnitude * n)) return Where(where, "animated signal " + std::to_string(a) + ": coefficient range exceeds the decodable magnitude");
+    if (coded) {
+      const std::uint64_t bytes_available = h.payload_size - kPayloadPadding;
+      if (e.bit_offset > bytes_available || e.coded_size > bytes_available - e.bit_offset)
+        return Where(where + 8, "animated signal " + std::to_string(a) + ": its stream runs past the payload");
+      continue;
+    }
+    if (e.coded_size != 0) return Where(where + 12, "animated signal " + std::to_string(a) + ": stream size given in a packed clip");
     const std::uint64_t bits = clip.SignalBits(e);
     if (e.bit_offset > payload_bits || bits > payload_bits - e.bit_offset)
       return Where(where + 8, "animated signal " + std::to_string(a) + ": its " + std::to_string(bits) + " bits at bit " + std::to_string(e.bit_offset) + " run past the payload");
@@ -265,12 +275,100 @@ std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, float* 
   return {};
 }
 
+namespace {
+
+std::uint32_t Align16(std::uint64_t x) { return static_cast<std::uint32_t>((x + kAlignment - 1) / kAlignment * kAlignment); }
+
+// Little-endian bit packing into a zeroed buffer.
+void PutBits(std::uint8_t* payload, std::uint64_t bit, std::uint32_t value, int width) {
+  for (int b = 0; b < width; ++b, ++bit)
+    if ((value >> b) & 1u) payload[bit >> 3] = static_cast<std::uint8_t>(payload[bit >> 3] | (1u << (bit & 7)));
+}
+
+std::uint64_t PackedPayloadBits(const WaveletClip& clip) {
+  std::uint64_t bits = 0;
+  for (const AnimatedEntry& e : clip.animated()) bits += clip.SignalBits(e);
+  return bits;
+}
+
+}  // namespace
+
+std::size_t ExpandedSize(const WaveletClip& clip) {
+  const Header& h = clip.header();
+  const std::uint64_t payload = (PackedPayloadBits(clip) + 7) / 8 + kPayloadPadding;
+  std::uint64_t size = Align16(static_cast<std::uint64_t>(h.payload_offset) + payload);
+  if (h.flags & kHasSkeleton) size = Align16(size + h.skeleton_size);
+  return static_cast<std::size_t>(size);
+}
+
+std::string ExpandWaveletClip(const WaveletClip& clip, std::span<std::byte> out) {
+  const Header& h = clip.header();
+  if (!clip.entropy_coded()) return "the clip is not entropy coded";
+  const std::size_t size = ExpandedSize(clip);
+  if (out.size() != size || reinterpret_cast<std::uintptr_t>(out.data()) % kAlignment) return "the output buffer has the wrong size or alignment";
+  if (size > 0xFFFFFFF0u) return "the expanded clip would exceed 4 GiB";
+  auto* dst = reinterpret_cast<std::uint8_t*>(out.data());
+  std::memset(dst, 0, size);
+  // Header and tables are unchanged up to the payload.
+  std::memcpy(dst, reinterpret_cast<const std::uint8_t*>(&h), h.payload_offset);
+  Header& nh = *reinterpret_cast<Header*>(dst);
+  nh.flags = static_cast<std::uint8_t>(h.flags & ~kEntropyCoded);
+  const std::uint64_t payload_bytes = (PackedPayloadBits(clip) + 7) / 8 + kPayloadPadding;
+  nh.payload_size = static_cast<std::uint32_t>(payload_bytes);
+  std::uint32_t at = Align16(static_cast<std::uint64_t>(h.payload_offset) + payload_bytes);
+  if (h.flags & kHasSkeleton) {
+    nh.skeleton_offset = at;
+    std::memcpy(dst + at, clip.skeleton_section().data(), h.skeleton_size);
+    at = Align16(static_cast<std::uint64_t>(at) + h.skeleton_size);
+  }
+  nh.total_size = at;
+  // Decode each stream and pack it at its widths.
+  const int n = clip.frame_count(), segments = clip.levels() + 1;
+  int begin[kMaxSegments + 1];
+  for (int s = 0; s <= segments; ++s) begin[s] = clip.SegmentBegin(s);
+  std::vector<std::int32_t> q(n);
+  std::uint8_t* payload = dst + h.payload_offset;
+  std::uint64_t bit = 0;
+  for (int a = 0; a < h.animated_count; ++a) {
+    const AnimatedEntry& e = clip.animated()[a];
+    std::fill(q.begin(), q.end(), 0);
+    rc::RangeDecoder decoder(clip.payload() + e.bit_offset, e.coded_size);
+    if (!CodeCoefficients(decoder, q.data(), begin, segments) || decoder.overrun())
+      return "animated signal " + std::to_string(a) + ": its stream is corrupt";
+    AnimatedEntry& ne = *reinterpret_cast<AnimatedEntry*>(dst + h.animated_table_offset + sizeof(AnimatedEntry) * a);
+    ne.bit_offset = static_cast<std::uint32_t>(bit);
+    ne.coded_size = 0;
+    for (int s = 0; s < segments; ++s) {
+      const int w = e.width[s];
+      const std::int64_t bias = s == 0 ? e.approximation_bias : (w ? -(std::int64_t{1} << (w - 1)) : 0);
+      for (int i = begin[s]; i < begin[s + 1]; ++i) {
+        const std::int64_t u = static_cast<std::int64_t>(q[i]) - bias;
+        if (u < 0 || u >= (std::int64_t{1} << w)) return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
+        if (w) PutBits(payload, bit, static_cast<std::uint32_t>(u), w);
+        bit += static_cast<std::uint64_t>(w);
+      }
+    }
+  }
+  nh.checksum = Crc32(dst + 16, nh.total_size - 16);
+  return {};
+}
+
 std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std::string& name) {
   storage_.assign((bytes.size() + sizeof(Block) - 1) / sizeof(Block), Block{});
   if (!bytes.empty()) std::memcpy(storage_.data(), bytes.data(), bytes.size());
-  const std::string error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), bytes.size()}, &clip_);
+  std::string error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), bytes.size()}, &clip_);
+  if (error.empty() && clip_.entropy_coded()) {
+    const std::size_t size = ExpandedSize(clip_);
+    std::vector<Block> expanded((size + sizeof(Block) - 1) / sizeof(Block));
+    error = ExpandWaveletClip(clip_, {reinterpret_cast<std::byte*>(expanded.data()), size});
+    if (error.empty()) {
+      storage_ = std::move(expanded);
+      error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), size}, &clip_);
+    }
+  }
   if (!error.empty()) {
     storage_.clear();
+    clip_ = WaveletClip();
     return name + ": " + error;
   }
   return {};

@@ -31,6 +31,7 @@ struct PreparedSignal {
 struct Prepared {
   const Clip* clip = nullptr;
   double source_unit_in_metres = 1.0;
+  bool entropy_coded = true;
   int levels = 0;
   std::vector<wclip::RotationSource> rotation_source;
   std::vector<PreparedSignal> signals;
@@ -45,6 +46,7 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
   Prepared p;
   p.clip = &clip;
   p.source_unit_in_metres = settings.source_unit_in_metres;
+  p.entropy_coded = settings.entropy_coded;
   p.levels = std::clamp(settings.levels, 0, std::min(wavelet::LevelCount(n), wclip::kMaxSegments - 1));
   p.joint_scale.assign(J, 1.0);
   for (const auto& [name, scale] : settings.joint_error_scale) {
@@ -108,7 +110,7 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
 // Quantises one transformed signal: q = round(c / (step * gain[segment])),
 // with the smallest widths that hold it (the step doubles in the rare case a
 // width would exceed the format's limit).
-QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, double step, const float* gain, int levels) {
+QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, double step, const float* gain, int levels, double dead_zone_of_details) {
   const int n = static_cast<int>(coefficients.size());
   int begin[wclip::kMaxSegments + 1];
   begin[0] = 0;
@@ -120,8 +122,12 @@ QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, do
     q.q.resize(n);
     for (int seg = 0; seg <= levels; ++seg) {
       const double segment_step = static_cast<double>(q.step) * gain[seg];
+      // Details may round with a dead zone: values within 0.5 + dead zone steps
+      // of zero become zero (cheaper to code; the tolerance search absorbs the error).
+      const double dead_zone = seg == 0 ? 0.0 : dead_zone_of_details;
       for (int k = begin[seg]; k < begin[seg + 1]; ++k) {
-        const double v = std::round(coefficients[k] / segment_step);
+        const double x = coefficients[k] / segment_step;
+        const double v = std::copysign(std::floor(std::abs(x) + 0.5 - dead_zone), x);
         q.q[k] = static_cast<std::int32_t>(std::clamp(v, -1.0e9, 1.0e9));
       }
     }
@@ -142,6 +148,9 @@ struct Plan {
   double tau = 0;  // metres
   std::vector<double> factor;
   float gain[wclip::kMaxSegments] = {1, 1, 1, 1, 1, 1, 1, 1};
+  // Dead zone of detail rounding: it pays for mean-error targets (e_p, more
+  // zeros) and costs for max-error targets (measured on the ACL and CMU clips).
+  double dead_zone = 0.0;
 };
 
 // The asset contents of a plan.
@@ -153,6 +162,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
   WaveletClipContents c;
   c.skeleton = clip.skeleton.get();
   c.embed_skeleton = embed_skeleton;
+  c.entropy_coded = p.entropy_coded;
   c.source_unit_in_metres = static_cast<float>(p.source_unit_in_metres);
   c.frame_count = n;
   c.sample_rate = static_cast<float>(clip.sample_rate);
@@ -188,7 +198,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
     out.animated = choice[i].animated;
     out.constant = choice[i].constant;
     if (out.animated) {
-      QuantisedSignal q = QuantiseCoefficients(s.coefficients, tau * factor[i] / s.weight, plan.gain, L);
+      QuantisedSignal q = QuantiseCoefficients(s.coefficients, tau * factor[i] / s.weight, plan.gain, L, plan.dead_zone);
       out.animated_index = static_cast<int>(c.animated.size());
       c.animated.push_back(std::move(q));
     }
@@ -251,7 +261,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
         for (int a = 0; a < 3; ++a) {
           std::vector<double> coefficients = d[3 * f + a];
           wavelet::Forward<double>(coefficients, scratch, p.levels);
-          contents.animated.push_back(QuantiseCoefficients(coefficients, foot_tau, plan.gain, p.levels));
+          contents.animated.push_back(QuantiseCoefficients(coefficients, foot_tau, plan.gain, p.levels, plan.dead_zone));
         }
       }
     }
@@ -282,6 +292,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
   Plan plan;
   plan.factor.assign(p.signals.size(), 1.0);
+  plan.dead_zone = settings.target == BakeTarget::kPositionalDistortion ? 0.3 : 0.0;
   Evaluation best;
   bool have_best = false;
   // Keeps the smallest asset that meets the target.
@@ -370,6 +381,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   result.target_met = best.met;
   WaveletClipFile file;
   (void)file.Assign({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, "baked clip");
+  result.runtime_bytes = file.clip().size_bytes();
   for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
   result.dropped_signals = static_cast<int>(p.signals.size()) - result.animated_signals - result.constant_signals;
   result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

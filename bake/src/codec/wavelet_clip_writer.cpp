@@ -4,6 +4,8 @@
 #include <cstring>
 
 #include "wavanim/bake/binary_io.h"
+#include "wavanim/bake/codec/range_encoder.h"
+#include "wavanim/runtime/coefficient_coding.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet.h"
@@ -117,23 +119,35 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
   for (int s = 1; s <= segments; ++s) begin[s] = wavelet::ApproximationLength(n, L - s + 1);
   begin[segments] = n;
 
-  // Payload first (its size fixes the offsets).
+  // Payload first (its size fixes the offsets): packed bits, or one range-coded stream per signal.
   BitWriter bits;
-  std::vector<std::uint32_t> bit_offset(c.animated.size());
+  std::string payload;
+  std::vector<std::uint32_t> bit_offset(c.animated.size()), coded_size(c.animated.size(), 0);
   for (std::size_t a = 0; a < c.animated.size(); ++a) {
     const QuantisedSignal& q = c.animated[a];
+    for (int s = 0; s < segments; ++s)
+      if (q.width[s] > kMaxWidth) throw Error("coefficient width " + std::to_string(q.width[s]) + " exceeds the format's " + std::to_string(kMaxWidth));
+    if (c.entropy_coded) {
+      rc::RangeEncoder encoder;
+      std::vector<std::int32_t> values = q.q;
+      CodeCoefficients(encoder, values.data(), begin, segments);
+      const std::string stream = encoder.Finish();
+      bit_offset[a] = static_cast<std::uint32_t>(payload.size());
+      coded_size[a] = static_cast<std::uint32_t>(stream.size());
+      payload += stream;
+      continue;
+    }
     bit_offset[a] = static_cast<std::uint32_t>(bits.bit());
     for (int s = 0; s < segments; ++s) {
       const int w = q.width[s];
-      if (w > kMaxWidth) throw Error("coefficient width " + std::to_string(w) + " exceeds the format's " + std::to_string(kMaxWidth));
       if (w == 0) continue;
       const std::int64_t bias = s == 0 ? q.approximation_bias : -(std::int64_t{1} << (w - 1));
       for (int i = begin[s]; i < begin[s + 1]; ++i) bits.Put(static_cast<std::uint32_t>(q.q[i] - bias), w);
     }
   }
-  std::string payload = std::move(bits.bytes());
+  if (!c.entropy_coded) payload = std::move(bits.bytes());
   payload.append(kPayloadPadding, '\0');
-  if (bits.bit() > 0xFFFFFFFFull) throw Error("clip payload exceeds 512 MiB");
+  if (payload.size() > 0x1FFFFFFFull) throw Error("clip payload exceeds 512 MiB");
 
   const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(skeleton, c.source_unit_in_metres) : std::string();
   auto align = [](std::uint32_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; };
@@ -148,7 +162,8 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
   h.signal_count = static_cast<std::uint16_t>(c.signals.size());
   h.animated_count = static_cast<std::uint16_t>(c.animated.size());
   h.levels = static_cast<std::uint8_t>(L);
-  h.flags = static_cast<std::uint8_t>((c.embed_skeleton ? kHasSkeleton : 0) | (c.feet.empty() ? 0 : kHasFootCorrection));
+  h.flags = static_cast<std::uint8_t>((c.embed_skeleton ? kHasSkeleton : 0) | (c.feet.empty() ? 0 : kHasFootCorrection) |
+                                      (c.entropy_coded ? kEntropyCoded : 0));
   std::uint32_t at = sizeof(Header);
   h.joint_table_offset = at;
   at = align(at + sizeof(JointEntry) * h.joint_count);
@@ -203,6 +218,7 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
     e.step = c.animated[a].step;
     e.approximation_bias = c.animated[a].approximation_bias;
     e.bit_offset = bit_offset[a];
+    e.coded_size = coded_size[a];
     std::memcpy(e.width, c.animated[a].width, kMaxSegments);
     put(h.animated_table_offset + sizeof(AnimatedEntry) * a, &e, sizeof e);
   }

@@ -26,6 +26,9 @@ class WaveletClip {
   static std::string Load(std::span<const std::byte> bytes, WaveletClip* out);
 
   bool empty() const { return header_ == nullptr; }
+  // Entropy-coded clips are validated but must be expanded (ExpandWaveletClip)
+  // before sampling; WaveletClipFile expands on load.
+  bool entropy_coded() const { return (header_->flags & wclip::kEntropyCoded) != 0; }
   const wclip::Header& header() const { return *header_; }
   int frame_count() const { return static_cast<int>(header_->frame_count); }
   float sample_rate() const { return header_->sample_rate; }
@@ -97,7 +100,15 @@ class WaveletClip {
 // Allocates; not for the per-frame path. Returns an empty string on success.
 std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, float* source_unit_in_metres = nullptr);
 
-// Owns a 16-byte aligned copy of a .wclip file and its loaded view.
+// The size of the packed (sampleable) form of an entropy-coded clip.
+std::size_t ExpandedSize(const WaveletClip& clip);
+// Decodes an entropy-coded clip into `out` (16-byte aligned, ExpandedSize()
+// bytes): the same clip with a packed payload, ready to Load() and sample.
+// Returns an empty string on success, else why the streams are corrupt.
+std::string ExpandWaveletClip(const WaveletClip& clip, std::span<std::byte> out);
+
+// Owns a 16-byte aligned copy of a .wclip file and its loaded view; an
+// entropy-coded file is expanded to its packed form.
 class WaveletClipFile {
  public:
   // Reads and validates `path`; returns an empty string on success, else a

@@ -37,6 +37,7 @@ enum class RotationSource : std::uint8_t {
 enum HeaderFlags : std::uint8_t {
   kHasSkeleton = 1,         // a skeleton section describes the hierarchy (for tools)
   kHasFootCorrection = 2,
+  kEntropyCoded = 4,        // payload holds one range-coded stream per animated signal (expand before sampling)
 };
 
 struct Header {            // 128 bytes
@@ -89,8 +90,9 @@ static_assert(sizeof(SignalEntry) == 4);
 struct AnimatedEntry {  // 24 bytes
   float step;                 // quantisation step of segment s: step * segment_gain[s]
   std::int32_t approximation_bias;  // segment 0 value = bias + stored unsigned
-  std::uint32_t bit_offset;   // first bit of this signal's coefficients in the payload
-  std::uint32_t reserved;
+  std::uint32_t bit_offset;   // packed: first bit of this signal's coefficients in the payload;
+                              // entropy coded: first byte of its stream
+  std::uint32_t coded_size;   // entropy coded: bytes of its stream; packed: 0
   std::uint8_t width[kMaxSegments];  // bits per coefficient of each segment, 0..kMaxWidth
   // Detail segments (s >= 1) store q + 2^(width-1); width 0 means every q is 0.
 };

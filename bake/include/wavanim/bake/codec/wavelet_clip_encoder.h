@@ -46,6 +46,9 @@ struct BakeSettings {
   std::vector<std::pair<std::string, double>> joint_error_scale;
   int levels = 3;  // clamped to [0, min(LevelCount(n), 7)]
   bool embed_skeleton = true;
+  // Range-coded payload (the default; expanded to the packed form on load)
+  // or the packed form itself, usable in place with no expansion.
+  bool entropy_coded = true;
   double source_unit_in_metres = 1.0;  // recorded for exports (BVH in the source's unit)
   // Foot correction (foot_correction.h): joints to correct; empty = none.
   std::vector<int> foot_joints;
@@ -54,6 +57,7 @@ struct BakeSettings {
 
 struct BakeResult {
   std::string bytes;            // the asset
+  std::size_t runtime_bytes = 0;  // its size once loaded (packed form)
   ErrorReport error;            // measured by decoding `bytes` (reference decoder, foot correction applied)
   double tolerance_cm = 0.0;    // the global tau found
   bool target_met = false;

@@ -22,6 +22,8 @@ struct QuantisedSignal {
 struct WaveletClipContents {
   const Skeleton* skeleton = nullptr;
   bool embed_skeleton = true;
+  // Range-code each animated signal (smaller; expanded to the packed form on load).
+  bool entropy_coded = false;
   float source_unit_in_metres = 1.0f;  // recorded in the skeleton section, for exports
   int frame_count = 0;
   float sample_rate = 30.0f;
