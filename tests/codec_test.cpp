@@ -16,6 +16,8 @@
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/sampling_job.h"
+#include "wavanim/runtime/two_bone_ik.h"
+#include "wavanim/bake/codec/foot_correction.h"
 
 namespace wavanim {
 namespace {
@@ -138,6 +140,64 @@ TEST(Codec, SingleFrameAndTinyClips) {
   }
 }
 
+void ExpectSamplerMatchesReferenceCorrected(const ImportedClip& clip, const WaveletClip& wc, const Clip& reference);
+
+TEST(FootCorrection, TwoBoneIkReachesReachableTargetsAndKeepsTheBendPlane) {
+  // A leg along -y: hip at the origin, knee 0.4 below, foot 0.4 below that, slightly bent forward.
+  TransformT<double> parent, hip, knee, foot;
+  knee.translation = {0, -0.4, 0};
+  knee.rotation = glm::angleAxis(0.3, glm::dvec3(1, 0, 0));
+  foot.translation = {0, -0.4, 0};
+  auto foot_position = [&]() {
+    const glm::dquat g_hip = parent.rotation * hip.rotation;
+    const glm::dvec3 b = parent.translation + g_hip * knee.translation;
+    return b + g_hip * knee.rotation * foot.translation;
+  };
+  const glm::dvec3 knee_axis_before = glm::normalize(glm::cross(foot_position(), glm::dvec3(0, -0.4, 0)));
+  for (const glm::dvec3 target : {glm::dvec3(0.1, -0.6, 0.2), glm::dvec3(-0.2, -0.5, -0.1), glm::dvec3(0.0, -0.3, 0.05)}) {
+    hip = TransformT<double>();
+    knee.rotation = glm::angleAxis(0.3, glm::dvec3(1, 0, 0));
+    TwoBoneIk<double>(parent, &hip, &knee, foot, target);
+    EXPECT_LT(glm::length(foot_position() - target), 1e-9);
+    // Bone lengths are rigid; the knee still bends about its own x axis.
+    const glm::dvec3 k = hip.rotation * knee.translation;
+    EXPECT_NEAR(glm::length(k), 0.4, 1e-12);
+    const glm::dvec3 bend_axis = glm::normalize(glm::axis(knee.rotation));
+    EXPECT_GT(std::abs(bend_axis.x), 1 - 1e-9);
+  }
+  (void)knee_axis_before;
+  // Out of reach: the leg straightens towards it.
+  hip = TransformT<double>();
+  TwoBoneIk<double>(parent, &hip, &knee, foot, {0, -2.0, 0});
+  EXPECT_NEAR(foot_position().y, -0.8, 1e-3);
+}
+
+TEST(FootCorrection, CorrectionCutsFootErrorAtTheSameTarget) {
+  const ImportedClip walk = Walk(480);
+  BakeSettings s;
+  s.target = BakeTarget::kPositionalDistortion;
+  s.value = 0.5;
+  const BakeResult plain = BakeWaveletClip(walk.clip, s);
+  s.foot_joints = DetectFeet(*walk.clip.skeleton);
+  ASSERT_EQ(s.foot_joints.size(), 2u);
+  const BakeResult corrected = BakeWaveletClip(walk.clip, s);
+  ASSERT_TRUE(corrected.target_met);
+  // Every frame counts as contact here (the synthetic walk slides its feet).
+  FootContactOptions all;
+  all.height_cm = 1e9;
+  all.speed_cm_s = 1e9;
+  WaveletClipFile a = LoadBaked(plain.bytes), b = LoadBaked(corrected.bytes);
+  Clip da = DecodeWaveletClip(a.clip(), walk.clip.skeleton), db = DecodeWaveletClip(b.clip(), walk.clip.skeleton);
+  ApplyFootCorrection(b.clip(), &db);
+  const FootContactReport ea = MeasureFootContact(walk.clip, da, s.foot_joints, all);
+  const FootContactReport eb = MeasureFootContact(walk.clip, db, s.foot_joints, all);
+  EXPECT_EQ(ea.contact_frames, 2 * 480);
+  EXPECT_LT(eb.mean_error_cm, 0.5 * ea.mean_error_cm) << ea.mean_error_cm << " -> " << eb.mean_error_cm;
+  EXPECT_EQ(b.clip().feet().size(), 2u);
+  // The runtime sampler applies the same correction.
+  ExpectSamplerMatchesReferenceCorrected(walk, b.clip(), db);
+}
+
 // ---- the runtime sampler against the reference decoder ----
 
 void ExpectSamplerMatchesReference(const ImportedClip& clip, const BakeSettings& settings) {
@@ -192,6 +252,25 @@ void ExpectSamplerMatchesReference(const ImportedClip& clip, const BakeSettings&
     SignalsToClip(mix, &one);
     ClipFrameLocalPose<float>(one, 0, expected);
     compare("random", job.time);
+  }
+}
+
+// (defined below) the sampler's foot-corrected poses against the reference's at every frame.
+void ExpectSamplerMatchesReferenceCorrected(const ImportedClip& clip, const WaveletClip& wc, const Clip& reference) {
+  const Skeleton& skeleton = *clip.clip.skeleton;
+  SamplingContext context(SamplingContext::RequiredSlots(wc));
+  std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
+  SamplingJob job;
+  job.clip = &wc;
+  job.skeleton = &skeleton;
+  job.context = &context;
+  job.output = sampled;
+  for (int f = 0; f < wc.frame_count(); ++f) {
+    job.time = static_cast<float>(f / static_cast<double>(wc.sample_rate()));
+    ASSERT_TRUE(job.Run());
+    ClipFrameLocalPose<float>(reference, f, expected);
+    for (int j = 0; j < skeleton.joint_count(); ++j)
+      ASSERT_GT(std::abs(glm::dot(sampled[j].rotation, expected[j].rotation)), 1.0f - 2e-5f) << "frame " << f << " joint " << skeleton.joints[j].name;
   }
 }
 

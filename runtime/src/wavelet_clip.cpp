@@ -225,12 +225,13 @@ class SectionReader {
 
 }  // namespace
 
-std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, float* source_unit_in_metres) {
+std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, double* source_unit_in_metres) {
   if (clip.empty() || (clip.header().flags & wclip::kHasSkeleton) == 0) return "the clip has no skeleton section";
   SectionReader r(clip.skeleton_section());
   const std::uint32_t joints = r.Read<std::uint32_t>(), end_sites = r.Read<std::uint32_t>(), channels = r.Read<std::uint32_t>();
-  const float unit = r.Finite();
-  if (r.ok() && !(unit > 0.0f)) return "skeleton section: source unit is not positive";
+  r.Read<std::uint32_t>();
+  const double unit = r.Read<double>();
+  if (r.ok() && !(unit > 0.0 && std::isfinite(unit))) return "skeleton section: source unit is not a positive number";
   const std::size_t size = clip.skeleton_section().size();
   // Each record takes at least a few bytes: a count beyond the section is corrupt.
   if (!r.ok() || joints > size / 4 || end_sites > size / 16 || channels > size / 14) return "skeleton section: counts exceed its size";

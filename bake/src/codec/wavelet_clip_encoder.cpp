@@ -163,7 +163,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
   c.skeleton = clip.skeleton.get();
   c.embed_skeleton = embed_skeleton;
   c.entropy_coded = p.entropy_coded;
-  c.source_unit_in_metres = static_cast<float>(p.source_unit_in_metres);
+  c.source_unit_in_metres = p.source_unit_in_metres;
   c.frame_count = n;
   c.sample_rate = static_cast<float>(clip.sample_rate);
   c.levels = L;

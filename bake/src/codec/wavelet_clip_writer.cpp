@@ -74,12 +74,13 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias) {
   return w;
 }
 
-std::string WriteSkeletonSection(const Skeleton& skeleton, float source_unit_in_metres) {
+std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres) {
   ByteWriter w;
   w.U32(static_cast<std::uint32_t>(skeleton.joints.size()));
   w.U32(static_cast<std::uint32_t>(skeleton.end_sites.size()));
   w.U32(static_cast<std::uint32_t>(skeleton.channels.size()));
-  F32(w, source_unit_in_metres);
+  w.U32(0);
+  w.F64(source_unit_in_metres);
   for (const Joint& j : skeleton.joints) {
     if (j.name.size() > 0xFFFF) throw Error("joint name longer than 65535 bytes");
     U16(w, static_cast<std::uint16_t>(j.name.size()));

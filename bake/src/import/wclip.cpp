@@ -26,11 +26,11 @@ ImportedClip ImportWclipFile(const std::string& path, const ImportOptions& optio
     out.source.unit_name = other.source.unit_name;
     out.source.unit_reason = "the unit of " + options.wclip_skeleton_path;
   } else {
-    float unit = 1.0f;
+    double unit = 1.0;
     if (std::string e = ReadEmbeddedSkeleton(file.clip(), skeleton.get(), &unit); !e.empty())
       throw ImportError(path, "skeleton section", e + " (for a clip baked with --strip-skeleton, give --skeleton FILE)");
     out.source.unit_in_metres = unit;
-    out.source.unit_name = unit == 0.01f ? "cm" : unit == 1.0f ? "m" : std::to_string(unit) + " m";
+    out.source.unit_name = unit == 0.01 ? "cm" : unit == 1.0 ? "m" : std::to_string(unit) + " m";
     out.source.unit_reason = "recorded in the asset";
   }
   if (std::string e = file.clip().CheckSkeleton(*skeleton); !e.empty()) throw ImportError(path, "", e);

@@ -98,7 +98,7 @@ class WaveletClip {
 // The skeleton section of a clip baked with one (for tools: export, inspect),
 // and the length unit of the source file (metres per unit) when wanted.
 // Allocates; not for the per-frame path. Returns an empty string on success.
-std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, float* source_unit_in_metres = nullptr);
+std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, double* source_unit_in_metres = nullptr);
 
 // The size of the packed (sampleable) form of an entropy-coded clip.
 std::size_t ExpandedSize(const WaveletClip& clip);

@@ -24,7 +24,7 @@ struct WaveletClipContents {
   bool embed_skeleton = true;
   // Range-code each animated signal (smaller; expanded to the packed form on load).
   bool entropy_coded = false;
-  float source_unit_in_metres = 1.0f;  // recorded in the skeleton section, for exports
+  double source_unit_in_metres = 1.0;  // recorded in the skeleton section, for exports
   int frame_count = 0;
   float sample_rate = 30.0f;
   int levels = 0;
@@ -55,6 +55,6 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
 std::string WriteWaveletClip(const WaveletClipContents& contents);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
-std::string WriteSkeletonSection(const Skeleton& skeleton, float source_unit_in_metres);
+std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres);
 
 }  // namespace wavanim

@@ -1,0 +1,129 @@
+// `wavanim bake / export / eval` end to end on generated clips.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "wavanim/bake/export/bvh.h"
+#include "wavanim/bake/synthetic_walk.h"
+
+namespace wavanim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string out;
+};
+
+Result RunTool(const std::string& args) {
+  FILE* pipe = ::popen((std::string(WAVANIM_TOOL) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  return {WEXITSTATUS(::pclose(pipe)), out};
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class CodecCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("wavanim_codec_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "in" / "sub");
+    for (int i = 0; i < 3; ++i) {
+      SyntheticWalkOptions o;
+      o.frames = 150 + 40 * i;
+      o.speed = 0.5 * i;  // walk1: 0.5 m/s;
+      o.turn_degrees_per_second = 0;
+      ExportBvhFile(MakeSyntheticWalk(o), (dir_ / "in" / (i == 2 ? "sub" : "") / ("walk" + std::to_string(i) + ".bvh")).string(), {}, nullptr);
+    }
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(CodecCli, BakeExportEvalRoundTrip) {
+  const Result bake = RunTool("bake " + P("in/walk0.bvh") + " -o " + P("walk.wclip") + " --max-error 0.05 --report " + P("r.json") + " --quiet");
+  ASSERT_EQ(bake.exit_code, 0) << bake.out;
+  const auto report = nlohmann::json::parse(Slurp(P("r.json")));
+  EXPECT_TRUE(report["target_met"].get<bool>());
+  EXPECT_LE(report["max_vv_error_cm"].get<double>(), 0.05);
+  EXPECT_EQ(report["compressed_bytes"].get<std::size_t>(), fs::file_size(P("walk.wclip")));
+  const Result eval = RunTool("eval " + P("in/walk0.bvh") + " " + P("walk.wclip"));
+  ASSERT_EQ(eval.exit_code, 0) << eval.out;
+  const auto metrics = nlohmann::json::parse(eval.out);
+  EXPECT_NEAR(metrics["max_vv_error_cm"].get<double>(), report["max_vv_error_cm"].get<double>(), 1e-3);
+  // Export writes the source's hierarchy: the header lines match the original's.
+  ASSERT_EQ(RunTool("export " + P("walk.wclip") + " -o " + P("back.bvh")).exit_code, 0);
+  const std::string a = Slurp(P("in/walk0.bvh")), b = Slurp(P("back.bvh"));
+  EXPECT_EQ(a.substr(0, a.find("MOTION")), b.substr(0, b.find("MOTION")));
+  const Result compare = RunTool("compare " + P("in/walk0.bvh") + " " + P("back.bvh"));
+  ASSERT_EQ(compare.exit_code, 0) << compare.out;
+  EXPECT_LE(nlohmann::json::parse(compare.out)["max_virtual_vertex_error_cm"].get<double>(), 0.051);
+}
+
+TEST_F(CodecCli, StrippedSkeletonNeedsSkeletonFrom) {
+  ASSERT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("s.wclip") + " --strip-skeleton --quiet").exit_code, 0);
+  const Result fail = RunTool("export " + P("s.wclip") + " -o " + P("x.bvh"));
+  EXPECT_EQ(fail.exit_code, 1);
+  EXPECT_NE(fail.out.find("--skeleton"), std::string::npos) << fail.out;
+  EXPECT_FALSE(fs::exists(P("x.bvh")));
+  EXPECT_EQ(RunTool("export " + P("s.wclip") + " -o " + P("x.bvh") + " --skeleton-from " + P("in/walk0.bvh")).exit_code, 0);
+  // The wrong skeleton is refused.
+  const Result wrong = RunTool("eval " + P("in/walk1.bvh") + " " + P("s.wclip") + " --skeleton-from " + P("in/walk1.bvh"));
+  EXPECT_NE(wrong.exit_code, 0);
+}
+
+TEST_F(CodecCli, FolderBakeIsDeterministicWhateverTheThreadCount) {
+  const Result one = RunTool("bake " + P("in") + " -o " + P("out1") + " --max-error 0.1 --threads 1 --quiet");
+  ASSERT_EQ(one.exit_code, 0) << one.out;
+  const Result two = RunTool("bake " + P("in") + " -o " + P("out2") + " --max-error 0.1 --threads 2");
+  ASSERT_EQ(two.exit_code, 0) << two.out;
+  EXPECT_NE(two.out.find("3 clips, 0 failed"), std::string::npos) << two.out;
+  for (const char* name : {"walk0.wclip", "walk1.wclip", "sub/walk2.wclip"}) {
+    ASSERT_TRUE(fs::exists(dir_ / "out1" / name)) << name;
+    EXPECT_EQ(Slurp(dir_ / "out1" / name), Slurp(dir_ / "out2" / name)) << name;
+  }
+  const auto report = nlohmann::json::parse(Slurp(dir_ / "out2" / "bake_report.json"));
+  ASSERT_EQ(report.size(), 3u);
+  for (const char* key : {"input", "frames", "channels", "animated_channels", "sample_rate", "raw_bytes", "compressed_bytes", "ratio", "ep_cm",
+                          "max_joint_error_cm", "max_vv_error_cm", "foot_contact_error_cm", "bake_ms"})
+    EXPECT_TRUE(report[0].contains(key)) << key;
+  const std::string csv = Slurp(dir_ / "out2" / "bake_report.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+}
+
+TEST_F(CodecCli, BadInputsGiveClearErrorsAndNoOutput) {
+  std::ofstream(P("bad.wclip")) << "WCLP this is not a clip";
+  const Result r = RunTool("export " + P("bad.wclip") + " -o " + P("o.bvh"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("bad.wclip"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(P("o.bvh")));
+  EXPECT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("o.wclip") + " --max-error 0.1 --ep 0.1").exit_code, 2);
+  EXPECT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("o.wclip") + " --foot NoSuchJoint").exit_code, 2);
+  EXPECT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("o.wclip") + " --coding zip").exit_code, 2);
+  EXPECT_FALSE(fs::exists(P("o.wclip")));
+}
+
+TEST_F(CodecCli, FootIkBakesAndReportsFootskate) {
+  ASSERT_EQ(RunTool("bake " + P("in/walk1.bvh") + " -o " + P("b.wclip") + " --ep 0.5 --foot-ik --quiet --report " + P("b.json")).exit_code, 0);
+  const auto b = nlohmann::json::parse(Slurp(P("b.json")));
+  EXPECT_TRUE(b["foot_ik"].get<bool>());
+  EXPECT_LE(b["ep_cm"].get<double>(), 0.5);
+  EXPECT_TRUE(b.contains("foot_contact_error_cm"));
+}
+
+}  // namespace
+}  // namespace wavanim
