@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 build=${2:-}
-targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset)
+targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip)
 if [ -z "$build" ]; then
   build=build/fuzz
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DWAVANIM_FUZZERS=ON \
@@ -21,6 +21,9 @@ mkdir -p "$build"/crashes "$build"/demo
 "$tool" demo --frames 240 --output-dir "$build"/demo240 >/dev/null
 "$tool" train-prior "$build"/demo240/walk.bvh -o "$build"/demo/walk.wprior \
   --components 2 --factors 1 --iterations 3 --quiet 2>/dev/null
+"$tool" demo --frames 40 --output-dir "$build"/demo40 >/dev/null
+"$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk.wclip --max-error 0.1 --foot-ik --quiet
+"$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-packed.wclip --max-error 0.1 --coding packed --quiet
 for t in "${targets[@]}"; do
   corpus=$build/corpus/$t
   mkdir -p "$corpus"
@@ -29,6 +32,7 @@ for t in "${targets[@]}"; do
     fuzz_bvh) cp -n "$build"/demo/walk.bvh "$corpus"/ ;;
     fuzz_gltf) cp -n "$build"/demo/walk.glb "$corpus"/ ;;
     fuzz_prior_asset) cp -n "$build"/demo/walk.wprior "$corpus"/ ;;
+    fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$corpus"/ ;;
   esac
   echo "-- $t for ${seconds}s"
   ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" -max_total_time="$seconds" -max_len=65536 -timeout=10 \

@@ -3,7 +3,8 @@
 #   1. Release build with g++ (-Werror), ctest
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build with clang (-Werror),
 #      also instrumented for libFuzzer, ctest
-#   3. every libFuzzer target from that build, WAVANIM_FUZZ_SECONDS each (default 10)
+#   3. ThreadSanitizer build of the runtime and the crowd example (clang), run on 4 threads
+#   4. every libFuzzer target from the sanitizer build, WAVANIM_FUZZ_SECONDS each (default 10)
 # Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +22,15 @@ CC=clang CXX=clang++ cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMA
 cmake --build build/sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/sanitize --output-on-failure -j"$jobs"
+
+echo "== ThreadSanitizer: the runtime under the crowd example (clang)"
+CC=clang CXX=clang++ cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DWAVANIM_TSAN=ON -DWAVANIM_BUILD_TOOLS=OFF -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON
+cmake --build build/tsan -j"$jobs" --target wavanim-crowd
+mkdir -p build/tsan/clips
+build/release/examples/crowd/wavanim-crowd --write-clips build/tsan/clips --characters 1 --frames 1 --quiet >/dev/null
+TSAN_OPTIONS=halt_on_error=1:abort_on_error=1 build/tsan/examples/crowd/wavanim-crowd \
+  --clips build/tsan/clips/walk.wclip,build/tsan/clips/run.wclip --characters 64 --frames 30 --threads 4
 
 echo "== Fuzzers"
 bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-10}" build/sanitize

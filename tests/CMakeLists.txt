@@ -61,3 +61,9 @@ set_tests_properties(example_drag PROPERTIES PASS_REGULAR_EXPRESSION "8 steps:")
 # The crowd runs headless with a few characters.
 add_test(NAME example_crowd COMMAND wavanim-crowd --characters 8 --frames 20 --threads 2 --quiet)
 set_tests_properties(example_crowd PROPERTIES PASS_REGULAR_EXPRESSION "20 frames done")
+
+# The per-frame path makes no heap allocation (own executable: it replaces operator new).
+add_executable(wavanim_no_allocation_test no_allocation_test.cpp)
+target_link_libraries(wavanim_no_allocation_test PRIVATE wavanim::bake)
+wavanim_warnings(wavanim_no_allocation_test)
+add_test(NAME runtime_no_allocation COMMAND wavanim_no_allocation_test)

@@ -7,6 +7,7 @@
 #include "wavanim/runtime/coefficient_coding.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet.h"
+#include "wavanim/runtime/wavelet_synthesis.h"
 
 namespace wavanim {
 
@@ -159,6 +160,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (e.first_animated > h.animated_count || h.animated_count - e.first_animated < 3)
       return Where(where + 4, "foot " + std::to_string(f) + ": correction signals out of range");
   }
+  wavelet::PrepareSynthesisTables();
   *out = clip;
   return {};
 }

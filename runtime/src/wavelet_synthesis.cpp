@@ -125,6 +125,8 @@ const CanonicalRows& Canonical(int levels) {
 
 }  // namespace
 
+void PrepareSynthesisTables() { (void)Canonical(0); }
+
 // Rows are interior when t is at least kMargin periods from either end
 // (tests check the fast path against SynthesisWeights for every t of many n).
 void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row) {

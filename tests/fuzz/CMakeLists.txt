@@ -2,7 +2,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "WAVANIM_FUZZERS needs clang (CXX=clang++)")
 endif()
-foreach(target fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset)
+foreach(target fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE wavanim::bake wavanim::pose_prior)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -41,4 +41,8 @@ void SynthesisWeights(int n, int levels, int t, SynthesisRow* row);
 inline constexpr int kMaxTableLevels = 7;
 void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row);
 
+// Builds the canonical tables now (WaveletClip::Load calls it), so that the
+// first sample of the first clip does not allocate them in a frame.
+void PrepareSynthesisTables();
+
 }  // namespace wavanim::wavelet

@@ -1,0 +1,82 @@
+// The per-frame path (sampling, blending, local-to-model) makes no heap
+// allocation: global operator new is replaced to count calls, and a frame
+// loop over forward playback, random seeks, masks and foot correction must
+// leave the count unchanged. Own executable: the replacement is global.
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/runtime/blending_job.h"
+#include "wavanim/runtime/joint_mask.h"
+#include "wavanim/runtime/local_to_model.h"
+#include "wavanim/runtime/sampling_job.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+int main() {
+  using namespace wavanim;
+  SyntheticWalkOptions o;
+  o.frames = 300;
+  const ImportedClip walk = MakeSyntheticWalk(o);
+  BakeSettings settings;
+  settings.value = 0.05;
+  settings.foot_joints = DetectFeet(*walk.clip.skeleton);
+  const BakeResult baked = BakeWaveletClip(walk.clip, settings);
+  WaveletClipFile file;
+  if (!file.Assign({reinterpret_cast<const std::byte*>(baked.bytes.data()), baked.bytes.size()}, "walk").empty()) return 2;
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  const int n = skeleton.joint_count();
+  SamplingContext a(SamplingContext::RequiredSlots(file.clip())), b(SamplingContext::RequiredSlots(file.clip()));
+  std::vector<Transform> pa(n), pb(n), blended(n), rest(n);
+  std::vector<glm::mat4> model(n);
+  std::vector<float> upper(n, 0.0f), lower(n, 1.0f);
+  SetSubtreeWeight(skeleton, "Spine", 1.0f, upper);
+  SetSubtreeWeight(skeleton, "Spine", 0.0f, lower);
+  std::vector<std::uint8_t> upper_mask(n), lower_mask(n);
+  for (int j = 0; j < n; ++j) upper_mask[j] = upper[j] > 0, lower_mask[j] = lower[j] > 0;
+  RestPose(skeleton, rest);
+  SamplingJob sa, sb;
+  sa.clip = sb.clip = &file.clip();
+  sa.skeleton = sb.skeleton = &skeleton;
+  sa.context = &a, sb.context = &b;
+  sa.output = pa, sb.output = pb;
+  sa.joint_mask = lower_mask, sb.joint_mask = upper_mask;
+  sb.loop = true;
+  const BlendLayer base{pa, 1.0f, lower}, overlay{pb, 1.0f, upper};
+  BlendingJob blend;
+  blend.layers = {&base, 1};
+  blend.override_layers = {&overlay, 1};
+  blend.rest_pose = rest;
+  blend.output = blended;
+  const long before = g_allocations.load();
+  unsigned seed = 1;
+  for (int frame = 0; frame < 2000; ++frame) {
+    sa.time = frame / 60.0f;
+    seed = seed * 1664525u + 1013904223u;
+    sb.time = (seed >> 8) / 65536.0f;  // random seeks, looping
+    if (!sa.Run() || !sb.Run() || !blend.Run()) return 3;
+    LocalToModel<float>(skeleton, blended, model);
+    LocalToModelFrom<float>(skeleton, 3, blended, model);
+  }
+  const long made = g_allocations.load() - before;
+  std::printf("per-frame path: %ld heap allocations over 2000 frames\n", made);
+  return made == 0 ? 0 : 1;
+}
