@@ -21,7 +21,7 @@ CC=clang CXX=clang++ cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMA
   -DWAVANIM_SANITIZE=ON -DWAVANIM_FUZZERS=ON -DWAVANIM_BUILD_TESTS=ON -DWAVANIM_WERROR=ON
 cmake --build build/sanitize -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/sanitize --output-on-failure -j"$jobs"
+  ctest --test-dir build/sanitize --output-on-failure -j"$jobs" -LE codec-data
 
 echo "== ThreadSanitizer: the runtime under the crowd example (clang)"
 CC=clang CXX=clang++ cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \

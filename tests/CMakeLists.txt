@@ -41,6 +41,14 @@ target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJ
 wavanim_warnings(wavanim_data_tests)
 gtest_discover_tests(wavanim_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS data)
 
+# The codec over every data clip: long in a sanitizer build, so it has its own
+# label (scripts/test.sh runs it in the release build only).
+add_executable(wavanim_data_codec_tests data_codec_test.cpp)
+target_link_libraries(wavanim_data_codec_tests PRIVATE wavanim::bake GTest::gtest_main)
+target_compile_definitions(wavanim_data_codec_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+wavanim_warnings(wavanim_data_codec_tests)
+gtest_discover_tests(wavanim_data_codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "data;codec-data")
+
 # The exported CMake package and add_subdirectory both give a working
 # wavanim::runtime to a consumer project (Release build only: they rebuild
 # the runtime and need nothing from the sanitizers).

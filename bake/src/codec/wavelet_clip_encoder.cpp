@@ -314,7 +314,12 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   };
   double good = 0, bad = 0;
   double tau = settings.target == BakeTarget::kRatio ? 0.001 : settings.value / 100.0;
-  if (consider(with_tau(tau))) {
+  if (settings.fixed_tolerance_cm > 0) {
+    plan.tau = settings.fixed_tolerance_cm / 100.0;
+    best = evaluate(plan);
+    have_best = false;  // no search, no optimisation; report what the tolerance gives
+    result.tolerance_cm = settings.fixed_tolerance_cm;
+  } else if (consider(with_tau(tau))) {
     good = tau;
     for (int k = 0; k < 30; ++k) {
       tau *= 2.0;
@@ -336,8 +341,8 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
       else bad = mid;
     }
   }
-  plan.tau = good > 0 ? good : tau;
-  if (!have_best) {  // the target cannot be met (e.g. a ratio beyond reach): the finest result, flagged
+  if (settings.fixed_tolerance_cm <= 0) plan.tau = good > 0 ? good : tau;
+  if (!have_best && settings.fixed_tolerance_cm <= 0) {  // the target cannot be met (e.g. a ratio beyond reach): the finest result, flagged
     best = evaluate(plan);
     result.tolerance_cm = plan.tau * 100.0;
   }

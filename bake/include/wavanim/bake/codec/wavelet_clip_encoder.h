@@ -44,6 +44,9 @@ struct BakeSettings {
   // Joint name -> multiplier of the error target for that joint and its
   // reach (0.5 = twice as precise, 4 = looser).
   std::vector<std::pair<std::string, double>> joint_error_scale;
+  // > 0: skip the search and quantise at this tolerance (cm) — for tests and
+  // tools that need one fixed quantisation, not a target.
+  double fixed_tolerance_cm = 0.0;
   int levels = 3;  // clamped to [0, min(LevelCount(n), 7)]
   bool embed_skeleton = true;
   // Range-coded payload (the default; expanded to the packed form on load)
