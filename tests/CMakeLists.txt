@@ -26,6 +26,13 @@ target_link_libraries(wavanim_tests PRIVATE wavanim::bake wavanim::pose_prior wa
 target_compile_definitions(wavanim_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
 add_dependencies(wavanim_tests wavanim)
 wavanim_warnings(wavanim_tests)
+# Precompiled: the heavy headers most test files include (compile time dominates the test command).
+# Clang only: with a precompiled <string>, GCC 12 reports false -Warray-bounds / -Wstringop-overflow
+# inside std::char_traits.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_precompile_headers(wavanim_tests PRIVATE <gtest/gtest.h> <glm/glm.hpp> <glm/gtc/quaternion.hpp> <Eigen/Dense>
+                            <nlohmann/json.hpp> <string> <vector> <random>)
+endif()
 gtest_discover_tests(wavanim_tests DISCOVERY_TIMEOUT 60)
 
 # Data tests: use ../shared/data (or $WAVANIM_DATA) and skip without it.

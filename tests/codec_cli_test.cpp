@@ -55,7 +55,7 @@ class CodecCli : public ::testing::Test {
 };
 
 TEST_F(CodecCli, BakeExportEvalRoundTrip) {
-  const Result bake = RunTool("bake " + P("in/walk0.bvh") + " -o " + P("walk.wclip") + " --max-error 0.05 --report " + P("r.json") + " --quiet");
+  const Result bake = RunTool("bake " + P("in/walk0.bvh") + " -o " + P("walk.wclip") + " --max-error 0.05 --selection standard --report " + P("r.json") + " --quiet");
   ASSERT_EQ(bake.exit_code, 0) << bake.out;
   const auto report = nlohmann::json::parse(Slurp(P("r.json")));
   EXPECT_TRUE(report["target_met"].get<bool>());
@@ -75,7 +75,7 @@ TEST_F(CodecCli, BakeExportEvalRoundTrip) {
 }
 
 TEST_F(CodecCli, StrippedSkeletonNeedsSkeletonFrom) {
-  ASSERT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("s.wclip") + " --strip-skeleton --quiet").exit_code, 0);
+  ASSERT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("s.wclip") + " --strip-skeleton --selection standard --quiet").exit_code, 0);
   const Result fail = RunTool("export " + P("s.wclip") + " -o " + P("x.bvh"));
   EXPECT_EQ(fail.exit_code, 1);
   EXPECT_NE(fail.out.find("--skeleton"), std::string::npos) << fail.out;
@@ -87,9 +87,9 @@ TEST_F(CodecCli, StrippedSkeletonNeedsSkeletonFrom) {
 }
 
 TEST_F(CodecCli, FolderBakeIsDeterministicWhateverTheThreadCount) {
-  const Result one = RunTool("bake " + P("in") + " -o " + P("out1") + " --max-error 0.1 --threads 1 --quiet");
+  const Result one = RunTool("bake " + P("in") + " -o " + P("out1") + " --max-error 0.1 --selection standard --threads 1 --quiet");
   ASSERT_EQ(one.exit_code, 0) << one.out;
-  const Result two = RunTool("bake " + P("in") + " -o " + P("out2") + " --max-error 0.1 --threads 2");
+  const Result two = RunTool("bake " + P("in") + " -o " + P("out2") + " --max-error 0.1 --selection standard --threads 2");
   ASSERT_EQ(two.exit_code, 0) << two.out;
   EXPECT_NE(two.out.find("3 clips, 0 failed"), std::string::npos) << two.out;
   for (const char* name : {"walk0.wclip", "walk1.wclip", "sub/walk2.wclip"}) {
@@ -118,7 +118,7 @@ TEST_F(CodecCli, BadInputsGiveClearErrorsAndNoOutput) {
 }
 
 TEST_F(CodecCli, FootIkBakesAndReportsFootskate) {
-  ASSERT_EQ(RunTool("bake " + P("in/walk1.bvh") + " -o " + P("b.wclip") + " --ep 0.5 --foot-ik --quiet --report " + P("b.json")).exit_code, 0);
+  ASSERT_EQ(RunTool("bake " + P("in/walk1.bvh") + " -o " + P("b.wclip") + " --ep 0.5 --foot-ik --selection standard --quiet --report " + P("b.json")).exit_code, 0);
   const auto b = nlohmann::json::parse(Slurp(P("b.json")));
   EXPECT_TRUE(b["foot_ik"].get<bool>());
   EXPECT_LE(b["ep_cm"].get<double>(), 0.5);

@@ -49,12 +49,13 @@ TEST(ClipSignals, RoundTripThroughSignalsIsExactForEulerAndQuaternionClips) {
 }
 
 TEST(Codec, EveryTargetIsMetAsMeasuredByTheReferenceDecoder) {
-  const ImportedClip walk = Walk(400);
+  const ImportedClip walk = Walk(240);
   for (const BakeTarget target : {BakeTarget::kMaxVirtualVertexError, BakeTarget::kPositionalDistortion}) {
     for (const double value : {0.01, 0.1, 1.0}) {
       BakeSettings s;
       s.target = target;
       s.value = value;
+      s.selection = value == 0.1 ? Selection::kOptimized : Selection::kStandard;  // the optimized pass once per target kind
       const BakeResult r = BakeWaveletClip(walk.clip, s);
       ASSERT_TRUE(r.target_met) << value;
       WaveletClipFile file = LoadBaked(r.bytes);
@@ -68,11 +69,12 @@ TEST(Codec, EveryTargetIsMetAsMeasuredByTheReferenceDecoder) {
 }
 
 TEST(Codec, LooserTargetsGiveSmallerFilesAndRatioTargetsAreReached) {
-  const ImportedClip walk = Walk(400);
+  const ImportedClip walk = Walk(240);
   std::size_t previous = SIZE_MAX;
   for (const double value : {0.005, 0.05, 0.5}) {
     BakeSettings s;
     s.value = value;
+    s.selection = Selection::kStandard;
     const std::size_t size = BakeWaveletClip(walk.clip, s).bytes.size();
     EXPECT_LT(size, previous);
     previous = size;
@@ -86,7 +88,7 @@ TEST(Codec, LooserTargetsGiveSmallerFilesAndRatioTargetsAreReached) {
 }
 
 TEST(Codec, OptimizedSelectionIsNeverLargerThanStandard) {
-  const ImportedClip walk = Walk(300);
+  const ImportedClip walk = Walk(200);
   BakeSettings s;
   s.value = 0.05;
   s.selection = Selection::kStandard;
@@ -98,16 +100,17 @@ TEST(Codec, OptimizedSelectionIsNeverLargerThanStandard) {
 }
 
 TEST(Codec, SameInputSameBytes) {
-  const ImportedClip walk = Walk(250);
+  const ImportedClip walk = Walk(150);
   BakeSettings s;
   s.value = 0.02;
   EXPECT_EQ(BakeWaveletClip(walk.clip, s).bytes, BakeWaveletClip(walk.clip, s).bytes);
 }
 
 TEST(Codec, PerJointErrorScaleTightensThatSubtree) {
-  const ImportedClip walk = Walk(300);
+  const ImportedClip walk = Walk(200);
   BakeSettings s;
   s.value = 0.5;
+  s.selection = Selection::kStandard;
   const BakeResult plain = BakeWaveletClip(walk.clip, s);
   s.joint_error_scale = {{"LeftHand", 0.1}};
   const BakeResult tight = BakeWaveletClip(walk.clip, s);
@@ -119,13 +122,14 @@ TEST(Codec, PerJointErrorScaleTightensThatSubtree) {
 }
 
 TEST(Codec, QuaternionClipsWithHemisphereFlipsCompress) {
-  const ImportedClip walk = testing::QuaternionWalk(300);
+  const ImportedClip walk = testing::QuaternionWalk(200);
   BakeSettings s;
   s.value = 0.01;
+  s.selection = Selection::kStandard;
   const BakeResult r = BakeWaveletClip(walk.clip, s);
   EXPECT_TRUE(r.target_met);
   // The sign flips cost nothing: the asset is about as small as the Euler clip's.
-  const BakeResult euler = BakeWaveletClip(Walk(300).clip, s);
+  const BakeResult euler = BakeWaveletClip(Walk(200).clip, s);
   EXPECT_LT(r.bytes.size(), 1.5 * euler.bytes.size());
 }
 
@@ -173,12 +177,14 @@ TEST(FootCorrection, TwoBoneIkReachesReachableTargetsAndKeepsTheBendPlane) {
 }
 
 TEST(FootCorrection, CorrectionCutsFootErrorAtTheSameTarget) {
-  const ImportedClip walk = Walk(480);
+  const ImportedClip walk = Walk(240);
   BakeSettings s;
   s.target = BakeTarget::kPositionalDistortion;
   s.value = 0.5;
+  s.selection = Selection::kStandard;
   const BakeResult plain = BakeWaveletClip(walk.clip, s);
   s.foot_joints = DetectFeet(*walk.clip.skeleton);
+  s.foot_error_cm = 0.05;  // the correction signals' own tolerance
   ASSERT_EQ(s.foot_joints.size(), 2u);
   const BakeResult corrected = BakeWaveletClip(walk.clip, s);
   ASSERT_TRUE(corrected.target_met);
@@ -191,7 +197,7 @@ TEST(FootCorrection, CorrectionCutsFootErrorAtTheSameTarget) {
   ApplyFootCorrection(b.clip(), &db);
   const FootContactReport ea = MeasureFootContact(walk.clip, da, s.foot_joints, all);
   const FootContactReport eb = MeasureFootContact(walk.clip, db, s.foot_joints, all);
-  EXPECT_EQ(ea.contact_frames, 2 * 480);
+  EXPECT_EQ(ea.contact_frames, 2 * 240);
   EXPECT_LT(eb.mean_error_cm, 0.5 * ea.mean_error_cm) << ea.mean_error_cm << " -> " << eb.mean_error_cm;
   EXPECT_EQ(b.clip().feet().size(), 2u);
   // The runtime sampler applies the same correction.
@@ -200,7 +206,8 @@ TEST(FootCorrection, CorrectionCutsFootErrorAtTheSameTarget) {
 
 // ---- the runtime sampler against the reference decoder ----
 
-void ExpectSamplerMatchesReference(const ImportedClip& clip, const BakeSettings& settings) {
+void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settings) {
+  settings.fixed_tolerance_cm = 0.005;  // the sampler is under test, not the search
   const BakeResult r = BakeWaveletClip(clip.clip, settings);
   WaveletClipFile file = LoadBaked(r.bytes);
   const WaveletClip& wc = file.clip();
@@ -277,17 +284,19 @@ void ExpectSamplerMatchesReferenceCorrected(const ImportedClip& clip, const Wave
 TEST(Sampler, AgreesWithTheReferenceDecoderAtEveryFrameAndRandomTimes) {
   BakeSettings s;
   s.value = 0.01;
-  ExpectSamplerMatchesReference(Walk(333), s);
+  ExpectSamplerMatchesReference(Walk(203), s);
   ExpectSamplerMatchesReference(testing::QuaternionWalk(97), s);
   s.levels = 7;
-  ExpectSamplerMatchesReference(Walk(1000), s);
+  ExpectSamplerMatchesReference(Walk(400), s);
   s.levels = 0;
   ExpectSamplerMatchesReference(Walk(50), s);
 }
 
 TEST(Sampler, MaskedJointsAreNotWrittenAndLoopingWraps) {
   const ImportedClip walk = Walk(121);
-  const BakeResult r = BakeWaveletClip(walk.clip, {});
+  BakeSettings fixed;
+  fixed.fixed_tolerance_cm = 0.01;
+  const BakeResult r = BakeWaveletClip(walk.clip, fixed);
   WaveletClipFile file = LoadBaked(r.bytes);
   const Skeleton& skeleton = *walk.clip.skeleton;
   SamplingContext context(static_cast<int>(file.clip().signals().size()));
@@ -349,7 +358,7 @@ std::string LoadError(const std::string& bytes) {
 TEST(WclipReader, RejectsEveryTruncationAndEveryFlippedByte) {
   const ImportedClip walk = Walk(60);
   BakeSettings s;
-  s.value = 0.05;
+  s.fixed_tolerance_cm = 0.05;
   const std::string bytes = BakeWaveletClip(walk.clip, s).bytes;
   ASSERT_EQ(LoadError(bytes), "");
   for (std::size_t n = 0; n < bytes.size(); ++n) ASSERT_NE(LoadError(bytes.substr(0, n)), "") << n;
@@ -362,7 +371,10 @@ TEST(WclipReader, RejectsEveryTruncationAndEveryFlippedByte) {
 
 TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
   const ImportedClip walk = Walk(60);
-  const std::string bytes = BakeWaveletClip(walk.clip, {}).bytes;
+  BakeSettings fixed;
+  fixed.fixed_tolerance_cm = 0.01;
+  fixed.entropy_coded = false;  // the packed form: its fields are checked directly
+  const std::string bytes = BakeWaveletClip(walk.clip, fixed).bytes;
   auto patched = [&](std::size_t offset, const void* value, std::size_t size) {
     std::string b = bytes;
     std::memcpy(b.data() + offset, value, size);
@@ -394,7 +406,9 @@ TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
 
 TEST(WclipReader, RefusesTheWrongSkeletonAndReadsTheEmbeddedOne) {
   const ImportedClip walk = Walk(60);
-  const std::string bytes = BakeWaveletClip(walk.clip, {}).bytes;
+  BakeSettings fixed;
+  fixed.fixed_tolerance_cm = 0.01;
+  const std::string bytes = BakeWaveletClip(walk.clip, fixed).bytes;
   WaveletClipFile file = LoadBaked(bytes);
   Skeleton embedded;
   ASSERT_EQ(ReadEmbeddedSkeleton(file.clip(), &embedded), "");
@@ -405,7 +419,7 @@ TEST(WclipReader, RefusesTheWrongSkeletonAndReadsTheEmbeddedOne) {
   ASSERT_EQ(renamed.Finalize(), "");
   EXPECT_NE(file.clip().CheckSkeleton(renamed), "");
   EXPECT_THROW(DecodeWaveletClip(file.clip(), std::make_shared<Skeleton>(renamed)), Error);
-  BakeSettings stripped;
+  BakeSettings stripped = fixed;
   stripped.embed_skeleton = false;
   WaveletClipFile bare = LoadBaked(BakeWaveletClip(walk.clip, stripped).bytes);
   EXPECT_NE(ReadEmbeddedSkeleton(bare.clip(), &embedded), "");

@@ -20,5 +20,7 @@ int Pose(const std::vector<std::string>& args);
 int Bake(const std::vector<std::string>& args);
 int Export(const std::vector<std::string>& args);
 int Eval(const std::vector<std::string>& args);
+int Rd(const std::vector<std::string>& args);
+int WaveletBasis(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

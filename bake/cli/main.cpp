@@ -28,6 +28,8 @@ const char* kUsage =
     "  bake         compress a clip (or a folder of clips) into wavelet clip assets (.wclip)\n"
     "  export       decode a .wclip to BVH or glTF\n"
     "  eval         the metrics of a .wclip against its original, as JSON\n"
+    "  rd           rate-distortion sweep (PCA, standard, optimized, foot IK) as CSV and SVG\n"
+    "  wavelet-basis  plot the wavelet synthesis functions (docs/wavelets.md)\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -47,6 +49,8 @@ int main(int argc, char** argv) {
       {"bake", wavanim::cli::Bake},
       {"export", wavanim::cli::Export},
       {"eval", wavanim::cli::Eval},
+      {"rd", wavanim::cli::Rd},
+      {"wavelet-basis", wavanim::cli::WaveletBasis},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

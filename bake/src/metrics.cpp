@@ -27,7 +27,29 @@ std::vector<glm::dvec3> ComputeClipJointPositions(const Clip& clip) {
   return positions;
 }
 
-ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorMetricsOptions& options) {
+ErrorMeasurer::ErrorMeasurer(const Clip& original, const ErrorMetricsOptions& options) : original_(original), options_(options) {
+  const Skeleton& a = *original.skeleton;
+  const int n = original.frame_count, joints = a.joint_count();
+  if (!options.per_joint_shell_cm.empty() && static_cast<int>(options.per_joint_shell_cm.size()) != joints)
+    throw Error("per-joint shell distances: one per joint expected");
+  const std::vector<double> lengths = a.BoneLengths();
+  double total_length = 0.0;
+  for (const double l : lengths) total_length += l;
+  weight_.assign(joints, total_length > 0 ? 0.0 : 1.0 / std::max(1, joints));
+  if (total_length > 0)
+    for (int j = 0; j < joints; ++j) weight_[j] = lengths[j] / total_length;
+  // The original's model matrices, once: a search measures many candidates against them.
+  model_.resize(static_cast<std::size_t>(n) * joints);
+  std::vector<TransformT<double>> local(joints);
+  for (int f = 0; f < n; ++f) {
+    ClipFrameLocalPose<double>(original, f, local);
+    LocalToModel<double>(a, local, std::span<glm::dmat4>(model_.data() + static_cast<std::size_t>(f) * joints, joints));
+  }
+}
+
+ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
+  const Clip& original = original_;
+  const ErrorMetricsOptions& options = options_;
   const Skeleton& a = *original.skeleton;
   const Skeleton& b = *decoded.skeleton;
   if (a.joint_count() != b.joint_count()) throw Error("cannot compare clips: different joint counts");
@@ -39,8 +61,6 @@ ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorM
   if (original.frame_count != decoded.frame_count)
     throw Error("cannot compare clips: " + std::to_string(original.frame_count) + " vs " +
                 std::to_string(decoded.frame_count) + " frames");
-  if (!options.per_joint_shell_cm.empty() && static_cast<int>(options.per_joint_shell_cm.size()) != a.joint_count())
-    throw Error("per-joint shell distances: one per joint expected");
 
   const int n = original.frame_count, joints = a.joint_count();
   ErrorReport r;
@@ -51,24 +71,16 @@ ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorM
   r.per_frame_max_joint_error_cm.assign(n, 0.0);
   r.per_frame_max_virtual_vertex_error_cm.assign(n, 0.0);
 
-  const std::vector<double> lengths = a.BoneLengths();
-  double total_length = 0.0;
-  for (const double l : lengths) total_length += l;
-  std::vector<double> weight(joints, total_length > 0 ? 0.0 : 1.0 / std::max(1, joints));
-  if (total_length > 0)
-    for (int j = 0; j < joints; ++j) weight[j] = lengths[j] / total_length;
-
   std::vector<TransformT<double>> local(joints);
-  std::vector<glm::dmat4> ma(joints), mb(joints);
+  std::vector<glm::dmat4> mb(joints);
   double weighted_sum = 0.0;
   for (int f = 0; f < n; ++f) {
-    ClipFrameLocalPose<double>(original, f, local);
-    LocalToModel<double>(a, local, ma);
+    const glm::dmat4* ma = model_.data() + static_cast<std::size_t>(f) * joints;
     ClipFrameLocalPose<double>(decoded, f, local);
     LocalToModel<double>(b, local, mb);
     for (int j = 0; j < joints; ++j) {
       const double e = 100.0 * glm::length(Position(ma[j]) - Position(mb[j]));
-      weighted_sum += weight[j] * e * e;
+      weighted_sum += weight_[j] * e * e;
       r.per_joint_max_joint_error_cm[j] = std::max(r.per_joint_max_joint_error_cm[j], e);
       r.per_frame_max_joint_error_cm[f] = std::max(r.per_frame_max_joint_error_cm[f], e);
       if (e > r.max_joint_error_cm) {
@@ -94,6 +106,10 @@ ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorM
   }
   r.positional_distortion_cm = std::sqrt(weighted_sum / n);
   return r;
+}
+
+ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorMetricsOptions& options) {
+  return ErrorMeasurer(original, options).Measure(decoded);
 }
 
 }  // namespace wavanim

@@ -98,6 +98,7 @@ std::vector<std::string> ClipBytes(const Options& o) {
   run.turn_degrees_per_second = -35;
   BakeSettings settings;
   settings.value = 0.01;
+  settings.selection = Selection::kStandard;  // quick to start; `wavanim bake` makes smaller assets
   for (const auto& w : {walk, run}) out.push_back(BakeWaveletClip(MakeSyntheticWalk(w).clip, settings).bytes);
   if (!o.write_clips.empty()) {
     WriteFileAtomically(o.write_clips + "/walk.wclip", out[0]);

@@ -230,6 +230,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   metric_options.shell_distance_cm = settings.shell_cm;
   metric_options.per_joint_shell_cm = settings.per_joint_shell_cm;
   const double raw = RawClipBytes(clip);
+  const ErrorMeasurer measurer(clip, metric_options);
 
   BakeResult result;
   // The foot-correction signals of a plan are computed from its own decoded
@@ -267,7 +268,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     }
     e.bytes = WriteWaveletClip(contents);
     const Clip decoded = decode(e.bytes);
-    e.error = MeasureError(clip, decoded, metric_options);
+    e.error = measurer.Measure(decoded);
     switch (settings.target) {
       case BakeTarget::kMaxVirtualVertexError: {
         double worst = 0;
@@ -299,7 +300,10 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   auto consider = [&](const Plan& candidate) {
     Evaluation e = evaluate(candidate);
     const bool met = e.met;
-    if (met && (!have_best || e.bytes.size() < best.bytes.size())) {
+    // Error targets: the smallest asset that meets them; ratio targets: the most precise one that does.
+    const bool better = !have_best || (settings.target == BakeTarget::kRatio ? candidate.tau < result.tolerance_cm / 100.0
+                                                                               : e.bytes.size() < best.bytes.size());
+    if (met && better) {
       best = std::move(e);
       have_best = true;
       result.tolerance_cm = candidate.tau * 100.0;
@@ -319,26 +323,32 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     best = evaluate(plan);
     have_best = false;  // no search, no optimisation; report what the tolerance gives
     result.tolerance_cm = settings.fixed_tolerance_cm;
-  } else if (consider(with_tau(tau))) {
-    good = tau;
-    for (int k = 0; k < 30; ++k) {
-      tau *= 2.0;
-      if (!consider(with_tau(tau))) { bad = tau; break; }
-      good = tau;
-    }
   } else {
-    bad = tau;
-    for (int k = 0; k < 40; ++k) {
-      tau *= 0.5;
-      if (consider(with_tau(tau))) { good = tau; break; }
+    // Error targets are met for small tau (the largest such tau is smallest);
+    // ratio targets for large tau (the smallest such tau is the most precise).
+    const bool ratio = settings.target == BakeTarget::kRatio;
+    const double away = ratio ? 0.5 : 2.0;  // the step from a met tau towards the unmet side
+    if (consider(with_tau(tau))) {
+      good = tau;
+      for (int k = 0; k < 40; ++k) {
+        tau *= away;
+        if (!consider(with_tau(tau))) { bad = tau; break; }
+        good = tau;
+      }
+    } else {
       bad = tau;
+      for (int k = 0; k < 40; ++k) {
+        tau /= away;
+        if (consider(with_tau(tau))) { good = tau; break; }
+        bad = tau;
+      }
     }
-  }
-  if (good > 0 && bad > 0) {
-    for (int k = 0; k < 10; ++k) {
-      const double mid = std::sqrt(good * bad);
-      if (consider(with_tau(mid))) good = mid;
-      else bad = mid;
+    if (good > 0 && bad > 0) {
+      for (int k = 0; k < 10; ++k) {
+        const double mid = std::sqrt(good * bad);
+        if (consider(with_tau(mid))) good = mid;
+        else bad = mid;
+      }
     }
   }
   if (settings.fixed_tolerance_cm <= 0) plan.tau = good > 0 ? good : tau;

@@ -43,6 +43,20 @@ struct ErrorReport {
 // Throws wavanim::Error if the clips' joints (names, parents) or frame counts differ.
 ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorMetricsOptions& options = {});
 
+// The same metrics against one original, many times (a codec's search): the
+// original's model matrices are computed once. Keeps a reference to `original`.
+class ErrorMeasurer {
+ public:
+  ErrorMeasurer(const Clip& original, const ErrorMetricsOptions& options = {});
+  ErrorReport Measure(const Clip& decoded) const;
+
+ private:
+  const Clip& original_;
+  ErrorMetricsOptions options_;
+  std::vector<double> weight_;     // l_j / L
+  std::vector<glm::dmat4> model_;  // frame-major
+};
+
 // Model-space matrices of every joint at one frame (metres), double precision.
 void ComputeModelMatrices(const Clip& clip, int frame, std::span<glm::dmat4> model);
 

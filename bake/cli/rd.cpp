@@ -1,0 +1,213 @@
+// `wavanim rd`: rate-distortion sweep of PCA, standard, optimized and
+// optimized + foot IK over a folder of clips, as CSV and SVG plots.
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "arguments.h"
+#include "commands.h"
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/pca_baseline.h"
+#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/svg_plot.h"
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim::cli {
+
+namespace {
+
+struct Point {
+  std::string clip, method;
+  double target = 0;
+  double raw = 0, bytes = 0, ep = 0, vv = 0;
+  bool met = false;
+};
+
+std::vector<double> ParseList(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !(v > 0)) throw UsageError("--targets: bad value '" + item + "'");
+    out.push_back(v);
+  }
+  return out;
+}
+
+const char* kMethods[] = {"pca", "standard", "optimized", "optimized+foot-ik"};
+
+}  // namespace
+
+int Rd(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  for (const char* v : {"output", "targets", "metric", "threads"}) valued.insert(v);
+  const Arguments args(argv, valued, {"quiet"});
+  if (args.help()) {
+    std::printf("usage: wavanim rd IN... -o OUTDIR [--metric vv|ep] [--targets E1,E2,...] [--threads N] [import options]\n\n"
+                "Rate-distortion sweep: every clip (files, or clips under folders) compressed by PCA (paper 002 §3.2),\n"
+                "the standard and the optimized wavelet selection, and optimized + foot IK, at each target error\n"
+                "(max virtual-vertex error with --metric vv, the default; e_p with --metric ep; cm; default targets\n"
+                "0.01,0.02,0.05,0.1,0.2,0.5,1). Writes OUTDIR/rd.csv (clip, method, target, raw and compressed bytes,\n"
+                "ratio, e_p, max vv error), OUTDIR/rd_ratio.svg (total ratio vs target) and OUTDIR/rd_ep.svg\n"
+                "(total ratio vs mean e_p). PCA takes the fewest components that meet the target.\n\n%s",
+                kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().empty()) throw UsageError("expected clips or folders");
+  const auto out_dir = args.value("output");
+  if (!out_dir) throw UsageError("-o OUTDIR is required");
+  const std::string metric = args.value("metric").value_or("vv");
+  if (metric != "vv" && metric != "ep") throw UsageError("--metric must be vv or ep");
+  const std::vector<double> targets = ParseList(args.value("targets").value_or("0.01,0.02,0.05,0.1,0.2,0.5,1"));
+  std::vector<std::string> inputs;
+  for (const std::string& p : args.positional()) {
+    if (std::filesystem::is_directory(p)) {
+      std::vector<std::string> found;
+      for (const auto& e : std::filesystem::recursive_directory_iterator(p)) {
+        const std::string name = e.path().filename().string(), ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".bvh" || ext == ".amc" || ext == ".glb" || ext == ".gltf" || name.ends_with(".acl.sjson")))
+          found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      inputs.insert(inputs.end(), found.begin(), found.end());
+    } else {
+      inputs.push_back(p);
+    }
+  }
+  const ImportOptions import_options = ImportOptionsFrom(args);
+  const int threads = static_cast<int>(args.number("threads", std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::vector<Point>> per_clip(inputs.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  auto worker = [&]() {
+    for (std::size_t i; (i = next++) < inputs.size();) {
+      const ImportedClip clip = ImportClip(inputs[i], import_options);
+      ErrorMetricsOptions metrics;
+      if (!clip.source.acl_vertex_distance_cm.empty()) metrics.per_joint_shell_cm = clip.source.acl_vertex_distance_cm;
+      const double raw = RawClipBytes(clip.clip);
+      const std::vector<int> feet = DetectFeet(*clip.clip.skeleton);
+      for (const double target : targets) {
+        auto measure = [&](const ErrorReport& e) { return metric == "vv" ? e.max_virtual_vertex_error_cm : e.positional_distortion_cm; };
+        // PCA: the fewest components that meet the target (error falls with p; bisection).
+        int lo = 0, hi = 1;
+        const int most = clip.clip.channel_count();
+        while (hi < most && measure(PcaCompress(clip.clip, hi, metrics).error) > target) lo = hi, hi *= 2;
+        hi = std::min(hi, most);
+        while (hi - lo > 1) {
+          const int mid = (lo + hi) / 2;
+          if (measure(PcaCompress(clip.clip, mid, metrics).error) > target) lo = mid;
+          else hi = mid;
+        }
+        const PcaResult pca = PcaCompress(clip.clip, hi, metrics);
+        per_clip[i].push_back({inputs[i], "pca", target, raw, static_cast<double>(pca.bytes), pca.error.positional_distortion_cm,
+                               pca.error.max_virtual_vertex_error_cm, measure(pca.error) <= target});
+        for (int method = 1; method < 4; ++method) {
+          if (method == 3 && feet.empty()) continue;
+          BakeSettings s;
+          s.target = metric == "vv" ? BakeTarget::kMaxVirtualVertexError : BakeTarget::kPositionalDistortion;
+          s.value = target;
+          s.per_joint_shell_cm = metrics.per_joint_shell_cm;
+          s.selection = method == 1 ? Selection::kStandard : Selection::kOptimized;
+          s.embed_skeleton = false;
+          if (method == 3) s.foot_joints = feet;
+          const BakeResult r = BakeWaveletClip(clip.clip, s);
+          per_clip[i].push_back({inputs[i], kMethods[method], target, raw, static_cast<double>(r.bytes.size()), r.error.positional_distortion_cm,
+                                 r.error.max_virtual_vertex_error_cm, r.target_met});
+        }
+      }
+      if (!args.flag("quiet")) {
+        std::lock_guard<std::mutex> lock(print);
+        std::fprintf(stderr, "rd: %s done\n", inputs[i].c_str());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  std::string csv = "clip,method,target_cm,raw_bytes,compressed_bytes,ratio,ep_cm,max_vv_error_cm,target_met\n";
+  std::vector<PlotSeries> by_target, by_ep;
+  std::printf("%-20s %10s %12s %10s %10s %10s\n", "method", "target cm", "bytes", "ratio", "mean e_p", "max vv");
+  for (const char* method : kMethods) {
+    PlotSeries st{method, {}}, se{method, {}};
+    for (const double target : targets) {
+      double raw = 0, bytes = 0, ep = 0, vv = 0;
+      int count = 0;
+      for (const auto& points : per_clip)
+        for (const Point& p : points)
+          if (p.method == method && p.target == target) raw += p.raw, bytes += p.bytes, ep += p.ep, vv = std::max(vv, p.vv), ++count;
+      if (count == 0) continue;
+      st.points.emplace_back(target, raw / bytes);
+      se.points.emplace_back(ep / count, raw / bytes);
+      std::printf("%-20s %10.4g %12.0f %10.2f %10.4f %10.4f\n", method, target, bytes, raw / bytes, ep / count, vv);
+    }
+    if (!st.points.empty()) by_target.push_back(st), by_ep.push_back(se);
+  }
+  for (const auto& points : per_clip)
+    for (const Point& p : points) {
+      char line[1024];
+      std::snprintf(line, sizeof line, "%s,%s,%.6g,%.0f,%.0f,%.6g,%.6g,%.6g,%d\n", p.clip.c_str(), p.method.c_str(), p.target, p.raw, p.bytes,
+                    p.raw / p.bytes, p.ep, p.vv, p.met ? 1 : 0);
+      csv += line;
+    }
+  std::filesystem::create_directories(*out_dir);
+  WriteFileAtomically((std::filesystem::path(*out_dir) / "rd.csv").string(), csv);
+  PlotOptions o;
+  o.log_x = o.log_y = true;
+  o.title = "Compression ratio vs target (" + std::string(metric == "vv" ? "max virtual-vertex error" : "e_p") + "), " + std::to_string(inputs.size()) + " clips";
+  o.x_label = "target (cm)";
+  o.y_label = "ratio (raw float bytes / asset bytes)";
+  WriteFileAtomically((std::filesystem::path(*out_dir) / "rd_ratio.svg").string(), LinePlotSvg(by_target, o));
+  o.title = "Compression ratio vs mean positional distortion";
+  o.x_label = "mean e_p (cm)";
+  WriteFileAtomically((std::filesystem::path(*out_dir) / "rd_ep.svg").string(), LinePlotSvg(by_ep, o));
+  return 0;
+}
+
+int WaveletBasis(const std::vector<std::string>& argv) {
+  const Arguments args(argv, {"output", "n", "levels"}, {});
+  if (args.help()) {
+    std::printf("usage: wavanim wavelet-basis -o FIGURE.svg [--n 64] [--levels 3]\n\n"
+                "Plots synthesis basis functions (the inverse transform of unit coefficients): the approximation and\n"
+                "one interior and one boundary detail of each level (docs/wavelets.md).\n");
+    return 0;
+  }
+  const auto output = args.value("output");
+  if (!output) throw UsageError("-o FIGURE.svg is required");
+  const int n = static_cast<int>(args.number("n", 64)), levels = static_cast<int>(args.number("levels", 3));
+  if (n < 8 || n > 4096 || levels < 1 || levels > wavelet::LevelCount(n)) throw UsageError("need 8 <= n <= 4096 and 1 <= levels <= log2(n)");
+  std::vector<PlotSeries> series;
+  std::vector<double> scratch(n);
+  auto basis = [&](int index, const std::string& name) {
+    std::vector<double> c(n, 0.0);
+    c[index] = 1.0;
+    wavelet::Inverse<double>(c, scratch, levels);
+    PlotSeries s{name, {}, false};
+    for (int t = 0; t < n; ++t) s.points.emplace_back(t, c[t]);
+    series.push_back(std::move(s));
+  };
+  const int m = wavelet::ApproximationLength(n, levels);
+  basis(m / 2, "approximation s_" + std::to_string(levels));
+  for (int l = levels; l >= 1; --l) {
+    const int begin = wavelet::ApproximationLength(n, l), end = wavelet::ApproximationLength(n, l - 1);
+    basis(begin + (end - begin) / 2, "detail d_" + std::to_string(l));
+    basis(begin, "d_" + std::to_string(l) + " at the boundary");
+  }
+  PlotOptions o;
+  o.title = "Cubic interpolating lifting wavelets: synthesis functions, n = " + std::to_string(n) + ", " + std::to_string(levels) + " levels";
+  o.x_label = "sample";
+  o.y_label = "value";
+  o.width = 900;
+  WriteFileAtomically(*output, LinePlotSvg(series, o));
+  return 0;
+}
+
+}  // namespace wavanim::cli
