@@ -17,11 +17,11 @@ fi
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" wavanim
 tool=$build/bake/wavanim
 mkdir -p "$build"/crashes "$build"/demo
-"$tool" demo --frames 8 --output-dir "$build"/demo >/dev/null
-"$tool" demo --frames 240 --output-dir "$build"/demo240 >/dev/null
+"$tool" demo --export-only --frames 8 --output-dir "$build"/demo >/dev/null
+"$tool" demo --export-only --frames 240 --output-dir "$build"/demo240 >/dev/null
 "$tool" train-prior "$build"/demo240/walk.bvh -o "$build"/demo/walk.wprior \
   --components 2 --factors 1 --iterations 3 --quiet 2>/dev/null
-"$tool" demo --frames 40 --output-dir "$build"/demo40 >/dev/null
+"$tool" demo --export-only --frames 40 --output-dir "$build"/demo40 >/dev/null
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk.wclip --max-error 0.1 --foot-ik --quiet
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-packed.wclip --max-error 0.1 --coding packed --quiet
 for t in "${targets[@]}"; do

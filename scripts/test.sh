@@ -4,26 +4,29 @@
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build with clang (-Werror),
 #      also instrumented for libFuzzer, ctest
 #   3. ThreadSanitizer build of the runtime and the crowd example (clang), run on 4 threads
-#   4. every libFuzzer target from the sanitizer build, WAVANIM_FUZZ_SECONDS each (default 10)
+#   4. every libFuzzer target from the sanitizer build, WAVANIM_FUZZ_SECONDS each (default 6)
 # Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 jobs=$(nproc)
+stage() { echo "== [$(date +%T), ${SECONDS}s] $*"; }
 
-echo "== Release build and tests (g++)"
+stage "Release build and tests (g++)"
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
 cmake --build build/release -j"$jobs"
+stage "Release tests"
 ctest --test-dir build/release --output-on-failure -j"$jobs"
 
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests (clang)"
+stage "AddressSanitizer + UndefinedBehaviorSanitizer build and tests (clang)"
 CC=clang CXX=clang++ cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DWAVANIM_SANITIZE=ON -DWAVANIM_FUZZERS=ON -DWAVANIM_BUILD_TESTS=ON -DWAVANIM_WERROR=ON
 cmake --build build/sanitize -j"$jobs"
+stage "Sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/sanitize --output-on-failure -j"$jobs" -LE codec-data
 
-echo "== ThreadSanitizer: the runtime under the crowd example (clang)"
+stage "ThreadSanitizer: the runtime under the crowd example (clang)"
 CC=clang CXX=clang++ cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DWAVANIM_TSAN=ON -DWAVANIM_BUILD_TOOLS=OFF -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON
 cmake --build build/tsan -j"$jobs" --target wavanim-crowd
@@ -32,6 +35,6 @@ build/release/examples/crowd/wavanim-crowd --write-clips build/tsan/clips --char
 TSAN_OPTIONS=halt_on_error=1:abort_on_error=1 build/tsan/examples/crowd/wavanim-crowd \
   --clips build/tsan/clips/walk.wclip,build/tsan/clips/run.wclip --characters 64 --frames 30 --threads 4
 
-echo "== Fuzzers"
-bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-10}" build/sanitize
-echo "all test stages passed"
+stage "Fuzzers"
+bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-6}" build/sanitize
+stage "all test stages passed"

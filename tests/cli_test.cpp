@@ -55,9 +55,12 @@ TEST_F(Cli, HelpAndUsageExitCodes) {
 }
 
 TEST_F(Cli, DemoWritesBothFormatsThatInspectReads) {
-  const Result demo = RunTool("demo --frames 240 --output-dir " + Path("demo"));
+  const Result demo = RunTool("demo --frames 240 --characters 4 --output-dir " + Path("demo"));
   ASSERT_EQ(demo.exit_code, 0) << demo.out;
   EXPECT_NE(demo.out.find("walk.glb"), std::string::npos);
+  EXPECT_NE(demo.out.find("walk-ep05.wclip"), std::string::npos) << demo.out;
+  EXPECT_NE(demo.out.find("played walk.wclip on 4 characters"), std::string::npos) << demo.out;
+  EXPECT_TRUE(std::filesystem::exists(Path("demo/walk.wclip")));
   const Result inspect = RunTool("inspect " + Path("demo/walk.bvh"));
   ASSERT_EQ(inspect.exit_code, 0) << inspect.out;
   const auto j = nlohmann::json::parse(inspect.out);
@@ -72,7 +75,7 @@ TEST_F(Cli, DemoWritesBothFormatsThatInspectReads) {
 }
 
 TEST_F(Cli, ConvertAndCompare) {
-  ASSERT_EQ(RunTool("demo --frames 60 --output-dir " + Path("d")).exit_code, 0);
+  ASSERT_EQ(RunTool("demo --export-only --frames 60 --output-dir " + Path("d")).exit_code, 0);
   ASSERT_EQ(RunTool("convert " + Path("d/walk.bvh") + " -o " + Path("w.glb")).exit_code, 0);
   ASSERT_EQ(RunTool("convert " + Path("w.glb") + " -o " + Path("back.bvh")).exit_code, 0);
   const Result compare = RunTool("compare " + Path("d/walk.bvh") + " " + Path("back.bvh"));
@@ -83,7 +86,7 @@ TEST_F(Cli, ConvertAndCompare) {
 }
 
 TEST_F(Cli, TrainAndEvaluateAPosePrior) {
-  ASSERT_EQ(RunTool("demo --frames 1200 --output-dir " + Path("d")).exit_code, 0);
+  ASSERT_EQ(RunTool("demo --export-only --frames 1200 --output-dir " + Path("d")).exit_code, 0);
   const Result train = RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("walk.wprior") +
                                " --components 3 --factors 2 --iterations 20 --report " + Path("report.json"));
   ASSERT_EQ(train.exit_code, 0) << train.out;
@@ -115,8 +118,8 @@ TEST_F(Cli, TrainAndEvaluateAPosePrior) {
 }
 
 TEST_F(Cli, EvalPoserReportsEveryMethod) {
-  ASSERT_EQ(RunTool("demo --frames 1200 --output-dir " + Path("train")).exit_code, 0);
-  ASSERT_EQ(RunTool("demo --frames 300 --output-dir " + Path("test")).exit_code, 0);
+  ASSERT_EQ(RunTool("demo --export-only --frames 1200 --output-dir " + Path("train")).exit_code, 0);
+  ASSERT_EQ(RunTool("demo --export-only --frames 300 --output-dir " + Path("test")).exit_code, 0);
   const Result r = RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") +
                            " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -133,7 +136,7 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
 }
 
 TEST_F(Cli, PoseSolvesAConstraintFile) {
-  ASSERT_EQ(RunTool("demo --frames 600 --output-dir " + Path("d")).exit_code, 0);
+  ASSERT_EQ(RunTool("demo --export-only --frames 600 --output-dir " + Path("d")).exit_code, 0);
   ASSERT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("p.wprior") + " --components 2 --factors 2 --quiet").exit_code, 0);
   auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream f(Path(name));

@@ -31,7 +31,7 @@ double Milliseconds(std::chrono::steady_clock::time_point since) {
 }  // namespace
 
 int Demo(const std::vector<std::string>& argv) {
-  const Arguments args(argv, {"output-dir", "frames", "characters"}, {});
+  const Arguments args(argv, {"output-dir", "frames", "characters"}, {"export-only"});
   if (args.help()) {
     std::printf("usage: wavanim demo [--output-dir DIR] [--frames N] [--characters C]\n\n"
                 "Generates a procedural walk (31-joint CMU-like skeleton, 120 Hz, default 1200 frames), prints\n"
@@ -39,7 +39,7 @@ int Demo(const std::vector<std::string>& argv) {
                 "and prints the round-trip errors (cm) and timings; bakes DIR/walk.wclip (max virtual-vertex error\n"
                 "0.01 cm) and DIR/walk-ep05.wclip (e_p 0.5 cm, foot IK) and prints ratio, errors and bake time;\n"
                 "then plays walk.wclip on C characters (default 1000) for 120 frames on one core and prints the\n"
-                "cost per character.\n");
+                "cost per character. --export-only stops after the BVH and glTF files (tools use it for test data).\n");
     return 0;
   }
   const std::string dir = args.value("output-dir").value_or("wavanim-demo");
@@ -69,6 +69,7 @@ int Demo(const std::vector<std::string>& argv) {
                 export_ms, import_ms, r.positional_distortion_cm, r.max_joint_error_cm, r.max_virtual_vertex_error_cm);
   }
   std::printf("\nwrote %s/walk.bvh and %s/walk.glb\n", dir.c_str(), dir.c_str());
+  if (args.flag("export-only")) return 0;
 
   // Bake.
   std::printf("\n%-16s %10s %10s %8s %10s %10s %10s %12s %10s\n", "asset", "raw bytes", "bytes", "ratio", "e_p (cm)", "max joint",
