@@ -17,6 +17,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(WAVANIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+# Parts of the suite (scripts/test.sh builds the core tests under the sanitizers
+# and the data tests in the release build, so nothing is compiled twice).
+option(WAVANIM_CORE_TESTS "Build the core tests (synthetic data)" ON)
+option(WAVANIM_DATA_TESTS "Build the data tests (../shared/data; skip without it)" ON)
 option(WAVANIM_BUILD_TOOLS "Build the bake, pose_prior and ik libraries and the wavanim tool" ON)
 option(WAVANIM_BENCHMARKS "Build the wavanim-bench microbenchmarks" OFF)
 option(WAVANIM_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, command 2: the whole test suite.
-#   1. Release build with g++ (-Werror), ctest
+#   1. Release build with g++ (-Werror): the libraries, the tool, the examples and the data
+#      tests (real mocap files: fast optimised), ctest
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build with clang (-Werror),
-#      also instrumented for libFuzzer, ctest
+#      also instrumented for libFuzzer: the core tests, the examples, ctest
 #   3. ThreadSanitizer build of the runtime and the crowd example (clang), run on 4 threads
 #   4. every libFuzzer target from the sanitizer build, WAVANIM_FUZZ_SECONDS each (default 6)
 # Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
@@ -13,18 +14,20 @@ jobs=$(nproc)
 stage() { echo "== [$(date +%T), ${SECONDS}s] $*"; }
 
 stage "Release build and tests (g++)"
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
+  -DWAVANIM_CORE_TESTS=OFF -DWAVANIM_DATA_TESTS=ON
 cmake --build build/release -j"$jobs"
 stage "Release tests"
 ctest --test-dir build/release --output-on-failure -j"$jobs"
 
 stage "AddressSanitizer + UndefinedBehaviorSanitizer build and tests (clang)"
 CC=clang CXX=clang++ cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DWAVANIM_SANITIZE=ON -DWAVANIM_FUZZERS=ON -DWAVANIM_BUILD_TESTS=ON -DWAVANIM_WERROR=ON
+  -DWAVANIM_SANITIZE=ON -DWAVANIM_FUZZERS=ON -DWAVANIM_BUILD_TESTS=ON -DWAVANIM_WERROR=ON \
+  -DWAVANIM_CORE_TESTS=ON -DWAVANIM_DATA_TESTS=OFF
 cmake --build build/sanitize -j"$jobs"
 stage "Sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/sanitize --output-on-failure -j"$jobs" -LE codec-data
+  ctest --test-dir build/sanitize --output-on-failure -j"$jobs"
 
 stage "ThreadSanitizer: the runtime under the crowd example (clang)"
 CC=clang CXX=clang++ cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \

@@ -2,6 +2,7 @@ find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
 # Core tests: synthetic data only, pass on a fresh clone.
+if(WAVANIM_CORE_TESTS)
 add_executable(wavanim_tests
   acl_sjson_test.cpp
   asf_amc_test.cpp
@@ -34,10 +35,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
                             <nlohmann/json.hpp> <string> <vector> <random>)
 endif()
 gtest_discover_tests(wavanim_tests DISCOVERY_TIMEOUT 60)
+endif()
 
+if(WAVANIM_DATA_TESTS)
 # Data tests: use ../shared/data (or $WAVANIM_DATA) and skip without it.
 add_executable(wavanim_data_tests
   data_asf_amc_vs_bvh_test.cpp
+  data_codec_test.cpp
   data_import_test.cpp
   data_pose_prior_test.cpp
 )
@@ -48,13 +52,7 @@ target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJ
 wavanim_warnings(wavanim_data_tests)
 gtest_discover_tests(wavanim_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS data)
 
-# The codec over every data clip: long in a sanitizer build, so it has its own
-# label (scripts/test.sh runs it in the release build only).
-add_executable(wavanim_data_codec_tests data_codec_test.cpp)
-target_link_libraries(wavanim_data_codec_tests PRIVATE wavanim::bake GTest::gtest_main)
-target_compile_definitions(wavanim_data_codec_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-wavanim_warnings(wavanim_data_codec_tests)
-gtest_discover_tests(wavanim_data_codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "data;codec-data")
+endif()
 
 # The exported CMake package and add_subdirectory both give a working
 # wavanim::runtime to a consumer project (Release build only: they rebuild
@@ -77,8 +75,10 @@ set_tests_properties(example_drag PROPERTIES PASS_REGULAR_EXPRESSION "8 steps:")
 add_test(NAME example_crowd COMMAND wavanim-crowd --characters 8 --frames 20 --threads 2 --quiet)
 set_tests_properties(example_crowd PROPERTIES PASS_REGULAR_EXPRESSION "20 frames done")
 
+if(WAVANIM_CORE_TESTS)
 # The per-frame path makes no heap allocation (own executable: it replaces operator new).
 add_executable(wavanim_no_allocation_test no_allocation_test.cpp)
 target_link_libraries(wavanim_no_allocation_test PRIVATE wavanim::bake)
 wavanim_warnings(wavanim_no_allocation_test)
 add_test(NAME runtime_no_allocation COMMAND wavanim_no_allocation_test)
+endif()
