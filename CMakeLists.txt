@@ -44,11 +44,25 @@ if(WAVANIM_TSAN)
 endif()
 
 if(WAVANIM_FUZZERS)
-  # Instrument everything for libFuzzer's coverage and the sanitizers; the
-  # fuzz targets add -fsanitize=fuzzer at link time (tests/fuzz).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # Sanitizers everywhere; libFuzzer's coverage instrumentation only in the
+  # libraries the fuzz targets exercise (wavanim_fuzz_coverage below), so
+  # the tests and tools compile faster. The fuzz targets add
+  # -fsanitize=fuzzer at link time (tests/fuzz).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+function(wavanim_fuzz_coverage target)
+  if(WAVANIM_FUZZERS)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
+# Sanitizer builds compile test and tool code without optimisation (their
+# hot paths are in the libraries, which keep the build type's flags).
+function(wavanim_unoptimised_under_sanitizers target)
+  if(WAVANIM_SANITIZE OR WAVANIM_FUZZERS)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
 
 add_subdirectory(runtime)
 if(WAVANIM_BUILD_TOOLS)

@@ -32,10 +32,12 @@ target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(wavanim_bake PUBLIC wavanim::runtime PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
+wavanim_fuzz_coverage(wavanim_bake)
 
 add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
   cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp)
 target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik nlohmann_json::nlohmann_json)
 wavanim_warnings(wavanim)
+wavanim_unoptimised_under_sanitizers(wavanim)
 target_precompile_headers(wavanim PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <glm/glm.hpp> <string> <vector>)
 install(TARGETS wavanim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,4 +5,5 @@ target_include_directories(wavanim_pose_prior PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 find_package(Threads REQUIRED)
 target_link_libraries(wavanim_pose_prior PUBLIC wavanim::runtime wavanim::bake Eigen3::Eigen PRIVATE Threads::Threads)
 wavanim_warnings(wavanim_pose_prior)
+wavanim_fuzz_coverage(wavanim_pose_prior)
 target_precompile_headers(wavanim_pose_prior PRIVATE <Eigen/Dense> <vector> <string>)

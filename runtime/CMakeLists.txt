@@ -22,6 +22,7 @@ target_include_directories(wavanim_runtime PUBLIC
 target_link_libraries(wavanim_runtime PUBLIC glm::glm)
 target_compile_features(wavanim_runtime PUBLIC cxx_std_20)
 wavanim_warnings(wavanim_runtime)
+wavanim_fuzz_coverage(wavanim_runtime)
 
 install(TARGETS wavanim_runtime EXPORT wavanimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

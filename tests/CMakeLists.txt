@@ -27,6 +27,7 @@ target_link_libraries(wavanim_tests PRIVATE wavanim::bake wavanim::pose_prior wa
 target_compile_definitions(wavanim_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
 add_dependencies(wavanim_tests wavanim)
 wavanim_warnings(wavanim_tests)
+wavanim_unoptimised_under_sanitizers(wavanim_tests)
 # Precompiled: the heavy headers most test files include (compile time dominates the test command).
 # Clang only: with a precompiled <string>, GCC 12 reports false -Warray-bounds / -Wstringop-overflow
 # inside std::char_traits.

@@ -55,7 +55,7 @@ void LoadClips() {
   std::string dir = g_data_dir;
   if (dir.empty() && std::filesystem::is_directory("../shared/data")) dir = "../shared/data";
   if (!dir.empty()) {
-    for (const char* name : {"acl-cmu/104_30.acl.sjson", "acl-cmu/27_06.acl.sjson", "cmu/01/01_01.bvh"}) {
+    for (const char* name : {"acl-cmu/104_30.acl.sjson", "acl-cmu/27_06.acl.sjson", "cmu/mb2010/01_01.bvh"}) {
       const std::string path = (std::filesystem::path(dir) / name).string();
       if (std::filesystem::exists(path)) AddClip(std::filesystem::path(name).stem().string(), ImportClip(path));
     }

@@ -6,5 +6,6 @@ foreach(target fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset f
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE wavanim::bake wavanim::pose_prior)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  wavanim_fuzz_coverage(${target})
   wavanim_warnings(${target})
 endforeach()

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Reproduces the tables of docs/compression.md from ../shared/data (or DATA):
+#   bash scripts/compression_results.sh [DATA] [OUT]
+# Needs build/release (bash scripts/setup.sh). Prints markdown tables; the
+# assets and JSON reports go to OUT (default build/compression-results).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+data=${1:-../shared/data}
+out=${2:-build/compression-results}
+tool=build/release/bake/wavanim
+mkdir -p "$out"/acl "$out"/amc "$out"/foot
+
+echo "### ACL clips at ACL's own max virtual-vertex error"
+echo
+echo "| clip | frames | ACL bytes | ACL vv (cm) | wavanim bytes (range) | in memory (packed) | ratio vs ACL | wavanim vv (cm) | bake ms |"
+echo "|---|---|---|---|---|---|---|---|---|"
+total=0; acl_total=0; mem_total=0
+for row in 104_30:0.0225:24377 13_07:0.0120:17917 27_06:0.0399:45181 49_09:0.0122:24809 49_15:0.0118:12122 81_18:0.0495:18863; do
+  IFS=: read -r clip err acl <<< "$row"
+  "$tool" bake "$data/acl-cmu/$clip.acl.sjson" -o "$out/acl/$clip.wclip" --max-error "$err" --strip-skeleton --quiet --report "$out/acl/$clip.json"
+  read -r frames bytes mem vv ms < <(python3 -c "import json;j=json.load(open('$out/acl/$clip.json'));print(j['frames'],j['compressed_bytes'],j['runtime_bytes'],j['max_vv_error_cm'],round(j['bake_ms']))")
+  total=$((total + bytes)); acl_total=$((acl_total + acl)); mem_total=$((mem_total + mem))
+  printf "| %s | %s | %s | %s | %s | %s | %.3f | %.4f | %s |\n" "$clip" "$frames" "$acl" "$err" "$bytes" "$mem" "$(echo "$bytes / $acl" | bc -l)" "$vv" "$ms"
+done
+printf "| **six long clips** | 1942 | %s | ≤ 0.0495 | **%s** | %s | **%.3f** | | |\n\n" "$acl_total" "$total" "$mem_total" "$(echo "$total / $acl_total" | bc -l)"
+
+echo "### CMU AMC clips at e_p ≤ 0.5 cm"
+echo
+"$tool" bake "$data/cmu-amc" -o "$out/amc" --ep 0.5 --quiet > "$out/amc/summary.txt"
+python3 - "$out/amc/bake_report.json" <<'PY'
+import json, sys
+rows = [r for r in json.load(open(sys.argv[1])) if 'ratio' in r]
+raw = sum(r['raw_bytes'] for r in rows); comp = sum(r['compressed_bytes'] for r in rows)
+anim = sum(r['frames'] * r['animated_channels'] * 4 for r in rows)
+mean = sum(r['ratio'] for r in rows) / len(rows)
+ms = sum(r['bake_ms'] for r in rows) / sum(r['frames'] for r in rows)
+print(f"{len(rows)} clips, {sum(r['frames'] for r in rows)} frames, k = {rows[0]['channels']} channels")
+print()
+print("| measure | value |")
+print("|---|---|")
+print(f"| mean ratio (k = all channels) | {mean:.1f} : 1 |")
+print(f"| total ratio (k = all channels) | {raw/comp:.1f} : 1 |")
+print(f"| total ratio (k = animated signals only) | {anim/comp:.1f} : 1 |")
+print(f"| min / max ratio | {min(r['ratio'] for r in rows):.1f} / {max(r['ratio'] for r in rows):.1f} |")
+print(f"| worst e_p (cm) | {max(r['ep_cm'] for r in rows):.4f} |")
+print(f"| bake time per frame | {ms:.3f} ms |")
+PY
+echo
+
+echo "### Foot correction at the same e_p (0.5 cm)"
+echo
+echo "| clip | frames | bytes | bytes with foot IK | contact frames | footskate (cm) | with foot IK (cm) | max (cm) | with foot IK max (cm) |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for f in "$data/cmu/mb2010/01_01.bvh" "$data/cmu/mb2010/02_01.bvh" "$data/cmu-amc/07/walk_03.amc" "$data/cmu-amc/35/35_01.amc" "$data/cmu-amc/02/02_01.amc"; do
+  [ -f "$f" ] || continue
+  clip=$(basename "${f%.*}")
+  "$tool" bake "$f" -o "$out/foot/$clip.wclip" --ep 0.5 --quiet --report "$out/foot/$clip.json"
+  "$tool" bake "$f" -o "$out/foot/$clip-ik.wclip" --ep 0.5 --foot-ik --quiet --report "$out/foot/$clip-ik.json"
+  python3 -c "
+import json;a=json.load(open('$out/foot/$clip.json'));b=json.load(open('$out/foot/$clip-ik.json'))
+print('| $clip | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f |' % (a['frames'],a['compressed_bytes'],b['compressed_bytes'],a['foot_contact_frames'],a['foot_contact_error_cm'],b['foot_contact_error_cm'],a['foot_contact_max_error_cm'],b['foot_contact_max_error_cm']))"
+done
