@@ -7,8 +7,9 @@
 // Per segment s (0 = approximation, coded as differences of consecutive
 // values; s >= 1 details), per coefficient v with neighbourhood class
 // c = class of the previous value of the segment (0: zero, 1: |v| <= 2, 2: more).
-// (A class from the parent coefficient of the coarser level was tried: it
-// cost more in model learning than it saved, on the ACL and CMU clips.)
+// (Tried and measured worse on the ACL and CMU clips: a class from the parent
+// coefficient of the coarser level — more model learning than it saved — and
+// linear extrapolation instead of differences for the approximation.)
 //   zero flag               model zero[s][c]
 //   sign                    model sign[s]
 //   k = bit length of |v|   unary: "k > i" with model length[s][c][min(i, 15)], i = 1, 2, ...
