@@ -15,20 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string out;
-};
-
-Result RunTool(const std::string& args) {
-  const std::string command = std::string(WAVANIM_TOOL) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using Result = testing::ToolResult;
+using testing::RunTool;
 
 class Cli : public ::testing::Test {
  protected:

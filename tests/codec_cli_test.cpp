@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "test_support.h"
 #include "wavanim/bake/export/bvh.h"
 #include "wavanim/bake/synthetic_walk.h"
 
@@ -16,23 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string out;
-};
-
-Result RunTool(const std::string& args) {
-  FILE* pipe = ::popen((std::string(WAVANIM_TOOL) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  return {WEXITSTATUS(::pclose(pipe)), out};
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using Result = testing::ToolResult;
+using testing::RunTool;
+using testing::Slurp;
 
 class CodecCli : public ::testing::Test {
  protected:

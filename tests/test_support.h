@@ -2,8 +2,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
 #include <string>
 #include <vector>
 
@@ -14,6 +18,27 @@
 #include "wavanim/runtime/clip.h"
 
 namespace wavanim::testing {
+
+// The `wavanim` tool (WAVANIM_TOOL) run with `args`, stderr merged into out.
+struct ToolResult {
+  int exit_code;
+  std::string out;
+};
+#ifdef WAVANIM_TOOL
+inline ToolResult RunTool(const std::string& args) {
+  FILE* pipe = ::popen((std::string(WAVANIM_TOOL) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  return {WEXITSTATUS(::pclose(pipe)), out};
+}
+#endif
+
+// A whole file as bytes.
+inline std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 // ../shared/data beside the checkout, or $WAVANIM_DATA; empty if absent.
 inline std::string DataDir() {
