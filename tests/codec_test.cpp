@@ -157,7 +157,6 @@ TEST(FootCorrection, TwoBoneIkReachesReachableTargetsAndKeepsTheBendPlane) {
     const glm::dvec3 b = parent.translation + g_hip * knee.translation;
     return b + g_hip * knee.rotation * foot.translation;
   };
-  const glm::dvec3 knee_axis_before = glm::normalize(glm::cross(foot_position(), glm::dvec3(0, -0.4, 0)));
   for (const glm::dvec3 target : {glm::dvec3(0.1, -0.6, 0.2), glm::dvec3(-0.2, -0.5, -0.1), glm::dvec3(0.0, -0.3, 0.05)}) {
     hip = TransformT<double>();
     knee.rotation = glm::angleAxis(0.3, glm::dvec3(1, 0, 0));
@@ -169,7 +168,6 @@ TEST(FootCorrection, TwoBoneIkReachesReachableTargetsAndKeepsTheBendPlane) {
     const glm::dvec3 bend_axis = glm::normalize(glm::axis(knee.rotation));
     EXPECT_GT(std::abs(bend_axis.x), 1 - 1e-9);
   }
-  (void)knee_axis_before;
   // Out of reach: the leg straightens towards it.
   hip = TransformT<double>();
   TwoBoneIk<double>(parent, &hip, &knee, foot, {0, -2.0, 0});
