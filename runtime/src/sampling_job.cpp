@@ -135,15 +135,6 @@ void DecodeFrame(const WaveletClip& clip, const Skeleton& skeleton, int frame, s
   }
 }
 
-// parent * local, for rigid chains (scale multiplies, no shear).
-Transform Compose(const Transform& parent, const Transform& local) {
-  Transform out;
-  out.rotation = parent.rotation * local.rotation;
-  out.translation = parent.translation + parent.rotation * (parent.scale * local.translation);
-  out.scale = parent.scale * local.scale;
-  return out;
-}
-
 // Moves each sampled, corrected foot onto (decoded foot position + correction).
 void ApplyFootCorrections(const WaveletClip& clip, const Skeleton& skeleton, std::span<const std::uint8_t> mask, const float* v0,
                           const float* v1, float alpha, std::span<Transform> pose) {

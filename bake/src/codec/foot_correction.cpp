@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
@@ -40,10 +41,6 @@ int UpAxis(const Clip& clip) {
 
 TransformT<double> ToDouble(const Transform& x) {
   return {glm::dquat(x.rotation), glm::dvec3(x.translation), glm::dvec3(x.scale)};
-}
-
-TransformT<double> Compose(const TransformT<double>& p, const TransformT<double>& l) {
-  return {p.rotation * l.rotation, p.translation + p.rotation * (p.scale * l.translation), p.scale * l.scale};
 }
 
 // Writes a local rotation back into a joint's channels (Euler near the previous frame's angles, or quaternion).
@@ -93,11 +90,15 @@ std::string CheckFootChain(const Skeleton& skeleton, int foot) {
 }
 
 std::vector<std::vector<double>> FootCorrectionSignals(const Clip& original, const Clip& decoded, const std::vector<int>& feet) {
-  const auto p = ComputeClipJointPositions(original), q = ComputeClipJointPositions(decoded);
-  const int joints = original.skeleton->joint_count();
-  std::vector<std::vector<double>> out(3 * feet.size(), std::vector<double>(original.frame_count));
+  return FootCorrectionSignals(ComputeClipJointPositions(original), decoded, feet);
+}
+
+std::vector<std::vector<double>> FootCorrectionSignals(const std::vector<glm::dvec3>& p, const Clip& decoded, const std::vector<int>& feet) {
+  const auto q = ComputeClipJointPositions(decoded);
+  const int joints = decoded.skeleton->joint_count();
+  std::vector<std::vector<double>> out(3 * feet.size(), std::vector<double>(decoded.frame_count));
   for (std::size_t f = 0; f < feet.size(); ++f)
-    for (int t = 0; t < original.frame_count; ++t) {
+    for (int t = 0; t < decoded.frame_count; ++t) {
       const glm::dvec3 d = p[static_cast<std::size_t>(t) * joints + feet[f]] - q[static_cast<std::size_t>(t) * joints + feet[f]];
       for (int a = 0; a < 3; ++a) out[3 * f + a][t] = d[a];
     }
@@ -113,13 +114,8 @@ void ApplyFootCorrection(const WaveletClip& clip, Clip* decoded) {
   for (std::size_t f = 0; f < clip.feet().size(); ++f)
     for (int a = 0; a < 3; ++a) {
       const int index = static_cast<int>(clip.feet()[f].first_animated) + a;
-      const wclip::AnimatedEntry& e = clip.animated()[index];
       std::vector<double>& c = correction[3 * f + a];
-      c.assign(n, 0.0);
-      for (int seg = 0; seg <= clip.levels(); ++seg) {
-        const double step = static_cast<double>(e.step) * clip.header().segment_gain[seg];
-        for (int i = 0; i < clip.SegmentLength(seg); ++i) c[clip.SegmentBegin(seg) + i] = step * clip.Coefficient(e, seg, i);
-      }
+      c = DequantisedCoefficients(clip, index);
       wavelet::Inverse<double>(c, scratch, clip.levels());
     }
   std::vector<Transform> local(s.joint_count());

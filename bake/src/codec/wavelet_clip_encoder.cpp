@@ -240,6 +240,8 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     if (f < 0 || f >= clip.skeleton->joint_count()) throw Error("cannot bake: foot joint index out of range");
     if (std::string why = CheckFootChain(*clip.skeleton, f); !why.empty()) throw Error("cannot bake: " + why);
   }
+  // The original's joint positions, once (the correction signals of every candidate need them).
+  const std::vector<glm::dvec3> original_positions = feet.empty() ? std::vector<glm::dvec3>() : ComputeClipJointPositions(clip);
   auto decode = [&](const std::string& bytes) {
     WaveletClipFile file;
     if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
@@ -254,7 +256,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     WaveletClipContents contents = Quantise(p, plan, settings.embed_skeleton);
     if (!feet.empty()) {
       const Clip uncorrected = decode(WriteWaveletClip(contents));
-      const std::vector<std::vector<double>> d = FootCorrectionSignals(clip, uncorrected, feet);
+      const std::vector<std::vector<double>> d = FootCorrectionSignals(original_positions, uncorrected, feet);
       const double foot_tau = settings.foot_error_cm > 0 ? settings.foot_error_cm / 100.0 : plan.tau;
       std::vector<double> scratch(clip.frame_count);
       for (std::size_t f = 0; f < feet.size(); ++f) {

@@ -28,4 +28,12 @@ glm::mat<4, 4, T> ToMatrix(const TransformT<T>& x) {
   return m;
 }
 
+// parent * local as transforms, for rigid chains (scales multiply, no shear):
+// the model-space transform of a child from its parent's.
+template <typename T>
+TransformT<T> Compose(const TransformT<T>& parent, const TransformT<T>& local) {
+  return {parent.rotation * local.rotation, parent.translation + parent.rotation * (parent.scale * local.translation),
+          parent.scale * local.scale};
+}
+
 }  // namespace wavanim

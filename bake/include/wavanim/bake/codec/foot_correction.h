@@ -29,6 +29,10 @@ std::string CheckFootChain(const Skeleton& skeleton, int foot);
 
 // d(t) per foot and axis: result[3 * f + a][t], metres.
 std::vector<std::vector<double>> FootCorrectionSignals(const Clip& original, const Clip& decoded, const std::vector<int>& feet);
+// The same from the original's joint positions (ComputeClipJointPositions), computed
+// once when many candidates are compared with one original.
+std::vector<std::vector<double>> FootCorrectionSignals(const std::vector<glm::dvec3>& original_positions, const Clip& decoded,
+                                                       const std::vector<int>& feet);
 
 // Applies the asset's corrections to a clip decoded by the reference decoder
 // (rewrites the hip and knee rotation channels). No-op without corrections.
