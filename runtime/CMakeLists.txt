@@ -7,6 +7,7 @@ add_library(wavanim_runtime
   src/skeleton.cpp
   src/wavelet.cpp
   src/wavelet_synthesis.cpp
+  src/coefficient_planes.cpp
   src/wavelet_clip.cpp
   src/sampling_job.cpp
   src/signal_pose.cpp

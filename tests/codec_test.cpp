@@ -3,6 +3,7 @@
 // decoder, and the reader rejects every corruption.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -14,6 +15,7 @@
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/sampling_job.h"
 #include "wavanim/runtime/two_bone_ik.h"
@@ -212,7 +214,7 @@ void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settin
   const Skeleton& skeleton = *clip.clip.skeleton;
   ASSERT_EQ(wc.CheckSkeleton(skeleton), "");
   const Clip reference = DecodeWaveletClip(wc, clip.clip.skeleton);
-  SamplingContext context(static_cast<int>(wc.signals().size()));
+  SamplingContext context(wc);
   std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
   SamplingJob job;
   job.clip = &wc;
@@ -263,7 +265,7 @@ void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settin
 // (defined below) the sampler's foot-corrected poses against the reference's at every frame.
 void ExpectSamplerMatchesReferenceCorrected(const ImportedClip& clip, const WaveletClip& wc, const Clip& reference) {
   const Skeleton& skeleton = *clip.clip.skeleton;
-  SamplingContext context(SamplingContext::RequiredSlots(wc));
+  SamplingContext context(wc);
   std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
   SamplingJob job;
   job.clip = &wc;
@@ -297,7 +299,7 @@ TEST(Sampler, MaskedJointsAreNotWrittenAndLoopingWraps) {
   const BakeResult r = BakeWaveletClip(walk.clip, fixed);
   WaveletClipFile file = LoadBaked(r.bytes);
   const Skeleton& skeleton = *walk.clip.skeleton;
-  SamplingContext context(static_cast<int>(file.clip().signals().size()));
+  SamplingContext context(file.clip());
   std::vector<Transform> out(skeleton.joint_count()), full(skeleton.joint_count());
   std::vector<std::uint8_t> mask(skeleton.joint_count(), 0);
   mask[skeleton.FindJoint("LeftUpLeg")] = 1;
@@ -332,10 +334,63 @@ TEST(Sampler, MaskedJointsAreNotWrittenAndLoopingWraps) {
   // Validate rejects a short output and a context too small for the clip.
   job.output = std::span<Transform>(wrapped).first(3);
   EXPECT_FALSE(job.Validate());
-  SamplingContext small(2);
+  SamplingContext small;  // never reserved
   job.output = wrapped;
   job.context = &small;
   EXPECT_FALSE(job.Run());
+}
+
+TEST(Sampler, TheCursorCacheNeverChangesAResult) {
+  // One context over a long sequence of seeks (stored frames, fractions,
+  // repeats, steps of one frame forward and back, jumps, mask changes) must
+  // give bit for bit what a fresh context gives for each call.
+  const ImportedClip walk = Walk(150);
+  BakeSettings fixed;
+  fixed.fixed_tolerance_cm = 0.01;
+  fixed.foot_joints = DetectFeet(*walk.clip.skeleton);
+  WaveletClipFile file = LoadBaked(BakeWaveletClip(walk.clip, fixed).bytes);
+  const WaveletClip& wc = file.clip();
+  ASSERT_FALSE(wc.feet().empty());
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  std::vector<std::uint8_t> legs(skeleton.joint_count(), 0), upper(skeleton.joint_count(), 1);
+  for (int j = 0; j < skeleton.joint_count(); ++j)
+    if (IsInSubtree(skeleton, j, skeleton.FindJoint("LeftUpLeg")) || IsInSubtree(skeleton, j, skeleton.FindJoint("RightUpLeg"))) legs[j] = 1, upper[j] = 0;
+  legs[0] = 1;  // the feet are corrected only with their chain to the root
+  const std::span<const std::uint8_t> masks[] = {{}, legs, upper};
+  SamplingContext cached(wc);
+  std::vector<Transform> a(skeleton.joint_count()), b(skeleton.joint_count());
+  std::mt19937 rng(5);
+  const float dt = 1.0f / wc.sample_rate();
+  float t = 0.0f;
+  for (int call = 0; call < 3000; ++call) {
+    switch (rng() % 6) {
+      case 0: t += dt; break;                                 // next stored frame
+      case 1: t += 0.3f * dt; break;                          // within the pair, or into the next
+      case 2: t -= dt; break;                                 // one back
+      case 3: t = std::floor(t / dt) * dt; break;             // exactly on a stored frame
+      case 4: t = (rng() % 1000) * 0.001f * wc.duration(); break;  // anywhere
+      default: break;                                         // the same time again
+    }
+    t = std::clamp(t, 0.0f, wc.duration());
+    const std::span<const std::uint8_t> mask = masks[call % 97 < 80 ? 0 : 1 + call % 2];
+    SamplingContext fresh(wc);
+    SamplingJob job;
+    job.clip = &wc;
+    job.skeleton = &skeleton;
+    job.time = t;
+    job.joint_mask = mask;
+    job.context = &cached;
+    job.output = a;
+    ASSERT_TRUE(job.Run());
+    job.context = &fresh;
+    job.output = b;
+    ASSERT_TRUE(job.Run());
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+      if (!mask.empty() && mask[j] == 0) continue;
+      ASSERT_EQ(a[j].rotation, b[j].rotation) << "call " << call << " t=" << t << " joint " << j;
+      ASSERT_EQ(a[j].translation, b[j].translation) << "call " << call << " t=" << t << " joint " << j;
+    }
+  }
 }
 
 // ---- the reader rejects corrupt assets ----
@@ -391,7 +446,16 @@ TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
   std::memcpy(&h, bytes.data(), sizeof h);
   ASSERT_GT(h.animated_count, 0);
   EXPECT_NE(patched(h.animated_table_offset + 16, &wide, 1).find("width"), std::string::npos);
-  EXPECT_NE(patched(h.animated_table_offset + 8, &huge, 4).find("past the payload"), std::string::npos);
+  EXPECT_NE(patched(h.animated_table_offset + 8, &huge, 4).find("stream offset or size given in a packed clip"), std::string::npos);
+  // The coefficient planes follow from the widths: a changed width moves them,
+  // a changed lane table entry or payload size does not match them.
+  const std::uint8_t current_width = static_cast<std::uint8_t>(bytes[h.animated_table_offset + 16]);
+  const std::uint8_t other_width = current_width > 16 ? 1 : 24;  // another lane size
+  EXPECT_NE(patched(h.animated_table_offset + 16, &other_width, 1).find("coefficient planes need"), std::string::npos);
+  const std::uint16_t wrong_lane = 7;
+  EXPECT_NE(patched(h.payload_offset, &wrong_lane, 2).find("lane table entry 0"), std::string::npos);
+  const std::uint32_t shorter = h.payload_size - 16;
+  EXPECT_NE(patched(offsetof(wclip::Header, payload_size), &shorter, 4).find("payload"), std::string::npos);
   EXPECT_NE(patched(h.animated_table_offset, &nan, 4).find("step"), std::string::npos);
   EXPECT_NE(patched(6, "\xFE\xFF", 2).find("byte-order"), std::string::npos);
   // Misaligned buffers are refused rather than read.

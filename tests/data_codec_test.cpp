@@ -46,7 +46,7 @@ TEST(DataCodec, SamplerAgreesWithTheReferenceDecoderOnEveryClip) {
     const WaveletClip& wc = file_view.clip();
     const Skeleton& skeleton = *clip.clip.skeleton;
     const Clip reference = DecodeWaveletClip(wc, clip.clip.skeleton);
-    SamplingContext context(SamplingContext::RequiredSlots(wc));
+    SamplingContext context(wc);
     std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
     SamplingJob job;
     job.clip = &wc;

@@ -51,7 +51,7 @@ int main() {
   if (!file.Assign({reinterpret_cast<const std::byte*>(baked.bytes.data()), baked.bytes.size()}, "walk").empty()) return 2;
   const Skeleton& skeleton = *walk.clip.skeleton;
   const int n = skeleton.joint_count();
-  SamplingContext a(SamplingContext::RequiredSlots(file.clip())), b(SamplingContext::RequiredSlots(file.clip()));
+  SamplingContext a(file.clip()), b(file.clip());
   std::vector<Transform> pa(n), pb(n), blended(n), rest(n);
   std::vector<glm::mat4> model(n);
   std::vector<float> upper(n, 0.0f), lower(n, 1.0f);

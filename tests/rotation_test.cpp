@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "test_support.h"
 #include "wavanim/runtime/rotation.h"
+#include "wavanim/runtime/sincos_batch.h"
 
 namespace wavanim {
 namespace {
@@ -47,6 +49,37 @@ TEST(Rotation, EulerToQuatMatchesMatrixProductForAllOrders) {
       for (int c = 0; c < 3; ++c)
         for (int r = 0; r < 3; ++r) ASSERT_NEAR(actual[c][r], expected[c][r], 1e-12) << RotationOrderName(order);
     }
+  }
+}
+
+TEST(Rotation, HalfAngleFormulaEqualsEulerToQuatForAllOrders) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> angle(-4.0f, 4.0f);
+  for (const RotationOrder order : kOrders) {
+    for (int i = 0; i < 200; ++i) {
+      const glm::vec3 a(angle(rng), angle(rng), angle(rng));
+      float s[3], c[3];
+      for (int k = 0; k < 3; ++k) s[k] = std::sin(0.5f * a[k]), c[k] = std::cos(0.5f * a[k]);
+      const glm::quat expected = EulerToQuat<float>(order, a), actual = EulerHalfAnglesToQuat(order, s, c);
+      for (int k = 0; k < 4; ++k) ASSERT_NEAR(actual[k], expected[k], 1e-6f) << RotationOrderName(order) << " component " << k;
+    }
+  }
+}
+
+TEST(SinCosBatch, AgreesWithLibm) {
+  // Dense over [-100, 100] (unwrapped angles of long clips), the quadrant
+  // boundaries k pi/4 exactly, and a sparse check out to 10^4.
+  std::vector<float> x;
+  for (int i = -200000; i <= 200000; ++i) x.push_back(i * 5e-4f);
+  for (int k = -400; k <= 400; ++k) x.push_back(static_cast<float>(k * M_PI / 4));
+  const std::size_t dense = x.size();
+  for (int i = -1000; i <= 1000; ++i) x.push_back(i * 10.0f + 0.123f);
+  std::vector<float> s(x.size()), c(x.size());
+  SinCosBatch(x.data(), s.data(), c.data(), static_cast<int>(x.size()));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double tolerance = i < dense ? 2e-7 : 2e-6;
+    ASSERT_NEAR(s[i], std::sin(static_cast<double>(x[i])), tolerance) << "sin " << x[i];
+    ASSERT_NEAR(c[i], std::cos(static_cast<double>(x[i])), tolerance) << "cos " << x[i];
   }
 }
 

@@ -110,7 +110,7 @@ int Demo(const std::vector<std::string>& argv) {
   std::vector<Transform> rest(n), a(n), b(n), blended(n);
   RestPose(skeleton, rest);
   std::vector<glm::mat4> model(n);
-  std::vector<SamplingContext> contexts(2 * count, SamplingContext(SamplingContext::RequiredSlots(file.clip())));
+  std::vector<SamplingContext> contexts(2 * count, SamplingContext(file.clip()));
   SamplingJob sample;
   sample.clip = &file.clip();
   sample.skeleton = &skeleton;

@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   auto random = [&seed]() { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0f; };
   for (Character& ch : crowd) {
     for (int c = 0; c < 2; ++c) {
-      ch.context[c].Resize(static_cast<int>(files[c].clip().signals().size() + 3 * files[c].clip().feet().size()));
+      ch.context[c].Reserve(files[c].clip());
       ch.sampled[c].assign(n, Transform{});
       ch.time[c] = random() * files[c].clip().duration();
       ch.speed[c] = 0.8f + 0.4f * random();

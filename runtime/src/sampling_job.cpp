@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "wavanim/runtime/signal_pose.h"
 #include "wavanim/runtime/two_bone_ik.h"
@@ -9,23 +10,36 @@
 
 namespace wavanim {
 
-void SamplingContext::Resize(int max_signals) {
-  const std::size_t n = static_cast<std::size_t>(std::max(max_signals, 0));
+void SamplingContext::Reserve(const WaveletClip& clip) {
+  if (clip.empty() || Fits(clip)) return;
+  const std::size_t animated = std::max(values_[0].size(), static_cast<std::size_t>(clip.animated().size()));
+  const std::size_t lanes = std::max(runs_.size(), static_cast<std::size_t>(clip.planes().lane_count));
+  const std::size_t plane = std::max(accumulator_[0].size(), static_cast<std::size_t>(clip.planes().max_plane_lanes));
   for (int i = 0; i < 2; ++i) {
-    values_[i].assign(n, 0.0f);
-    decoded_[i].assign((n + 63) / 64, 0);
+    values_[i].assign(animated, 0.0f);
+    accumulator_[i].assign(plane, 0.0f);
   }
+  selected_.assign(animated, 0);
+  mask_.assign(std::max(mask_.size(), static_cast<std::size_t>(clip.joint_count())), 0);
+  runs_.assign(lanes, Run{0, 0});  // a plane of m lanes has at most ceil(m / 2) runs
   Invalidate();
+}
+
+bool SamplingContext::Fits(const WaveletClip& clip) const {
+  return values_[0].size() >= clip.animated().size() && mask_.size() >= static_cast<std::size_t>(clip.joint_count()) && runs_.size() >= clip.planes().lane_count &&
+         accumulator_[0].size() >= clip.planes().max_plane_lanes;
 }
 
 void SamplingContext::Invalidate() {
   clip_id_ = 0;
+  have_selection_ = false;
   frame_ = -1;
-  for (auto& bits : decoded_) std::fill(bits.begin(), bits.end(), 0);
+  have_next_ = false;
 }
 
 std::size_t SamplingContext::size_bytes() const {
-  return sizeof(*this) + 2 * (values_[0].capacity() * sizeof(float) + decoded_[0].capacity() * sizeof(std::uint64_t));
+  return sizeof(*this) + 2 * (values_[0].capacity() + accumulator_[0].capacity()) * sizeof(float) + selected_.capacity() + mask_.capacity() +
+         runs_.capacity() * sizeof(Run);
 }
 
 void ClipFrameAt(const WaveletClip& clip, float time, bool loop, int* frame, float* alpha) {
@@ -49,38 +63,6 @@ void ClipFrameAt(const WaveletClip& clip, float time, bool loop, int* frame, flo
 
 namespace {
 
-// Decodes animated signal `a` at the stored frame whose synthesis row is `row`.
-float DecodeSignal(const WaveletClip& clip, const wclip::AnimatedEntry& a, const wavelet::SynthesisRow& row) {
-  const int segments = clip.levels() + 1;
-  std::uint64_t bit = a.bit_offset;
-  float value = 0.0f;
-  int k = 0;
-  for (int s = 0; s < segments; ++s) {
-    const int end = row.segment_end[s];
-    const int width = a.width[s];
-    const float step = clip.SegmentStep(a, s);
-    if (width == 0) {
-      if (s == 0) {  // every approximation coefficient equals the bias
-        float sum = 0.0f;
-        for (; k < end; ++k) sum += row.weight[k];
-        value += sum * static_cast<float>(a.approximation_bias) * step;
-      }
-      k = end;
-      continue;
-    }
-    const std::int32_t bias = s == 0 ? a.approximation_bias : -(1 << (width - 1));
-    const std::uint32_t begin = static_cast<std::uint32_t>(clip.SegmentBegin(s));
-    float acc = 0.0f;
-    for (; k < end; ++k) {
-      const std::uint64_t at = bit + static_cast<std::uint64_t>(row.index[k] - begin) * width;
-      acc += row.weight[k] * static_cast<float>(static_cast<std::int32_t>(clip.ReadBits(at, width)) + bias);
-    }
-    value += acc * step;
-    bit += static_cast<std::uint64_t>(width) * clip.SegmentLength(s);
-  }
-  return value;
-}
-
 bool Masked(std::span<const std::uint8_t> mask, int joint) { return !mask.empty() && mask[joint] == 0; }
 
 // A foot is corrected only when it, its knee, its hip and every joint above are sampled.
@@ -91,54 +73,167 @@ bool FootChainSampled(const Skeleton& skeleton, std::span<const std::uint8_t> ma
   return true;
 }
 
-// Decodes one value slot if not yet decoded.
-template <typename Decode>
-void DecodeSlot(int slot, float* values, std::uint64_t* decoded, Decode decode) {
-  std::uint64_t& word = decoded[slot >> 6];
-  const std::uint64_t bit = std::uint64_t{1} << (slot & 63);
-  if (word & bit) return;
-  word |= bit;
-  values[slot] = decode();
+// The synthesis rows of one or two stored frames, merged segment by segment
+// on the coefficient index, so each coefficient is read once for both.
+struct FramePairRow {
+  int count = 0;
+  std::uint32_t index[2 * wavelet::kMaxSynthesisTerms];
+  float weight[2][2 * wavelet::kMaxSynthesisTerms];
+  std::uint8_t segment_end[wavelet::kMaxLevels + 1];
+};
+
+void MergeRows(const wavelet::SynthesisRow& r0, const wavelet::SynthesisRow* r1, int segments, FramePairRow* out) {
+  int k = 0, a = 0, b = 0;
+  for (int s = 0; s < segments; ++s) {
+    const int a_end = r0.segment_end[s], b_end = r1 ? r1->segment_end[s] : 0;
+    while (a < a_end || b < b_end) {
+      const bool take_a = a < a_end && (b >= b_end || r0.index[a] <= r1->index[b]);
+      const bool take_b = b < b_end && (a >= a_end || r1->index[b] <= r0.index[a]);
+      out->index[k] = take_a ? r0.index[a] : r1->index[b];
+      out->weight[0][k] = take_a ? r0.weight[a++] : 0.0f;
+      out->weight[1][k] = take_b ? r1->weight[b++] : 0.0f;
+      ++k;
+    }
+    out->segment_end[s] = static_cast<std::uint8_t>(k);
+  }
+  out->count = k;
 }
 
-// Decodes into values[] every signal of the sampled joints not yet decoded,
-// then the foot-correction signals of the sampled feet (slots after the
-// signal table's, three per foot).
-void DecodeFrame(const WaveletClip& clip, const Skeleton& skeleton, int frame, std::span<const std::uint8_t> mask, float* values,
-                 std::uint64_t* decoded) {
-  wavelet::SynthesisRow row;
-  bool have_row = false;
-  auto decode_animated = [&](int a) {
-    if (!have_row) {
-      wavelet::SynthesisWeightsFast(clip.frame_count(), clip.levels(), frame, &row);
-      have_row = true;
+// acc_f[j] = sum over the row terms of segment s of  weight_f * lane j of the
+// term's plane row, for the selected runs of lanes. The inner loop is a
+// contiguous convert-multiply-add that compilers vectorise.
+template <typename Lane, int kFrames>
+void AccumulatePlane(const Lane* data, std::uint32_t lanes, const FramePairRow& row, int k_begin, int k_end, int segment_begin,
+                     const SamplingContext::Run* runs, int run_count, float* acc0, float* acc1) {
+  for (int r = 0; r < run_count; ++r)
+    for (int j = runs[r].begin; j < runs[r].end; ++j) {
+      acc0[j] = 0.0f;
+      if constexpr (kFrames == 2) acc1[j] = 0.0f;
     }
-    return DecodeSignal(clip, clip.animated()[a], row);
-  };
-  const auto joints = clip.joints();
-  const auto signals = clip.signals();
-  for (int j = 0; j < clip.joint_count(); ++j) {
-    if (Masked(mask, j)) continue;
-    const wclip::JointEntry& je = joints[j];
-    for (int i = je.first_signal; i < je.first_signal + je.signal_count; ++i) {
-      const wclip::SignalEntry& s = signals[i];
-      if (s.flags & wclip::kAnimated) DecodeSlot(i, values, decoded, [&] { return decode_animated(s.index); });
-      else DecodeSlot(i, values, decoded, [&] { return clip.ConstantValue(s); });
+  // Two row terms per pass over the lanes: half the accumulator traffic.
+  const std::size_t stride = lanes;
+  int k = k_begin;
+  for (; k + 1 < k_end; k += 2) {
+    const Lane* src0 = data + static_cast<std::size_t>(static_cast<int>(row.index[k]) - segment_begin) * stride;
+    const Lane* src1 = data + static_cast<std::size_t>(static_cast<int>(row.index[k + 1]) - segment_begin) * stride;
+    const float w00 = row.weight[0][k], w01 = row.weight[0][k + 1], w10 = row.weight[1][k], w11 = row.weight[1][k + 1];
+    for (int r = 0; r < run_count; ++r) {
+      const int end = runs[r].end;
+      for (int j = runs[r].begin; j < end; ++j) {
+        const float a = static_cast<float>(src0[j]), b = static_cast<float>(src1[j]);
+        acc0[j] += w00 * a + w01 * b;
+        if constexpr (kFrames == 2) acc1[j] += w10 * a + w11 * b;
+      }
     }
   }
-  const int first_foot_slot = static_cast<int>(signals.size());
-  for (std::size_t f = 0; f < clip.feet().size(); ++f) {
-    const wclip::FootEntry& foot = clip.feet()[f];
-    if (!FootChainSampled(skeleton, mask, foot.joint)) continue;
-    for (int a = 0; a < 3; ++a)
-      DecodeSlot(first_foot_slot + 3 * static_cast<int>(f) + a, values, decoded, [&] { return decode_animated(static_cast<int>(foot.first_animated) + a); });
+  for (; k < k_end; ++k) {
+    const Lane* src = data + static_cast<std::size_t>(static_cast<int>(row.index[k]) - segment_begin) * stride;
+    const float w0 = row.weight[0][k], w1 = row.weight[1][k];
+    for (int r = 0; r < run_count; ++r) {
+      const int end = runs[r].end;
+      for (int j = runs[r].begin; j < end; ++j) {
+        const float v = static_cast<float>(src[j]);
+        acc0[j] += w0 * v;
+        if constexpr (kFrames == 2) acc1[j] += w1 * v;
+      }
+    }
   }
 }
+
+}  // namespace
+
+// Which animated signals the mask samples, and the runs of their lanes in every plane.
+void SamplingJob::SelectLanes() const {
+  SamplingContext& ctx = *context;
+  const int animated = static_cast<int>(clip->animated().size());
+  if (joint_mask.empty()) {
+    std::fill(ctx.selected_.begin(), ctx.selected_.begin() + animated, 1);
+  } else {
+    std::fill(ctx.selected_.begin(), ctx.selected_.begin() + animated, 0);
+    const auto joints = clip->joints();
+    for (int j = 0; j < clip->joint_count(); ++j) {
+      if (Masked(joint_mask, j)) continue;
+      for (int i = joints[j].first_signal; i < joints[j].first_signal + joints[j].signal_count; ++i)
+        if (clip->signals()[i].flags & wclip::kAnimated) ctx.selected_[clip->signals()[i].index] = 1;
+    }
+    for (const wclip::FootEntry& foot : clip->feet())
+      if (FootChainSampled(*skeleton, joint_mask, foot.joint))
+        for (int a = 0; a < 3; ++a) ctx.selected_[foot.first_animated + a] = 1;
+  }
+  const std::uint16_t* lane_table = clip->lane_table();
+  std::uint32_t run = 0;
+  for (int s = 0; s <= clip->levels(); ++s)
+    for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
+      const wclip::Plane& p = clip->plane(s, c);
+      ctx.plane_runs_[s][c][0] = run;
+      bool open = false;
+      for (std::uint32_t j = 0; j < p.lanes; ++j) {
+        const bool on = ctx.selected_[lane_table[p.first_lane + j]] != 0;
+        if (on && !open) ctx.runs_[run] = {static_cast<std::uint16_t>(j), static_cast<std::uint16_t>(j + 1)};
+        else if (on) ctx.runs_[run].end = static_cast<std::uint16_t>(j + 1);
+        else if (open) ++run;
+        open = on;
+      }
+      if (open) ++run;
+      ctx.plane_runs_[s][c][1] = run;
+    }
+  ctx.have_selection_ = true;
+}
+
+// Decodes the selected signals at `frame` into values_[first] and, when
+// `frames` is 2, at frame + 1 into values_[1] (first is then 0), in one pass.
+void SamplingJob::DecodeFrames(int frame, int frames, int first) const {
+  SamplingContext& ctx = *context;
+  const int n = clip->frame_count(), segments = clip->levels() + 1;
+  wavelet::SynthesisRow r0, r1;
+  wavelet::SynthesisWeightsFast(n, clip->levels(), frame, &r0);
+  if (frames == 2) wavelet::SynthesisWeightsFast(n, clip->levels(), std::min(frame + 1, n - 1), &r1);
+  FramePairRow row;
+  MergeRows(r0, frames == 2 ? &r1 : nullptr, segments, &row);
+
+  float* v0 = ctx.values_[first].data();
+  float* v1 = ctx.values_[1].data();
+  // Approximation offsets first: the approximation weights of a row sum to 1.
+  const float* base = clip->approximation_bases();
+  const std::size_t animated = clip->animated().size();
+  for (std::size_t a = 0; a < animated; ++a) v0[a] = base[a];
+  if (frames == 2) std::memcpy(v1, base, animated * sizeof(float));
+  const std::uint16_t* lane_table = clip->lane_table();
+  float* acc0 = ctx.accumulator_[0].data();
+  float* acc1 = ctx.accumulator_[1].data();
+  for (int s = 0; s < segments; ++s) {
+    const int k_begin = s == 0 ? 0 : row.segment_end[s - 1], k_end = row.segment_end[s];
+    for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
+      const wclip::Plane& p = clip->plane(s, c);
+      const SamplingContext::Run* runs = ctx.runs_.data() + ctx.plane_runs_[s][c][0];
+      const int run_count = static_cast<int>(ctx.plane_runs_[s][c][1] - ctx.plane_runs_[s][c][0]);
+      if (run_count == 0) continue;
+      const int begin = clip->SegmentBegin(s);
+      switch (p.lane_bytes * 2 + (frames == 2)) {
+        case 8: AccumulatePlane<std::int32_t, 1>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+        case 9: AccumulatePlane<std::int32_t, 2>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+        case 4: AccumulatePlane<std::int16_t, 1>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+        case 5: AccumulatePlane<std::int16_t, 2>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+        case 2: AccumulatePlane<std::int8_t, 1>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+        default: AccumulatePlane<std::int8_t, 2>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+      }
+      const std::uint16_t* lane_signal = lane_table + p.first_lane;
+      const float* lane_scale = clip->lane_scales() + p.first_lane;
+      for (int r = 0; r < run_count; ++r)
+        for (int j = runs[r].begin; j < runs[r].end; ++j) {
+          const int a = lane_signal[j];
+          v0[a] += lane_scale[j] * acc0[j];
+          if (frames == 2) v1[a] += lane_scale[j] * acc1[j];
+        }
+    }
+  }
+}
+
+namespace {
 
 // Moves each sampled, corrected foot onto (decoded foot position + correction).
 void ApplyFootCorrections(const WaveletClip& clip, const Skeleton& skeleton, std::span<const std::uint8_t> mask, const float* v0,
                           const float* v1, float alpha, std::span<Transform> pose) {
-  const int first_foot_slot = static_cast<int>(clip.signals().size());
   for (std::size_t f = 0; f < clip.feet().size(); ++f) {
     const int foot = clip.feet()[f].joint;
     if (!FootChainSampled(skeleton, mask, foot)) continue;
@@ -149,7 +244,7 @@ void ApplyFootCorrections(const WaveletClip& clip, const Skeleton& skeleton, std
     const Transform foot_model = Compose(Compose(Compose(parent, pose[hip]), pose[knee]), pose[foot]);
     glm::vec3 correction;
     for (int a = 0; a < 3; ++a) {
-      const int slot = first_foot_slot + 3 * static_cast<int>(f) + a;
+      const int slot = static_cast<int>(clip.feet()[f].first_animated) + a;
       correction[a] = v1 ? v0[slot] + alpha * (v1[slot] - v0[slot]) : v0[slot];
     }
     TwoBoneIk<float>(parent, &pose[hip], &pose[knee], pose[foot], foot_model.translation + correction);
@@ -163,7 +258,7 @@ bool SamplingJob::Validate() const {
   if (skeleton->joint_count() != clip->joint_count()) return false;
   if (output.size() < static_cast<std::size_t>(clip->joint_count())) return false;
   if (!joint_mask.empty() && joint_mask.size() < static_cast<std::size_t>(clip->joint_count())) return false;
-  return static_cast<std::size_t>(context->max_signals()) >= clip->signals().size() + 3 * clip->feet().size();
+  return context->Fits(*clip);
 }
 
 bool SamplingJob::Run() const {
@@ -172,25 +267,29 @@ bool SamplingJob::Run() const {
   int frame;
   float alpha;
   ClipFrameAt(*clip, time, loop, &frame, &alpha);
-  const int next = std::min(frame + 1, clip->frame_count() - 1);
-  const std::size_t words = (clip->signals().size() + 3 * clip->feet().size() + 63) / 64;
-  if (ctx.clip_id_ != clip->content_id()) {
+  const bool need_next = alpha > 0.0f;
+  const std::size_t joints = static_cast<std::size_t>(clip->joint_count());
+  const bool same_mask = joint_mask.empty() ? ctx.mask_empty_ : !ctx.mask_empty_ && std::memcmp(joint_mask.data(), ctx.mask_.data(), joints) == 0;
+  if (ctx.clip_id_ != clip->content_id() || !ctx.have_selection_ || !same_mask) {
     ctx.Invalidate();
     ctx.clip_id_ = clip->content_id();
+    ctx.mask_empty_ = joint_mask.empty();
+    if (!joint_mask.empty()) std::memcpy(ctx.mask_.data(), joint_mask.data(), joints);
+    SelectLanes();
   }
-  if (frame != ctx.frame_) {
-    if (frame == ctx.frame_ + 1) {  // forward by one stored frame: the old "next" is the new "current"
-      std::swap(ctx.values_[0], ctx.values_[1]);
-      std::swap(ctx.decoded_[0], ctx.decoded_[1]);
-      std::fill(ctx.decoded_[1].begin(), ctx.decoded_[1].begin() + words, 0);
-    } else {
-      for (auto& bits : ctx.decoded_) std::fill(bits.begin(), bits.begin() + words, 0);
-    }
-    ctx.frame_ = frame;
+  if (frame == ctx.frame_) {
+    if (need_next && !ctx.have_next_) DecodeFrames(frame + 1, 1, 1);
+    ctx.have_next_ = ctx.have_next_ || need_next;
+  } else if (frame == ctx.frame_ + 1 && ctx.have_next_) {  // forward by one stored frame: the old "next" is the new "current"
+    std::swap(ctx.values_[0], ctx.values_[1]);
+    if (need_next) DecodeFrames(frame + 1, 1, 1);
+    ctx.have_next_ = need_next;
+  } else {
+    DecodeFrames(frame, need_next ? 2 : 1, 0);
+    ctx.have_next_ = need_next;
   }
-  DecodeFrame(*clip, *skeleton, frame, joint_mask, ctx.values_[0].data(), ctx.decoded_[0].data());
-  if (alpha > 0.0f) DecodeFrame(*clip, *skeleton, next, joint_mask, ctx.values_[1].data(), ctx.decoded_[1].data());
-  const float* v1 = alpha > 0.0f ? ctx.values_[1].data() : nullptr;
+  ctx.frame_ = frame;
+  const float* v1 = need_next ? ctx.values_[1].data() : nullptr;
   SignalsToLocalPose(*clip, *skeleton, ctx.values_[0].data(), v1, alpha, joint_mask, output);
   if (!clip->feet().empty()) ApplyFootCorrections(*clip, *skeleton, joint_mask, ctx.values_[0].data(), v1, alpha, output);
   return true;

@@ -1,5 +1,6 @@
 #include "wavanim/runtime/wavelet_clip.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <fstream>
@@ -124,8 +125,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) return Where(h.constant_table_offset + 4 * c, "constant " + std::to_string(c) + " is not a finite value in range");
   }
 
-  // Animated entries: steps, widths, value range and bits inside the payload.
-  const std::uint64_t payload_bits = static_cast<std::uint64_t>(h.payload_size - kPayloadPadding) * 8;
+  // Animated entries: steps, widths, value range, streams inside the payload.
   for (int a = 0; a < h.animated_count; ++a) {
     const AnimatedEntry& e = clip.animated()[a];
     const std::size_t where = h.animated_table_offset + sizeof(AnimatedEntry) * a;
@@ -144,14 +144,19 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (!(largest * 4.0 <= kMaxMagnitude * n)) return Where(where, "animated signal " + std::to_string(a) + ": coefficient range exceeds the decodable magnitude");
     if (coded) {
       const std::uint64_t bytes_available = h.payload_size - kPayloadPadding;
-      if (e.bit_offset > bytes_available || e.coded_size > bytes_available - e.bit_offset)
+      if (e.stream_offset > bytes_available || e.coded_size > bytes_available - e.stream_offset)
         return Where(where + 8, "animated signal " + std::to_string(a) + ": its stream runs past the payload");
-      continue;
+    } else if (e.stream_offset != 0 || e.coded_size != 0) {
+      return Where(where + 8, "animated signal " + std::to_string(a) + ": stream offset or size given in a packed clip");
     }
-    if (e.coded_size != 0) return Where(where + 12, "animated signal " + std::to_string(a) + ": stream size given in a packed clip");
-    const std::uint64_t bits = clip.SignalBits(e);
-    if (e.bit_offset > payload_bits || bits > payload_bits - e.bit_offset)
-      return Where(where + 8, "animated signal " + std::to_string(a) + ": its " + std::to_string(bits) + " bits at bit " + std::to_string(e.bit_offset) + " run past the payload");
+  }
+  if (!coded) {
+    clip.planes_ = ComputePlaneLayout(clip.animated(), L, clip.segment_begin_);
+    if (clip.planes_.payload_size != h.payload_size)
+      return Where(offsetof(Header, payload_size), "payload of " + std::to_string(h.payload_size) + " bytes, its coefficient planes need " +
+                                                        std::to_string(clip.planes_.payload_size));
+    if (std::string e = CheckPlanes(clip.planes_, clip.animated(), clip.segment_begin_, h.segment_gain, clip.payload()); !e.empty())
+      return Where(h.payload_offset, e);
   }
   for (std::uint32_t f = 0; f < h.foot_count; ++f) {
     const FootEntry& e = clip.feet()[f];
@@ -282,24 +287,14 @@ namespace {
 
 std::uint32_t Align16(std::uint64_t x) { return static_cast<std::uint32_t>((x + kAlignment - 1) / kAlignment * kAlignment); }
 
-// Little-endian bit packing into a zeroed buffer.
-void PutBits(std::uint8_t* payload, std::uint64_t bit, std::uint32_t value, int width) {
-  for (int b = 0; b < width; ++b, ++bit)
-    if ((value >> b) & 1u) payload[bit >> 3] = static_cast<std::uint8_t>(payload[bit >> 3] | (1u << (bit & 7)));
-}
-
-std::uint64_t PackedPayloadBits(const WaveletClip& clip) {
-  std::uint64_t bits = 0;
-  for (const AnimatedEntry& e : clip.animated()) bits += clip.SignalBits(e);
-  return bits;
-}
-
 }  // namespace
 
 std::size_t ExpandedSize(const WaveletClip& clip) {
   const Header& h = clip.header();
-  const std::uint64_t payload = (PackedPayloadBits(clip) + 7) / 8 + kPayloadPadding;
-  std::uint64_t size = Align16(static_cast<std::uint64_t>(h.payload_offset) + payload);
+  int begin[kMaxSegments + 1];
+  for (int s = 0; s <= clip.levels() + 1; ++s) begin[s] = clip.SegmentBegin(s);
+  const PlaneLayout layout = ComputePlaneLayout(clip.animated(), clip.levels(), begin);
+  std::uint64_t size = Align16(static_cast<std::uint64_t>(h.payload_offset) + layout.payload_size);
   if (h.flags & kHasSkeleton) size = Align16(size + h.skeleton_size);
   return static_cast<std::size_t>(size);
 }
@@ -312,45 +307,36 @@ std::string ExpandWaveletClip(const WaveletClip& clip, std::span<std::byte> out)
   if (size > 0xFFFFFFF0u) return "the expanded clip would exceed 4 GiB";
   auto* dst = reinterpret_cast<std::uint8_t*>(out.data());
   std::memset(dst, 0, size);
-  // Header and tables are unchanged up to the payload.
+  // Header and tables are unchanged up to the payload, but for the streams' places.
   std::memcpy(dst, reinterpret_cast<const std::uint8_t*>(&h), h.payload_offset);
   Header& nh = *reinterpret_cast<Header*>(dst);
   nh.flags = static_cast<std::uint8_t>(h.flags & ~kEntropyCoded);
-  const std::uint64_t payload_bytes = (PackedPayloadBits(clip) + 7) / 8 + kPayloadPadding;
-  nh.payload_size = static_cast<std::uint32_t>(payload_bytes);
-  std::uint32_t at = Align16(static_cast<std::uint64_t>(h.payload_offset) + payload_bytes);
+  auto* entries = reinterpret_cast<AnimatedEntry*>(dst + h.animated_table_offset);
+  for (int a = 0; a < h.animated_count; ++a) entries[a].stream_offset = entries[a].coded_size = 0;
+  const int n = clip.frame_count(), segments = clip.levels() + 1;
+  int begin[kMaxSegments + 1];
+  for (int s = 0; s <= segments; ++s) begin[s] = clip.SegmentBegin(s);
+  const PlaneLayout layout = ComputePlaneLayout(clip.animated(), clip.levels(), begin);
+  nh.payload_size = static_cast<std::uint32_t>(layout.payload_size);
+  std::uint32_t at = Align16(static_cast<std::uint64_t>(h.payload_offset) + layout.payload_size);
   if (h.flags & kHasSkeleton) {
     nh.skeleton_offset = at;
     std::memcpy(dst + at, clip.skeleton_section().data(), h.skeleton_size);
     at = Align16(static_cast<std::uint64_t>(at) + h.skeleton_size);
   }
   nh.total_size = at;
-  // Decode each stream and pack it at its widths.
-  const int n = clip.frame_count(), segments = clip.levels() + 1;
-  int begin[kMaxSegments + 1];
-  for (int s = 0; s <= segments; ++s) begin[s] = clip.SegmentBegin(s);
-  std::vector<std::int32_t> q(n);
+  // Decode each stream into its lanes.
   std::uint8_t* payload = dst + h.payload_offset;
-  std::uint64_t bit = 0;
+  WriteLaneTables(layout, clip.animated(), h.segment_gain, payload);
+  std::vector<std::int32_t> q(n);
   for (int a = 0; a < h.animated_count; ++a) {
     const AnimatedEntry& e = clip.animated()[a];
     std::fill(q.begin(), q.end(), 0);
-    rc::RangeDecoder decoder(clip.payload() + e.bit_offset, e.coded_size);
+    rc::RangeDecoder decoder(clip.payload() + e.stream_offset, e.coded_size);
     if (!CodeCoefficients(decoder, q.data(), begin, segments) || decoder.overrun())
       return "animated signal " + std::to_string(a) + ": its stream is corrupt";
-    AnimatedEntry& ne = *reinterpret_cast<AnimatedEntry*>(dst + h.animated_table_offset + sizeof(AnimatedEntry) * a);
-    ne.bit_offset = static_cast<std::uint32_t>(bit);
-    ne.coded_size = 0;
-    for (int s = 0; s < segments; ++s) {
-      const int w = e.width[s];
-      const std::int64_t bias = s == 0 ? e.approximation_bias : (w ? -(std::int64_t{1} << (w - 1)) : 0);
-      for (int i = begin[s]; i < begin[s + 1]; ++i) {
-        const std::int64_t u = static_cast<std::int64_t>(q[i]) - bias;
-        if (u < 0 || u >= (std::int64_t{1} << w)) return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
-        if (w) PutBits(payload, bit, static_cast<std::uint32_t>(u), w);
-        bit += static_cast<std::uint64_t>(w);
-      }
-    }
+    if (!WriteSignalLanes(layout, clip.animated(), a, begin, q.data(), payload))
+      return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
   }
   nh.checksum = Crc32(dst + 16, nh.total_size - 16);
   return {};

@@ -83,7 +83,7 @@ struct Sampler {
   std::vector<Transform> out;
   SamplingJob job;
   explicit Sampler(const BakedClip& c)
-      : clip(c), context(static_cast<int>(c.file->clip().signals().size() + 3 * c.file->clip().feet().size())),
+      : clip(c), context(c.file->clip()),
         out(c.source.clip.skeleton->joint_count()) {
     job.clip = &c.file->clip();
     job.skeleton = c.source.clip.skeleton.get();

@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const wavanim::WaveletClip& clip = file.clip();
   wavanim::Skeleton skeleton;
   if (!wavanim::ReadEmbeddedSkeleton(clip, &skeleton).empty() || !clip.CheckSkeleton(skeleton).empty()) return 0;
-  wavanim::SamplingContext context(wavanim::SamplingContext::RequiredSlots(clip));
+  wavanim::SamplingContext context(clip);
   std::vector<wavanim::Transform> pose(skeleton.joint_count());
   wavanim::SamplingJob job;
   job.clip = &clip;

@@ -6,11 +6,14 @@
 namespace wavanim {
 
 std::vector<double> DequantisedCoefficients(const WaveletClip& clip, int a) {
+  if (clip.entropy_coded()) throw Error("the reference decoder needs the packed form (ExpandWaveletClip)");
   const wclip::AnimatedEntry& e = clip.animated()[a];
+  std::vector<std::int32_t> q(clip.frame_count());
+  clip.ReadQuantised(a, q.data());
   std::vector<double> c(clip.frame_count());
   for (int s = 0; s <= clip.levels(); ++s) {
     const double step = static_cast<double>(e.step) * clip.header().segment_gain[s];
-    for (int i = 0; i < clip.SegmentLength(s); ++i) c[clip.SegmentBegin(s) + i] = step * clip.Coefficient(e, s, i);
+    for (int i = clip.SegmentBegin(s); i < clip.SegmentBegin(s + 1); ++i) c[i] = step * q[i];
   }
   return c;
 }

@@ -6,6 +6,7 @@
 #include "wavanim/bake/binary_io.h"
 #include "wavanim/bake/codec/range_encoder.h"
 #include "wavanim/runtime/coefficient_coding.h"
+#include "wavanim/runtime/coefficient_planes.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet.h"
@@ -13,23 +14,6 @@
 namespace wavanim {
 
 namespace {
-
-// Little-endian bit packer: value bits go to increasing bit positions.
-class BitWriter {
- public:
-  void Put(std::uint32_t value, int width) {
-    for (int b = 0; b < width; ++b, ++bit_) {
-      if ((bit_ >> 3) >= bytes_.size()) bytes_.push_back(0);
-      if ((value >> b) & 1u) bytes_[bit_ >> 3] = static_cast<char>(bytes_[bit_ >> 3] | (1 << (bit_ & 7)));
-    }
-  }
-  std::uint64_t bit() const { return bit_; }
-  std::string& bytes() { return bytes_; }
-
- private:
-  std::string bytes_;
-  std::uint64_t bit_ = 0;
-};
 
 void F32(ByteWriter& w, float v) {
   std::uint32_t bits;
@@ -120,34 +104,40 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
   for (int s = 1; s <= segments; ++s) begin[s] = wavelet::ApproximationLength(n, L - s + 1);
   begin[segments] = n;
 
-  // Payload first (its size fixes the offsets): packed bits, or one range-coded stream per signal.
-  BitWriter bits;
-  std::string payload;
-  std::vector<std::uint32_t> bit_offset(c.animated.size()), coded_size(c.animated.size(), 0);
+  // The animated table, then the payload (its size fixes the offsets): one
+  // range-coded stream per signal, or the coefficient planes.
+  std::vector<AnimatedEntry> entries(c.animated.size());
   for (std::size_t a = 0; a < c.animated.size(); ++a) {
     const QuantisedSignal& q = c.animated[a];
     for (int s = 0; s < segments; ++s)
       if (q.width[s] > kMaxWidth) throw Error("coefficient width " + std::to_string(q.width[s]) + " exceeds the format's " + std::to_string(kMaxWidth));
-    if (c.entropy_coded) {
+    AnimatedEntry& e = entries[a];
+    e.step = q.step;
+    e.approximation_bias = q.approximation_bias;
+    std::memcpy(e.width, q.width, kMaxSegments);
+  }
+  std::string payload;
+  if (c.entropy_coded) {
+    for (std::size_t a = 0; a < c.animated.size(); ++a) {
       rc::RangeEncoder encoder;
-      std::vector<std::int32_t> values = q.q;
+      std::vector<std::int32_t> values = c.animated[a].q;
       CodeCoefficients(encoder, values.data(), begin, segments);
       const std::string stream = encoder.Finish();
-      bit_offset[a] = static_cast<std::uint32_t>(payload.size());
-      coded_size[a] = static_cast<std::uint32_t>(stream.size());
+      entries[a].stream_offset = static_cast<std::uint32_t>(payload.size());
+      entries[a].coded_size = static_cast<std::uint32_t>(stream.size());
       payload += stream;
-      continue;
     }
-    bit_offset[a] = static_cast<std::uint32_t>(bits.bit());
-    for (int s = 0; s < segments; ++s) {
-      const int w = q.width[s];
-      if (w == 0) continue;
-      const std::int64_t bias = s == 0 ? q.approximation_bias : -(std::int64_t{1} << (w - 1));
-      for (int i = begin[s]; i < begin[s + 1]; ++i) bits.Put(static_cast<std::uint32_t>(q.q[i] - bias), w);
-    }
+    payload.append(kPayloadPadding, '\0');
+  } else {
+    const PlaneLayout layout = ComputePlaneLayout(entries, L, begin);
+    if (layout.payload_size > 0x1FFFFFFFull) throw Error("clip payload exceeds 512 MiB");
+    payload.assign(layout.payload_size, '\0');
+    auto* bytes = reinterpret_cast<std::uint8_t*>(payload.data());
+    WriteLaneTables(layout, entries, c.segment_gain, bytes);
+    for (std::size_t a = 0; a < c.animated.size(); ++a)
+      if (!WriteSignalLanes(layout, entries, static_cast<int>(a), begin, c.animated[a].q.data(), bytes))
+        throw Error("wavelet clip writer: a coefficient of animated signal " + std::to_string(a) + " does not fit its width");
   }
-  if (!c.entropy_coded) payload = std::move(bits.bytes());
-  payload.append(kPayloadPadding, '\0');
   if (payload.size() > 0x1FFFFFFFull) throw Error("clip payload exceeds 512 MiB");
 
   const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(skeleton, c.source_unit_in_metres) : std::string();
@@ -214,15 +204,7 @@ std::string WriteWaveletClip(const WaveletClipContents& c) {
     put(h.signal_table_offset + sizeof(SignalEntry) * i, &e, sizeof e);
   }
   if (!constants.empty()) put(h.constant_table_offset, constants.data(), sizeof(float) * constants.size());
-  for (std::size_t a = 0; a < c.animated.size(); ++a) {
-    AnimatedEntry e{};
-    e.step = c.animated[a].step;
-    e.approximation_bias = c.animated[a].approximation_bias;
-    e.bit_offset = bit_offset[a];
-    e.coded_size = coded_size[a];
-    std::memcpy(e.width, c.animated[a].width, kMaxSegments);
-    put(h.animated_table_offset + sizeof(AnimatedEntry) * a, &e, sizeof e);
-  }
+  if (!entries.empty()) put(h.animated_table_offset, entries.data(), sizeof(AnimatedEntry) * entries.size());
   for (std::size_t f = 0; f < c.feet.size(); ++f) {
     FootEntry e{};
     e.joint = static_cast<std::uint16_t>(c.feet[f].joint);

@@ -41,6 +41,11 @@ glm::qua<T> AxisRotation(int axis, T angle);
 template <typename T>
 glm::qua<T> EulerToQuat(RotationOrder order, const glm::vec<3, T>& angles);
 
+// The same quaternion from the sines and cosines of the half angles (indexed
+// by axis), without trigonometry: for the sampler, which computes them for
+// many joints at once (sincos_batch.h).
+glm::quat EulerHalfAnglesToQuat(RotationOrder order, const float half_sin[3], const float half_cos[3]);
+
 // Unit quaternion -> Euler angles (radians, indexed by axis). The middle angle
 // lies in [-pi/2, pi/2]; at gimbal lock the innermost angle is set to zero.
 template <typename T>

@@ -4,7 +4,9 @@
 // Per animated signal the value at a stored frame f is  sum_k w_k(f) * c_k,
 // the synthesis row of f (wavelet_synthesis.h, shared by every signal of the
 // clip) against the signal's dequantised coefficients: O(levels) reads, no
-// whole-signal decode. Between stored frames values are interpolated
+// whole-signal decode. The payload is position-major (coefficient_planes.h),
+// so each term of the row is one weight times a contiguous run of lanes, for
+// all signals at once. Between stored frames values are interpolated
 // linearly (angles are unwrapped signals, so this never crosses a wrap), then
 // converted to rotations per joint.
 //
@@ -24,29 +26,42 @@
 namespace wavanim {
 
 // Per-character, per-clip-slot cache: the decoded signal values at the two
-// stored frames around the last sample time. Forward playback decodes each
-// stored frame once; a step of one frame shifts the cache; any other jump, or
-// a different clip (by content id, not address), starts afresh. Not shared
+// stored frames around the last sample time, and which coefficient lanes the
+// last joint mask selects. Sampling again between the same two frames only
+// interpolates; a step of one frame shifts the cache and decodes one frame; any
+// other jump decodes both in one pass. A different clip (by content id, not
+// address) or a different mask (by contents, compared byte for byte) starts
+// afresh. Not shared
 // between threads.
 class SamplingContext {
  public:
   SamplingContext() = default;
-  explicit SamplingContext(int max_signals) { Resize(max_signals); }
-  // Allocates for clips of up to `max_signals` value slots (the only
-  // allocation): a clip needs signals().size() + 3 * feet().size()
-  // (RequiredSlots).
-  void Resize(int max_signals);
-  static int RequiredSlots(const WaveletClip& clip) { return static_cast<int>(clip.signals().size() + 3 * clip.feet().size()); }
+  explicit SamplingContext(const WaveletClip& clip) { Reserve(clip); }
+  // Grows the buffers to fit `clip` (the only allocation: call it when a clip
+  // is bound to the slot, not per frame). A context fits every clip it was
+  // reserved for.
+  void Reserve(const WaveletClip& clip);
+  bool Fits(const WaveletClip& clip) const;
   void Invalidate();
-  int max_signals() const { return static_cast<int>(values_[0].size()); }
   std::size_t size_bytes() const;
+
+  struct Run {  // lanes [begin, end) of one coefficient plane
+    std::uint16_t begin, end;
+  };
 
  private:
   friend struct SamplingJob;
   std::uint64_t clip_id_ = 0;
-  std::int64_t frame_ = -1;        // values_[0] holds frame_, values_[1] frame_ + 1 (clamped)
-  std::vector<float> values_[2];   // per signal of the clip
-  std::vector<std::uint64_t> decoded_[2];  // bit per signal: values_[i] is valid
+  bool have_selection_ = false;    // selected_ and runs_ are for mask_ (empty: every joint)
+  bool mask_empty_ = true;
+  std::vector<std::uint8_t> mask_;  // per joint, a copy of the mask they were built for
+  std::int64_t frame_ = -1;  // values_[0] holds frame_; values_[1] frame_ + 1 when have_next_
+  bool have_next_ = false;
+  std::vector<float> values_[2];        // per animated signal
+  std::vector<float> accumulator_[2];   // per lane of the plane being decoded
+  std::vector<std::uint8_t> selected_;  // per animated signal: its joint (or foot chain) is sampled
+  std::vector<Run> runs_;               // the selected lanes of every plane, plane after plane
+  std::uint32_t plane_runs_[wclip::kMaxSegments][wclip::kLaneSizeCount][2] = {};  // [first, end) into runs_
 };
 
 struct SamplingJob {
@@ -60,15 +75,20 @@ struct SamplingJob {
   float time = 0.0f;
   bool loop = false;
   // Optional, one byte per joint: non-zero = sample this joint. Joints left
-  // out cost nothing and their output entries are not written. A corrected
+  // out cost nothing (their coefficient lanes are skipped) and their output
+  // entries are not written. A corrected
   // foot (foot IK) is corrected only when its whole chain up to the root is sampled.
   std::span<const std::uint8_t> joint_mask;
-  SamplingContext* context = nullptr;
+  SamplingContext* context = nullptr;  // Reserve()d for the clip
   std::span<Transform> output;  // >= joint count
 
   bool Validate() const;
   // Returns false (and does nothing) when Validate() fails.
   bool Run() const;
+
+ private:
+  void SelectLanes() const;
+  void DecodeFrames(int frame, int frames, int first) const;
 };
 
 // Converts a clip time to the stored frame pair: frame f, weight of f + 1.

@@ -23,8 +23,9 @@ glm::quat RotationVectorToQuat(const glm::vec3& v);
 // Its inverse, with the angle in [0, pi] (the caller makes sequences continuous).
 glm::vec3 QuatToRotationVector(const glm::quat& q);
 
-// values0[i] (and values1[i] when not null, blended with weight alpha) is the
-// value of signal i of the clip. Joints where `mask` is zero are skipped.
+// values0[a] (and values1[a] when not null, blended with weight alpha) is the
+// value of animated signal a of the clip; constant signals come from the
+// clip's constant table. Joints where `mask` is zero are skipped.
 void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1,
                         float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output);
 

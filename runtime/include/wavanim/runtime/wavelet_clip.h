@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "wavanim/runtime/coefficient_planes.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/wavelet_clip_format.h"
 
@@ -57,31 +58,18 @@ class WaveletClip {
   int SegmentLength(int s) const { return segment_begin_[s + 1] - segment_begin_[s]; }
   int SegmentBegin(int s) const { return segment_begin_[s]; }
 
-  // Bit position of segment s of signal a relative to a.bit_offset.
-  std::uint64_t SegmentBitOffset(const wclip::AnimatedEntry& a, int segment) const {
-    std::uint64_t bits = 0;
-    for (int s = 0; s < segment; ++s) bits += static_cast<std::uint64_t>(a.width[s]) * SegmentLength(s);
-    return bits;
-  }
-  std::uint64_t SignalBits(const wclip::AnimatedEntry& a) const { return SegmentBitOffset(a, levels() + 1); }
-
-  // `width` bits (1..kMaxWidth) at bit position `bit` of the payload, as an
-  // unsigned value. No bounds check: Load() proved every coefficient of every
-  // signal lies inside the payload, and the padding covers the 8-byte load.
-  std::uint32_t ReadBits(std::uint64_t bit, int width) const {
-    std::uint64_t word;
-    std::memcpy(&word, payload() + (bit >> 3), 8);
-    return static_cast<std::uint32_t>(word >> (bit & 7)) & ((1u << width) - 1u);
-  }
-  // The quantised integer of coefficient i of segment s of signal a (for
-  // tools and the reference decoder; samplers walk the segments themselves).
-  std::int32_t Coefficient(const wclip::AnimatedEntry& a, int segment, int i) const {
-    const int width = a.width[segment];
-    const std::int32_t bias = segment == 0 ? a.approximation_bias : (width ? -(1 << (width - 1)) : 0);
-    if (width == 0) return bias;
-    const std::uint64_t bit = a.bit_offset + SegmentBitOffset(a, segment) + static_cast<std::uint64_t>(i) * width;
-    return static_cast<std::int32_t>(ReadBits(bit, width)) + bias;
-  }
+  // The packed payload's coefficient planes (coefficient_planes.h); empty
+  // planes for an entropy-coded clip.
+  const wclip::PlaneLayout& planes() const { return planes_; }
+  const wclip::Plane& plane(int segment, int lane_class) const { return planes_.plane[segment][lane_class]; }
+  const std::uint16_t* lane_table() const { return reinterpret_cast<const std::uint16_t*>(payload()); }
+  const float* lane_scales() const { return reinterpret_cast<const float*>(payload() + planes_.lane_scale_offset); }
+  const float* approximation_bases() const { return reinterpret_cast<const float*>(payload() + planes_.base_offset); }
+  template <typename Lane>
+  const Lane* PlaneData(const wclip::Plane& p) const { return reinterpret_cast<const Lane*>(payload() + p.offset); }
+  // The quantised coefficients q[0..frame_count) of animated signal a of a
+  // packed clip, segments in order (for tools and the reference decoder).
+  void ReadQuantised(int a, std::int32_t* q) const { wclip::ReadSignalLanes(planes_, animated(), a, segment_begin_, payload(), q); }
   float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * header_->segment_gain[segment]; }
 
   float ConstantValue(const wclip::SignalEntry& s) const { return constants()[s.index]; }
@@ -93,6 +81,7 @@ class WaveletClip {
   const std::uint8_t* base_ = nullptr;
   const wclip::Header* header_ = nullptr;
   int segment_begin_[wclip::kMaxSegments + 1] = {};
+  wclip::PlaneLayout planes_;
 };
 
 // The skeleton section of a clip baked with one (for tools: export, inspect),

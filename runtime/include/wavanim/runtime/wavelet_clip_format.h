@@ -9,13 +9,13 @@
 namespace wavanim::wclip {
 
 inline constexpr char kMagic[4] = {'W', 'C', 'L', 'P'};
-inline constexpr std::uint16_t kVersion = 1;
+inline constexpr std::uint16_t kVersion = 2;  // 2: packed payloads hold coefficient planes
 inline constexpr std::uint16_t kByteOrderMark = 0xFEFF;  // bytes FF FE on disk
 inline constexpr std::uint32_t kAlignment = 16;
 inline constexpr int kMaxSegments = 8;  // approximation + up to 7 detail levels
 inline constexpr int kMaxWidth = 24;    // bits per quantised coefficient
-// The payload ends with this many zero bytes so that the 8-byte unaligned
-// loads of the bit reader never leave the buffer.
+// The payload ends with this many zero bytes (the range decoder may read
+// ahead of a stream's last byte).
 inline constexpr std::uint32_t kPayloadPadding = 8;
 
 // What a signal drives (the component of a joint's local transform).
@@ -37,7 +37,8 @@ enum class RotationSource : std::uint8_t {
 enum HeaderFlags : std::uint8_t {
   kHasSkeleton = 1,         // a skeleton section describes the hierarchy (for tools)
   kHasFootCorrection = 2,
-  kEntropyCoded = 4,        // payload holds one range-coded stream per animated signal (expand before sampling)
+  kEntropyCoded = 4,        // payload holds one range-coded stream per animated signal (expand before sampling);
+                            // otherwise it holds coefficient planes (coefficient_planes.h)
 };
 
 struct Header {            // 128 bytes
@@ -90,11 +91,11 @@ static_assert(sizeof(SignalEntry) == 4);
 struct AnimatedEntry {  // 24 bytes
   float step;                 // quantisation step of segment s: step * segment_gain[s]
   std::int32_t approximation_bias;  // segment 0 value = bias + stored unsigned
-  std::uint32_t bit_offset;   // packed: first bit of this signal's coefficients in the payload;
-                              // entropy coded: first byte of its stream
-  std::uint32_t coded_size;   // entropy coded: bytes of its stream; packed: 0
-  std::uint8_t width[kMaxSegments];  // bits per coefficient of each segment, 0..kMaxWidth
-  // Detail segments (s >= 1) store q + 2^(width-1); width 0 means every q is 0.
+  std::uint32_t stream_offset;  // entropy coded: first byte of its stream in the payload; packed: 0
+  std::uint32_t coded_size;     // entropy coded: bytes of its stream; packed: 0
+  std::uint8_t width[kMaxSegments];  // bits of each segment's coefficients, 0..kMaxWidth:
+  // detail q lies in [-2^(w-1), 2^(w-1)), approximation q - bias in [0, 2^w);
+  // width 0 means every detail q is 0 (every approximation q is the bias).
 };
 static_assert(sizeof(AnimatedEntry) == 24);
 

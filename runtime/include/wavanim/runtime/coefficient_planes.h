@@ -1,0 +1,100 @@
+// The packed payload of a .wclip: coefficient planes (docs/format.md#planes).
+//
+// The sampler evaluates every signal of a clip at the same stored frame with
+// the same synthesis row (wavelet_synthesis.h): the same coefficient
+// positions, the same weights. So the payload is laid out position-major:
+// for each segment s (0 = approximation, 1..L = d_L..d_1) and each lane size
+// b in {4, 2, 1} bytes, a plane whose row i holds coefficient i of the
+// segment for every signal whose width fits b (1: width <= 8, 2: <= 16,
+// 4: <= 24; width 0 stores nothing). A row term of the synthesis is then one
+// contiguous run of small integers multiplied by one weight: vectorisable,
+// and a whole pose touches a few dozen cache lines instead of one per
+// coefficient.
+//
+// Lane values: a detail coefficient q is stored as is (signed); an
+// approximation coefficient as q - bias - 2^(w-1), so every lane value lies
+// in [-2^(w-1), 2^(w-1)) for its width w. The approximation's offset
+// bias + 2^(w-1) is added once per signal (ApproximationOffset): the
+// approximation weights of every synthesis row sum to 1.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "wavanim/runtime/wavelet_clip_format.h"
+
+namespace wavanim::wclip {
+
+// Plane order within a segment: 4-byte lanes, then 2-byte, then 1-byte.
+inline constexpr int kLaneSizeCount = 3;
+inline constexpr int kLaneSizes[kLaneSizeCount] = {4, 2, 1};
+
+// Index into kLaneSizes of the lane that holds width w, or -1 for width 0.
+constexpr int LaneClass(int width) { return width == 0 ? -1 : width <= 8 ? 2 : width <= 16 ? 1 : 0; }
+
+// The integer added back to an approximation lane value: q = lane + offset.
+inline std::int64_t ApproximationOffset(const AnimatedEntry& e) {
+  return static_cast<std::int64_t>(e.approximation_bias) + (e.width[0] ? std::int64_t{1} << (e.width[0] - 1) : 0);
+}
+
+struct Plane {
+  std::uint32_t offset = 0;      // bytes from the payload start, 16-byte aligned
+  std::uint32_t lanes = 0;       // signals stored in the plane (row stride = lanes * lane_bytes)
+  std::uint32_t first_lane = 0;  // its first entry in the lane table
+  std::uint32_t lane_bytes = 0;
+};
+
+// Where everything in a packed payload lies; a function of the widths alone.
+// Payload, each part 16-byte aligned:
+//   lane table   u16 per lane: its animated signal, lanes in plane order
+//   lane scales  f32 per lane: LaneScale (the step of its signal's segment)
+//   bases        f32 per animated signal: ApproximationBase
+//   the planes   in order (segment, then lane size)
+//   kPayloadPadding zero bytes.
+// The scales and bases are derived values, stored so that the sampler reads
+// them contiguously; Load checks them bit for bit.
+struct PlaneLayout {
+  int segments = 0;
+  Plane plane[kMaxSegments][kLaneSizeCount];
+  std::uint32_t lane_count = 0;
+  std::uint32_t max_plane_lanes = 0;
+  std::uint32_t lane_scale_offset = 0;
+  std::uint32_t base_offset = 0;
+  std::uint64_t payload_size = 0;
+};
+
+// The dequantisation step of a signal's segment s: step * segment_gain[s].
+inline float LaneScale(const AnimatedEntry& e, float segment_gain) { return e.step * segment_gain; }
+// A signal's value before its lanes are added: its approximation offset
+// times the approximation step.
+inline float ApproximationBase(const AnimatedEntry& e, float approximation_gain) {
+  return static_cast<float>(static_cast<double>(e.step) * approximation_gain * static_cast<double>(ApproximationOffset(e)));
+}
+
+// `segment_begin[s]` (s = 0..levels + 1) as WaveletClip::SegmentBegin.
+PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin);
+
+// Writes the lane table, lane scales and bases into a zeroed payload of
+// layout.payload_size bytes (`segment_gain` as in the header).
+void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const float* segment_gain, std::uint8_t* payload);
+
+// Writes the coefficients q[0..n) of animated signal a (the segments one
+// after another, as the forward transform leaves them) into their lanes.
+// Returns false when a value does not fit the signal's width.
+bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
+                      const std::int32_t* q, std::uint8_t* payload);
+
+// Reads back the coefficients of animated signal a (for tools and the
+// reference decoder; the sampler reads whole rows).
+void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
+                     const std::uint8_t* payload, std::int32_t* q);
+
+// Checks a payload against its layout: the lane table is the canonical one,
+// the scales and bases are the derived values, and every lane value fits its
+// signal's width. Empty when valid, else what
+// is wrong (with the payload-relative byte offset).
+std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const int* segment_begin,
+                        const float* segment_gain, const std::uint8_t* payload);
+
+}  // namespace wavanim::wclip

@@ -1,0 +1,161 @@
+#include "wavanim/runtime/coefficient_planes.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace wavanim::wclip {
+
+namespace {
+
+std::uint64_t Align16(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
+
+// The lane of signal a in its plane of segment s: the signals before it in
+// the same plane come first. -1 when it stores nothing in s.
+int LaneOf(std::span<const AnimatedEntry> animated, int a, int s) {
+  const int c = LaneClass(animated[a].width[s]);
+  if (c < 0) return -1;
+  int lane = 0;
+  for (int b = 0; b < a; ++b) lane += LaneClass(animated[b].width[s]) == c;
+  return lane;
+}
+
+std::int64_t LaneRead(const std::uint8_t* p, int bytes) {
+  switch (bytes) {
+    case 1: return static_cast<std::int8_t>(*p);
+    case 2: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
+    default: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
+  }
+}
+
+void LaneWrite(std::uint8_t* p, int bytes, std::int64_t value) {
+  const auto v = static_cast<std::int32_t>(value);
+  switch (bytes) {
+    case 1: *p = static_cast<std::uint8_t>(static_cast<std::int8_t>(v)); break;
+    case 2: { const auto h = static_cast<std::int16_t>(v); std::memcpy(p, &h, 2); break; }
+    default: std::memcpy(p, &v, 4); break;
+  }
+}
+
+// The stored lane value of q, and back.
+std::int64_t ToLane(const AnimatedEntry& e, int s, std::int32_t q) { return s == 0 ? q - ApproximationOffset(e) : q; }
+std::int64_t FromLane(const AnimatedEntry& e, int s, std::int64_t v) { return s == 0 ? v + ApproximationOffset(e) : v; }
+
+}  // namespace
+
+PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin) {
+  PlaneLayout layout;
+  layout.segments = levels + 1;
+  for (int s = 0; s < layout.segments; ++s)
+    for (int c = 0; c < kLaneSizeCount; ++c) {
+      Plane& p = layout.plane[s][c];
+      p.lane_bytes = static_cast<std::uint32_t>(kLaneSizes[c]);
+      for (const AnimatedEntry& e : animated) p.lanes += LaneClass(e.width[s]) == c;
+      p.first_lane = layout.lane_count;
+      layout.lane_count += p.lanes;
+      layout.max_plane_lanes = std::max(layout.max_plane_lanes, p.lanes);
+    }
+  std::uint64_t at = Align16(std::uint64_t{2} * layout.lane_count);
+  layout.lane_scale_offset = static_cast<std::uint32_t>(at);
+  at = Align16(at + std::uint64_t{4} * layout.lane_count);
+  layout.base_offset = static_cast<std::uint32_t>(at);
+  at = Align16(at + std::uint64_t{4} * animated.size());
+  for (int s = 0; s < layout.segments; ++s)
+    for (int c = 0; c < kLaneSizeCount; ++c) {
+      Plane& p = layout.plane[s][c];
+      p.offset = static_cast<std::uint32_t>(at);
+      at = Align16(at + std::uint64_t{p.lanes} * p.lane_bytes * static_cast<std::uint64_t>(segment_begin[s + 1] - segment_begin[s]));
+    }
+  layout.payload_size = at + kPayloadPadding;
+  return layout;
+}
+
+void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const float* segment_gain, std::uint8_t* payload) {
+  std::uint32_t lane = 0;
+  for (int s = 0; s < layout.segments; ++s)
+    for (int c = 0; c < kLaneSizeCount; ++c)
+      for (std::size_t a = 0; a < animated.size(); ++a)
+        if (LaneClass(animated[a].width[s]) == c) {
+          const auto index = static_cast<std::uint16_t>(a);
+          const float scale = LaneScale(animated[a], segment_gain[s]);
+          std::memcpy(payload + 2 * lane, &index, 2);
+          std::memcpy(payload + layout.lane_scale_offset + 4 * lane, &scale, 4);
+          ++lane;
+        }
+  for (std::size_t a = 0; a < animated.size(); ++a) {
+    const float base = ApproximationBase(animated[a], segment_gain[0]);
+    std::memcpy(payload + layout.base_offset + 4 * a, &base, 4);
+  }
+}
+
+bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
+                      const std::int32_t* q, std::uint8_t* payload) {
+  const AnimatedEntry& e = animated[a];
+  for (int s = 0; s < layout.segments; ++s) {
+    const int w = e.width[s], lane = LaneOf(animated, a, s);
+    const std::int64_t lo = w ? -(std::int64_t{1} << (w - 1)) : 0, hi = w ? (std::int64_t{1} << (w - 1)) - 1 : 0;
+    for (int i = segment_begin[s]; i < segment_begin[s + 1]; ++i) {
+      const std::int64_t v = ToLane(e, s, q[i]);
+      if (v < lo || v > hi) return false;
+      if (lane < 0) continue;
+      const Plane& p = layout.plane[s][LaneClass(w)];
+      const std::uint64_t row = static_cast<std::uint64_t>(i - segment_begin[s]);
+      LaneWrite(payload + p.offset + (row * p.lanes + static_cast<std::uint64_t>(lane)) * p.lane_bytes, static_cast<int>(p.lane_bytes), v);
+    }
+  }
+  return true;
+}
+
+void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
+                     const std::uint8_t* payload, std::int32_t* q) {
+  const AnimatedEntry& e = animated[a];
+  for (int s = 0; s < layout.segments; ++s) {
+    const int lane = LaneOf(animated, a, s);
+    for (int i = segment_begin[s]; i < segment_begin[s + 1]; ++i) {
+      std::int64_t v = 0;
+      if (lane >= 0) {
+        const Plane& p = layout.plane[s][LaneClass(e.width[s])];
+        const std::uint64_t row = static_cast<std::uint64_t>(i - segment_begin[s]);
+        v = LaneRead(payload + p.offset + (row * p.lanes + static_cast<std::uint64_t>(lane)) * p.lane_bytes, static_cast<int>(p.lane_bytes));
+      }
+      q[i] = static_cast<std::int32_t>(FromLane(e, s, v));
+    }
+  }
+}
+
+std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const int* segment_begin,
+                        const float* segment_gain, const std::uint8_t* payload) {
+  auto same_float = [payload](std::uint64_t at, float expected) { return std::memcmp(payload + at, &expected, 4) == 0; };
+  for (std::size_t a = 0; a < animated.size(); ++a)
+    if (!same_float(layout.base_offset + 4 * a, ApproximationBase(animated[a], segment_gain[0])))
+      return "payload byte " + std::to_string(layout.base_offset + 4 * a) + ": base of animated signal " + std::to_string(a) + " is not its derived value";
+  std::uint32_t lane = 0;
+  for (int s = 0; s < layout.segments; ++s)
+    for (int c = 0; c < kLaneSizeCount; ++c) {
+      const Plane& p = layout.plane[s][c];
+      const std::uint64_t rows = static_cast<std::uint64_t>(segment_begin[s + 1] - segment_begin[s]);
+      std::uint32_t j = 0;
+      for (std::size_t a = 0; a < animated.size(); ++a) {
+        if (LaneClass(animated[a].width[s]) != c) continue;
+        std::uint16_t index;
+        std::memcpy(&index, payload + 2 * lane, 2);
+        if (index != a)
+          return "payload byte " + std::to_string(2 * lane) + ": lane table entry " + std::to_string(lane) + " is " + std::to_string(index) +
+                 ", expected animated signal " + std::to_string(a);
+        if (!same_float(layout.lane_scale_offset + 4 * lane, LaneScale(animated[a], segment_gain[s])))
+          return "payload byte " + std::to_string(layout.lane_scale_offset + 4 * lane) + ": scale of lane " + std::to_string(lane) + " is not its derived value";
+        const int w = animated[a].width[s];
+        const std::int64_t lo = -(std::int64_t{1} << (w - 1)), hi = (std::int64_t{1} << (w - 1)) - 1;
+        for (std::uint64_t i = 0; i < rows; ++i) {
+          const std::uint64_t at = p.offset + (i * p.lanes + j) * p.lane_bytes;
+          const std::int64_t v = LaneRead(payload + at, static_cast<int>(p.lane_bytes));
+          if (v < lo || v > hi)
+            return "payload byte " + std::to_string(at) + ": coefficient " + std::to_string(i) + " of segment " + std::to_string(s) +
+                   " of animated signal " + std::to_string(a) + " does not fit its width " + std::to_string(w);
+        }
+        ++lane, ++j;
+      }
+    }
+  return {};
+}
+
+}  // namespace wavanim::wclip

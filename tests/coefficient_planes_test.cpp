@@ -1,0 +1,127 @@
+// The packed payload's coefficient planes (docs/format.md#planes): the exact
+// byte layout of a small case, round trips, and the checks Load relies on.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "wavanim/runtime/coefficient_planes.h"
+
+namespace wavanim::wclip {
+namespace {
+
+// n = 5 frames, 1 level: segment 0 (approximation) has 3 coefficients, segment 1 has 2.
+constexpr int kBegin[] = {0, 3, 5};
+const float kGain[kMaxSegments] = {1.0f, 0.5f, 1, 1, 1, 1, 1, 1};
+
+std::vector<AnimatedEntry> Entries() {
+  std::vector<AnimatedEntry> e(3);
+  e[0].step = 0.25f, e[0].approximation_bias = -3, e[0].width[0] = 3, e[0].width[1] = 10;  // int8, int16
+  e[1].step = 2.0f, e[1].approximation_bias = 100, e[1].width[0] = 20, e[1].width[1] = 0;  // int32, nothing
+  e[2].step = 1.0f, e[2].approximation_bias = 7, e[2].width[0] = 0, e[2].width[1] = 8;     // nothing (all 7), int8
+  return e;
+}
+
+// q of each signal: approximation then details, fitting the widths above.
+const std::int32_t kQ[3][5] = {{-3, 4, 1, -512, 511}, {100, 100 + (1 << 20) - 1, 5000, 0, 0}, {7, 7, 7, -128, 127}};
+
+template <typename T>
+T At(const std::vector<std::uint8_t>& payload, std::size_t offset) {
+  T v;
+  std::memcpy(&v, payload.data() + offset, sizeof v);
+  return v;
+}
+
+std::vector<std::uint8_t> Write(const PlaneLayout& layout, const std::vector<AnimatedEntry>& e) {
+  std::vector<std::uint8_t> payload(layout.payload_size, 0);
+  WriteLaneTables(layout, e, kGain, payload.data());
+  for (int a = 0; a < 3; ++a) EXPECT_TRUE(WriteSignalLanes(layout, e, a, kBegin, kQ[a], payload.data()));
+  return payload;
+}
+
+TEST(CoefficientPlanes, ExactLayoutOfASmallCase) {
+  const std::vector<AnimatedEntry> e = Entries();
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  // Lanes in plane order: (s0, 4 B) a1; (s0, 1 B) a0; (s1, 2 B) a0; (s1, 1 B) a2.
+  EXPECT_EQ(layout.lane_count, 4u);
+  EXPECT_EQ(layout.max_plane_lanes, 1u);
+  EXPECT_EQ(layout.lane_scale_offset, 16u);  // 4 x u16, padded to 16
+  EXPECT_EQ(layout.base_offset, 32u);        // 4 x f32
+  EXPECT_EQ(layout.plane[0][0].offset, 48u);  // 3 bases (12 bytes), padded
+  EXPECT_EQ(layout.plane[0][0].lanes, 1u);
+  EXPECT_EQ(layout.plane[0][1].lanes, 0u);
+  EXPECT_EQ(layout.plane[0][2].offset, 64u);  // after 3 rows x 4 bytes, aligned
+  EXPECT_EQ(layout.plane[1][1].offset, 80u);
+  EXPECT_EQ(layout.plane[1][2].offset, 96u);
+  EXPECT_EQ(layout.plane[1][2].first_lane, 3u);
+  EXPECT_EQ(layout.payload_size, 112u + kPayloadPadding);
+
+  const std::vector<std::uint8_t> p = Write(layout, e);
+  const std::uint16_t lanes[4] = {1, 0, 0, 2};
+  for (int l = 0; l < 4; ++l) EXPECT_EQ(At<std::uint16_t>(p, 2 * l), lanes[l]) << l;
+  EXPECT_EQ(At<float>(p, 16), 2.0f);    // a1 step x gain 1
+  EXPECT_EQ(At<float>(p, 20), 0.25f);   // a0, segment 0
+  EXPECT_EQ(At<float>(p, 24), 0.125f);  // a0, segment 1: gain 0.5
+  EXPECT_EQ(At<float>(p, 28), 0.5f);    // a2, segment 1
+  EXPECT_EQ(At<float>(p, 32), 0.25f * (-3 + 4));          // a0 base: (bias + 2^(3-1)) step
+  EXPECT_EQ(At<float>(p, 36), 2.0f * (100 + (1 << 19)));  // a1
+  EXPECT_EQ(At<float>(p, 40), 7.0f);                      // a2: width 0, the bias
+  // Approximation lanes hold q - bias - 2^(w-1).
+  EXPECT_EQ(At<std::int32_t>(p, 48), -(1 << 19));
+  EXPECT_EQ(At<std::int32_t>(p, 52), (1 << 19) - 1);
+  EXPECT_EQ(At<std::int32_t>(p, 56), 5000 - 100 - (1 << 19));
+  EXPECT_EQ(static_cast<std::int8_t>(p[64]), -4);
+  EXPECT_EQ(static_cast<std::int8_t>(p[65]), 3);
+  EXPECT_EQ(static_cast<std::int8_t>(p[66]), 0);
+  // Details are stored as they are.
+  EXPECT_EQ(At<std::int16_t>(p, 80), -512);
+  EXPECT_EQ(At<std::int16_t>(p, 82), 511);
+  EXPECT_EQ(static_cast<std::int8_t>(p[96]), -128);
+  EXPECT_EQ(static_cast<std::int8_t>(p[97]), 127);
+  EXPECT_EQ(CheckPlanes(layout, e, kBegin, kGain, p.data()), "");
+}
+
+TEST(CoefficientPlanes, ReadBackEqualsWhatWasWritten) {
+  const std::vector<AnimatedEntry> e = Entries();
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  const std::vector<std::uint8_t> p = Write(layout, e);
+  for (int a = 0; a < 3; ++a) {
+    std::int32_t q[5];
+    ReadSignalLanes(layout, e, a, kBegin, p.data(), q);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(q[i], kQ[a][i]) << "signal " << a << " coefficient " << i;
+  }
+}
+
+TEST(CoefficientPlanes, ValuesThatDoNotFitTheirWidthAreRefused) {
+  const std::vector<AnimatedEntry> e = Entries();
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  std::vector<std::uint8_t> p(layout.payload_size, 0);
+  const std::int32_t wide_detail[5] = {-3, 4, 1, 512, 0};  // 512 needs 11 bits, width is 10
+  EXPECT_FALSE(WriteSignalLanes(layout, e, 0, kBegin, wide_detail, p.data()));
+  const std::int32_t below_bias[5] = {-4, 0, 0, 0, 0};
+  EXPECT_FALSE(WriteSignalLanes(layout, e, 0, kBegin, below_bias, p.data()));
+  const std::int32_t not_the_bias[5] = {8, 7, 7, 0, 0};  // width 0: every approximation q is the bias
+  EXPECT_FALSE(WriteSignalLanes(layout, e, 2, kBegin, not_the_bias, p.data()));
+}
+
+TEST(CoefficientPlanes, CheckNamesEveryInconsistency) {
+  const std::vector<AnimatedEntry> e = Entries();
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  const std::vector<std::uint8_t> good = Write(layout, e);
+  auto check = [&](std::size_t offset, std::uint8_t value) {
+    std::vector<std::uint8_t> p = good;
+    p[offset] = value;
+    return CheckPlanes(layout, e, kBegin, kGain, p.data());
+  };
+  EXPECT_NE(check(0, 2).find("lane table entry 0"), std::string::npos);
+  EXPECT_NE(check(17, 0x7F).find("scale of lane 0"), std::string::npos);
+  EXPECT_NE(check(33, 0x11).find("base of animated signal 0"), std::string::npos);
+  // An int8 lane of width 3 holds [-4, 3]; an int16 lane of width 10 holds [-512, 511].
+  EXPECT_NE(check(64, 4).find("does not fit its width 3"), std::string::npos);
+  EXPECT_NE(check(81, 0x7F).find("does not fit its width 10"), std::string::npos);
+  EXPECT_EQ(check(64, 0xFC), "");  // -4 fits
+}
+
+}  // namespace
+}  // namespace wavanim::wclip
