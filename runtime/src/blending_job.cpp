@@ -35,10 +35,11 @@ bool BlendingJob::Run() const {
     glm::quat r(0, 0, 0, 0);
     glm::vec3 t(0.0f), s(0.0f);
     float total = 0.0f;
-    const glm::quat* reference = nullptr;
+    int contributions = 0;
+    const Transform* only = nullptr;  // the contribution, while there is exactly one
     auto add = [&](const Transform& x, float w) {
-      if (reference == nullptr) reference = &x.rotation;
-      const glm::quat q = glm::dot(*reference, x.rotation) < 0.0f ? -x.rotation : x.rotation;
+      if (contributions++ == 0) only = &x;
+      const glm::quat q = glm::dot(only->rotation, x.rotation) < 0.0f ? -x.rotation : x.rotation;
       r = r + q * w;
       t += w * x.translation;
       s += w * x.scale;
@@ -50,10 +51,13 @@ bool BlendingJob::Run() const {
     }
     if (total < threshold) add(rest_pose[j], threshold - total);
     Transform x;
-    if (total > 0.0f) {
+    if (contributions == 1) {
+      x = *only;  // a weighted mean of one transform is that transform (the layered-blend common case)
+    } else if (total > 0.0f) {
+      const float inverse = 1.0f / total;
       x.rotation = glm::normalize(r);
-      x.translation = t / total;
-      x.scale = s / total;
+      x.translation = t * inverse;
+      x.scale = s * inverse;
     } else {
       x = rest_pose[j];
     }
@@ -61,10 +65,13 @@ bool BlendingJob::Run() const {
       const float w = Weight(l, j);
       if (w <= 0.0f) continue;
       const Transform& o = l.pose[j];
-      const float k = w > 1.0f ? 1.0f : w;
-      x.rotation = Nlerp(x.rotation, o.rotation, k);
-      x.translation += k * (o.translation - x.translation);
-      x.scale += k * (o.scale - x.scale);
+      if (w >= 1.0f) {
+        x = o;
+        continue;
+      }
+      x.rotation = Nlerp(x.rotation, o.rotation, w);
+      x.translation += w * (o.translation - x.translation);
+      x.scale += w * (o.scale - x.scale);
     }
     for (const BlendLayer& l : additive_layers) {
       const float w = Weight(l, j);

@@ -22,6 +22,8 @@ void SamplingContext::Reserve(const WaveletClip& clip) {
   selected_.assign(animated, 0);
   mask_.assign(std::max(mask_.size(), static_cast<std::size_t>(clip.joint_count())), 0);
   runs_.assign(lanes, Run{0, 0});  // a plane of m lanes has at most ceil(m / 2) runs
+  clip_id_ = 0;
+  have_selection_ = false;
   Invalidate();
 }
 
@@ -31,8 +33,6 @@ bool SamplingContext::Fits(const WaveletClip& clip) const {
 }
 
 void SamplingContext::Invalidate() {
-  clip_id_ = 0;
-  have_selection_ = false;
   frame_ = -1;
   have_next_ = false;
 }
@@ -62,6 +62,14 @@ void ClipFrameAt(const WaveletClip& clip, float time, bool loop, int* frame, flo
 }
 
 namespace {
+
+inline void Prefetch(const void* p) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
 
 bool Masked(std::span<const std::uint8_t> mask, int joint) { return !mask.empty() && mask[joint] == 0; }
 
@@ -190,6 +198,22 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first) const {
   if (frames == 2) wavelet::SynthesisWeightsFast(n, clip->levels(), std::min(frame + 1, n - 1), &r1);
   FramePairRow row;
   MergeRows(r0, frames == 2 ? &r1 : nullptr, segments, &row);
+
+  // Every plane row the pose needs is known now: ask for them all before
+  // reading any, so that cold misses overlap instead of queueing.
+  for (int s = 0; s < segments; ++s) {
+    const int k_begin = s == 0 ? 0 : row.segment_end[s - 1], k_end = row.segment_end[s];
+    for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
+      const wclip::Plane& p = clip->plane(s, c);
+      const std::size_t row_bytes = std::size_t{p.lanes} * p.lane_bytes;
+      if (row_bytes == 0) continue;
+      const auto* data = clip->PlaneData<char>(p);
+      for (int k = k_begin; k < k_end; ++k) {
+        const char* at = data + static_cast<std::size_t>(static_cast<int>(row.index[k]) - clip->SegmentBegin(s)) * row_bytes;
+        for (std::size_t b = 0; b < row_bytes; b += 64) Prefetch(at + b);
+      }
+    }
+  }
 
   float* v0 = ctx.values_[first].data();
   float* v1 = ctx.values_[1].data();

@@ -23,8 +23,12 @@ glm::vec3 QuatToRotationVector(const glm::quat& q_in) {
   return xyz * (angle / s);
 }
 
-// Joints are converted in chunks: gather every joint's signals and half
-// angles, one vectorised sincos over the chunk, then the quaternions.
+// Joints are converted in chunks of kChunk, in passes that the compiler
+// vectorises where it matters: gather each joint's signals (translation and
+// scale straight into the output, the three rotation signals into SoA
+// arrays); the lengths of the rotation vectors; one sincos over all half
+// angles (x/2, y/2, z/2 for Euler joints, |v|/2 for rotation vectors); then
+// the quaternions.
 void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1,
                         float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
   constexpr int kChunk = 16;
@@ -32,17 +36,15 @@ void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const
   const auto joints = clip.joints();
   const auto signals = clip.signals();
   for (int first = 0; first < clip.joint_count(); first += kChunk) {
-    const int end = std::min(first + kChunk, clip.joint_count());
-    float half[kChunk * 3], half_sin[kChunk * 3], half_cos[kChunk * 3];
-    glm::vec3 rotation_vector[kChunk];
-    for (int j = first; j < end; ++j) {
-      const int c = j - first;
-      half[3 * c] = half[3 * c + 1] = half[3 * c + 2] = 0.0f;
+    const int count = std::min(kChunk, clip.joint_count() - first);
+    // half[a * kChunk + c]: a = 0..2 the axes' half angles, a = 3 half the rotation-vector length.
+    float rotation[3][kChunk] = {}, length[kChunk], half[4 * kChunk], half_sin[4 * kChunk], half_cos[4 * kChunk];
+    for (int c = 0; c < count; ++c) {
+      const int j = first + c;
       if (!mask.empty() && mask[j] == 0) continue;
       const wclip::JointEntry& je = joints[j];
       Transform& x = output[j];
       x = skeleton.joints[j].rest;
-      glm::vec3 angles(0.0f);
       for (int i = je.first_signal; i < je.first_signal + je.signal_count; ++i) {
         const wclip::SignalEntry& e = signals[i];
         float v;
@@ -50,25 +52,26 @@ void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const
         else v = clip.ConstantValue(e);
         const int kind = e.kind;
         if (kind <= static_cast<int>(wclip::SignalKind::kTranslationZ)) x.translation[kind] = v;
-        else if (kind <= static_cast<int>(wclip::SignalKind::kRotationVectorZ)) angles[(kind - 3) % 3] = v;
+        else if (kind <= static_cast<int>(wclip::SignalKind::kRotationVectorZ)) rotation[(kind - 3) % 3][c] = v;
         else x.scale[kind - static_cast<int>(wclip::SignalKind::kScaleX)] = v;
       }
-      if (je.rotation_source == static_cast<std::uint8_t>(wclip::RotationSource::kEuler)) {
-        for (int a = 0; a < 3; ++a) half[3 * c + a] = 0.5f * angles[a];
-      } else if (je.rotation_source == static_cast<std::uint8_t>(wclip::RotationSource::kRotationVector)) {
-        rotation_vector[c] = angles;
-        half[3 * c] = 0.5f * glm::length(angles);
-      }
     }
-    SinCosBatch(half, half_sin, half_cos, 3 * (end - first));
-    for (int j = first; j < end; ++j) {
-      const int c = j - first;
+    for (int c = 0; c < kChunk; ++c) {
+      length[c] = std::sqrt(rotation[0][c] * rotation[0][c] + rotation[1][c] * rotation[1][c] + rotation[2][c] * rotation[2][c]);
+      for (int a = 0; a < 3; ++a) half[a * kChunk + c] = 0.5f * rotation[a][c];
+      half[3 * kChunk + c] = 0.5f * length[c];
+    }
+    SinCosBatch(half, half_sin, half_cos, 4 * kChunk);
+    for (int c = 0; c < count; ++c) {
+      const int j = first + c;
       if (!mask.empty() && mask[j] == 0) continue;
       const Joint& joint = skeleton.joints[j];
       switch (static_cast<wclip::RotationSource>(joints[j].rotation_source)) {
         case wclip::RotationSource::kRest: break;
         case wclip::RotationSource::kEuler: {
-          glm::quat q = EulerHalfAnglesToQuat(joint.rotation_order, half_sin + 3 * c, half_cos + 3 * c);
+          const float s[3] = {half_sin[c], half_sin[kChunk + c], half_sin[2 * kChunk + c]};
+          const float k[3] = {half_cos[c], half_cos[kChunk + c], half_cos[2 * kChunk + c]};
+          glm::quat q = EulerHalfAnglesToQuat(joint.rotation_order, s, k);
           // Most skeletons (BVH, ASF) have no pre/post rotations: skip the two products.
           if (joint.pre_rotation != kIdentity) q = joint.pre_rotation * q;
           if (joint.post_rotation != kIdentity) q = q * joint.post_rotation;
@@ -76,11 +79,10 @@ void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const
           break;
         }
         case wclip::RotationSource::kRotationVector: {
-          const glm::vec3 v = rotation_vector[c];
-          const float angle = 2.0f * half[3 * c];
-          // sin(angle / 2) / angle, by its series near 0.
-          const float s = angle < 1e-4f ? 0.5f - angle * angle / 48.0f : half_sin[3 * c] / angle;
-          output[j].rotation = glm::normalize(glm::quat(half_cos[3 * c], s * v.x, s * v.y, s * v.z));
+          // exp(v) = (cos |v|/2, sin(|v|/2) / |v| * v), the factor by its series near 0.
+          const float angle = length[c];
+          const float f = angle < 1e-4f ? 0.5f - angle * angle / 48.0f : half_sin[3 * kChunk + c] / angle;
+          output[j].rotation = glm::quat(half_cos[3 * kChunk + c], f * rotation[0][c], f * rotation[1][c], f * rotation[2][c]);
           break;
         }
       }

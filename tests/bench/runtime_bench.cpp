@@ -14,6 +14,10 @@
 #include <memory>
 #include <random>
 
+#if defined(__x86_64__) || defined(_M_X64)
+#include <immintrin.h>
+#endif
+
 #include "runtime_bench.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
@@ -124,15 +128,38 @@ void SamplePoseRandom(benchmark::State& state, const BakedClip* clip) {
   state.SetItemsProcessed(state.iterations());
 }
 
-// Cold: the 100 evenly spaced times, each after evicting the caches (a 32 MiB sweep, not timed).
-void SamplePoseCold(benchmark::State& state, const BakedClip* clip) {
+// Cold: the 100 evenly spaced times, each after evicting the caches (not
+// timed) and dropping the context's cached frames (a cold seek). kSweep
+// evicts everything (a 32 MiB sweep: code, skeleton, context and clip);
+// kFlushClip flushes only the clip's bytes with clflush, the protocol of ACL's
+// decompression benchmark (the compressed data is cold, the decoder is not).
+enum class Eviction { kSweep, kFlushClip };
+
+void EvictClip(const WaveletClip& clip, std::vector<char>& sweep) {
+#if defined(__x86_64__) || defined(_M_X64)
+  (void)sweep;
+  const char* bytes = reinterpret_cast<const char*>(&clip.header());
+  for (std::size_t k = 0; k < clip.size_bytes(); k += 64) _mm_clflush(bytes + k);
+  _mm_mfence();
+#else
+  for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
+#endif
+}
+
+void SamplePoseCold(benchmark::State& state, const BakedClip* clip, Eviction eviction) {
   Sampler s(*clip);
   const std::vector<float> times = EvenTimes(clip->file->clip(), 100);
   std::vector<char> sweep(32 << 20);
+  s.job.time = times[0];
+  s.job.Run();  // binds the clip to the context (lane selection)
   std::size_t i = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
+    if (eviction == Eviction::kSweep) {
+      for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
+    } else {
+      EvictClip(clip->file->clip(), sweep);
+    }
     benchmark::ClobberMemory();
     s.context.Invalidate();
     state.ResumeTiming();
@@ -294,7 +321,8 @@ void RegisterRuntimeBenchmarks() {
   for (const BakedClip& c : Clips()) {
     benchmark::RegisterBenchmark(("BM_SamplePose/" + c.name).c_str(), SamplePose, &c);
     benchmark::RegisterBenchmark(("BM_SamplePoseRandom/" + c.name).c_str(), SamplePoseRandom, &c);
-    benchmark::RegisterBenchmark(("BM_SamplePoseCold/" + c.name).c_str(), SamplePoseCold, &c)->Iterations(2000);
+    benchmark::RegisterBenchmark(("BM_SamplePoseCold/" + c.name).c_str(), SamplePoseCold, &c, Eviction::kSweep)->Iterations(2000);
+    benchmark::RegisterBenchmark(("BM_SamplePoseColdClip/" + c.name).c_str(), SamplePoseCold, &c, Eviction::kFlushClip)->Iterations(2000);
     benchmark::RegisterBenchmark(("BM_SampleMasked/" + c.name).c_str(), SampleMasked, &c);
     benchmark::RegisterBenchmark(("BM_Blend2Masked/" + c.name).c_str(), Blend2Masked, &c);
     benchmark::RegisterBenchmark(("BM_LocalToModel/" + c.name).c_str(), LocalToModelBench, &c);

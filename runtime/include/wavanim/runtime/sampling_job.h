@@ -42,6 +42,8 @@ class SamplingContext {
   // reserved for.
   void Reserve(const WaveletClip& clip);
   bool Fits(const WaveletClip& clip) const;
+  // Forgets the cached frames (the next sample decodes afresh); the lane
+  // selection stays, keyed by clip and mask.
   void Invalidate();
   std::size_t size_bytes() const;
 
