@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-../shared/data}
 out=${2:-build/compression-results}
-tool=build/release/bake/wavanim
+tool=${WAVANIM_TOOL:-build/release/bake/wavanim}  # or another build of the tool
 mkdir -p "$out"/acl "$out"/amc "$out"/foot
 
 echo "### ACL clips at ACL's own max virtual-vertex error"

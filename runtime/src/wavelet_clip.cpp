@@ -348,6 +348,11 @@ std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std:
   std::string error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), bytes.size()}, &clip_);
   if (error.empty() && clip_.entropy_coded()) {
     const std::size_t size = ExpandedSize(clip_);
+    if (size > 0xFFFFFFF0u) {  // refuse before allocating: the format's sizes are 32-bit
+      storage_.clear();
+      clip_ = WaveletClip();
+      return name + ": its packed form would exceed 4 GiB";
+    }
     std::vector<Block> expanded((size + sizeof(Block) - 1) / sizeof(Block));
     error = ExpandWaveletClip(clip_, {reinterpret_cast<std::byte*>(expanded.data()), size});
     if (error.empty()) {
