@@ -23,6 +23,7 @@ add_library(wavanim_bake
   src/codec/clip_signals.cpp
   src/codec/foot_correction.cpp
   src/codec/pca_baseline.cpp
+  src/codec/paper_baseline.cpp
   src/codec/reference_decoder.cpp
   src/codec/wavelet_clip_encoder.cpp
   src/codec/wavelet_clip_writer.cpp

@@ -116,9 +116,9 @@ TEST_F(CodecCli, RateDistortionSweepWritesCsvAndPlots) {
   const Result r = RunTool("rd " + P("in/walk0.bvh") + " -o " + P("rd") + " --targets 0.5,2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const std::string csv = Slurp(dir_ / "rd" / "rd.csv");
-  // Header + 2 targets x (pca, standard, optimized, optimized+foot-ik).
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 4) << csv;
-  for (const char* method : {",pca,", ",standard,", ",optimized,", ",optimized+foot-ik,"}) EXPECT_NE(csv.find(method), std::string::npos) << method;
+  // Header + 2 targets x (pca, paper, standard, optimized, optimized+foot-ik).
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 5) << csv;
+  for (const char* method : {",pca,", ",paper,", ",standard,", ",optimized,", ",optimized+foot-ik,"}) EXPECT_NE(csv.find(method), std::string::npos) << method;
   EXPECT_EQ(csv.find(",0\n"), std::string::npos) << "every target met:\n" << csv;
   EXPECT_NE(Slurp(dir_ / "rd" / "rd_ratio.svg").find("<svg"), std::string::npos);
   EXPECT_EQ(RunTool("rd " + P("in/walk0.bvh") + " -o " + P("rd2") + " --metric bogus").exit_code, 2);

@@ -11,6 +11,8 @@
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/clip_signals.h"
+#include "wavanim/bake/codec/paper_baseline.h"
 #include "wavanim/bake/codec/pca_baseline.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
@@ -41,7 +43,24 @@ std::vector<double> ParseList(const std::string& text) {
   return out;
 }
 
-const char* kMethods[] = {"pca", "standard", "optimized", "optimized+foot-ik"};
+constexpr int kPaperLevels = 7;  // the paper decomposes as far as the clip allows (up to the format's 7)
+
+const char* kMethods[] = {"pca", "paper", "standard", "optimized", "optimized+foot-ik"};
+
+// The smallest k in [1, most] whose error meets the target (errors fall with
+// k; doubling then bisection), or `most` when none does.
+template <typename ErrorOf>
+std::size_t FewestMeeting(std::size_t most, double target, ErrorOf error_of) {
+  std::size_t lo = 0, hi = 1;
+  while (hi < most && error_of(hi) > target) lo = hi, hi *= 2;
+  hi = std::min(hi, most);
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (error_of(mid) > target) lo = mid;
+    else hi = mid;
+  }
+  return hi;
+}
 
 }  // namespace
 
@@ -52,11 +71,13 @@ int Rd(const std::vector<std::string>& argv) {
   if (args.help()) {
     std::printf("usage: wavanim rd IN... -o OUTDIR [--metric vv|ep] [--targets E1,E2,...] [--threads N] [import options]\n\n"
                 "Rate-distortion sweep: every clip (files, or clips under folders) compressed by PCA (paper 002 §3.2),\n"
-                "the standard and the optimized wavelet selection, and optimized + foot IK, at each target error\n"
+                "the paper's wavelet codec (kn/r largest coefficients, 16-bit + run-length coding, §4), our standard\n"
+                "and optimized wavelet selection, and optimized + foot IK, at each target error\n"
                 "(max virtual-vertex error with --metric vv, the default; e_p with --metric ep; cm; default targets\n"
                 "0.01,0.02,0.05,0.1,0.2,0.5,1). Writes OUTDIR/rd.csv (clip, method, target, raw and compressed bytes,\n"
                 "ratio, e_p, max vv error), OUTDIR/rd_ratio.svg (total ratio vs target) and OUTDIR/rd_ep.svg\n"
-                "(total ratio vs mean e_p). PCA takes the fewest components that meet the target.\n\n%s",
+                "(total ratio vs mean e_p). PCA and the paper's codec take the fewest components / coefficients that\n"
+                "meet the target.\n\n%s",
                 kImportOptionsHelp);
     return 0;
   }
@@ -95,28 +116,26 @@ int Rd(const std::vector<std::string>& argv) {
       const std::vector<int> feet = DetectFeet(*clip.clip.skeleton);
       for (const double target : targets) {
         auto measure = [&](const ErrorReport& e) { return metric == "vv" ? e.max_virtual_vertex_error_cm : e.positional_distortion_cm; };
-        // PCA: the fewest components that meet the target (error falls with p; bisection).
-        int lo = 0, hi = 1;
-        const int most = clip.clip.channel_count();
-        while (hi < most && measure(PcaCompress(clip.clip, hi, metrics).error) > target) lo = hi, hi *= 2;
-        hi = std::min(hi, most);
-        while (hi - lo > 1) {
-          const int mid = (lo + hi) / 2;
-          if (measure(PcaCompress(clip.clip, mid, metrics).error) > target) lo = mid;
-          else hi = mid;
-        }
-        const PcaResult pca = PcaCompress(clip.clip, hi, metrics);
+        // PCA: the fewest components that meet the target; the paper's codec: the fewest kept coefficients.
+        const int pca_components = static_cast<int>(FewestMeeting(static_cast<std::size_t>(clip.clip.channel_count()), target,
+                                                                  [&](std::size_t p) { return measure(PcaCompress(clip.clip, static_cast<int>(p), metrics).error); }));
+        const PcaResult pca = PcaCompress(clip.clip, pca_components, metrics);
         per_clip[i].push_back({inputs[i], "pca", target, raw, static_cast<double>(pca.bytes), pca.error.positional_distortion_cm,
                                pca.error.max_virtual_vertex_error_cm, measure(pca.error) <= target});
-        for (int method = 1; method < 4; ++method) {
-          if (method == 3 && feet.empty()) continue;
+        const std::size_t all_coefficients = static_cast<std::size_t>(clip.clip.frame_count) * SignalLayout(*clip.clip.skeleton).signals.size();
+        const std::size_t kept = FewestMeeting(all_coefficients, target, [&](std::size_t k) { return measure(PaperCompress(clip.clip, k, kPaperLevels, metrics).error); });
+        const PaperCodingResult paper = PaperCompress(clip.clip, kept, kPaperLevels, metrics);
+        per_clip[i].push_back({inputs[i], "paper", target, raw, static_cast<double>(paper.bytes), paper.error.positional_distortion_cm,
+                               paper.error.max_virtual_vertex_error_cm, measure(paper.error) <= target});
+        for (int method = 2; method < 5; ++method) {
+          if (method == 4 && feet.empty()) continue;
           BakeSettings s;
           s.target = metric == "vv" ? BakeTarget::kMaxVirtualVertexError : BakeTarget::kPositionalDistortion;
           s.value = target;
           s.per_joint_shell_cm = metrics.per_joint_shell_cm;
-          s.selection = method == 1 ? Selection::kStandard : Selection::kOptimized;
+          s.selection = method == 2 ? Selection::kStandard : Selection::kOptimized;
           s.embed_skeleton = false;
-          if (method == 3) s.foot_joints = feet;
+          if (method == 4) s.foot_joints = feet;
           const BakeResult r = BakeWaveletClip(clip.clip, s);
           per_clip[i].push_back({inputs[i], kMethods[method], target, raw, static_cast<double>(r.bytes.size()), r.error.positional_distortion_cm,
                                  r.error.max_virtual_vertex_error_cm, r.target_met});
