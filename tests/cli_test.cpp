@@ -120,6 +120,15 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   }
   // Plain IK from a good start reaches exact six-point constraints.
   EXPECT_LT(j["methods"]["ik"]["residual_mm"].get<double>(), 1.0);
+  // The six points as pixels: plain IK reaches them on screen (the depth is free).
+  const Result screen = RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") +
+                                " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1 --constraints six2d");
+  ASSERT_EQ(screen.exit_code, 0) << screen.out;
+  const auto s = nlohmann::json::parse(screen.out.substr(screen.out.find('{')));
+  EXPECT_EQ(s["constraints"], "six2d");
+  for (const char* method : {"ik", "mfa"}) EXPECT_EQ(s["methods"][method]["limit_violations"], 0) << method;
+  EXPECT_LT(s["methods"]["ik"]["residual_px"].get<double>(), 0.5);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --constraints four").exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train")).exit_code, 2);
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 
 #include <Eigen/LU>
+#include <glm/gtc/matrix_transform.hpp>
 #include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
@@ -30,10 +31,10 @@ std::vector<std::vector<std::string>> ConstraintJoints(const std::string& set) {
                                  lfoot = {"lfoot", "LeftFoot", "lFoot"}, rfoot = {"rfoot", "RightFoot", "rFoot"},
                                  lshoulder = {"lhumerus", "LeftArm", "lShldr"}, rshoulder = {"rhumerus", "RightArm", "rShldr"},
                                  chest = {"thorax", "Spine1", "chest"}, head = {"head", "Head"};
-  if (set == "six") return {lshoulder, rshoulder, lhand, rhand, lfoot, rfoot};
+  if (set == "six" || set == "six2d") return {lshoulder, rshoulder, lhand, rhand, lfoot, rfoot};
   if (set == "five") return {chest, lhand, rhand, lfoot, rfoot};
   if (set == "three") return {head, lhand, rhand};
-  throw UsageError("--constraints must be six, five or three");
+  throw UsageError("--constraints must be six, five, three or six2d");
 }
 
 int FindAny(const Skeleton& s, const std::vector<std::string>& names) {
@@ -76,6 +77,25 @@ void AlignRoot(const Skeleton& s, std::vector<float>& values, const std::vector<
   }
 }
 
+// six2d: the camera looking at the true pose's root from 4 m in front and
+// 0.3 m above (y up, the CMU convention), 40 degree vertical field of view,
+// a 1920 x 1080 viewport: the same framing for every test pose.
+ScreenCamera CameraFacing(const glm::dvec3& root) {
+  ScreenCamera camera;
+  const glm::dvec3 eye = root + glm::dvec3(0.0, 0.3, 4.0);
+  camera.view_projection = glm::perspective(glm::radians(40.0), 1920.0 / 1080.0, 0.1, 100.0) * glm::lookAt(eye, root, glm::dvec3(0, 1, 0));
+  camera.viewport = glm::dvec4(0.0, 0.0, 1920.0, 1080.0);
+  return camera;
+}
+
+// A pixel back on the plane through `focus` that faces the camera: where the
+// start's root alignment puts a 2D target (the depth is the one thing a
+// screen constraint does not give).
+glm::dvec3 BackProject(const ScreenCamera& camera, const glm::dvec2& pixel, const glm::dvec3& focus) {
+  const glm::dvec3 window = glm::project(focus, glm::dmat4(1.0), camera.view_projection, camera.viewport);
+  return glm::unProject(glm::dvec3(pixel, window.z), glm::dmat4(1.0), camera.view_projection, camera.viewport);
+}
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -86,7 +106,7 @@ double Percentile(std::vector<double> v, double p) {
 
 struct MethodStats {
   std::string name;
-  std::vector<double> error_cm, residual_mm, ms;
+  std::vector<double> error_cm, aligned_cm, residual_mm, residual_px, ms;
   long limit_violations = 0;
 };
 
@@ -98,19 +118,21 @@ int EvalPoser(const std::vector<std::string>& argv) {
   const Arguments args(argv, valued, {"json"});
   if (args.help()) {
     std::printf(
-        "usage: wavanim eval-poser --train DIR[,DIR...] --test DIR[,DIR...] [--prior P.wprior] [--constraints six|five|three]\n"
+        "usage: wavanim eval-poser --train DIR[,DIR...] --test DIR[,DIR...] [--prior P.wprior] [--constraints six|five|three|six2d]\n"
         "                          [--noise CM] [--max-poses N] [--components K] [--factors q] [--prior-weight W] [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
-        "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; --noise adds Gaussian noise\n"
-        "of that many cm to each target), and solves with every method from the same start (the prior component\n"
+        "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
+        "pixels through a camera 4 m in front of the true root, 1920 x 1080, 40 degrees; --noise adds Gaussian\n"
+        "noise of that many cm to each target point, before projection), and solves with every method from the same start (the prior component\n"
         "mean of lowest constraint energy, root aligned to the targets) with the same LM:\n"
         "  ik    no prior              pca   optimisation in a --subspace (default 10) PCA subspace\n"
         "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
         "  mfa   the MFA prior\n"
         "--prior-weight W is lambda_prior (default 100, the paper's; constraint residuals are in cm).\n"
-        "Prints per method the mean / median / p90 joint error (cm, all joints), the largest constraint miss\n"
-        "(mm), joint-limit violations and ms per solve (median, p99); --json for machines.\n\n%s",
+        "Prints per method the mean / median / p90 joint error (cm, all joints), the median error after removing\n"
+        "the mean joint offset (\"aligned\": the pose's shape without its placement), the largest constraint miss\n"
+        "(mm; pixels for six2d), joint-limit violations and ms per solve (median, p99); --json for machines.\n\n%s",
         kImportOptionsHelp);
     return 0;
   }
@@ -127,6 +149,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
   const auto train_arg = args.value("train"), test_arg = args.value("test");
   if (!train_arg || !test_arg) throw UsageError("--train and --test are required");
   const std::string set = args.value("constraints").value_or("six");
+  const bool screen = set == "six2d";
   const auto joint_names = ConstraintJoints(set);
   const double noise_cm = args.number("noise", 0.0);
   const int max_poses = static_cast<int>(args.number("max-poses", 1000));
@@ -193,15 +216,24 @@ int EvalPoser(const std::vector<std::string>& argv) {
     FkJacobian fk(s);
     fk.SetPose(truth);
     std::vector<int> joints;
-    std::vector<glm::dvec3> targets;
+    std::vector<glm::dvec3> targets;  // 3D targets, or the 2D ones back on the root's plane (root alignment only)
     std::vector<Constraint> constraints;
+    PoserOptions pose_options = options;
+    if (screen) pose_options.camera = CameraFacing(fk.PointPosition(0));
     for (const auto& names : joint_names) {
       Constraint c;
       c.type = ConstraintType::kPoint;
       c.a.joint = FindAny(s, names);
-      c.target = fk.PointPosition(c.a.joint) + 0.01 * noise_cm * glm::dvec3(gauss(rng), gauss(rng), gauss(rng));
+      const glm::dvec3 p = fk.PointPosition(c.a.joint) + 0.01 * noise_cm * glm::dvec3(gauss(rng), gauss(rng), gauss(rng));
+      if (screen) {
+        c.space = ConstraintSpace::kScreen;
+        c.target = glm::dvec3(ProjectToScreen(pose_options.camera, p, nullptr), 0.0);
+        targets.push_back(BackProject(pose_options.camera, glm::dvec2(c.target), fk.PointPosition(0)));
+      } else {
+        c.target = p;
+        targets.push_back(p);
+      }
       joints.push_back(c.a.joint);
-      targets.push_back(c.target);
       constraints.push_back(c);
     }
     std::vector<glm::dvec3> true_positions(s.joints.size());
@@ -212,7 +244,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
     mfa_poser.SetConstraints(constraints);
     std::vector<float> zero(s.channels.size(), 0.0f);
     AlignRoot(s, zero, joints, targets);
-    std::vector<float> start = mfa_poser.BestComponentMeanStart(zero, options);
+    std::vector<float> start = mfa_poser.BestComponentMeanStart(zero, pose_options);
     AlignRoot(s, start, joints, targets);
 
     // LPCA: the nearest training poses to the start's pose DOFs.
@@ -232,7 +264,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
       std::shared_ptr<const PriorAsset> prior = m.name == "ppca" ? ppca : m.name == "lpca" ? lpca : mfa;
       Poser poser(clip.skeleton, prior);
       poser.SetConstraints(constraints);
-      PoserOptions o = options;
+      PoserOptions o = pose_options;
       if (m.name == "ik" || m.name == "pca") o.weights.prior = 0.0;
       if (m.name == "pca") poser.SetSubspace(pca);
       const auto t0 = std::chrono::steady_clock::now();
@@ -240,10 +272,25 @@ int EvalPoser(const std::vector<std::string>& argv) {
       m.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       FkJacobian solved(s);
       solved.SetPose(sol.values);
-      double sum = 0.0;
-      for (int j = 0; j < s.joint_count(); ++j) sum += 100.0 * glm::length(solved.PointPosition(j) - true_positions[j]);
+      // Joint error as is, and after moving the solution by the mean joint
+      // offset: the pose's shape without its placement (for six2d the depth
+      // along the view ray, which pixels hardly constrain, dominates the first).
+      double sum = 0.0, aligned = 0.0;
+      glm::dvec3 shift(0.0);
+      for (int j = 0; j < s.joint_count(); ++j) shift += true_positions[j] - solved.PointPosition(j);
+      shift /= static_cast<double>(s.joint_count());
+      for (int j = 0; j < s.joint_count(); ++j) {
+        sum += 100.0 * glm::length(solved.PointPosition(j) - true_positions[j]);
+        aligned += 100.0 * glm::length(solved.PointPosition(j) + shift - true_positions[j]);
+      }
       m.error_cm.push_back(sum / s.joint_count());
+      m.aligned_cm.push_back(aligned / s.joint_count());
       m.residual_mm.push_back(sol.max_point_residual_mm);
+      double px = 0.0;  // largest screen miss (six2d)
+      for (const Constraint& c : constraints)
+        if (c.space == ConstraintSpace::kScreen)
+          px = std::max(px, glm::length(ProjectToScreen(o.camera, solved.PointPosition(c.a.joint), nullptr) - glm::dvec2(c.target)));
+      m.residual_px.push_back(px);
       for (int c = 0; c < s.channel_count(); ++c)
         m.limit_violations += sol.values[c] < poser.lower()[c] - 1e-6 || sol.values[c] > poser.upper()[c] + 1e-6;
     }
@@ -254,7 +301,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
   out["constraints"] = set;
   out["noise_cm"] = noise_cm;
   if (!args.flag("json"))
-    std::printf("%-6s %9s %9s %9s %12s %10s %10s %10s\n", "method", "mean cm", "median", "p90", "residual mm", "limit viol", "ms median",
+    std::printf("%-6s %9s %9s %9s %9s %12s %10s %10s %10s\n", "method", "mean cm", "median", "p90", "aligned", screen ? "residual px" : "residual mm", "limit viol", "ms median",
                 "ms p99");
   for (const MethodStats& m : stats) {
     double mean = 0;
@@ -263,14 +310,16 @@ int EvalPoser(const std::vector<std::string>& argv) {
     const nlohmann::ordered_json row = {{"mean_cm", mean},
                                         {"median_cm", Percentile(m.error_cm, 50)},
                                         {"p90_cm", Percentile(m.error_cm, 90)},
+                                        {"aligned_median_cm", Percentile(m.aligned_cm, 50)},
                                         {"residual_mm", Percentile(m.residual_mm, 50)},
+                                        {"residual_px", Percentile(m.residual_px, 50)},
                                         {"limit_violations", m.limit_violations},
                                         {"ms_median", Percentile(m.ms, 50)},
                                         {"ms_p99", Percentile(m.ms, 99)}};
     out["methods"][m.name] = row;
     if (!args.flag("json"))
-      std::printf("%-6s %9.2f %9.2f %9.2f %12.2f %10ld %10.2f %10.2f\n", m.name.c_str(), mean, row["median_cm"].get<double>(),
-                  row["p90_cm"].get<double>(), row["residual_mm"].get<double>(), m.limit_violations, row["ms_median"].get<double>(),
+      std::printf("%-6s %9.2f %9.2f %9.2f %9.2f %12.2f %10ld %10.2f %10.2f\n", m.name.c_str(), mean, row["median_cm"].get<double>(),
+                  row["p90_cm"].get<double>(), row["aligned_median_cm"].get<double>(), row[screen ? "residual_px" : "residual_mm"].get<double>(), m.limit_violations, row["ms_median"].get<double>(),
                   row["ms_p99"].get<double>());
   }
   if (args.flag("json")) std::printf("%s\n", out.dump(2).c_str());
