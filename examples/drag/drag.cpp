@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     PoserOptions options;
     options.weights.prior = o.prior_weight;
     options.lm.max_iterations = 20;
+    options.lm.energy_tolerance = 1e-6;  // interactive: stop once a step gains less than a millionth
     FkJacobian fk(s);
     fk.SetPose(pose);
     Constraint drag;
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
     std::vector<double> times;
     double worst_jump = 0.0, worst_miss = 0.0;
     std::vector<Constraint> constraints = {drag};
-    if (!o.quiet) std::printf("%5s %9s %12s %14s\n", "step", "ms", "hand miss mm", "max jump cm");
+    if (!o.quiet) std::printf("%5s %9s %6s %12s %14s\n", "step", "ms", "LM it", "hand miss mm", "max jump cm");
     for (int step = 0; step < o.steps + o.pin_steps; ++step) {
       if (step == o.steps) {  // pin the foot where it is now
         Constraint pin;
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
       times.push_back(ms);
       worst_jump = std::max(worst_jump, jump);
       worst_miss = std::max(worst_miss, miss);
-      if (!o.quiet) std::printf("%5d %9.3f %12.3f %14.3f%s\n", step, ms, miss, jump, step == o.steps ? "  (foot pinned)" : "");
+      if (!o.quiet) std::printf("%5d %9.3f %6d %12.3f %14.3f%s\n", step, ms, sol.lm.iterations, miss, jump, step == o.steps ? "  (foot pinned)" : "");
     }
     std::sort(times.begin(), times.end());
     std::printf("%zu steps: %.3f ms median, %.3f ms p99 per warm solve; largest hand miss %.2f mm; largest per-step joint jump %.2f cm\n",

@@ -18,6 +18,31 @@ const char* LmStatusName(LmStatus status) {
   return "unknown";
 }
 
+namespace {
+
+// Solves A d = b for the symmetric positive-definite top-left m x m block of
+// `a` (lower triangle read, overwritten by its Cholesky factor L), b in
+// place. False if A is not positive definite. Unblocked: at the poser's
+// sizes (30-100 free channels) this beats Eigen's blocked factorisation, and
+// it works in the workspace with no copy.
+bool CholeskySolveInPlace(Eigen::MatrixXd& a, Eigen::Index m, Eigen::Ref<Eigen::VectorXd> b) {
+  // Left-looking: column j minus its products with the finished columns (one
+  // matrix-vector product, Eigen's vectorised kernel), then scaled.
+  for (Eigen::Index j = 0; j < m; ++j) {
+    if (j > 0) a.col(j).segment(j, m - j).noalias() -= a.block(j, 0, m - j, j) * a.row(j).head(j).transpose();
+    const double d = a(j, j);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    a(j, j) = std::sqrt(d);
+    a.col(j).segment(j + 1, m - j - 1) /= a(j, j);
+  }
+  const auto l = a.topLeftCorner(m, m).triangularView<Eigen::Lower>();
+  l.solveInPlace(b);
+  l.transpose().solveInPlace(b);
+  return true;
+}
+
+}  // namespace
+
 LmResult SolveBoundedLm(BoundedProblem& problem, Eigen::VectorXd& x, const Eigen::VectorXd& lower,
                         const Eigen::VectorXd& upper, const LmOptions& options, LmWorkspace& w) {
   const auto start = std::chrono::steady_clock::now();
@@ -27,7 +52,6 @@ LmResult SolveBoundedLm(BoundedProblem& problem, Eigen::VectorXd& x, const Eigen
   w.step.resize(n);
   w.candidate.resize(n);
   w.free.resize(n);
-  w.rhs.resize(n);
   w.solution.resize(n);
   w.system.resize(n, n);
   x = x.cwiseMax(lower).cwiseMin(upper);
@@ -67,19 +91,17 @@ LmResult SolveBoundedLm(BoundedProblem& problem, Eigen::VectorXd& x, const Eigen
       for (Eigen::Index i = 0; i < n; ++i) max_diag = std::max(max_diag, w.hessian(i, i));
       mu = options.initial_damping * std::max(max_diag, 1e-12);
     }
-    // (H_FF + mu D_FF) d_F = -g_F
-    for (Eigen::Index a = 0; a < m; ++a) {
-      w.rhs[a] = -w.gradient[w.free[a]];
-      for (Eigen::Index b = 0; b < m; ++b) w.system(a, b) = w.hessian(w.free[a], w.free[b]);
-      w.system(a, a) += mu * std::max(w.hessian(w.free[a], w.free[a]), 1e-9);
+    // (H_FF + mu D_FF) d_F = -g_F (the lower triangle is all the solver reads)
+    for (Eigen::Index b = 0; b < m; ++b) {
+      w.solution[b] = -w.gradient[w.free[b]];
+      for (Eigen::Index a = b; a < m; ++a) w.system(a, b) = w.hessian(w.free[a], w.free[b]);
+      w.system(b, b) += mu * std::max(w.hessian(w.free[b], w.free[b]), 1e-9);
     }
-    w.llt.compute(w.system.topLeftCorner(m, m));
-    if (w.llt.info() != Eigen::Success) {  // not positive definite (H indefinite, tiny mu): damp harder
+    if (!CholeskySolveInPlace(w.system, m, w.solution.head(m))) {  // not positive definite (H indefinite, tiny mu): damp harder
       mu *= nu;
       nu *= 2.0;
       continue;
     }
-    w.solution.head(m) = w.llt.solve(w.rhs.head(m));
     w.step.setZero();
     for (Eigen::Index a = 0; a < m; ++a) w.step[w.free[a]] = w.solution[a];
     w.candidate = (x + w.step).cwiseMax(lower).cwiseMin(upper);

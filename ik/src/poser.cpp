@@ -34,7 +34,12 @@ class PoserProblem : public BoundedProblem {
     if (poser.prior_) {
       pose_.resize(static_cast<Eigen::Index>(poser.pose_channel_.size()));
       prior_gradient_.resize(pose_.size());
+      prior_hessian_.resize(pose_.size(), pose_.size());
+      const std::vector<int>& pc = poser.pose_channel_;
+      pose_channels_contiguous_ = !pc.empty();
+      for (std::size_t i = 1; i < pc.size(); ++i) pose_channels_contiguous_ = pose_channels_contiguous_ && pc[i] == pc[0] + static_cast<int>(i);
     }
+    columns_.reserve(static_cast<std::size_t>(n));
   }
 
   double Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Eigen::MatrixXd* gn) override {
@@ -55,10 +60,7 @@ class PoserProblem : public BoundedProblem {
       energy += 0.5 * w * r.squaredNorm();
       if ((c.type == ConstraintType::kPoint || c.type == ConstraintType::kFixed) && c.space == ConstraintSpace::kWorld)
         max_point_mm_ = std::max(max_point_mm_, 10.0 * r.norm());  // residuals are in cm
-      if (gradient) {
-        gradient->noalias() += w * jc.transpose() * r;
-        gn->noalias() += w * jc.transpose() * jc;
-      }
+      if (gradient) AccumulateConstraint(jc, r, w, *gradient, *gn);
     }
     if (poser_.subspace_) {
       // stiffness/2 |P (x_pose - mean)|^2 with P = I - B B^T (a projector, so P^T P = P).
@@ -87,13 +89,19 @@ class PoserProblem : public BoundedProblem {
         const Eigen::VectorXd& weights = workspace_.weights;  // normalised by NegLogDensity
         for (std::size_t i = 0; i < poser_.pose_channel_.size(); ++i)
           (*gradient)[poser_.pose_channel_[i]] += lambda * prior_gradient_[static_cast<Eigen::Index>(i)];
-        for (int k = 0; k < mfa.component_count(); ++k) {
-          if (weights[k] < kFrozenWeightThreshold) continue;
-          const Eigen::MatrixXd& precision = poser_.component_precision_[k];
-          for (std::size_t i = 0; i < poser_.pose_channel_.size(); ++i)
-            for (std::size_t j = 0; j < poser_.pose_channel_.size(); ++j)
-              (*gn)(poser_.pose_channel_[i], poser_.pose_channel_[j]) +=
-                  lambda * weights[k] * precision(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        // Summed densely first (vectorised), then added to the pose DOFs' block
+        // (one contiguous block when the pose channels are, as for BVH and ASF
+        // skeletons: every channel after the root's).
+        prior_hessian_.setZero();
+        for (int k = 0; k < mfa.component_count(); ++k)
+          if (weights[k] >= kFrozenWeightThreshold) prior_hessian_.noalias() += (lambda * weights[k]) * poser_.component_precision_[k];
+        const std::vector<int>& pc = poser_.pose_channel_;
+        const Eigen::Index r = static_cast<Eigen::Index>(pc.size());
+        if (pose_channels_contiguous_) {
+          gn->block(pc[0], pc[0], r, r) += prior_hessian_;
+        } else {
+          for (Eigen::Index j = 0; j < r; ++j)
+            for (Eigen::Index i = 0; i < r; ++i) (*gn)(pc[static_cast<std::size_t>(i)], pc[static_cast<std::size_t>(j)]) += prior_hessian_(i, j);
         }
       }
     }
@@ -101,6 +109,20 @@ class PoserProblem : public BoundedProblem {
   }
 
   double prior_energy() const { return prior_energy_; }
+
+  // gradient += w J^T r and H += w J^T J over the channels J touches only: a
+  // constraint depends on the chains above its points (a hand: about a third
+  // of a body's channels), so the outer product skips the zero columns.
+  void AccumulateConstraint(const Eigen::MatrixXd& jc, const Eigen::Ref<const Eigen::VectorXd>& r, double w, Eigen::VectorXd& gradient,
+                            Eigen::MatrixXd& gn) {
+    columns_.clear();
+    for (Eigen::Index c = 0; c < jc.cols(); ++c)
+      if ((jc.col(c).array() != 0.0).any()) columns_.push_back(c);
+    for (const Eigen::Index a : columns_) {
+      gradient[a] += w * jc.col(a).dot(r);
+      for (const Eigen::Index b : columns_) gn(a, b) += w * jc.col(a).dot(jc.col(b));
+    }
+  }
   double max_point_mm() const { return max_point_mm_; }
 
  private:
@@ -112,6 +134,9 @@ class PoserProblem : public BoundedProblem {
   Eigen::Matrix<double, 3, Eigen::Dynamic> ja_, jb_;
   std::array<Eigen::MatrixXd, 4> jc_;
   Eigen::VectorXd pose_, prior_gradient_;
+  Eigen::MatrixXd prior_hessian_;  // lambda sum_k w_k Sigma_k^-1 over the pose DOFs
+  bool pose_channels_contiguous_ = false;
+  std::vector<Eigen::Index> columns_;  // the nonzero Jacobian columns of the current constraint
   MfaModel::Workspace workspace_;
   double prior_energy_ = 0.0, max_point_mm_ = 0.0;
 };

@@ -16,7 +16,6 @@
 // or the time budget.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace wavanim {
@@ -52,10 +51,9 @@ struct LmResult {
 // Reusable buffers: with one per solver, iterations allocate nothing once
 // the sizes are set.
 struct LmWorkspace {
-  Eigen::VectorXd gradient, step, candidate, rhs, solution;
-  Eigen::MatrixXd hessian, system;
+  Eigen::VectorXd gradient, step, candidate, solution;
+  Eigen::MatrixXd hessian, system;  // system: the damped free block, then its Cholesky factor (lower)
   Eigen::VectorXi free;
-  Eigen::LLT<Eigen::MatrixXd> llt;  // H + mu D is positive definite for mu > 0
 };
 
 // `x` starts inside or is projected into [lower, upper] and ends at the
