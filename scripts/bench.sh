@@ -6,6 +6,7 @@
 # default is the compiler's baseline (x86-64: SSE2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh --bench
 march=${WAVANIM_BENCH_MARCH:-}
 dir=build/bench${march:+-$march}
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DWAVANIM_BENCHMARKS=ON -DWAVANIM_BUILD_TESTS=OFF \

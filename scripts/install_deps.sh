@@ -6,6 +6,8 @@ packages=(cmake make g++ pkg-config
           libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
           googletest libgtest-dev libbenchmark-dev
           clang libclang-rt-14-dev)   # clang + its runtime: the libFuzzer targets
+# --bench: also what the benchmarks use beyond the tests (the poser's Ceres baseline).
+if [[ "${1:-}" == "--bench" ]]; then packages+=(libceres-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

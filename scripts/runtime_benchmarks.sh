@@ -6,6 +6,7 @@
 # Needs python3 (Debian package python3) to format the table.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh --bench
 data=${1:-../shared/data}
 filter='BM_(Sample|Blend|LocalToModel|Pipeline|Raw)'
 for march in "" x86-64-v3; do

@@ -2,3 +2,11 @@ find_package(benchmark CONFIG REQUIRED)
 add_executable(wavanim-bench bench_main.cpp poser_bench.cpp runtime_bench.cpp)
 target_link_libraries(wavanim-bench PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik benchmark::benchmark)
 wavanim_warnings(wavanim-bench)
+
+# The poser's Ceres baseline (poser_bench.cpp), when libceres-dev is installed
+# (scripts/install_deps.sh --bench); the benchmark builds without it.
+find_package(Ceres QUIET)
+if(Ceres_FOUND)
+  target_link_libraries(wavanim-bench PRIVATE Ceres::ceres)
+  target_compile_definitions(wavanim-bench PRIVATE WAVANIM_HAVE_CERES)
+endif()
