@@ -34,6 +34,7 @@ bool SamplingContext::Fits(const WaveletClip& clip) const {
 
 void SamplingContext::Invalidate() {
   frame_ = -1;
+  seek_frame_ = -2;
   have_next_ = false;
 }
 
@@ -190,7 +191,10 @@ void SamplingJob::SelectLanes() const {
 
 // Decodes the selected signals at `frame` into values_[first] and, when
 // `frames` is 2, at frame + 1 into values_[1] (first is then 0), in one pass.
-void SamplingJob::DecodeFrames(int frame, int frames, int first) const {
+// With `blend` >= 0 (frames 2), decodes instead the blend (1 - blend) x_f +
+// blend x_f+1 into values_[0] alone: the two rows' weights blended, one
+// accumulator (the sampler's path for a seek, where no frame is reused).
+void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) const {
   SamplingContext& ctx = *context;
   const int n = clip->frame_count(), segments = clip->levels() + 1;
   wavelet::SynthesisRow r0, r1;
@@ -198,6 +202,10 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first) const {
   if (frames == 2) wavelet::SynthesisWeightsFast(n, clip->levels(), std::min(frame + 1, n - 1), &r1);
   FramePairRow row;
   MergeRows(r0, frames == 2 ? &r1 : nullptr, segments, &row);
+  if (blend >= 0.0f) {
+    for (int k = 0; k < row.count; ++k) row.weight[0][k] = (1.0f - blend) * row.weight[0][k] + blend * row.weight[1][k];
+    frames = 1;
+  }
 
   // Every plane row the pose needs is known now: ask for them all before
   // reading any, so that cold misses overlap instead of queueing.
@@ -308,12 +316,23 @@ bool SamplingJob::Run() const {
     std::swap(ctx.values_[0], ctx.values_[1]);
     if (need_next) DecodeFrames(frame + 1, 1, 1);
     ctx.have_next_ = need_next;
+  } else if (need_next && frame != ctx.seek_frame_ && frame != ctx.seek_frame_ + 1) {
+    // A seek between two stored frames: decode the blend alone and cache no
+    // frame, but remember where, so that playing on from it fills the cache.
+    DecodeFrames(frame, 2, 0, alpha);
+    ctx.have_next_ = false;
+    ctx.seek_frame_ = frame;
+    frame = -1;
+  } else if (need_next) {
+    DecodeFrames(frame, 2, 0);
+    ctx.have_next_ = true;
   } else {
-    DecodeFrames(frame, need_next ? 2 : 1, 0);
-    ctx.have_next_ = need_next;
+    DecodeFrames(frame, 1, 0);
+    ctx.have_next_ = false;
   }
+  const bool blended = frame < 0;
   ctx.frame_ = frame;
-  const float* v1 = need_next ? ctx.values_[1].data() : nullptr;
+  const float* v1 = need_next && !blended ? ctx.values_[1].data() : nullptr;
   SignalsToLocalPose(*clip, *skeleton, ctx.values_[0].data(), v1, alpha, joint_mask, output);
   if (!clip->feet().empty()) ApplyFootCorrections(*clip, *skeleton, joint_mask, ctx.values_[0].data(), v1, alpha, output);
   return true;

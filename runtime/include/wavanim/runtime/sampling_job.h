@@ -29,7 +29,9 @@ namespace wavanim {
 // stored frames around the last sample time, and which coefficient lanes the
 // last joint mask selects. Sampling again between the same two frames only
 // interpolates; a step of one frame shifts the cache and decodes one frame; any
-// other jump decodes both in one pass. A different clip (by content id, not
+// other jump (a seek) decodes the interpolated value directly, in one pass
+// with the two frames' weights blended, and caches no frame; the next sample
+// near that seek decodes and caches the frame pair (playback resumed). A different clip (by content id, not
 // address) or a different mask (by contents, compared byte for byte) starts
 // afresh. Not shared
 // between threads.
@@ -58,6 +60,7 @@ class SamplingContext {
   bool mask_empty_ = true;
   std::vector<std::uint8_t> mask_;  // per joint, a copy of the mask they were built for
   std::int64_t frame_ = -1;  // values_[0] holds frame_; values_[1] frame_ + 1 when have_next_
+  std::int64_t seek_frame_ = -2;  // the pair of the last seek, decoded blended (not cached)
   bool have_next_ = false;
   std::vector<float> values_[2];        // per animated signal
   std::vector<float> accumulator_[2];   // per lane of the plane being decoded
@@ -90,7 +93,7 @@ struct SamplingJob {
 
  private:
   void SelectLanes() const;
-  void DecodeFrames(int frame, int frames, int first) const;
+  void DecodeFrames(int frame, int frames, int first, float blend = -1.0f) const;
 };
 
 // Converts a clip time to the stored frame pair: frame f, weight of f + 1.
