@@ -3,7 +3,9 @@
 # for the compiler's baseline ISA and for x86-64-v3 (AVX2 + FMA), runs the
 # runtime benchmarks on the data clips (--data, default ../shared/data) and
 # prints one markdown table per build: median per item of 5 repetitions.
-# Needs python3 (Debian package python3) to format the table.
+# Needs python3 (Debian package python3) to format the table. (-Wno-array-bounds
+# for the x86-64-v3 build: GCC 12 misreads Eigen's AVX packet loads of
+# 3-vectors in the baker and the poser; the default build stays warning-free.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh --bench
@@ -12,7 +14,7 @@ filter='BM_(Sample|Blend|LocalToModel|Pipeline|Raw)'
 for march in "" x86-64-v3; do
   dir=build/bench${march:+-$march}
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DWAVANIM_BENCHMARKS=ON -DWAVANIM_BUILD_TESTS=OFF \
-    -DCMAKE_CXX_FLAGS="${march:+-march=$march}" >/dev/null
+    -DCMAKE_CXX_FLAGS="${march:+-march=$march -Wno-array-bounds}" >/dev/null
   cmake --build "$dir" -j"$(nproc)" --target wavanim-bench >/dev/null
   "$dir"/tests/bench/wavanim-bench --data "$data" --benchmark_filter="$filter" --benchmark_repetitions=5 \
     --benchmark_report_aggregates_only=true --benchmark_format=json >"$dir/runtime.json"
