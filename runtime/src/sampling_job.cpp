@@ -72,6 +72,12 @@ inline void Prefetch(const void* p) {
 #endif
 }
 
+// Prefetches every cache line of [p, p + bytes).
+inline void PrefetchRange(const void* p, std::size_t bytes) {
+  const auto* c = static_cast<const char*>(p);
+  for (std::size_t b = 0; b < bytes; b += 64) Prefetch(c + b);
+}
+
 bool Masked(std::span<const std::uint8_t> mask, int joint) { return !mask.empty() && mask[joint] == 0; }
 
 // A foot is corrected only when it, its knee, its hip and every joint above are sampled.
@@ -197,6 +203,10 @@ void SamplingJob::SelectLanes() const {
 void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) const {
   SamplingContext& ctx = *context;
   const int n = clip->frame_count(), segments = clip->levels() + 1;
+  // The per-lane tables are read after the rows: start fetching them now.
+  PrefetchRange(clip->lane_table(), std::size_t{2} * clip->planes().lane_count);
+  PrefetchRange(clip->lane_scales(), std::size_t{4} * clip->planes().lane_count);
+  PrefetchRange(clip->approximation_bases(), std::size_t{4} * clip->animated().size());
   wavelet::SynthesisRow r0, r1;
   wavelet::SynthesisWeightsFast(n, clip->levels(), frame, &r0);
   if (frames == 2) wavelet::SynthesisWeightsFast(n, clip->levels(), std::min(frame + 1, n - 1), &r1);
@@ -301,6 +311,11 @@ bool SamplingJob::Run() const {
   ClipFrameAt(*clip, time, loop, &frame, &alpha);
   const bool need_next = alpha > 0.0f;
   const std::size_t joints = static_cast<std::size_t>(clip->joint_count());
+  // The tables the conversion reads after the decode: fetch them meanwhile
+  // (with the clip cold, 15-20 % faster; docs/benchmarks.md#runtime).
+  PrefetchRange(clip->joints().data(), clip->joints().size_bytes());
+  PrefetchRange(clip->signals().data(), clip->signals().size_bytes());
+  PrefetchRange(clip->constants().data(), clip->constants().size_bytes());
   const bool same_mask = joint_mask.empty() ? ctx.mask_empty_ : !ctx.mask_empty_ && std::memcmp(joint_mask.data(), ctx.mask_.data(), joints) == 0;
   if (ctx.clip_id_ != clip->content_id() || !ctx.have_selection_ || !same_mask) {
     ctx.Invalidate();
