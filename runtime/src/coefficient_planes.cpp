@@ -19,6 +19,9 @@ int LaneOf(std::span<const AnimatedEntry> animated, int a, int s) {
   return lane;
 }
 
+// Byte offset in the payload of lane `lane` of row `row` of plane `p`.
+std::uint64_t LaneAt(const Plane& p, std::uint64_t row, std::uint64_t lane) { return p.offset + (row * p.lanes + lane) * p.lane_bytes; }
+
 std::int64_t LaneRead(const std::uint8_t* p, int bytes) {
   switch (bytes) {
     case 1: return static_cast<std::int8_t>(*p);
@@ -99,7 +102,7 @@ bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> 
       if (lane < 0) continue;
       const Plane& p = layout.plane[s][LaneClass(w)];
       const std::uint64_t row = static_cast<std::uint64_t>(i - segment_begin[s]);
-      LaneWrite(payload + p.offset + (row * p.lanes + static_cast<std::uint64_t>(lane)) * p.lane_bytes, static_cast<int>(p.lane_bytes), v);
+      LaneWrite(payload + LaneAt(p, row, static_cast<std::uint64_t>(lane)), static_cast<int>(p.lane_bytes), v);
     }
   }
   return true;
@@ -115,7 +118,7 @@ void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> a
       if (lane >= 0) {
         const Plane& p = layout.plane[s][LaneClass(e.width[s])];
         const std::uint64_t row = static_cast<std::uint64_t>(i - segment_begin[s]);
-        v = LaneRead(payload + p.offset + (row * p.lanes + static_cast<std::uint64_t>(lane)) * p.lane_bytes, static_cast<int>(p.lane_bytes));
+        v = LaneRead(payload + LaneAt(p, row, static_cast<std::uint64_t>(lane)), static_cast<int>(p.lane_bytes));
       }
       q[i] = static_cast<std::int32_t>(FromLane(e, s, v));
     }
@@ -146,7 +149,7 @@ std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry
         const int w = animated[a].width[s];
         const std::int64_t lo = -(std::int64_t{1} << (w - 1)), hi = (std::int64_t{1} << (w - 1)) - 1;
         for (std::uint64_t i = 0; i < rows; ++i) {
-          const std::uint64_t at = p.offset + (i * p.lanes + j) * p.lane_bytes;
+          const std::uint64_t at = LaneAt(p, i, j);
           const std::int64_t v = LaneRead(payload + at, static_cast<int>(p.lane_bytes));
           if (v < lo || v > hi)
             return "payload byte " + std::to_string(at) + ": coefficient " + std::to_string(i) + " of segment " + std::to_string(s) +

@@ -114,6 +114,13 @@ void MergeRows(const wavelet::SynthesisRow& r0, const wavelet::SynthesisRow* r1,
   out->count = k;
 }
 
+// Row of a plane holding coefficient `index` (absolute, as in a synthesis
+// row) of a segment that begins at `segment_begin`; `stride` elements per row.
+template <typename Lane>
+const Lane* PlaneRow(const Lane* data, std::size_t stride, std::uint32_t index, int segment_begin) {
+  return data + static_cast<std::size_t>(static_cast<int>(index) - segment_begin) * stride;
+}
+
 // acc_f[j] = sum over the row terms of segment s of  weight_f * lane j of the
 // term's plane row, for the selected runs of lanes. The inner loop is a
 // contiguous convert-multiply-add that compilers vectorise.
@@ -129,8 +136,8 @@ void AccumulatePlane(const Lane* data, std::uint32_t lanes, const FramePairRow& 
   const std::size_t stride = lanes;
   int k = k_begin;
   for (; k + 1 < k_end; k += 2) {
-    const Lane* src0 = data + static_cast<std::size_t>(static_cast<int>(row.index[k]) - segment_begin) * stride;
-    const Lane* src1 = data + static_cast<std::size_t>(static_cast<int>(row.index[k + 1]) - segment_begin) * stride;
+    const Lane* src0 = PlaneRow(data, stride, row.index[k], segment_begin);
+    const Lane* src1 = PlaneRow(data, stride, row.index[k + 1], segment_begin);
     const float w00 = row.weight[0][k], w01 = row.weight[0][k + 1], w10 = row.weight[1][k], w11 = row.weight[1][k + 1];
     for (int r = 0; r < run_count; ++r) {
       const int end = runs[r].end;
@@ -142,7 +149,7 @@ void AccumulatePlane(const Lane* data, std::uint32_t lanes, const FramePairRow& 
     }
   }
   for (; k < k_end; ++k) {
-    const Lane* src = data + static_cast<std::size_t>(static_cast<int>(row.index[k]) - segment_begin) * stride;
+    const Lane* src = PlaneRow(data, stride, row.index[k], segment_begin);
     const float w0 = row.weight[0][k], w1 = row.weight[1][k];
     for (int r = 0; r < run_count; ++r) {
       const int end = runs[r].end;
@@ -226,10 +233,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
       const std::size_t row_bytes = std::size_t{p.lanes} * p.lane_bytes;
       if (row_bytes == 0) continue;
       const auto* data = clip->PlaneData<char>(p);
-      for (int k = k_begin; k < k_end; ++k) {
-        const char* at = data + static_cast<std::size_t>(static_cast<int>(row.index[k]) - clip->SegmentBegin(s)) * row_bytes;
-        for (std::size_t b = 0; b < row_bytes; b += 64) Prefetch(at + b);
-      }
+      for (int k = k_begin; k < k_end; ++k) PrefetchRange(PlaneRow(data, row_bytes, row.index[k], clip->SegmentBegin(s)), row_bytes);
     }
   }
 
@@ -238,7 +242,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   // Approximation offsets first: the approximation weights of a row sum to 1.
   const float* base = clip->approximation_bases();
   const std::size_t animated = clip->animated().size();
-  for (std::size_t a = 0; a < animated; ++a) v0[a] = base[a];
+  std::memcpy(v0, base, animated * sizeof(float));
   if (frames == 2) std::memcpy(v1, base, animated * sizeof(float));
   const std::uint16_t* lane_table = clip->lane_table();
   float* acc0 = ctx.accumulator_[0].data();
