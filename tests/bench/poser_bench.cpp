@@ -59,12 +59,14 @@ std::vector<Constraint> PointConstraints(const FkJacobian& fk, const std::vector
   return out;
 }
 
-// The constraints and start of cold solve number `frame`: six 3D points of
-// that frame, the best component mean with the root placed as in the truth.
-std::vector<float> ColdCase(const PoserFixture& f, Poser& poser, const PoserOptions& options, int frame) {
+// The next cold case (frames 7 apart, `frame` advances): six 3D points of that
+// frame as constraints, and the start: the best component mean with the root
+// placed as in the truth.
+std::vector<float> NextColdCase(const PoserFixture& f, Poser& poser, const PoserOptions& options, int* frame) {
   const Clip& clip = f.clip.clip;
+  *frame = (*frame + 7) % clip.frame_count;
   FkJacobian fk(*clip.skeleton);
-  const std::vector<float> truth = clip.FrameValues(frame);
+  const std::vector<float> truth = clip.FrameValues(*frame);
   fk.SetPose(truth);
   poser.SetConstraints(PointConstraints(fk, f.six));
   std::vector<float> current(truth.size(), 0.0f);
@@ -86,8 +88,7 @@ void BM_PoserColdSolve(benchmark::State& state) {
   double energy = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    frame = (frame + 7) % clip.frame_count;
-    const std::vector<float> start = ColdCase(f, poser, options, frame);
+    const std::vector<float> start = NextColdCase(f, poser, options, &frame);
     state.ResumeTiming();
     const PoseSolution solution = poser.Solve(start, options);
     energy += solution.energy;
@@ -203,8 +204,7 @@ void BM_PoserColdSolveCeres(benchmark::State& state) {
   double energy = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    frame = (frame + 7) % clip.frame_count;
-    const std::vector<float> start = ColdCase(f, poser, options, frame);
+    const std::vector<float> start = NextColdCase(f, poser, options, &frame);
     std::vector<double> x(start.begin(), start.end());
     for (int i = 0; i < s.channel_count(); ++i) x[i] = std::clamp(x[i], poser.lower()[i], poser.upper()[i]);
     ceres::Problem problem;
