@@ -58,6 +58,12 @@ function(wavanim_fuzz_coverage target)
 endfunction()
 # Sanitizer builds compile test and tool code without optimisation (their
 # hot paths are in the libraries, which keep the build type's flags).
+# GLM's functions are inline templates: without GLM_FORCE_INLINE the linker
+# may keep the unoptimised copy from a -O0 file for the whole program, and the
+# libraries' vector maths then runs 5-10x slower under the sanitizers.
+if(WAVANIM_SANITIZE OR WAVANIM_FUZZERS)
+  add_compile_definitions(GLM_FORCE_INLINE)
+endif()
 function(wavanim_unoptimised_under_sanitizers target)
   if(WAVANIM_SANITIZE OR WAVANIM_FUZZERS)
     target_compile_options(${target} PRIVATE -O0)

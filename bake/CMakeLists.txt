@@ -8,6 +8,7 @@ add_library(wavanim_bake
   src/number_format.cpp
   src/sjson.cpp
   src/svg_plot.cpp
+  src/symmetric_eigen.cpp
   src/synthetic_walk.cpp
   src/text_scanner.cpp
   src/unit_guess.cpp
@@ -30,7 +31,7 @@ add_library(wavanim_bake
 )
 add_library(wavanim::bake ALIAS wavanim_bake)
 target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wavanim_bake PUBLIC wavanim::runtime PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(wavanim_bake PUBLIC wavanim::runtime Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)

@@ -24,8 +24,9 @@ mkdir -p "$build"/crashes "$build"/demo
 "$tool" demo --export-only --frames 40 --output-dir "$build"/demo40 >/dev/null
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk.wclip --max-error 0.1 --foot-ik --quiet
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-packed.wclip --max-error 0.1 --coding packed --quiet
-for t in "${targets[@]}"; do
-  corpus=$build/corpus/$t
+# One target: corpus seeded, run for $seconds, its summary in $build/fuzz-$t.log.
+run_target() {
+  local t=$1 corpus=$build/corpus/$1
   mkdir -p "$corpus"
   cp -n tests/fuzz/seeds/"${t#fuzz_}"/* "$corpus"/ 2>/dev/null || true
   case $t in
@@ -34,11 +35,24 @@ for t in "${targets[@]}"; do
     fuzz_prior_asset) cp -n "$build"/demo/walk.wprior "$corpus"/ ;;
     fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$corpus"/ ;;
   esac
-  echo "-- $t for ${seconds}s"
-  ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
-    -rss_limit_mb=2048 -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" 2>&1 |
-    grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|Done" || true
+  { echo "-- $t for ${seconds}s"
+    ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
+      -rss_limit_mb=2048 -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" 2>&1 |
+      grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|Done" || true
+  } >"$build"/fuzz-"$t".log
+}
+# As many targets at once as there are cores (each fuzzer is single-threaded).
+parallel=$(nproc)
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+  run_target "$t" &
+done
+wait
+status=0
+for t in "${targets[@]}"; do
+  cat "$build"/fuzz-"$t".log
   if ls "$build"/crashes/"$t"-* >/dev/null 2>&1; then
-    echo "$t: crash found ($build/crashes)"; exit 1
+    echo "$t: crash found ($build/crashes)"; status=1
   fi
 done
+exit $status

@@ -33,7 +33,8 @@ std::vector<MfaComponent> TrueComponents() {
   return out;
 }
 
-Eigen::MatrixXd Sample(const std::vector<MfaComponent>& components, int n, unsigned seed) {
+// n samples of the mixture; labels (if given) receives the component of each.
+Eigen::MatrixXd Sample(const std::vector<MfaComponent>& components, int n, unsigned seed, std::vector<int>* labels = nullptr) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -47,6 +48,7 @@ Eigen::MatrixXd Sample(const std::vector<MfaComponent>& components, int n, unsig
     for (int j = 0; j < 2; ++j) z[j] = g(rng);
     for (int j = 0; j < 6; ++j) e[j] = g(rng) * std::sqrt(c.psi[j]);
     X.col(i) = c.mean + c.factors * z + e;
+    if (labels) labels->push_back(static_cast<int>(k));
   }
   return X;
 }
@@ -115,28 +117,43 @@ TEST(Mfa, FrozenResidualsReproduceTheGradient) {
 }
 
 TEST(MfaEm, RecoversAKnownMixture) {
+  // The components are far apart (means 8 apart, spreads ~1.5), so every
+  // sample's component is certain and the maximum-likelihood fit of each
+  // component is, to within EM's convergence, the fit to the samples drawn from
+  // it: the learned weights and means are compared with those samples'
+  // fractions and means (bounds far below the sampling noise of a mean, ~0.1),
+  // the learned covariances with the true ones (the sampling noise of a
+  // covariance from 600-1 500 samples is ~5 %).
   const auto truth = TrueComponents();
-  const Eigen::MatrixXd X = Sample(truth, 12000, 3);
+  std::vector<int> labels;
+  const int n = 3000;
+  const Eigen::MatrixXd X = Sample(truth, n, 3, &labels);
   EmOptions options;
   options.components = 3;
   options.factors = 2;
   options.max_iterations = 200;
-  options.tolerance = 1e-9;
+  options.tolerance = 1e-8;
   options.threads = 2;
   options.psi_floor_absolute = 1e-6;
   const EmResult result = TrainMfa(X, options);
   ASSERT_EQ(result.model.component_count(), 3);
-  for (const MfaComponent& t : truth) {
+  for (int k = 0; k < 3; ++k) {
+    const MfaComponent& t = truth[k];
+    Eigen::VectorXd sample_mean = Eigen::VectorXd::Zero(6);
+    int count = 0;
+    for (int i = 0; i < n; ++i)
+      if (labels[i] == k) sample_mean += X.col(i), ++count;
+    sample_mean /= count;
     // The learned component nearest this true mean.
     int best = 0;
-    for (int k = 1; k < 3; ++k)
-      if ((result.model.components()[k].mean - t.mean).norm() < (result.model.components()[best].mean - t.mean).norm()) best = k;
+    for (int j = 1; j < 3; ++j)
+      if ((result.model.components()[j].mean - t.mean).norm() < (result.model.components()[best].mean - t.mean).norm()) best = j;
     const MfaComponent& c = result.model.components()[best];
-    EXPECT_LT((c.mean - t.mean).norm(), 0.1);
-    EXPECT_NEAR(c.weight, t.weight, 0.02);
+    EXPECT_LT((c.mean - sample_mean).norm(), 1e-2) << k;  // EM converges slowly along the factors
+    EXPECT_NEAR(c.weight, static_cast<double>(count) / n, 1e-4) << k;
     const Eigen::MatrixXd s_true = t.factors * t.factors.transpose() + Eigen::MatrixXd(t.psi.asDiagonal());
     const Eigen::MatrixXd s = c.factors * c.factors.transpose() + Eigen::MatrixXd(c.psi.asDiagonal());
-    EXPECT_LT((s - s_true).norm() / s_true.norm(), 0.1);
+    EXPECT_LT((s - s_true).norm() / s_true.norm(), 0.1) << k;
   }
 }
 

@@ -3,9 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
-
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/symmetric_eigen.h"
 
 namespace wavanim {
 
@@ -47,13 +46,9 @@ PcaSubspace PcaSubspace::Fit(const Eigen::MatrixXd& poses, int dimensions) {
   p.mean = poses.rowwise().mean();
   const Eigen::MatrixXd centred = poses.colwise() - p.mean;
   const Eigen::MatrixXd cov = centred * centred.transpose() / static_cast<double>(poses.cols());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
-  p.basis.resize(r, dimensions);
-  p.variances.resize(dimensions);
-  for (int j = 0; j < dimensions; ++j) {
-    p.basis.col(j) = eig.eigenvectors().col(r - 1 - j);
-    p.variances[j] = eig.eigenvalues()[r - 1 - j];
-  }
+  const SymmetricEigen eig = DecomposeSymmetric(cov);
+  p.basis = eig.vectors.leftCols(dimensions);
+  p.variances = eig.values.head(dimensions);
   return p;
 }
 

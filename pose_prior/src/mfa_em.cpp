@@ -7,9 +7,9 @@
 #include <thread>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/symmetric_eigen.h"
 
 namespace wavanim {
 
@@ -131,20 +131,15 @@ Statistics EStep(const MfaModel& model, const Eigen::MatrixXd& poses, int thread
 MfaComponent PpcaComponent(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance, int q, double weight,
                            const Eigen::VectorXd& floor) {
   const int r = static_cast<int>(mean.size());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(covariance);
-  const Eigen::VectorXd values = eig.eigenvalues();  // ascending
-  const Eigen::MatrixXd vectors = eig.eigenvectors();
+  const SymmetricEigen eig = DecomposeSymmetric(covariance);  // descending
   double sigma2 = 0.0;
-  for (int i = 0; i < r - q; ++i) sigma2 += std::max(0.0, values[i]);
+  for (int i = q; i < r; ++i) sigma2 += std::max(0.0, eig.values[i]);
   sigma2 = r > q ? sigma2 / (r - q) : 0.0;
   MfaComponent c;
   c.weight = weight;
   c.mean = mean;
   c.factors.resize(r, q);
-  for (int j = 0; j < q; ++j) {
-    const int idx = r - 1 - j;  // largest first
-    c.factors.col(j) = vectors.col(idx) * std::sqrt(std::max(0.0, values[idx] - sigma2));
-  }
+  for (int j = 0; j < q; ++j) c.factors.col(j) = eig.vectors.col(j) * std::sqrt(std::max(0.0, eig.values[j] - sigma2));
   c.psi = (covariance.diagonal() - c.factors.rowwise().squaredNorm()).cwiseMax(floor);
   return c;
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "wavanim/bake/codec/clip_signals.h"
+#include "wavanim/bake/symmetric_eigen.h"
 
 namespace wavanim {
 
@@ -44,9 +45,8 @@ PcaResult PcaCompress(const Clip& clip, int components, const ErrorMetricsOption
   x.colwise() -= mean;
   Eigen::MatrixXd basis(m, p);
   if (p > 0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(x * x.transpose() / std::max(1, n - 1));
-    // Eigenvalues ascending: the last p columns, largest first.
-    for (int k = 0; k < p; ++k) basis.col(k) = eig.eigenvectors().col(m - 1 - k);
+    const Eigen::MatrixXd covariance = x * x.transpose() / std::max(1, n - 1);
+    basis = DecomposeSymmetric(covariance).vectors.leftCols(p);
   }
   // The reconstruction matrix and mean are stored as f32.
   const Eigen::MatrixXd basis32 = basis.cast<float>().cast<double>();
