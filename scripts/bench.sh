@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh --bench
 march=${WAVANIM_BENCH_MARCH:-}
 dir=build/bench${march:+-$march}
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DWAVANIM_BENCHMARKS=ON -DWAVANIM_BUILD_TESTS=OFF \
+bash scripts/configure.sh "$dir" -DCMAKE_BUILD_TYPE=Release -DWAVANIM_BENCHMARKS=ON -DWAVANIM_BUILD_TESTS=OFF \
   -DCMAKE_CXX_FLAGS="${march:+-march=$march -Wno-array-bounds}" >/dev/null
 cmake --build "$dir" -j"$(nproc)" --target wavanim-bench
 "$dir"/tests/bench/wavanim-bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "$@"

@@ -11,7 +11,7 @@ build=${2:-}
 targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip)
 if [ -z "$build" ]; then
   build=build/fuzz
-  CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DWAVANIM_FUZZERS=ON \
+  CC=clang CXX=clang++ bash scripts/configure.sh "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DWAVANIM_FUZZERS=ON \
     -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON >/dev/null
 fi
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" wavanim

@@ -2,7 +2,7 @@
 # Installs the Debian packages wavanim needs, only those missing (a no-op when
 # all are present). Run as root on Debian 12.
 set -euo pipefail
-packages=(cmake make g++ pkg-config
+packages=(cmake ninja-build make g++ pkg-config
           libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
           googletest libgtest-dev libbenchmark-dev
           clang libclang-rt-14-dev)   # clang + its runtime: the libFuzzer targets

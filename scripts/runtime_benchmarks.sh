@@ -13,7 +13,7 @@ data=${1:-../shared/data}
 filter='BM_(Sample|Blend|LocalToModel|Pipeline|Raw)'
 for march in "" x86-64-v3; do
   dir=build/bench${march:+-$march}
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DWAVANIM_BENCHMARKS=ON -DWAVANIM_BUILD_TESTS=OFF \
+  bash scripts/configure.sh "$dir" -DCMAKE_BUILD_TYPE=Release -DWAVANIM_BENCHMARKS=ON -DWAVANIM_BUILD_TESTS=OFF \
     -DCMAKE_CXX_FLAGS="${march:+-march=$march -Wno-array-bounds}" >/dev/null
   cmake --build "$dir" -j"$(nproc)" --target wavanim-bench >/dev/null
   "$dir"/tests/bench/wavanim-bench --data "$data" --benchmark_filter="$filter" --benchmark_repetitions=5 \

@@ -14,14 +14,14 @@ jobs=$(nproc)
 stage() { echo "== [$(date +%T), ${SECONDS}s] $*"; }
 
 stage "Release build and tests (g++)"
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
+bash scripts/configure.sh build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
   -DWAVANIM_CORE_TESTS=OFF -DWAVANIM_DATA_TESTS=ON
 cmake --build build/release -j"$jobs"
 stage "Release tests"
 ctest --test-dir build/release --output-on-failure -j"$jobs"
 
 stage "AddressSanitizer + UndefinedBehaviorSanitizer build and tests (clang)"
-CC=clang CXX=clang++ cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+CC=clang CXX=clang++ bash scripts/configure.sh build/sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DWAVANIM_SANITIZE=ON -DWAVANIM_FUZZERS=ON -DWAVANIM_BUILD_TESTS=ON -DWAVANIM_WERROR=ON \
   -DWAVANIM_CORE_TESTS=ON -DWAVANIM_DATA_TESTS=OFF
 cmake --build build/sanitize -j"$jobs"
@@ -30,7 +30,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   ctest --test-dir build/sanitize --output-on-failure -j"$jobs"
 
 stage "ThreadSanitizer: the runtime under the crowd example (clang)"
-CC=clang CXX=clang++ cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+CC=clang CXX=clang++ bash scripts/configure.sh build/tsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DWAVANIM_TSAN=ON -DWAVANIM_BUILD_TOOLS=OFF -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON
 cmake --build build/tsan -j"$jobs" --target wavanim-crowd
 mkdir -p build/tsan/clips
