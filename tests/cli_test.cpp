@@ -130,6 +130,18 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   EXPECT_LT(s["methods"]["ik"]["residual_px"].get<double>(), 0.5);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --constraints four").exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train")).exit_code, 2);
+  // Leave one folder out: each folder is tested once; the table pools both folds.
+  const Result folds = RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --max-poses 3 --components 2 --factors 2 --json");
+  ASSERT_EQ(folds.exit_code, 0) << folds.out;
+  const auto f = nlohmann::json::parse(folds.out.substr(folds.out.find('{')));
+  ASSERT_EQ(f["folds"].size(), 2u);
+  EXPECT_EQ(f["folds"][0]["test"], Path("train"));
+  EXPECT_EQ(f["folds"][0]["poses"].get<int>() + f["folds"][1]["poses"].get<int>(), f["poses"].get<int>());
+  EXPECT_EQ(f["poses"], 6);
+  for (const char* method : {"ik", "mfa"}) EXPECT_TRUE(f["folds"][1]["mean_cm"].contains(method)) << method;
+  EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --train " + Path("train")).exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --folds " + Path("train")).exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --background 1").exit_code, 2);
 }
 
 TEST_F(Cli, PoseSolvesAConstraintFile) {

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "wavanim/bake/error.h"
 #include "wavanim/pose_prior/mfa.h"
 #include "wavanim/pose_prior/mfa_em.h"
 
@@ -155,6 +156,35 @@ TEST(MfaEm, RecoversAKnownMixture) {
     const Eigen::MatrixXd s = c.factors * c.factors.transpose() + Eigen::MatrixXd(c.psi.asDiagonal());
     EXPECT_LT((s - s_true).norm() / s_true.norm(), 0.1) << k;
   }
+}
+
+TEST(MfaEm, BackgroundComponentBoundsTheDensityFromBelow) {
+  const auto truth = TrueComponents();
+  const Eigen::MatrixXd X = Sample(truth, 2000, 8);
+  const MfaModel mfa(truth);
+  const double w = 0.2;
+  const Eigen::VectorXd floor = Eigen::VectorXd::Constant(6, 1e-6);
+  const MfaModel global = FitFactorAnalyzer(X, 2, floor);
+  const MfaModel defensive = WithBackgroundComponent(mfa, global.components()[0], w);
+  ASSERT_EQ(defensive.component_count(), 4);
+  double total = 0.0;
+  for (const MfaComponent& c : defensive.components()) total += c.weight;
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_NEAR(defensive.components()[3].weight, w, 1e-12);
+  EXPECT_LT((defensive.components()[3].mean - X.rowwise().mean()).norm(), 1e-9);
+  // p = (1 - w) p_mfa + w p_global >= each part, also far from every cluster.
+  Eigen::MatrixXd Y(6, 3);
+  Y.col(0) = X.col(0);
+  Y.col(1) = Eigen::VectorXd::Constant(6, 3.0);
+  Y.col(2) = Eigen::VectorXd::Constant(6, -20.0);
+  const Eigen::VectorXd p = defensive.LogDensity(Y), pm = mfa.LogDensity(Y), pg = global.LogDensity(Y);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(p[i], std::log(1 - w) + pm[i] - 1e-9) << i;
+    EXPECT_GE(p[i], std::log(w) + pg[i] - 1e-9) << i;
+    EXPECT_LE(p[i], std::max(pm[i], pg[i]) + 1e-9) << i;
+  }
+  EXPECT_THROW(WithBackgroundComponent(mfa, global.components()[0], 1.0), Error);
+  EXPECT_THROW(WithBackgroundComponent(mfa, FitFactorAnalyzer(X, 1, floor).components()[0], w), Error);  // another q
 }
 
 TEST(MfaEm, LogLikelihoodNeverDecreases) {

@@ -9,6 +9,7 @@
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/poser.h"
+#include "wavanim/ik/root_alignment.h"
 #include "wavanim/pose_prior/mfa_em.h"
 
 namespace wavanim {
@@ -133,6 +134,44 @@ TEST(Poser, PlainIkSolvesTheTwoLinkArm) {
   EXPECT_LE(sol.lm.final_energy, sol.lm.initial_energy);
   const double d = glm::length(target);
   EXPECT_NEAR(sol.values[1], std::acos((d * d - 1.0 - 0.64) / (2 * 0.8)), 1e-3);
+}
+
+TEST(RootAlignment, KabschRecoversARigidMoveOfThePose) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 10});
+  const Skeleton& s = *walk.clip.skeleton;
+  const std::vector<float> pose = walk.clip.FrameValues(5);
+  // Targets: six body points (two with offsets) of the pose, turned 70 degrees
+  // about a tilted axis and moved; the aligned pose must hit them exactly.
+  const std::vector<BodyPoint> points = {{s.FindJoint("LeftHand"), {}}, {s.FindJoint("RightHand"), {0.02, 0.0, 0.01}}, {s.FindJoint("LeftFoot"), {}},
+                                         {s.FindJoint("RightFoot"), {0.0, -0.03, 0.0}}, {s.FindJoint("Head"), {}}, {s.FindJoint("LeftArm"), {}}};
+  for (const BodyPoint& p : points) ASSERT_GE(p.joint, 0);
+  const glm::dmat4 move = glm::translate(glm::dmat4(1.0), glm::dvec3(1.5, -0.2, 3.0)) *
+                          glm::rotate(glm::dmat4(1.0), glm::radians(70.0), glm::normalize(glm::dvec3(0.3, 1.0, -0.2)));
+  FkJacobian fk(s);
+  fk.SetPose(pose);
+  std::vector<glm::dvec3> targets;
+  for (const BodyPoint& p : points) targets.push_back(glm::dvec3(move * glm::dvec4(fk.PointPosition(p.joint, p.offset), 1.0)));
+  std::vector<float> aligned = pose;
+  AlignRootToPoints(s, aligned, points, targets);
+  fk.SetPose(aligned);
+  for (std::size_t i = 0; i < points.size(); ++i) EXPECT_LT(glm::length(fk.PointPosition(points[i].joint, points[i].offset) - targets[i]), 1e-5) << i;
+  // Only root channels change.
+  const JointChannelIndices& root = s.joint_channels(0);
+  for (int c = 0; c < s.channel_count(); ++c)
+    if (std::find(root.begin(), root.end(), c) == root.end()) {
+      EXPECT_EQ(aligned[c], pose[c]) << c;
+    }
+  // Two points: translation only, their centroid onto the targets' centroid.
+  std::vector<float> shifted = pose;
+  const std::vector<glm::dvec3> two = {targets[0], targets[1]};
+  AlignRootToPoints(s, shifted, std::span(points).first(2), two);
+  fk.SetPose(shifted);
+  const glm::dvec3 centroid = 0.5 * (fk.PointPosition(points[0].joint, points[0].offset) + fk.PointPosition(points[1].joint, points[1].offset));
+  EXPECT_LT(glm::length(centroid - 0.5 * (two[0] + two[1])), 1e-5);
+  for (const ChannelType t : {ChannelType::kEulerX, ChannelType::kEulerY, ChannelType::kEulerZ})
+    if (const int c = root[static_cast<int>(t)]; c >= 0) {
+      EXPECT_EQ(shifted[c], pose[c]);
+    }
 }
 
 TEST(Poser, LimitsAreNeverViolated) {

@@ -6,11 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <random>
 
-#include <Eigen/LU>
 #include <glm/gtc/matrix_transform.hpp>
-#include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
 #include "arguments.h"
@@ -18,6 +17,7 @@
 #include "pose_inputs.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/ik/poser.h"
+#include "wavanim/ik/root_alignment.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/pose_prior/prior_asset.h"
 
@@ -41,40 +41,6 @@ int FindAny(const Skeleton& s, const std::vector<std::string>& names) {
   for (const std::string& n : names)
     if (const int j = s.FindJoint(n); j >= 0) return j;
   throw Error("the test skeleton has none of the joints " + names[0] + "/" + names[1]);
-}
-
-// Rigidly moves the root so that the start pose's constrained points best fit
-// the targets (Kabsch), writing the root's translation and Euler channels.
-void AlignRoot(const Skeleton& s, std::vector<float>& values, const std::vector<int>& joints, const std::vector<glm::dvec3>& targets) {
-  FkJacobian fk(s);
-  fk.SetPose(values);
-  glm::dvec3 cs(0.0), ct(0.0);
-  for (std::size_t i = 0; i < joints.size(); ++i) cs += fk.PointPosition(joints[i]), ct += targets[i];
-  cs /= double(joints.size());
-  ct /= double(joints.size());
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    const glm::dvec3 a = fk.PointPosition(joints[i]) - cs, b = targets[i] - ct;
-    h += Eigen::Vector3d(a.x, a.y, a.z) * Eigen::Vector3d(b.x, b.y, b.z).transpose();
-  }
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
-  glm::dmat3 rg;
-  for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < 3; ++k) rg[c][k] = r(k, c);
-  const glm::dmat4& root = fk.model()[0];
-  const glm::dvec3 t = rg * glm::dvec3(root[3]) + (ct - rg * cs);
-  const glm::dquat rotation = glm::quat_cast(rg * glm::dmat3(root));
-  const Joint& joint = s.joints[0];
-  const glm::dquat euler_part = glm::inverse(glm::dquat(joint.pre_rotation)) * rotation * glm::inverse(glm::dquat(joint.post_rotation));
-  const glm::dvec3 angles = QuatToEuler(joint.rotation_order, euler_part);
-  const JointChannelIndices& idx = s.joint_channels(0);
-  for (int a = 0; a < 3; ++a) {
-    if (idx[static_cast<int>(ChannelType::kTranslationX) + a] >= 0) values[idx[static_cast<int>(ChannelType::kTranslationX) + a]] = static_cast<float>(t[a]);
-    if (idx[static_cast<int>(ChannelType::kEulerX) + a] >= 0) values[idx[static_cast<int>(ChannelType::kEulerX) + a]] = static_cast<float>(angles[a]);
-  }
 }
 
 // six2d: the camera looking at the true pose's root from 4 m in front and
@@ -110,122 +76,88 @@ struct MethodStats {
   long limit_violations = 0;
 };
 
-}  // namespace
+// Everything a split is evaluated with (from the command line).
+struct EvalSettings {
+  std::string set;  // six, five, three or six2d
+  bool screen = false;
+  std::vector<std::vector<std::string>> joint_names;
+  double noise_cm = 0.0;
+  int max_poses = 1000;  // per split
+  int subspace_dims = 10;
+  int neighbours = 64;
+  double test_fps = 4.0;
+  ImportOptions import_options;
+  EmOptions em;
+  PoserOptions poser;
+  std::optional<std::string> prior_path;
+};
 
-int EvalPoser(const std::vector<std::string>& argv) {
-  std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"train", "test", "prior", "constraints", "noise", "max-poses", "components", "factors", "subspace", "neighbours", "test-fps", "prior-weight"});
-  const Arguments args(argv, valued, {"json"});
-  if (args.help()) {
-    std::printf(
-        "usage: wavanim eval-poser --train DIR[,DIR...] --test DIR[,DIR...] [--prior P.wprior] [--constraints six|five|three|six2d]\n"
-        "                          [--noise CM] [--max-poses N] [--components K] [--factors q] [--prior-weight W] [--json]\n\n"
-        "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
-        "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
-        "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
-        "pixels through a camera 4 m in front of the true root, 1920 x 1080, 40 degrees; --noise adds Gaussian\n"
-        "noise of that many cm to each target point, before projection), and solves with every method from the same start (the prior component\n"
-        "mean of lowest constraint energy, root aligned to the targets) with the same LM:\n"
-        "  ik    no prior              pca   optimisation in a --subspace (default 10) PCA subspace\n"
-        "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
-        "  mfa   the MFA prior\n"
-        "--prior-weight W is lambda_prior (default 100, the paper's; constraint residuals are in cm).\n"
-        "Prints per method the mean / median / p90 joint error (cm, all joints), the median error after removing\n"
-        "the mean joint offset (\"aligned\": the pose's shape without its placement), the largest constraint miss\n"
-        "(mm; pixels for six2d), joint-limit violations and ms per solve (median, p99); --json for machines.\n\n%s",
-        kImportOptionsHelp);
-    return 0;
+// Poses per second, ≥ 1 frame apart, at most max_poses (evenly thinned).
+struct TestPose { int clip; int frame; };
+std::vector<TestPose> TestPoses(const std::vector<ImportedClip>& clips, double fps, int max_poses) {
+  std::vector<TestPose> poses;
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    const Clip& clip = clips[c].clip;
+    const double step = std::max(1.0, clip.sample_rate / fps);
+    for (double f = 0; f < clip.frame_count; f += step) poses.push_back({static_cast<int>(c), static_cast<int>(f)});
   }
-  auto split = [](const std::string& list) {
-    std::vector<std::string> out;
-    std::size_t start = 0;
-    while (start <= list.size()) {
-      const std::size_t comma = std::min(list.find(',', start), list.size());
-      if (comma > start) out.push_back(list.substr(start, comma - start));
-      start = comma + 1;
-    }
-    return out;
-  };
-  const auto train_arg = args.value("train"), test_arg = args.value("test");
-  if (!train_arg || !test_arg) throw UsageError("--train and --test are required");
-  const std::string set = args.value("constraints").value_or("six");
-  const bool screen = set == "six2d";
-  const auto joint_names = ConstraintJoints(set);
-  const double noise_cm = args.number("noise", 0.0);
-  const int max_poses = static_cast<int>(args.number("max-poses", 1000));
-  const int subspace_dims = static_cast<int>(args.number("subspace", 10));
-  const int neighbours = static_cast<int>(args.number("neighbours", 64));
-  const ImportOptions import_options = ImportOptionsFrom(args);
+  if (static_cast<int>(poses.size()) <= max_poses) return poses;
+  std::vector<TestPose> kept;
+  for (int i = 0; i < max_poses; ++i) kept.push_back(poses[static_cast<std::size_t>(i) * poses.size() / max_poses]);
+  return kept;
+}
 
+// One split: the priors fitted on the training clips, every method solved on
+// the test poses; results appended to `stats`. Returns the test pose count.
+std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std::vector<std::string>& test_files, const EvalSettings& settings,
+                          std::mt19937& rng, std::vector<MethodStats>& stats) {
   // Training poses and priors.
-  const PoseInputs train = LoadPoseInputs(CollectClipFiles(split(*train_arg)), import_options, nullptr);
+  const PoseInputs train = LoadPoseInputs(train_files, settings.import_options, nullptr);
   std::vector<int> all(train.clips.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   const PoseSet train_set = ExtractPoses(ClipPointers(train.clips, all));
-  EmOptions em;
-  em.components = static_cast<int>(args.number("components", 10));
-  em.factors = static_cast<int>(args.number("factors", 5));
-  em.max_iterations = 50;
-  const Eigen::VectorXd floor = VarianceFloor(train_set.poses, em);
+  const Eigen::VectorXd floor = VarianceFloor(train_set.poses, settings.em);
   auto make_asset = [&](MfaModel model) {
     return std::shared_ptr<const PriorAsset>(std::make_shared<PriorAsset>(MakePriorAsset(train_set, std::move(model))));
   };
   std::shared_ptr<const PriorAsset> mfa;
-  if (const auto path = args.value("prior")) {
-    auto read = std::make_shared<PriorAsset>(ReadPriorAssetFile(*path));
+  if (settings.prior_path) {
+    auto read = std::make_shared<PriorAsset>(ReadPriorAssetFile(*settings.prior_path));
     mfa = read;
-    if (!mfa->layout.SameLayout(train_set.layout)) throw Error(*path + ": the prior's layout differs from the training clips'");
+    if (!mfa->layout.SameLayout(train_set.layout)) throw Error(*settings.prior_path + ": the prior's layout differs from the training clips'");
   } else {
-    mfa = make_asset(TrainMfa(train_set.poses, em).model);
+    mfa = make_asset(TrainMfa(train_set.poses, settings.em).model);
   }
-  const auto ppca = make_asset(FitFactorAnalyzer(train_set.poses, std::min(subspace_dims, train_set.layout.size() - 1), floor));
-  const auto pca = std::make_shared<const PcaSubspace>(PcaSubspace::Fit(train_set.poses, std::min(subspace_dims, train_set.layout.size())));
+  const int dims = settings.subspace_dims;
+  const auto ppca = make_asset(FitFactorAnalyzer(train_set.poses, std::min(dims, train_set.layout.size() - 1), floor));
+  const auto pca = std::make_shared<const PcaSubspace>(PcaSubspace::Fit(train_set.poses, std::min(dims, train_set.layout.size())));
 
-  // Test poses: 4 per second of every test clip, each on its own skeleton.
-  const PoseInputs test = LoadPoseInputs(CollectClipFiles(split(*test_arg)), import_options, &train_set.layout);
+  // Test poses, each on its own skeleton.
+  const PoseInputs test = LoadPoseInputs(test_files, settings.import_options, &train_set.layout);
   for (const std::string& s : test.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());
-  struct TestPose { int clip; int frame; };
-  std::vector<TestPose> poses;
-  for (std::size_t c = 0; c < test.clips.size(); ++c) {
-    const Clip& clip = test.clips[c].clip;
-    const double step = std::max(1.0, clip.sample_rate * (1.0 / args.number("test-fps", 4.0)));
-    for (double f = 0; f < clip.frame_count; f += step) poses.push_back({static_cast<int>(c), static_cast<int>(f)});
-  }
-  if (static_cast<int>(poses.size()) > max_poses) {
-    std::vector<TestPose> kept;
-    for (int i = 0; i < max_poses; ++i) kept.push_back(poses[static_cast<std::size_t>(i) * poses.size() / max_poses]);
-    poses = kept;
-  }
-  std::fprintf(stderr, "%lld training poses (%d DOFs), %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
-               static_cast<long long>(train_set.poses.cols()), train_set.layout.size(), poses.size(), test.clips.size(), set.c_str(), noise_cm);
+  const std::vector<TestPose> poses = TestPoses(test.clips, settings.test_fps, settings.max_poses);
+  std::fprintf(stderr, "%lld training poses (%d DOFs) from %zu clips, %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
+               static_cast<long long>(train_set.poses.cols()), train_set.layout.size(), train.clips.size(), poses.size(), test.clips.size(),
+               settings.set.c_str(), settings.noise_cm);
 
-  std::vector<MethodStats> stats;
-  for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {
-    stats.emplace_back();
-    stats.back().name = name;
-  }
-  std::mt19937 rng(7);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  PoserOptions options;
-  options.lm.max_iterations = 100;
-  options.weights.prior = args.number("prior-weight", options.weights.prior);
   for (const TestPose& tp : poses) {
     const Clip& clip = test.clips[static_cast<std::size_t>(tp.clip)].clip;
     const Skeleton& s = *clip.skeleton;
     const std::vector<float> truth = clip.FrameValues(tp.frame);
     FkJacobian fk(s);
     fk.SetPose(truth);
-    std::vector<int> joints;
+    std::vector<BodyPoint> points;
     std::vector<glm::dvec3> targets;  // 3D targets, or the 2D ones back on the root's plane (root alignment only)
     std::vector<Constraint> constraints;
-    PoserOptions pose_options = options;
-    if (screen) pose_options.camera = CameraFacing(fk.PointPosition(0));
-    for (const auto& names : joint_names) {
+    PoserOptions pose_options = settings.poser;
+    if (settings.screen) pose_options.camera = CameraFacing(fk.PointPosition(0));
+    for (const auto& names : settings.joint_names) {
       Constraint c;
       c.type = ConstraintType::kPoint;
       c.a.joint = FindAny(s, names);
-      const glm::dvec3 p = fk.PointPosition(c.a.joint) + 0.01 * noise_cm * glm::dvec3(gauss(rng), gauss(rng), gauss(rng));
-      if (screen) {
+      const glm::dvec3 p = fk.PointPosition(c.a.joint) + 0.01 * settings.noise_cm * glm::dvec3(gauss(rng), gauss(rng), gauss(rng));
+      if (settings.screen) {
         c.space = ConstraintSpace::kScreen;
         c.target = glm::dvec3(ProjectToScreen(pose_options.camera, p, nullptr), 0.0);
         targets.push_back(BackProject(pose_options.camera, glm::dvec2(c.target), fk.PointPosition(0)));
@@ -233,19 +165,21 @@ int EvalPoser(const std::vector<std::string>& argv) {
         c.target = p;
         targets.push_back(p);
       }
-      joints.push_back(c.a.joint);
+      points.push_back(c.a);
       constraints.push_back(c);
     }
     std::vector<glm::dvec3> true_positions(s.joints.size());
     for (int j = 0; j < s.joint_count(); ++j) true_positions[j] = fk.PointPosition(j);
 
-    // The shared start: the MFA component mean of lowest constraint energy, root aligned.
+    // The shared start: the MFA component mean of lowest constraint energy,
+    // each mean's root aligned to the 3D targets (for six2d, to the pixels
+    // back-projected onto the true root's plane, before and after the choice).
     Poser mfa_poser(clip.skeleton, mfa);
     mfa_poser.SetConstraints(constraints);
     std::vector<float> zero(s.channels.size(), 0.0f);
-    AlignRoot(s, zero, joints, targets);
+    AlignRootToPoints(s, zero, points, targets);
     std::vector<float> start = mfa_poser.BestComponentMeanStart(zero, pose_options);
-    AlignRoot(s, start, joints, targets);
+    AlignRootToPoints(s, start, points, targets);
 
     // LPCA: the nearest training poses to the start's pose DOFs.
     const std::vector<int>& pc = mfa_poser.pose_channels();
@@ -254,11 +188,11 @@ int EvalPoser(const std::vector<std::string>& argv) {
     const Eigen::VectorXd d2 = (train_set.poses.colwise() - start_pose).colwise().squaredNorm();
     std::vector<Eigen::Index> order(static_cast<std::size_t>(d2.size()));
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
-    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(neighbours), order.size());
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(settings.neighbours), order.size());
     std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(), [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
     Eigen::MatrixXd local(train_set.poses.rows(), static_cast<Eigen::Index>(k));
     for (std::size_t i = 0; i < k; ++i) local.col(static_cast<Eigen::Index>(i)) = train_set.poses.col(order[i]);
-    const auto lpca = make_asset(FitFactorAnalyzer(local, std::min<int>(subspace_dims, static_cast<int>(k) - 1), floor));
+    const auto lpca = make_asset(FitFactorAnalyzer(local, std::min<int>(dims, static_cast<int>(k) - 1), floor));
 
     for (MethodStats& m : stats) {
       std::shared_ptr<const PriorAsset> prior = m.name == "ppca" ? ppca : m.name == "lpca" ? lpca : mfa;
@@ -295,14 +229,116 @@ int EvalPoser(const std::vector<std::string>& argv) {
         m.limit_violations += sol.values[c] < poser.lower()[c] - 1e-6 || sol.values[c] > poser.upper()[c] + 1e-6;
     }
   }
+  return poses.size();
+}
 
+std::vector<std::string> SplitList(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) out.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int EvalPoser(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"train", "test", "folds", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
+                 "neighbours", "test-fps", "prior-weight"});
+  const Arguments args(argv, valued, {"json"});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
+        "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
+        "                          [--factors q] [--background W] [--prior-weight W] [--json]\n\n"
+        "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
+        "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
+        "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
+        "pixels through a camera 4 m in front of the true root, 1920 x 1080, 40 degrees; --noise adds Gaussian\n"
+        "noise of that many cm to each target point, before projection), and solves with every method from the\n"
+        "same start (the prior component mean of lowest constraint energy, root aligned to the targets) with the\n"
+        "same LM:\n"
+        "  ik    no prior              pca   optimisation in a --subspace (default 10) PCA subspace\n"
+        "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
+        "  mfa   the MFA prior (default K = 10, q = 10, --background 0.2: the global factor analyzer's weight)\n"
+        "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
+        "others train; the table pools every fold's test poses (--max-poses per fold).\n"
+        "--prior-weight W is lambda_prior (default 0.5, chosen by --folds over CMU subjects; constraint\n"
+        "residuals are in cm).\n"
+        "Prints per method the mean / median / p90 joint error (cm, all joints), the median error after removing\n"
+        "the mean joint offset (\"aligned\": the pose's shape without its placement), the largest constraint miss\n"
+        "(mm; pixels for six2d), joint-limit violations and ms per solve (median, p99); --json for machines.\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  const auto train_arg = args.value("train"), test_arg = args.value("test"), folds_arg = args.value("folds");
+  if (folds_arg ? (train_arg || test_arg) : (!train_arg || !test_arg)) throw UsageError("give either --train and --test, or --folds");
+  EvalSettings settings;
+  settings.set = args.value("constraints").value_or("six");
+  settings.screen = settings.set == "six2d";
+  settings.joint_names = ConstraintJoints(settings.set);
+  settings.noise_cm = args.number("noise", 0.0);
+  settings.max_poses = static_cast<int>(args.number("max-poses", 1000));
+  settings.subspace_dims = static_cast<int>(args.number("subspace", 10));
+  settings.neighbours = static_cast<int>(args.number("neighbours", 64));
+  settings.test_fps = args.number("test-fps", 4.0);
+  settings.import_options = ImportOptionsFrom(args);
+  settings.em.components = static_cast<int>(args.number("components", 10));
+  settings.em.factors = static_cast<int>(args.number("factors", 10));
+  settings.em.background_weight = args.number("background", 0.2);
+  settings.em.max_iterations = 50;
+  if (settings.em.background_weight < 0 || settings.em.background_weight >= 1) throw UsageError("--background must be in [0, 1)");
+  settings.poser.lm.max_iterations = 100;
+  settings.poser.weights.prior = args.number("prior-weight", 0.5);
+  settings.prior_path = args.value("prior");
+
+  std::vector<MethodStats> stats;
+  for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {
+    stats.emplace_back();
+    stats.back().name = name;
+  }
+  std::mt19937 rng(7);
   nlohmann::ordered_json out;
-  out["poses"] = poses.size();
-  out["constraints"] = set;
-  out["noise_cm"] = noise_cm;
+  std::size_t pose_count = 0;
+  if (folds_arg) {
+    if (settings.prior_path) throw UsageError("--prior cannot be used with --folds (each fold trains its own prior)");
+    const std::vector<std::string> folds = SplitList(*folds_arg);
+    if (folds.size() < 2) throw UsageError("--folds needs at least two folders");
+    for (std::size_t f = 0; f < folds.size(); ++f) {
+      std::vector<std::string> train_dirs;
+      for (std::size_t g = 0; g < folds.size(); ++g)
+        if (g != f) train_dirs.push_back(folds[g]);
+      std::fprintf(stderr, "fold %zu/%zu: test %s\n", f + 1, folds.size(), folds[f].c_str());
+      const std::size_t n = EvaluateSplit(CollectClipFiles(train_dirs), CollectClipFiles({folds[f]}), settings, rng, stats);
+      nlohmann::ordered_json fold = {{"test", folds[f]}, {"poses", n}};
+      std::string line;
+      for (const MethodStats& m : stats) {  // this fold's poses are the last n
+        double sum = 0.0;
+        for (std::size_t i = m.error_cm.size() - n; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
+        const double mean = n ? sum / static_cast<double>(n) : 0.0;
+        fold["mean_cm"][m.name] = mean;
+        char part[64];
+        std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
+        line += part;
+      }
+      std::fprintf(stderr, "fold %zu mean cm:%s\n", f + 1, line.c_str());
+      out["folds"].push_back(fold);
+      pose_count += n;
+    }
+  } else {
+    pose_count = EvaluateSplit(CollectClipFiles(SplitList(*train_arg)), CollectClipFiles(SplitList(*test_arg)), settings, rng, stats);
+  }
+
+  out["poses"] = pose_count;
+  out["constraints"] = settings.set;
+  out["noise_cm"] = settings.noise_cm;
   if (!args.flag("json"))
-    std::printf("%-6s %9s %9s %9s %9s %12s %10s %10s %10s\n", "method", "mean cm", "median", "p90", "aligned", screen ? "residual px" : "residual mm", "limit viol", "ms median",
-                "ms p99");
+    std::printf("%-6s %9s %9s %9s %9s %12s %10s %10s %10s\n", "method", "mean cm", "median", "p90", "aligned", settings.screen ? "residual px" : "residual mm",
+                "limit viol", "ms median", "ms p99");
   for (const MethodStats& m : stats) {
     double mean = 0;
     for (const double e : m.error_cm) mean += e;
@@ -319,8 +355,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
     out["methods"][m.name] = row;
     if (!args.flag("json"))
       std::printf("%-6s %9.2f %9.2f %9.2f %9.2f %12.2f %10ld %10.2f %10.2f\n", m.name.c_str(), mean, row["median_cm"].get<double>(),
-                  row["p90_cm"].get<double>(), row["aligned_median_cm"].get<double>(), row[screen ? "residual_px" : "residual_mm"].get<double>(), m.limit_violations, row["ms_median"].get<double>(),
-                  row["ms_p99"].get<double>());
+                  row["p90_cm"].get<double>(), row["aligned_median_cm"].get<double>(), row[settings.screen ? "residual_px" : "residual_mm"].get<double>(),
+                  m.limit_violations, row["ms_median"].get<double>(), row["ms_p99"].get<double>());
   }
   if (args.flag("json")) std::printf("%s\n", out.dump(2).c_str());
   return 0;

@@ -23,19 +23,23 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor"});
+  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background"});
   const Arguments args(argv, valued, {"cv", "quiet"});
   if (args.help()) {
     std::printf(
         "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--fps F]\n"
-        "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--cv] [--report FILE.json]\n\n"
+        "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--background W]\n"
+        "                           [--cv] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
         "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
         "trained on the others and the report gives both log-likelihoods per pose, with the single-\n"
         "Gaussian baseline's. --cv first scores a grid of K and q on the held-out clips and trains the best.\n"
         "--fps F: poses taken per second of each clip (default 30). --psi-floor F: each psi_i is at least\n"
-        "F times the data's variance of DOF i (default 0.001, docs/pose_prior.md).\n"
+        "F times the data's variance of DOF i (default 0.001, docs/pose_prior.md). --background W: add one\n"
+        "factor analyzer of all poses as a component of weight W (the others scaled by 1 - W), so that poses\n"
+        "unlike every cluster keep the global density (docs/pose_prior.md#background; default 0, the paper's\n"
+        "MFA; eval-poser found 0.2 better on held-out subjects).\n"
         "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -51,6 +55,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
   options.threads = static_cast<int>(args.number("threads", 0));
   options.psi_floor_fraction = args.number("psi-floor", options.psi_floor_fraction);
   if (!(options.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
+  options.background_weight = args.number("background", 0.0);
+  if (!(options.background_weight >= 0 && options.background_weight < 1)) throw UsageError("--background must be in [0, 1)");
   if (options.components < 1 || options.factors < 0 || options.max_iterations < 1) throw UsageError("bad --components, --factors or --iterations");
   PoseSetOptions pose_options;
   pose_options.sample_rate = args.number("fps", 30.0);
@@ -121,6 +127,7 @@ int TrainPrior(const std::vector<std::string>& argv) {
 
   report["components"] = options.components;
   report["factors"] = options.factors;
+  report["background_weight"] = options.background_weight;
   report["iterations"] = result.history.size();
   report["converged"] = result.converged;
   report["train_seconds"] = train_seconds;

@@ -1,10 +1,12 @@
 #include "wavanim/ik/poser.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/ik/root_alignment.h"
 
 namespace wavanim {
 
@@ -215,11 +217,22 @@ std::vector<float> Poser::BestComponentMeanStart(std::span<const float> current,
   PoserOptions constraints_only = options;
   constraints_only.weights.prior = 0.0;
   PoserProblem problem(*this, constraints_only);
+  // Each mean is placed on the 3D point targets before it is scored: a mean
+  // is a shape, and where it stands says nothing about it.
+  std::vector<BodyPoint> points;
+  std::vector<glm::dvec3> targets;
+  PointTargets(constraints_, points, targets);
   double best_energy = std::numeric_limits<double>::infinity();
+  std::vector<float> candidate(current.size());
   Eigen::VectorXd x(current.size());
   for (const MfaComponent& c : prior_->mfa.components()) {
-    for (std::size_t i = 0; i < current.size(); ++i) x[static_cast<Eigen::Index>(i)] = current[i];
-    for (std::size_t i = 0; i < pose_channel_.size(); ++i) x[pose_channel_[i]] = c.mean[static_cast<Eigen::Index>(i)];
+    std::copy(current.begin(), current.end(), candidate.begin());
+    for (std::size_t i = 0; i < pose_channel_.size(); ++i) {
+      const int channel = pose_channel_[i];
+      candidate[static_cast<std::size_t>(channel)] = static_cast<float>(std::clamp(c.mean[static_cast<Eigen::Index>(i)], lower_[channel], upper_[channel]));
+    }
+    AlignRootToPoints(*skeleton_, candidate, points, targets);
+    for (std::size_t i = 0; i < current.size(); ++i) x[static_cast<Eigen::Index>(i)] = candidate[i];
     x = x.cwiseMax(lower_).cwiseMin(upper_);
     const double e = problem.Evaluate(x, nullptr, nullptr);
     if (e < best_energy) {

@@ -302,6 +302,17 @@ MfaModel FitFactorAnalyzer(const Eigen::MatrixXd& poses, int factors, const Eige
   return MfaModel({PpcaComponent(mean, cov, factors, 1.0, floor)});
 }
 
+MfaModel WithBackgroundComponent(const MfaModel& model, MfaComponent background, double weight) {
+  if (!(weight > 0.0 && weight < 1.0)) throw Error("MFA: the background weight must be in (0, 1)");
+  if (background.mean.size() != model.dimension() || background.factors.cols() != model.factor_count())
+    throw Error("MFA: the background component's dimension or factor count differs from the model's");
+  std::vector<MfaComponent> components = model.components();
+  for (MfaComponent& c : components) c.weight *= 1.0 - weight;
+  background.weight = weight;
+  components.push_back(std::move(background));
+  return MfaModel(std::move(components));
+}
+
 double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads) {
   if (poses.cols() == 0) return 0.0;
   return EStep(model, poses, threads, false).log_likelihood / static_cast<double>(poses.cols());
@@ -327,6 +338,14 @@ EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
       break;
     }
     result.model = std::move(next);
+  }
+  if (options.background_weight > 0.0) {
+    EmOptions single = options;
+    single.components = 1;
+    single.background_weight = 0.0;
+    single.progress = nullptr;
+    MfaComponent background = TrainMfa(poses, single).model.components()[0];
+    result.model = WithBackgroundComponent(result.model, std::move(background), options.background_weight);
   }
   return result;
 }

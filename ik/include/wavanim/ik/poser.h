@@ -61,7 +61,9 @@ class Poser {
   PoseSolution Solve(std::span<const float> initial, const PoserOptions& options);
 
   // The start the paper uses: `current` with its pose DOFs replaced by the
-  // prior component mean of lowest constraint energy (current if no prior).
+  // prior component mean of lowest constraint energy (current if no prior),
+  // each mean first placed on the 3D point and fixed targets by a rigid move
+  // of the root (AlignRootToPoints; the root of `current` when there are none).
   std::vector<float> BestComponentMeanStart(std::span<const float> current, const PoserOptions& options);
 
   // Optimisation in a PCA subspace (a baseline): the pose DOFs are held to

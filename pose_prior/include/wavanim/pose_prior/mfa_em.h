@@ -14,6 +14,9 @@
 //   monotone over iterations without a re-seed).
 // - Stops when the relative change of the mean log-likelihood per pose is
 //   below `tolerance`, or after `max_iterations`.
+// - Optionally (background_weight w > 0) the trained mixture is then made
+//   defensive: p = (1 - w) p_MFA + w p_global, the extra component the
+//   factor analyzer (K = 1) of all poses (docs/pose_prior.md#background).
 #pragma once
 
 #include <cstdint>
@@ -45,6 +48,7 @@ struct EmOptions {
   int kmeans_sample = 50000;
   double psi_floor_fraction = 1e-3;
   double psi_floor_absolute = 1.9e-5;  // (0.25 degree)^2 in rad^2
+  double background_weight = 0.0;      // w of the global component, in [0, 1); 0: none
   std::function<void(const EmIteration&)> progress;
 };
 
@@ -72,6 +76,14 @@ Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const EmOptions& opt
 // local-PCA prior of LPCA (Chai & Hodgins 2005) when given a pose's nearest
 // neighbours.
 MfaModel FitFactorAnalyzer(const Eigen::MatrixXd& poses, int factors, const Eigen::VectorXd& floor);
+
+// The defensive mixture (1 - weight) model + weight * background: K + 1
+// components. TrainMfa's background is the maximum-likelihood factor analyzer
+// of all poses (EM with K = 1, the model's q). A pose unlike every training
+// cluster (another subject's) keeps at least weight * p_background instead of
+// the far tail of the nearest cluster. Throws unless 0 < weight < 1 and the
+// background has the model's dimension and factor count.
+MfaModel WithBackgroundComponent(const MfaModel& model, MfaComponent background, double weight);
 
 // Mean log-likelihood per pose.
 double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads = 0);
