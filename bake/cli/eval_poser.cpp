@@ -108,9 +108,10 @@ std::vector<TestPose> TestPoses(const std::vector<ImportedClip>& clips, double f
 }
 
 // One split: the priors fitted on the training clips, every method solved on
-// the test poses; results appended to `stats`. Returns the test pose count.
+// the test poses; results appended to `stats`. Returns the test pose count
+// (0 for a skipped fold when skip_unusable_test).
 std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std::vector<std::string>& test_files, const EvalSettings& settings,
-                          std::mt19937& rng, std::vector<MethodStats>& stats) {
+                          bool skip_unusable_test, std::mt19937& rng, std::vector<MethodStats>& stats) {
   // Training poses and priors.
   const PoseInputs train = LoadPoseInputs(train_files, settings.import_options, nullptr);
   std::vector<int> all(train.clips.size());
@@ -132,8 +133,16 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   const auto ppca = make_asset(FitFactorAnalyzer(train_set.poses, std::min(dims, train_set.layout.size() - 1), floor));
   const auto pca = std::make_shared<const PcaSubspace>(PcaSubspace::Fit(train_set.poses, std::min(dims, train_set.layout.size())));
 
-  // Test poses, each on its own skeleton.
-  const PoseInputs test = LoadPoseInputs(test_files, settings.import_options, &train_set.layout);
+  // Test poses, each on its own skeleton. A fold whose clips all have another
+  // layout than the training clips' is skipped, with the reasons.
+  PoseInputs test;
+  try {
+    test = LoadPoseInputs(test_files, settings.import_options, &train_set.layout);
+  } catch (const Error& e) {
+    if (!skip_unusable_test) throw;
+    std::fprintf(stderr, "warning: no test clip has the training clips' pose layout (%s); fold skipped\n", e.what());
+    return 0;
+  }
   for (const std::string& s : test.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());
   const std::vector<TestPose> poses = TestPoses(test.clips, settings.test_fps, settings.max_poses);
   std::fprintf(stderr, "%lld training poses (%d DOFs) from %zu clips, %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
@@ -313,24 +322,24 @@ int EvalPoser(const std::vector<std::string>& argv) {
       for (std::size_t g = 0; g < folds.size(); ++g)
         if (g != f) train_dirs.push_back(folds[g]);
       std::fprintf(stderr, "fold %zu/%zu: test %s\n", f + 1, folds.size(), folds[f].c_str());
-      const std::size_t n = EvaluateSplit(CollectClipFiles(train_dirs), CollectClipFiles({folds[f]}), settings, rng, stats);
-      nlohmann::ordered_json fold = {{"test", folds[f]}, {"poses", n}};
+      const std::size_t n = EvaluateSplit(CollectClipFiles(train_dirs), CollectClipFiles({folds[f]}), settings, true, rng, stats);
+      out["folds"].push_back({{"test", folds[f]}, {"poses", n}});
+      if (n == 0) continue;  // skipped (warned above)
       std::string line;
       for (const MethodStats& m : stats) {  // this fold's poses are the last n
         double sum = 0.0;
         for (std::size_t i = m.error_cm.size() - n; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
-        const double mean = n ? sum / static_cast<double>(n) : 0.0;
-        fold["mean_cm"][m.name] = mean;
+        const double mean = sum / static_cast<double>(n);
+        out["folds"].back()["mean_cm"][m.name] = mean;
         char part[64];
         std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
         line += part;
       }
       std::fprintf(stderr, "fold %zu mean cm:%s\n", f + 1, line.c_str());
-      out["folds"].push_back(fold);
       pose_count += n;
     }
   } else {
-    pose_count = EvaluateSplit(CollectClipFiles(SplitList(*train_arg)), CollectClipFiles(SplitList(*test_arg)), settings, rng, stats);
+    pose_count = EvaluateSplit(CollectClipFiles(SplitList(*train_arg)), CollectClipFiles(SplitList(*test_arg)), settings, false, rng, stats);
   }
 
   out["poses"] = pose_count;
