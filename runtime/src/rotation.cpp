@@ -8,8 +8,6 @@
 namespace wavanim {
 
 namespace {
-constexpr std::array<std::array<int, 3>, 6> kOrderAxes = {{
-    {0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 constexpr std::array<std::string_view, 6> kOrderNames = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
 
 // Row-major 3x3 rotation matrix of a unit quaternion: m[row][col].
@@ -22,11 +20,9 @@ std::array<std::array<T, 3>, 3> QuatToMatrix(const glm::qua<T>& q) {
 }
 }  // namespace
 
-std::array<int, 3> RotationOrderAxes(RotationOrder order) { return kOrderAxes[static_cast<int>(order)]; }
-
 RotationOrder RotationOrderFromAxes(int a, int b, int c) {
   for (int i = 0; i < 6; ++i) {
-    if (kOrderAxes[i][0] == a && kOrderAxes[i][1] == b && kOrderAxes[i][2] == c) return static_cast<RotationOrder>(i);
+    if (RotationOrderAxes(static_cast<RotationOrder>(i)) == std::array<int, 3>{a, b, c}) return static_cast<RotationOrder>(i);
   }
   return RotationOrder::ZYX;  // not a permutation: callers validate before calling
 }
@@ -59,25 +55,6 @@ glm::qua<T> EulerToQuat(RotationOrder order, const glm::vec<3, T>& angles) {
   const auto ax = RotationOrderAxes(order);
   return AxisRotation<T>(ax[0], angles[ax[0]]) * AxisRotation<T>(ax[1], angles[ax[1]]) *
          AxisRotation<T>(ax[2], angles[ax[2]]);
-}
-
-// q = q_i(a) q_j(b) q_k(c), q_axis(t) = (cos t/2, sin t/2 e_axis). With
-// sigma = +1 when (i, j, k) is a cyclic permutation of (x, y, z), else -1
-// (e_i x e_j = sigma e_k), the product expands to
-//   w = ca cb cc - sigma sa sb sc,      v_i = sa cb cc + sigma ca sb sc,
-//   v_j = ca sb cc - sigma sa cb sc,    v_k = ca cb sc + sigma sa sb cc.
-glm::quat EulerHalfAnglesToQuat(RotationOrder order, const float half_sin[3], const float half_cos[3]) {
-  const auto ax = RotationOrderAxes(order);
-  const int i = ax[0], j = ax[1], k = ax[2];
-  const float sigma = j == (i + 1) % 3 ? 1.0f : -1.0f;
-  const float sa = half_sin[i], ca = half_cos[i], sb = half_sin[j], cb = half_cos[j], sc = half_sin[k], cc = half_cos[k];
-  const float cacb = ca * cb, sasb = sa * sb, sacb = sa * cb, casb = ca * sb;
-  glm::quat q;
-  q.w = cacb * cc - sigma * sasb * sc;
-  q[i] = sacb * cc + sigma * casb * sc;
-  q[j] = casb * cc - sigma * sacb * sc;
-  q[k] = cacb * sc + sigma * sasb * cc;
-  return q;
 }
 
 // For R = Ri(a) * Rj(b) * Rk(c) with (i, j, k) the order's axes and s = +1 for

@@ -26,7 +26,10 @@ namespace wavanim {
 enum class RotationOrder : std::uint8_t { XYZ, XZY, YXZ, YZX, ZXY, ZYX };
 
 // Axis indices (0 = x, 1 = y, 2 = z) of an order, outermost first.
-std::array<int, 3> RotationOrderAxes(RotationOrder order);
+inline std::array<int, 3> RotationOrderAxes(RotationOrder order) {
+  constexpr std::array<std::array<int, 3>, 6> kAxes = {{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+  return kAxes[static_cast<int>(order)];
+}
 // The order whose axes (outermost first) are a, b, c; they must be a permutation of 0,1,2.
 RotationOrder RotationOrderFromAxes(int a, int b, int c);
 // "XYZ", "ZYX", ... (outermost first).
@@ -43,8 +46,28 @@ glm::qua<T> EulerToQuat(RotationOrder order, const glm::vec<3, T>& angles);
 
 // The same quaternion from the sines and cosines of the half angles (indexed
 // by axis), without trigonometry: for the sampler, which computes them for
-// many joints at once (sincos_batch.h).
-glm::quat EulerHalfAnglesToQuat(RotationOrder order, const float half_sin[3], const float half_cos[3]);
+// many joints at once (sincos_batch.h). Inline: called once per joint in the
+// sampler's hot loop, where a call returning a quaternion in two registers
+// cost a store-forwarding stall per joint.
+//
+// With (i, j, k) the order's axes, s/c the half-angle sines and cosines
+// (a, b, c for axes i, j, k) and sigma = +1 for an even permutation
+// (e_i x e_j = sigma e_k), the product q_i(a) q_j(b) q_k(c) expands to
+//   w = ca cb cc - sigma sa sb sc,      v_i = sa cb cc + sigma ca sb sc,
+//   v_j = ca sb cc - sigma sa cb sc,    v_k = ca cb sc + sigma sa sb cc.
+inline glm::quat EulerHalfAnglesToQuat(RotationOrder order, const float half_sin[3], const float half_cos[3]) {
+  const auto ax = RotationOrderAxes(order);
+  const int i = ax[0], j = ax[1], k = ax[2];
+  const float sigma = j == (i + 1) % 3 ? 1.0f : -1.0f;
+  const float sa = half_sin[i], ca = half_cos[i], sb = half_sin[j], cb = half_cos[j], sc = half_sin[k], cc = half_cos[k];
+  const float cacb = ca * cb, sasb = sa * sb, sacb = sa * cb, casb = ca * sb;
+  glm::quat q;
+  q.w = cacb * cc - sigma * sasb * sc;
+  q[i] = sacb * cc + sigma * casb * sc;
+  q[j] = casb * cc - sigma * sacb * sc;
+  q[k] = cacb * sc + sigma * sasb * cc;
+  return q;
+}
 
 // Unit quaternion -> Euler angles (radians, indexed by axis). The middle angle
 // lies in [-pi/2, pi/2]; at gimbal lock the innermost angle is set to zero.
