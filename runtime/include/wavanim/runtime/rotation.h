@@ -61,12 +61,12 @@ inline glm::quat EulerHalfAnglesToQuat(RotationOrder order, const float half_sin
   const float sigma = j == (i + 1) % 3 ? 1.0f : -1.0f;
   const float sa = half_sin[i], ca = half_cos[i], sb = half_sin[j], cb = half_cos[j], sc = half_sin[k], cc = half_cos[k];
   const float cacb = ca * cb, sasb = sa * sb, sacb = sa * cb, casb = ca * sb;
-  glm::quat q;
-  q.w = cacb * cc - sigma * sasb * sc;
-  q[i] = sacb * cc + sigma * casb * sc;
-  q[j] = casb * cc - sigma * sacb * sc;
-  q[k] = cacb * sc + sigma * sasb * cc;
-  return q;
+  const float w = cacb * cc - sigma * sasb * sc;
+  const float vi = sacb * cc + sigma * casb * sc, vj = casb * cc - sigma * sacb * sc, vk = cacb * sc + sigma * sasb * cc;
+  // Each component chosen by value, not written through q[i]: stores at a
+  // computed index followed by a whole-quaternion load stall store forwarding.
+  auto pick = [&](int axis) { return axis == i ? vi : axis == j ? vj : vk; };
+  return glm::quat(w, pick(0), pick(1), pick(2));
 }
 
 // Unit quaternion -> Euler angles (radians, indexed by axis). The middle angle
