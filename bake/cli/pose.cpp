@@ -148,7 +148,8 @@ int Pose(const std::vector<std::string>& argv) {
         "                    [--prior-weight W] [--iterations N] [--no-prior-start]\n\n"
         "One MAP solve (docs/poser.md). CLIP gives the skeleton and, at --frame (default 0), the current pose;\n"
         "C.json the constraints (format in docs/poser.md#constraint-files). The solve starts from the prior\n"
-        "component mean of lowest constraint energy, or from the current pose with --no-prior-start.\n"
+        "component mean of lowest constraint energy (each mean's root first moved onto the 3D point\n"
+        "targets), or from the current pose with --no-prior-start.\n"
         "OUT: .bvh or .glb (a one-frame clip) or .json (channel values and solver status; default: stdout).\n\n%s",
         kImportOptionsHelp);
     return 0;
