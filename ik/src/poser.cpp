@@ -60,8 +60,7 @@ class PoserProblem : public BoundedProblem {
       EvaluateConstraint(c, fk_, options_.camera, r, gradient ? &jc : nullptr, ja_, jb_);
       const double w = TypeWeight(options_.weights, c.type) * c.weight;
       energy += 0.5 * w * r.squaredNorm();
-      if ((c.type == ConstraintType::kPoint || c.type == ConstraintType::kFixed) && c.space == ConstraintSpace::kWorld)
-        max_point_mm_ = std::max(max_point_mm_, 10.0 * r.norm());  // residuals are in cm
+      if (IsWorldPointTarget(c)) max_point_mm_ = std::max(max_point_mm_, 10.0 * r.norm());  // residuals are in cm
       if (gradient) AccumulateConstraint(jc, r, w, *gradient, *gn);
     }
     if (poser_.subspace_) {

@@ -57,7 +57,7 @@ void PointTargets(std::span<const Constraint> constraints, std::vector<BodyPoint
   points.clear();
   targets.clear();
   for (const Constraint& c : constraints)
-    if ((c.type == ConstraintType::kPoint || c.type == ConstraintType::kFixed) && c.space == ConstraintSpace::kWorld) {
+    if (IsWorldPointTarget(c)) {
       points.push_back(c.a);
       targets.push_back(c.target);
     }

@@ -48,6 +48,12 @@ struct Constraint {
   double weight = 1.0;  // multiplies the type's weight in the energy
 };
 
+// A point or fixed constraint in 3D: a body point with a model-space target
+// (its residual, in cm, is the point's miss).
+inline bool IsWorldPointTarget(const Constraint& c) {
+  return (c.type == ConstraintType::kPoint || c.type == ConstraintType::kFixed) && c.space == ConstraintSpace::kWorld;
+}
+
 // Residual size of a constraint (3, 2 or 1).
 int ResidualCount(const Constraint& c);
 
