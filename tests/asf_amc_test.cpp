@@ -140,6 +140,9 @@ TEST(AsfAmc, BadInputsGiveErrors) {
   ExpectError(asf, testing::ReplaceOnce(amc, "lower 90", "lower nan"), "finite number");
   ExpectError(asf, testing::ReplaceOnce(amc, "lower 90", "lower 1e307"), "out of range");
   ExpectError(asf, testing::ReplaceOnce(amc, "\r\n2\r\n", "\r\n5\r\n"), "frame 5 follows frame 1");
+  // The fuzzer's overflow: a frame number at the top of long long.
+  ExpectError(asf, testing::ReplaceOnce(amc, ":DEGREES\r\n1\r\n", ":DEGREES\r\n9223372036854775807\r\n"), "t.amc:3: frame number 9223372036854775807 is out of range");
+  ExpectError(asf, testing::ReplaceOnce(amc, ":DEGREES\r\n1\r\n", ":DEGREES\r\n-4\r\n"), "out of range");
   ExpectError(asf, ":FULLY-SPECIFIED\n", "no frames");
   ExpectError(testing::ReplaceOnce(asf, "    upper lower\n", ""), amc, "not connected to the root");
   ExpectError(testing::ReplaceOnce(asf, "name lower", "name upper"), amc, "duplicate bone name 'upper'");

@@ -14,6 +14,10 @@ namespace wavanim {
 
 namespace {
 
+// Frame numbers beyond this are refused (CMU's run to a few thousand; the
+// runtime's frame count is at most 2^24).
+constexpr long long kMaxAmcFrameNumber = 2147483647;
+
 struct AsfDof {
   ChannelType type;
   bool has_limits = false;
@@ -411,6 +415,9 @@ ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name
     const auto number_token = scan.Next();
     const auto number = ParseInteger(number_token.text);
     if (!number) scan.Fail(number_token.line, "expected a frame number, found '" + std::string(number_token.text.substr(0, 40)) + "'");
+    // Bounded so that the next expected number cannot overflow (a fuzzer's find).
+    if (*number < 0 || *number > kMaxAmcFrameNumber)
+      scan.Fail(number_token.line, "frame number " + std::to_string(*number) + " is out of range (0 to " + std::to_string(kMaxAmcFrameNumber) + ")");
     if (expected_number >= 0 && *number != expected_number)
       scan.Fail(number_token.line, "frame " + std::to_string(*number) + " follows frame " + std::to_string(expected_number - 1));
     expected_number = *number + 1;
