@@ -36,21 +36,22 @@ void AlignRootToPoints(const Skeleton& skeleton, std::span<float> values, std::s
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < 3; ++k) rotation[c][k] = r(k, c);
   }
-  // The root's model transform M becomes (R, ct - R cs) M.
+  // The root's model transform M becomes (R, ct - R cs) M. Its translation
+  // channels move by the change of its origin (whatever its offset).
   const glm::dmat4& root = fk.model()[0];
   const glm::dvec3 translation = rotation * glm::dvec3(root[3]) + (ct - rotation * cs);
+  const JointChannelIndices& idx = skeleton.joint_channels(0);
+  for (int a = 0; a < 3; ++a)
+    if (const int t = idx[static_cast<int>(ChannelType::kTranslationX) + a]; t >= 0)
+      values[static_cast<std::size_t>(t)] += static_cast<float>(translation[a] - root[3][a]);
+  if (points.size() < 3) return;  // translation only
+  // Its Euler channels: the turned rotation without the joint's pre/post rotations.
   const glm::dquat turned = glm::quat_cast(rotation * glm::dmat3(root));
   const Joint& joint = skeleton.joints[0];
   const glm::dquat euler_part = glm::inverse(glm::dquat(joint.pre_rotation)) * turned * glm::inverse(glm::dquat(joint.post_rotation));
   const glm::dvec3 angles = QuatToEuler(joint.rotation_order, euler_part);
-  const JointChannelIndices& idx = skeleton.joint_channels(0);
-  for (int a = 0; a < 3; ++a) {
-    // The channel moves the root by the change of its origin (whatever its offset).
-    if (const int t = idx[static_cast<int>(ChannelType::kTranslationX) + a]; t >= 0)
-      values[static_cast<std::size_t>(t)] += static_cast<float>(translation[a] - root[3][a]);
-    if (points.size() >= 3)
-      if (const int e = idx[static_cast<int>(ChannelType::kEulerX) + a]; e >= 0) values[static_cast<std::size_t>(e)] = static_cast<float>(angles[a]);
-  }
+  for (int a = 0; a < 3; ++a)
+    if (const int e = idx[static_cast<int>(ChannelType::kEulerX) + a]; e >= 0) values[static_cast<std::size_t>(e)] = static_cast<float>(angles[a]);
 }
 
 void PointTargets(std::span<const Constraint> constraints, std::vector<BodyPoint>& points, std::vector<glm::dvec3>& targets) {
