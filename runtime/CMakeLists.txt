@@ -8,6 +8,8 @@ add_library(wavanim_runtime
   src/wavelet.cpp
   src/wavelet_synthesis.cpp
   src/coefficient_planes.cpp
+  src/packed_clip_builder.cpp
+  src/compact_clip.cpp
   src/wavelet_clip.cpp
   src/sampling_job.cpp
   src/signal_pose.cpp

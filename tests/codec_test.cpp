@@ -449,7 +449,7 @@ TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
   std::memcpy(&h, bytes.data(), sizeof h);
   ASSERT_GT(h.animated_count, 0);
   EXPECT_NE(patched(h.animated_table_offset + 16, &wide, 1).find("width"), std::string::npos);
-  EXPECT_NE(patched(h.animated_table_offset + 8, &huge, 4).find("stream offset or size given in a packed clip"), std::string::npos);
+  EXPECT_NE(patched(h.animated_table_offset + 8, &huge, 4).find("reserved fields are not 0"), std::string::npos);
   // The coefficient planes follow from the widths: a changed width moves them,
   // a changed lane table entry or payload size does not match them.
   const std::uint8_t current_width = static_cast<std::uint8_t>(bytes[h.animated_table_offset + 16]);
@@ -493,19 +493,19 @@ TEST(WclipReader, RefusesTheWrongSkeletonAndReadsTheEmbeddedOne) {
 
 TEST(WclipWriter, WidthsAreTheSmallestThatHoldTheValues) {
   const std::int32_t a[] = {0, 0, 0};
-  EXPECT_EQ(DetailWidth(a, 3), 0);
+  EXPECT_EQ(wclip::DetailWidth(a, 3), 0);
   const std::int32_t b[] = {-1, 0};
-  EXPECT_EQ(DetailWidth(b, 2), 1);
+  EXPECT_EQ(wclip::DetailWidth(b, 2), 1);
   const std::int32_t c[] = {1};
-  EXPECT_EQ(DetailWidth(c, 1), 2);
+  EXPECT_EQ(wclip::DetailWidth(c, 1), 2);
   const std::int32_t d[] = {-128, 127};
-  EXPECT_EQ(DetailWidth(d, 2), 8);
+  EXPECT_EQ(wclip::DetailWidth(d, 2), 8);
   std::int32_t bias;
   const std::int32_t e[] = {5, 5};
-  EXPECT_EQ(ApproximationWidth(e, 2, &bias), 0);
+  EXPECT_EQ(wclip::ApproximationWidth(e, 2, &bias), 0);
   EXPECT_EQ(bias, 5);
   const std::int32_t f[] = {-3, 4};
-  EXPECT_EQ(ApproximationWidth(f, 2, &bias), 3);
+  EXPECT_EQ(wclip::ApproximationWidth(f, 2, &bias), 3);
   EXPECT_EQ(bias, -3);
 }
 

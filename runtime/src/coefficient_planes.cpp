@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "wavanim/runtime/wavelet.h"
+
 namespace wavanim::wclip {
 
 namespace {
@@ -44,6 +46,34 @@ std::int64_t ToLane(const AnimatedEntry& e, int s, std::int32_t q) { return s ==
 std::int64_t FromLane(const AnimatedEntry& e, int s, std::int64_t v) { return s == 0 ? v + ApproximationOffset(e) : v; }
 
 }  // namespace
+
+void SegmentBegins(int n, int levels, int* begin) {
+  begin[0] = 0;
+  for (int s = 1; s <= levels + 1; ++s) begin[s] = wavelet::ApproximationLength(n, levels - s + 1);
+  begin[levels + 1] = n;
+}
+
+int DetailWidth(const std::int32_t* q, int count) {
+  std::int64_t lo = 0, hi = 0;
+  for (int i = 0; i < count; ++i) lo = std::min<std::int64_t>(lo, q[i]), hi = std::max<std::int64_t>(hi, q[i]);
+  if (lo == 0 && hi == 0) return 0;
+  int w = 1;
+  while (lo < -(std::int64_t{1} << (w - 1)) || hi > (std::int64_t{1} << (w - 1)) - 1) ++w;
+  return w;
+}
+
+int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias) {
+  if (count == 0) {
+    *bias = 0;
+    return 0;
+  }
+  const auto [lo, hi] = std::minmax_element(q, q + count);
+  *bias = *lo;
+  const std::int64_t range = static_cast<std::int64_t>(*hi) - *lo;
+  int w = 0;
+  while ((std::int64_t{1} << w) - 1 < range) ++w;
+  return w;
+}
 
 PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin) {
   PlaneLayout layout;

@@ -300,7 +300,7 @@ void ApplyFootCorrections(const WaveletClip& clip, const Skeleton& skeleton, std
 }  // namespace
 
 bool SamplingJob::Validate() const {
-  if (clip == nullptr || clip->empty() || clip->entropy_coded() || skeleton == nullptr || context == nullptr) return false;
+  if (clip == nullptr || clip->empty() || skeleton == nullptr || context == nullptr) return false;
   if (skeleton->joint_count() != clip->joint_count()) return false;
   if (output.size() < static_cast<std::size_t>(clip->joint_count())) return false;
   if (!joint_mask.empty() && joint_mask.size() < static_cast<std::size_t>(clip->joint_count())) return false;

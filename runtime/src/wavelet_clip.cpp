@@ -5,7 +5,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "wavanim/runtime/coefficient_coding.h"
+#include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet.h"
 #include "wavanim/runtime/wavelet_synthesis.h"
@@ -41,6 +41,7 @@ constexpr double kMaxMagnitude = 1.0e6;
 std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out) {
   *out = WaveletClip();
   const auto* base = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  if (IsCompactClip(bytes)) return Where(0, "a compact (range-coded) .wclip: expand it first (WaveletClipFile, or CompactClipReader)");
   if (reinterpret_cast<std::uintptr_t>(base) % kAlignment) return "the buffer is not 16-byte aligned";
   if (bytes.size() < sizeof(Header)) return "file of " + std::to_string(bytes.size()) + " bytes is shorter than the 128-byte header";
   const Header& h = *reinterpret_cast<const Header*>(base);
@@ -74,16 +75,13 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     return Where(offsetof(Header, skeleton_offset), "skeleton section given without the skeleton flag");
   }
   if (((h.flags & kHasFootCorrection) != 0) != (h.foot_count != 0)) return Where(47, "foot-correction flag disagrees with the foot count");
-  if (h.flags & ~(kHasSkeleton | kHasFootCorrection | kEntropyCoded)) return Where(47, "unknown flags");
-  const bool coded = (h.flags & kEntropyCoded) != 0;
+  if (h.flags & ~(kHasSkeleton | kHasFootCorrection)) return Where(47, "unknown flags");
 
   WaveletClip clip;
   clip.base_ = base;
   clip.header_ = &h;
   const int L = h.levels;
-  clip.segment_begin_[0] = 0;
-  for (int s = 1; s <= L + 1; ++s) clip.segment_begin_[s] = wavelet::ApproximationLength(n, L - s + 1);
-  clip.segment_begin_[L + 1] = n;
+  SegmentBegins(n, L, clip.segment_begin_);
 
   // Joint table: contiguous signal ranges covering the signal table in order.
   std::uint32_t next_signal = 0;
@@ -142,22 +140,14 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     // A generous bound on any reconstructed value: every coefficient at its
     // largest, weights below 4 in magnitude.
     if (!(largest * 4.0 <= kMaxMagnitude * n)) return Where(where, "animated signal " + std::to_string(a) + ": coefficient range exceeds the decodable magnitude");
-    if (coded) {
-      const std::uint64_t bytes_available = h.payload_size - kPayloadPadding;
-      if (e.stream_offset > bytes_available || e.coded_size > bytes_available - e.stream_offset)
-        return Where(where + 8, "animated signal " + std::to_string(a) + ": its stream runs past the payload");
-    } else if (e.stream_offset != 0 || e.coded_size != 0) {
-      return Where(where + 8, "animated signal " + std::to_string(a) + ": stream offset or size given in a packed clip");
-    }
+    if (e.reserved[0] != 0 || e.reserved[1] != 0) return Where(where + 8, "animated signal " + std::to_string(a) + ": reserved fields are not 0");
   }
-  if (!coded) {
-    clip.planes_ = ComputePlaneLayout(clip.animated(), L, clip.segment_begin_);
-    if (clip.planes_.payload_size != h.payload_size)
-      return Where(offsetof(Header, payload_size), "payload of " + std::to_string(h.payload_size) + " bytes, its coefficient planes need " +
-                                                        std::to_string(clip.planes_.payload_size));
-    if (std::string e = CheckPlanes(clip.planes_, clip.animated(), clip.segment_begin_, h.segment_gain, clip.payload()); !e.empty())
-      return Where(h.payload_offset, e);
-  }
+  clip.planes_ = ComputePlaneLayout(clip.animated(), L, clip.segment_begin_);
+  if (clip.planes_.payload_size != h.payload_size)
+    return Where(offsetof(Header, payload_size), "payload of " + std::to_string(h.payload_size) + " bytes, its coefficient planes need " +
+                                                      std::to_string(clip.planes_.payload_size));
+  if (std::string e = CheckPlanes(clip.planes_, clip.animated(), clip.segment_begin_, h.segment_gain, clip.payload()); !e.empty())
+    return Where(h.payload_offset, e);
   for (std::uint32_t f = 0; f < h.foot_count; ++f) {
     const FootEntry& e = clip.feet()[f];
     const std::size_t where = h.foot_table_offset + sizeof(FootEntry) * f;
@@ -283,82 +273,22 @@ std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, double*
   return {};
 }
 
-namespace {
-
-std::uint32_t Align16(std::uint64_t x) { return static_cast<std::uint32_t>((x + kAlignment - 1) / kAlignment * kAlignment); }
-
-}  // namespace
-
-std::size_t ExpandedSize(const WaveletClip& clip) {
-  const Header& h = clip.header();
-  int begin[kMaxSegments + 1];
-  for (int s = 0; s <= clip.levels() + 1; ++s) begin[s] = clip.SegmentBegin(s);
-  const PlaneLayout layout = ComputePlaneLayout(clip.animated(), clip.levels(), begin);
-  std::uint64_t size = Align16(static_cast<std::uint64_t>(h.payload_offset) + layout.payload_size);
-  if (h.flags & kHasSkeleton) size = Align16(size + h.skeleton_size);
-  return static_cast<std::size_t>(size);
-}
-
-std::string ExpandWaveletClip(const WaveletClip& clip, std::span<std::byte> out) {
-  const Header& h = clip.header();
-  if (!clip.entropy_coded()) return "the clip is not entropy coded";
-  const std::size_t size = ExpandedSize(clip);
-  if (out.size() != size || reinterpret_cast<std::uintptr_t>(out.data()) % kAlignment) return "the output buffer has the wrong size or alignment";
-  if (size > 0xFFFFFFF0u) return "the expanded clip would exceed 4 GiB";
-  auto* dst = reinterpret_cast<std::uint8_t*>(out.data());
-  std::memset(dst, 0, size);
-  // Header and tables are unchanged up to the payload, but for the streams' places.
-  std::memcpy(dst, reinterpret_cast<const std::uint8_t*>(&h), h.payload_offset);
-  Header& nh = *reinterpret_cast<Header*>(dst);
-  nh.flags = static_cast<std::uint8_t>(h.flags & ~kEntropyCoded);
-  auto* entries = reinterpret_cast<AnimatedEntry*>(dst + h.animated_table_offset);
-  for (int a = 0; a < h.animated_count; ++a) entries[a].stream_offset = entries[a].coded_size = 0;
-  const int n = clip.frame_count(), segments = clip.levels() + 1;
-  int begin[kMaxSegments + 1];
-  for (int s = 0; s <= segments; ++s) begin[s] = clip.SegmentBegin(s);
-  const PlaneLayout layout = ComputePlaneLayout(clip.animated(), clip.levels(), begin);
-  nh.payload_size = static_cast<std::uint32_t>(layout.payload_size);
-  std::uint32_t at = Align16(static_cast<std::uint64_t>(h.payload_offset) + layout.payload_size);
-  if (h.flags & kHasSkeleton) {
-    nh.skeleton_offset = at;
-    std::memcpy(dst + at, clip.skeleton_section().data(), h.skeleton_size);
-    at = Align16(static_cast<std::uint64_t>(at) + h.skeleton_size);
-  }
-  nh.total_size = at;
-  // Decode each stream into its lanes.
-  std::uint8_t* payload = dst + h.payload_offset;
-  WriteLaneTables(layout, clip.animated(), h.segment_gain, payload);
-  std::vector<std::int32_t> q(n);
-  for (int a = 0; a < h.animated_count; ++a) {
-    const AnimatedEntry& e = clip.animated()[a];
-    std::fill(q.begin(), q.end(), 0);
-    rc::RangeDecoder decoder(clip.payload() + e.stream_offset, e.coded_size);
-    if (!CodeCoefficients(decoder, q.data(), begin, segments) || decoder.overrun())
-      return "animated signal " + std::to_string(a) + ": its stream is corrupt";
-    if (!WriteSignalLanes(layout, clip.animated(), a, begin, q.data(), payload))
-      return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
-  }
-  nh.checksum = Crc32(dst + 16, nh.total_size - 16);
-  return {};
-}
-
 std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std::string& name) {
-  storage_.assign((bytes.size() + sizeof(Block) - 1) / sizeof(Block), Block{});
-  if (!bytes.empty()) std::memcpy(storage_.data(), bytes.data(), bytes.size());
-  std::string error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), bytes.size()}, &clip_);
-  if (error.empty() && clip_.entropy_coded()) {
-    const std::size_t size = ExpandedSize(clip_);
-    if (size > 0xFFFFFFF0u) {  // refuse before allocating: the format's sizes are 32-bit
-      storage_.clear();
-      clip_ = WaveletClip();
-      return name + ": its packed form would exceed 4 GiB";
-    }
-    std::vector<Block> expanded((size + sizeof(Block) - 1) / sizeof(Block));
-    error = ExpandWaveletClip(clip_, {reinterpret_cast<std::byte*>(expanded.data()), size});
+  clip_ = WaveletClip();
+  storage_.clear();
+  std::string error;
+  if (IsCompactClip(bytes)) {
+    CompactClipReader reader;
+    error = reader.Parse(bytes);
     if (error.empty()) {
-      storage_ = std::move(expanded);
-      error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), size}, &clip_);
+      storage_.resize((reader.expanded_size() + sizeof(Block) - 1) / sizeof(Block));
+      error = reader.Expand({reinterpret_cast<std::byte*>(storage_.data()), reader.expanded_size()});
+      if (error.empty()) error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), reader.expanded_size()}, &clip_);
     }
+  } else {
+    storage_.assign((bytes.size() + sizeof(Block) - 1) / sizeof(Block), Block{});
+    if (!bytes.empty()) std::memcpy(storage_.data(), bytes.data(), bytes.size());
+    error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), bytes.size()}, &clip_);
   }
   if (!error.empty()) {
     storage_.clear();

@@ -1,4 +1,4 @@
-// libFuzzer: the .wclip reader, the range-coded stream expander and the
+// libFuzzer: the .wclip reader, the compact-clip expander and the
 // sampler behind them. The size field and checksum are fixed up over the
 // mutated bytes first, so mutations reach the field validation; a clip that
 // loads is then sampled (with its embedded skeleton) at several times.

@@ -6,7 +6,6 @@
 namespace wavanim {
 
 std::vector<double> DequantisedCoefficients(const WaveletClip& clip, int a) {
-  if (clip.entropy_coded()) throw Error("the reference decoder needs the packed form (ExpandWaveletClip)");
   const wclip::AnimatedEntry& e = clip.animated()[a];
   std::vector<std::int32_t> q(clip.frame_count());
   clip.ReadQuantised(a, q.data());

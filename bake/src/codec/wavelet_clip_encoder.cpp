@@ -10,6 +10,7 @@
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/bake/error.h"
+#include "wavanim/runtime/coefficient_planes.h"
 #include "wavanim/runtime/wavelet.h"
 
 namespace wavanim {
@@ -107,18 +108,34 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
   return p;
 }
 
+// Steps keep 8 significant bits (a relative change below 2^-9, which the
+// measured search absorbs): the compact form codes such a float in about two
+// bytes instead of four.
+double RoundToSignificantBits(double x, int bits) {
+  int exponent;
+  const double fraction = std::frexp(x, &exponent);
+  return std::ldexp(std::round(std::ldexp(fraction, bits)), exponent - bits);
+}
+
+// A constant rounded to the power-of-two grid just finer than an eighth of
+// its tolerance (it moves by at most 1/16 of the tolerance), for the same
+// reason: 0.0123456789 at a 0.1 mm tolerance keeps 8 bits, not 24.
+double RoundToGrid(double x, double tolerance) {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return x;
+  const double grid = std::exp2(std::floor(std::log2(tolerance / 8.0)));
+  return std::round(x / grid) * grid + 0.0;  // + 0.0: no negative zero
+}
+
 // Quantises one transformed signal: q = round(c / (step * gain[segment])),
 // with the smallest widths that hold it (the step doubles in the rare case a
 // width would exceed the format's limit).
 QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, double step, const float* gain, int levels, double dead_zone_of_details) {
   const int n = static_cast<int>(coefficients.size());
   int begin[wclip::kMaxSegments + 1];
-  begin[0] = 0;
-  for (int seg = 1; seg <= levels + 1; ++seg) begin[seg] = wavelet::ApproximationLength(n, levels - seg + 1);
-  begin[levels + 1] = n;
+  wclip::SegmentBegins(n, levels, begin);
   QuantisedSignal q;
   for (;;) {
-    q.step = static_cast<float>(step);
+    q.step = static_cast<float>(RoundToSignificantBits(step, 8));
     q.q.resize(n);
     for (int seg = 0; seg <= levels; ++seg) {
       const double segment_step = static_cast<double>(q.step) * gain[seg];
@@ -133,8 +150,8 @@ QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, do
     }
     bool fits = true;
     for (int seg = 0; seg <= levels; ++seg) {
-      const int w = seg == 0 ? ApproximationWidth(q.q.data(), begin[1], &q.approximation_bias)
-                             : DetailWidth(q.q.data() + begin[seg], begin[seg + 1] - begin[seg]);
+      const int w = seg == 0 ? wclip::ApproximationWidth(q.q.data(), begin[1], &q.approximation_bias)
+                             : wclip::DetailWidth(q.q.data() + begin[seg], begin[seg + 1] - begin[seg]);
       q.width[seg] = static_cast<std::uint8_t>(std::min(w, 255));
       fits = fits && w <= wclip::kMaxWidth;
     }
@@ -178,7 +195,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
     const double half = 0.5 * tau * factor[i] / s.weight;
     const double mid = 0.5 * (s.lo + s.hi);
     choice[i].animated = 0.5 * (s.hi - s.lo) > half;
-    choice[i].constant = static_cast<float>(mid);
+    choice[i].constant = static_cast<float>(RoundToGrid(mid, half));
     choice[i].dropped = !choice[i].animated && std::abs(mid - s.fallback) <= half;
   }
   // Rotation vectors go all three or none (a joint either uses them or its rest rotation).

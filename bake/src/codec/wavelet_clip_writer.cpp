@@ -5,11 +5,10 @@
 
 #include "wavanim/bake/binary_io.h"
 #include "wavanim/bake/codec/range_encoder.h"
-#include "wavanim/runtime/coefficient_coding.h"
-#include "wavanim/runtime/coefficient_planes.h"
+#include "wavanim/runtime/compact_clip.h"
+#include "wavanim/runtime/packed_clip_builder.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/crc32.h"
-#include "wavanim/runtime/wavelet.h"
 
 namespace wavanim {
 
@@ -25,38 +24,7 @@ void U16(ByteWriter& w, std::uint16_t v) {
   w.U8(static_cast<std::uint8_t>(v >> 8));
 }
 
-std::uint64_t Fnv1a64(const char* data, std::size_t size) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 }  // namespace
-
-int DetailWidth(const std::int32_t* q, int count) {
-  std::int64_t lo = 0, hi = 0;
-  for (int i = 0; i < count; ++i) lo = std::min<std::int64_t>(lo, q[i]), hi = std::max<std::int64_t>(hi, q[i]);
-  if (lo == 0 && hi == 0) return 0;
-  int w = 1;
-  while (lo < -(std::int64_t{1} << (w - 1)) || hi > (std::int64_t{1} << (w - 1)) - 1) ++w;
-  return w;
-}
-
-int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias) {
-  if (count == 0) {
-    *bias = 0;
-    return 0;
-  }
-  const auto [lo, hi] = std::minmax_element(q, q + count);
-  *bias = *lo;
-  const std::int64_t range = static_cast<std::int64_t>(*hi) - *lo;
-  int w = 0;
-  while ((std::int64_t{1} << w) - 1 < range) ++w;
-  return w;
-}
 
 std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres) {
   ByteWriter w;
@@ -95,130 +63,155 @@ std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in
   return std::move(w.bytes());
 }
 
-std::string WriteWaveletClip(const WaveletClipContents& c) {
+namespace {
+
+// The packed tables of the contents (everything but the coefficients).
+wclip::PackedClipTables PackedTables(const WaveletClipContents& c, const std::string& skeleton_section) {
   using namespace wclip;
   const Skeleton& skeleton = *c.skeleton;
-  const int n = c.frame_count, L = c.levels, segments = L + 1;
-  int begin[kMaxSegments + 1];
-  begin[0] = 0;
-  for (int s = 1; s <= segments; ++s) begin[s] = wavelet::ApproximationLength(n, L - s + 1);
-  begin[segments] = n;
-
-  // The animated table, then the payload (its size fixes the offsets): one
-  // range-coded stream per signal, or the coefficient planes.
-  std::vector<AnimatedEntry> entries(c.animated.size());
-  for (std::size_t a = 0; a < c.animated.size(); ++a) {
-    const QuantisedSignal& q = c.animated[a];
-    for (int s = 0; s < segments; ++s)
-      if (q.width[s] > kMaxWidth) throw Error("coefficient width " + std::to_string(q.width[s]) + " exceeds the format's " + std::to_string(kMaxWidth));
-    AnimatedEntry& e = entries[a];
-    e.step = q.step;
-    e.approximation_bias = q.approximation_bias;
-    std::memcpy(e.width, q.width, kMaxSegments);
-  }
-  std::string payload;
-  if (c.entropy_coded) {
-    for (std::size_t a = 0; a < c.animated.size(); ++a) {
-      rc::RangeEncoder encoder;
-      std::vector<std::int32_t> values = c.animated[a].q;
-      CodeCoefficients(encoder, values.data(), begin, segments);
-      const std::string stream = encoder.Finish();
-      entries[a].stream_offset = static_cast<std::uint32_t>(payload.size());
-      entries[a].coded_size = static_cast<std::uint32_t>(stream.size());
-      payload += stream;
-    }
-    payload.append(kPayloadPadding, '\0');
-  } else {
-    const PlaneLayout layout = ComputePlaneLayout(entries, L, begin);
-    if (layout.payload_size > 0x1FFFFFFFull) throw Error("clip payload exceeds 512 MiB");
-    payload.assign(layout.payload_size, '\0');
-    auto* bytes = reinterpret_cast<std::uint8_t*>(payload.data());
-    WriteLaneTables(layout, entries, c.segment_gain, bytes);
-    for (std::size_t a = 0; a < c.animated.size(); ++a)
-      if (!WriteSignalLanes(layout, entries, static_cast<int>(a), begin, c.animated[a].q.data(), bytes))
-        throw Error("wavelet clip writer: a coefficient of animated signal " + std::to_string(a) + " does not fit its width");
-  }
-  if (payload.size() > 0x1FFFFFFFull) throw Error("clip payload exceeds 512 MiB");
-
-  const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(skeleton, c.source_unit_in_metres) : std::string();
-  auto align = [](std::uint32_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; };
-  Header h{};
-  std::memcpy(h.magic, kMagic, 4);
-  h.version = kVersion;
-  h.byte_order = kByteOrderMark;
-  h.skeleton_hash = skeleton.LayoutHash();
-  h.frame_count = static_cast<std::uint32_t>(n);
-  h.sample_rate = c.sample_rate;
-  h.joint_count = static_cast<std::uint16_t>(skeleton.joint_count());
-  h.signal_count = static_cast<std::uint16_t>(c.signals.size());
-  h.animated_count = static_cast<std::uint16_t>(c.animated.size());
-  h.levels = static_cast<std::uint8_t>(L);
-  h.flags = static_cast<std::uint8_t>((c.embed_skeleton ? kHasSkeleton : 0) | (c.feet.empty() ? 0 : kHasFootCorrection) |
-                                      (c.entropy_coded ? kEntropyCoded : 0));
-  std::uint32_t at = sizeof(Header);
-  h.joint_table_offset = at;
-  at = align(at + sizeof(JointEntry) * h.joint_count);
-  h.signal_table_offset = c.signals.empty() ? 0 : at;
-  at = align(at + sizeof(SignalEntry) * h.signal_count);
-  h.animated_table_offset = c.animated.empty() ? 0 : at;
-  at = align(at + sizeof(AnimatedEntry) * h.animated_count);
-  std::vector<float> constants;
-  for (const auto& sig : c.signals)
-    if (!sig.animated) constants.push_back(sig.constant);
-  h.constant_count = static_cast<std::uint32_t>(constants.size());
-  h.constant_table_offset = constants.empty() ? 0 : at;
-  at = align(at + sizeof(float) * h.constant_count);
-  h.foot_table_offset = c.feet.empty() ? 0 : at;
-  h.foot_count = static_cast<std::uint32_t>(c.feet.size());
-  at = align(at + sizeof(FootEntry) * h.foot_count);
-  h.payload_offset = at;
-  h.payload_size = static_cast<std::uint32_t>(payload.size());
-  at = align(at + h.payload_size);
-  if (c.embed_skeleton) {
-    h.skeleton_offset = at;
-    h.skeleton_size = static_cast<std::uint32_t>(skeleton_section.size());
-    at = align(at + h.skeleton_size);
-  }
-  h.total_size = at;
-  for (int s = 0; s < kMaxSegments; ++s) h.segment_gain[s] = c.segment_gain[s];
-
-  std::string out(at, '\0');
-  auto put = [&out](std::uint32_t offset, const void* data, std::size_t size) { std::memcpy(out.data() + offset, data, size); };
-  // Joint table.
-  int signal = 0;
+  PackedClipTables t;
+  t.skeleton_hash = skeleton.LayoutHash();
+  t.frame_count = static_cast<std::uint32_t>(c.frame_count);
+  t.sample_rate = c.sample_rate;
+  t.levels = c.levels;
+  for (int s = 0; s < kMaxSegments; ++s) t.segment_gain[s] = c.segment_gain[s];
+  std::size_t signal = 0;
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     JointEntry e{};
     e.first_signal = static_cast<std::uint16_t>(signal);
-    while (signal < static_cast<int>(c.signals.size()) && c.signals[signal].joint == j) ++signal;
+    while (signal < c.signals.size() && c.signals[signal].joint == j) ++signal;
+    if (signal - e.first_signal > 0xFF) throw Error("wavelet clip writer: a joint has more than 255 signals");
     e.signal_count = static_cast<std::uint8_t>(signal - e.first_signal);
     e.rotation_source = static_cast<std::uint8_t>(c.rotation_source[j]);
-    put(h.joint_table_offset + sizeof(JointEntry) * j, &e, sizeof e);
+    t.joints.push_back(e);
   }
-  if (signal != static_cast<int>(c.signals.size())) throw Error("wavelet clip writer: signals are not sorted by joint");
-  std::uint16_t next_constant = 0;
-  for (std::size_t i = 0; i < c.signals.size(); ++i) {
+  if (signal != c.signals.size()) throw Error("wavelet clip writer: signals are not sorted by joint");
+  for (const WaveletClipContents::Signal& sig : c.signals) {
     SignalEntry e{};
-    e.kind = static_cast<std::uint8_t>(c.signals[i].kind);
-    e.flags = c.signals[i].animated ? kAnimated : 0;
-    e.index = c.signals[i].animated ? static_cast<std::uint16_t>(c.signals[i].animated_index) : next_constant++;
-    put(h.signal_table_offset + sizeof(SignalEntry) * i, &e, sizeof e);
+    e.kind = static_cast<std::uint8_t>(sig.kind);
+    e.flags = sig.animated ? kAnimated : 0;
+    e.index = static_cast<std::uint16_t>(sig.animated ? sig.animated_index : t.constants.size());
+    if (!sig.animated) t.constants.push_back(sig.constant);
+    t.signals.push_back(e);
   }
-  if (!constants.empty()) put(h.constant_table_offset, constants.data(), sizeof(float) * constants.size());
-  if (!entries.empty()) put(h.animated_table_offset, entries.data(), sizeof(AnimatedEntry) * entries.size());
-  for (std::size_t f = 0; f < c.feet.size(); ++f) {
+  for (const QuantisedSignal& q : c.animated) {
+    AnimatedEntry e{};
+    for (int s = 0; s <= c.levels; ++s)
+      if (q.width[s] > kMaxWidth) throw Error("coefficient width " + std::to_string(q.width[s]) + " exceeds the format's " + std::to_string(kMaxWidth));
+    e.step = q.step;
+    e.approximation_bias = q.approximation_bias;
+    std::memcpy(e.width, q.width, kMaxSegments);
+    t.animated.push_back(e);
+  }
+  for (const WaveletClipContents::Foot& f : c.feet) {
     FootEntry e{};
-    e.joint = static_cast<std::uint16_t>(c.feet[f].joint);
-    e.first_animated = static_cast<std::uint32_t>(c.feet[f].first_animated);
-    put(h.foot_table_offset + sizeof(FootEntry) * f, &e, sizeof e);
+    e.joint = static_cast<std::uint16_t>(f.joint);
+    e.first_animated = static_cast<std::uint32_t>(f.first_animated);
+    t.feet.push_back(e);
   }
-  put(h.payload_offset, payload.data(), payload.size());
-  if (c.embed_skeleton) put(h.skeleton_offset, skeleton_section.data(), skeleton_section.size());
-  put(0, &h, sizeof h);
-  h.content_id = Fnv1a64(out.data() + 32, out.size() - 32);
-  put(0, &h, sizeof h);
-  h.checksum = Crc32(out.data() + 16, out.size() - 16);
-  put(0, &h, sizeof h);
+  t.skeleton_section = {reinterpret_cast<const std::byte*>(skeleton_section.data()), skeleton_section.size()};
+  return t;
+}
+
+std::string WritePackedClip(const WaveletClipContents& c, const wclip::PackedClipTables& tables) {
+  wclip::PackedClipLayout layout;
+  if (std::string e = wclip::LayOutPackedClip(tables, &layout); !e.empty()) throw Error("wavelet clip writer: " + e);
+  std::string out(layout.header.total_size, '\0');
+  auto* file = reinterpret_cast<std::uint8_t*>(out.data());
+  wclip::WritePackedClipTables(tables, layout, file);
+  for (std::size_t a = 0; a < c.animated.size(); ++a)
+    if (!wclip::WriteSignalLanes(layout.planes, tables.animated, static_cast<int>(a), layout.segment_begin, c.animated[a].q.data(), layout.payload(file)))
+      throw Error("wavelet clip writer: a coefficient of animated signal " + std::to_string(a) + " does not fit its width");
+  wclip::SealPackedClip(file);
   return out;
+}
+
+// -0 and +0 are the same value everywhere in a clip; the compact form codes +0.
+float Canonical(float v) { return v == 0.0f ? 0.0f : v; }
+
+std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedClipTables& packed) {
+  using namespace wclip;
+  const int joints = static_cast<int>(packed.joints.size());
+  // The compact form derives the signal order (joint, then kind), the
+  // animated and constant indices and the foot signals' places from the
+  // tables: the contents must already be in that order.
+  CompactTables t;
+  std::memcpy(t.segment_gain, c.segment_gain, sizeof t.segment_gain);
+  t.rotation_source.resize(joints), t.kinds.resize(joints), t.animated_kinds.resize(joints);
+  int animated = 0;
+  for (int j = 0; j < joints; ++j) {
+    const JointEntry& e = packed.joints[j];
+    t.rotation_source[j] = e.rotation_source;
+    int previous_kind = -1;
+    for (int i = e.first_signal; i < e.first_signal + e.signal_count; ++i) {
+      const SignalEntry& s = packed.signals[i];
+      if (s.kind <= previous_kind) throw Error("wavelet clip writer: a joint's signals are not in kind order");
+      previous_kind = s.kind;
+      t.kinds[j] |= static_cast<std::uint16_t>(1 << s.kind);
+      if (s.flags & kAnimated) {
+        if (s.index != animated++) throw Error("wavelet clip writer: animated signals are not numbered in signal order");
+        t.animated_kinds[j] |= static_cast<std::uint16_t>(1 << s.kind);
+      } else {
+        t.constants.push_back(Canonical(packed.constants[s.index]));
+      }
+    }
+  }
+  for (std::size_t f = 0; f < packed.feet.size(); ++f) {
+    if (packed.feet[f].first_animated != animated + 3 * f) throw Error("wavelet clip writer: foot corrections do not follow the signals");
+    t.foot_joints.push_back(packed.feet[f].joint);
+  }
+  if (packed.animated.size() != animated + 3 * packed.feet.size()) throw Error("wavelet clip writer: animated entries without a signal or foot");
+  for (const AnimatedEntry& e : packed.animated) t.steps.push_back(e.step);
+
+  int begin[kMaxSegments + 1];
+  SegmentBegins(c.frame_count, c.levels, begin);
+  std::string blocks;
+  for (std::size_t first = 0; first < c.animated.size(); first += kBlockSignals) {
+    rc::RangeEncoder encoder;
+    CoefficientModels models;
+    for (std::size_t a = first; a < std::min(c.animated.size(), first + kBlockSignals); ++a) {
+      std::vector<std::int32_t> q = c.animated[a].q;
+      CodeCoefficients(encoder, models, q.data(), begin, c.levels + 1);
+    }
+    const std::string stream = encoder.Finish();
+    t.block_sizes.push_back(static_cast<std::uint32_t>(stream.size()));
+    blocks += stream;
+  }
+  rc::RangeEncoder table_encoder;
+  CompactTables coded = t;
+  CodeCompactTables(table_encoder, coded, joints, c.levels, !packed.feet.empty());
+  const std::string table = table_encoder.Finish();
+
+  CompactHeader h{};
+  std::memcpy(h.magic, kCompactMagic, 4);
+  h.version = kCompactVersion;
+  h.byte_order = kByteOrderMark;
+  h.skeleton_hash = packed.skeleton_hash;
+  h.frame_count = packed.frame_count;
+  h.sample_rate = packed.sample_rate;
+  h.joint_count = static_cast<std::uint16_t>(joints);
+  h.levels = static_cast<std::uint8_t>(c.levels);
+  h.flags = static_cast<std::uint8_t>((packed.skeleton_section.empty() ? 0 : kHasSkeleton) | (packed.feet.empty() ? 0 : kHasFootCorrection));
+  h.table_size = static_cast<std::uint32_t>(table.size());
+  h.skeleton_size = static_cast<std::uint32_t>(packed.skeleton_section.size());
+  const std::uint64_t total = sizeof h + table.size() + blocks.size() + packed.skeleton_section.size();
+  if (total > 0xFFFFFFF0ull) throw Error("wavelet clip writer: the clip would exceed 4 GiB");
+  h.total_size = static_cast<std::uint32_t>(total);
+  std::string out(reinterpret_cast<const char*>(&h), sizeof h);
+  out += table;
+  out += blocks;
+  out.append(reinterpret_cast<const char*>(packed.skeleton_section.data()), packed.skeleton_section.size());
+  h.checksum = Crc32(out.data() + 16, out.size() - 16);
+  std::memcpy(out.data(), &h, sizeof h);
+  return out;
+}
+
+}  // namespace
+
+std::string WriteWaveletClip(const WaveletClipContents& c) {
+  const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(*c.skeleton, c.source_unit_in_metres) : std::string();
+  const wclip::PackedClipTables tables = PackedTables(c, skeleton_section);
+  return c.entropy_coded ? WriteCompactClip(c, tables) : WritePackedClip(c, tables);
 }
 
 }  // namespace wavanim

@@ -72,6 +72,16 @@ inline float ApproximationBase(const AnimatedEntry& e, float approximation_gain)
   return static_cast<float>(static_cast<double>(e.step) * approximation_gain * static_cast<double>(ApproximationOffset(e)));
 }
 
+// segment_begin[s] for s = 0..levels + 1 (WaveletClip::SegmentBegin): where
+// segment s of n coefficients starts, with segment_begin[levels + 1] = n.
+void SegmentBegins(int n, int levels, int* segment_begin);
+
+// The smallest width holding every detail value q in [-2^(w-1), 2^(w-1) - 1]
+// (0 when all are zero), and the width and bias of an approximation segment
+// (q - bias in [0, 2^w), bias the smallest q).
+int DetailWidth(const std::int32_t* q, int count);
+int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
+
 // `segment_begin[s]` (s = 0..levels + 1) as WaveletClip::SegmentBegin.
 PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin);
 

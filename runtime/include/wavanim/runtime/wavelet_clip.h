@@ -27,9 +27,6 @@ class WaveletClip {
   static std::string Load(std::span<const std::byte> bytes, WaveletClip* out);
 
   bool empty() const { return header_ == nullptr; }
-  // Entropy-coded clips are validated but must be expanded (ExpandWaveletClip)
-  // before sampling; WaveletClipFile expands on load.
-  bool entropy_coded() const { return (header_->flags & wclip::kEntropyCoded) != 0; }
   const wclip::Header& header() const { return *header_; }
   int frame_count() const { return static_cast<int>(header_->frame_count); }
   float sample_rate() const { return header_->sample_rate; }
@@ -58,8 +55,7 @@ class WaveletClip {
   int SegmentLength(int s) const { return segment_begin_[s + 1] - segment_begin_[s]; }
   int SegmentBegin(int s) const { return segment_begin_[s]; }
 
-  // The packed payload's coefficient planes (coefficient_planes.h); empty
-  // planes for an entropy-coded clip.
+  // The payload's coefficient planes (coefficient_planes.h).
   const wclip::PlaneLayout& planes() const { return planes_; }
   const wclip::Plane& plane(int segment, int lane_class) const { return planes_.plane[segment][lane_class]; }
   const std::uint16_t* lane_table() const { return reinterpret_cast<const std::uint16_t*>(payload()); }
@@ -89,15 +85,8 @@ class WaveletClip {
 // Allocates; not for the per-frame path. Returns an empty string on success.
 std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, double* source_unit_in_metres = nullptr);
 
-// The size of the packed (sampleable) form of an entropy-coded clip.
-std::size_t ExpandedSize(const WaveletClip& clip);
-// Decodes an entropy-coded clip into `out` (16-byte aligned, ExpandedSize()
-// bytes): the same clip with a packed payload, ready to Load() and sample.
-// Returns an empty string on success, else why the streams are corrupt.
-std::string ExpandWaveletClip(const WaveletClip& clip, std::span<std::byte> out);
-
-// Owns a 16-byte aligned copy of a .wclip file and its loaded view; an
-// entropy-coded file is expanded to its packed form.
+// Owns a 16-byte aligned copy of a .wclip file and its loaded view; a
+// compact (range-coded) file is expanded to its packed form (compact_clip.h).
 class WaveletClipFile {
  public:
   // Reads and validates `path`; returns an empty string on success, else a

@@ -37,8 +37,8 @@ enum class RotationSource : std::uint8_t {
 enum HeaderFlags : std::uint8_t {
   kHasSkeleton = 1,         // a skeleton section describes the hierarchy (for tools)
   kHasFootCorrection = 2,
-  kEntropyCoded = 4,        // payload holds one range-coded stream per animated signal (expand before sampling);
-                            // otherwise it holds coefficient planes (coefficient_planes.h)
+  // 4 was "entropy coded" (range-coded streams inside this layout); those files
+  // are now the compact form below, and the bit is refused.
 };
 
 struct Header {            // 128 bytes
@@ -91,8 +91,7 @@ static_assert(sizeof(SignalEntry) == 4);
 struct AnimatedEntry {  // 24 bytes
   float step;                 // quantisation step of segment s: step * segment_gain[s]
   std::int32_t approximation_bias;  // segment 0 value = bias + stored unsigned
-  std::uint32_t stream_offset;  // entropy coded: first byte of its stream in the payload; packed: 0
-  std::uint32_t coded_size;     // entropy coded: bytes of its stream; packed: 0
+  std::uint32_t reserved[2];    // 0 (held the stream offset and size of the retired entropy-coded layout)
   std::uint8_t width[kMaxSegments];  // bits of each segment's coefficients, 0..kMaxWidth:
   // detail q lies in [-2^(w-1), 2^(w-1)), approximation q - bias in [0, 2^w);
   // width 0 means every detail q is 0 (every approximation q is the bias).
@@ -105,5 +104,32 @@ struct FootEntry {  // 8 bytes: foot joint, and its 3 correction signals (model-
   std::uint32_t first_animated;
 };
 static_assert(sizeof(FootEntry) == 8);
+
+// The compact form (docs/format.md#compact): what a bake writes by default, a
+// range-coded file that is expanded to the packed form above when loaded
+// (compact_clip.h). 48-byte header, then the range-coded table stream, the
+// coefficient streams (one per block of kBlockSignals animated signals) and
+// the skeleton section, byte after byte.
+inline constexpr char kCompactMagic[4] = {'W', 'C', 'L', 'Z'};
+inline constexpr std::uint16_t kCompactVersion = 1;
+inline constexpr int kBlockSignals = 16;
+
+struct CompactHeader {     // 48 bytes
+  char magic[4];
+  std::uint16_t version;
+  std::uint16_t byte_order;
+  std::uint32_t total_size;     // bytes of the whole file
+  std::uint32_t checksum;       // CRC-32 of bytes [16, total_size)
+  std::uint64_t skeleton_hash;  // as Header
+  std::uint32_t frame_count;
+  float sample_rate;
+  std::uint16_t joint_count;
+  std::uint8_t levels;
+  std::uint8_t flags;           // kHasSkeleton, kHasFootCorrection
+  std::uint32_t table_size;     // bytes of the table stream (from byte 48)
+  std::uint32_t skeleton_size;  // bytes of the skeleton section (the file's last bytes); 0 without
+  std::uint32_t reserved;       // 0
+};
+static_assert(sizeof(CompactHeader) == 48);
 
 }  // namespace wavanim::wclip

@@ -22,7 +22,8 @@ struct QuantisedSignal {
 struct WaveletClipContents {
   const Skeleton* skeleton = nullptr;
   bool embed_skeleton = true;
-  // Range-code each animated signal (smaller; expanded to the packed form on load).
+  // Write the compact, range-coded form (compact_clip.h: smaller; expanded to
+  // the packed form on load) instead of the packed form.
   bool entropy_coded = false;
   double source_unit_in_metres = 1.0;  // recorded in the skeleton section, for exports
   int frame_count = 0;
@@ -45,11 +46,6 @@ struct WaveletClipContents {
   };
   std::vector<Foot> feet;
 };
-
-// The smallest width holding every detail value q in [-2^(w-1), 2^(w-1) - 1]
-// (0 when all are zero), and the width and bias of an approximation segment.
-int DetailWidth(const std::int32_t* q, int count);
-int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
 
 // The asset bytes. Throws wavanim::Error when a width exceeds the format's limit.
 std::string WriteWaveletClip(const WaveletClipContents& contents);

@@ -1,0 +1,179 @@
+// The compact (range-coded) .wclip: the binarisations round-trip exactly, a
+// compact file expands to the very bytes a packed bake writes, and the reader
+// names what is wrong in a corrupt file.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "codec_support.h"
+#include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/range_encoder.h"
+#include "wavanim/runtime/compact_clip.h"
+#include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/wavelet.h"
+
+namespace wavanim {
+namespace {
+
+ImportedClip Walk(int frames) {
+  SyntheticWalkOptions options;
+  options.frames = frames;
+  return MakeSyntheticWalk(options);
+}
+
+TEST(RangeCoding, FloatsRoundTripExactlyAndCoarseOnesAreCheap) {
+  std::mt19937 rng(7);
+  std::vector<float> values = {1.0f, -1.0f, 0.5f, 3.0e38f, -1.0e-45f /* smallest denormal */, 1.17549435e-38f, 0.1f, 1234.5678f};
+  while (values.size() < 2000) {
+    const float v = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  rc::RangeEncoder encoder;
+  FloatModels m;
+  for (float v : values) {
+    float out;
+    ASSERT_TRUE(CodeFloat(encoder, m, v, &out));
+  }
+  const std::string bytes = encoder.Finish();
+  rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  FloatModels dm;
+  for (float v : values) {
+    float out;
+    ASSERT_TRUE(CodeFloat(decoder, dm, 0.0f, &out));
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(out), std::bit_cast<std::uint32_t>(v)) << v;
+  }
+  EXPECT_FALSE(decoder.overrun());
+
+  // Values on a 2^-12 grid below 1 take about a byte and a half, where
+  // full-precision ones take more than three.
+  auto coded_size = [](const std::vector<float>& v) {
+    rc::RangeEncoder e;
+    FloatModels fm;
+    for (float x : v) {
+      float out;
+      CodeFloat(e, fm, x, &out);
+    }
+    return static_cast<double>(e.Finish().size()) / v.size();
+  };
+  std::vector<float> coarse, fine;
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 1000; ++i) {
+    const float x = unit(rng);
+    coarse.push_back(std::round(x * 4096.0f) / 4096.0f);
+    fine.push_back(x);
+  }
+  EXPECT_LT(coded_size(coarse), 1.8);
+  EXPECT_GT(coded_size(fine), 3.0);
+  // Negative zero is coded as zero.
+  rc::RangeEncoder z;
+  FloatModels zm;
+  float out = 1.0f;
+  CodeFloat(z, zm, -0.0f, &out);
+  EXPECT_EQ(std::bit_cast<std::uint32_t>(out), 0u);
+}
+
+TEST(RangeCoding, CoefficientsOfABlockRoundTripWithSharedModels) {
+  std::mt19937 rng(11);
+  for (const int n : {1, 2, 7, 64, 301}) {
+    for (const int levels : {0, 1, 3, 7}) {
+      if (levels > wavelet::LevelCount(n)) continue;
+      int begin[wclip::kMaxSegments + 1];
+      wclip::SegmentBegins(n, levels, begin);
+      std::vector<std::vector<std::int32_t>> signals(5, std::vector<std::int32_t>(n));
+      for (std::size_t a = 0; a < signals.size(); ++a)
+        for (int i = 0; i < n; ++i) {
+          // Mostly small, some zero runs, a few near the 2^30 limit (approximations as differences too).
+          const int kind = static_cast<int>(rng() % 10);
+          const std::int32_t big = (1 << 29) - 1;
+          signals[a][i] = kind < 4 ? 0 : kind < 8 ? static_cast<std::int32_t>(rng() % 9) - 4 : kind == 8 ? big : -big;
+        }
+      rc::RangeEncoder encoder;
+      CoefficientModels models;
+      for (auto q : signals) ASSERT_TRUE(CodeCoefficients(encoder, models, q.data(), begin, levels + 1));
+      const std::string bytes = encoder.Finish();
+      rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+      CoefficientModels decoder_models;
+      for (const auto& q : signals) {
+        std::vector<std::int32_t> out(n, 12345);
+        ASSERT_TRUE(CodeCoefficients(decoder, decoder_models, out.data(), begin, levels + 1));
+        ASSERT_EQ(out, q) << "n " << n << " levels " << levels;
+      }
+      EXPECT_FALSE(decoder.overrun());
+    }
+  }
+}
+
+// A compact bake and a packed bake of the same clip at the same fixed
+// tolerance: the compact file expands to the packed file, byte for byte.
+TEST(CompactClip, ExpandsToThePackedBakeByteForByte) {
+  const ImportedClip walk = Walk(200);
+  for (const bool feet : {false, true}) {
+    for (const bool skeleton : {false, true}) {
+      BakeSettings s;
+      s.fixed_tolerance_cm = 0.02;
+      s.embed_skeleton = skeleton;
+      if (feet) s.foot_joints = DetectFeet(*walk.clip.skeleton);
+      s.entropy_coded = true;
+      const std::string compact = BakeWaveletClip(walk.clip, s).bytes;
+      s.entropy_coded = false;
+      const std::string packed = BakeWaveletClip(walk.clip, s).bytes;
+      ASSERT_TRUE(IsCompactClip({reinterpret_cast<const std::byte*>(compact.data()), compact.size()}));
+      if (!skeleton) {  // (the skeleton section is stored as is)
+        EXPECT_LT(compact.size() * 2, packed.size());
+      }
+      CompactClipReader reader;
+      ASSERT_EQ(reader.Parse({reinterpret_cast<const std::byte*>(compact.data()), compact.size()}), "");
+      ASSERT_EQ(reader.expanded_size(), packed.size());
+      std::vector<std::byte> expanded(packed.size() + 16);
+      std::byte* aligned = expanded.data() + (16 - reinterpret_cast<std::uintptr_t>(expanded.data()) % 16) % 16;
+      ASSERT_EQ(reader.Expand({aligned, packed.size()}), "");
+      EXPECT_EQ(std::memcmp(aligned, packed.data(), packed.size()), 0) << "feet " << feet << " skeleton " << skeleton;
+      // The packed form itself is not mistaken for a compact one, and Load refuses a compact one.
+      WaveletClip view;
+      std::memcpy(aligned, compact.data(), std::min(compact.size(), packed.size()));
+      EXPECT_NE(WaveletClip::Load({aligned, compact.size()}, &view).find("compact"), std::string::npos);
+    }
+  }
+}
+
+TEST(CompactClip, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
+  const ImportedClip walk = Walk(60);
+  BakeSettings s;
+  s.fixed_tolerance_cm = 0.01;
+  const std::string bytes = BakeWaveletClip(walk.clip, s).bytes;
+  auto patched = [&](std::size_t offset, const void* value, std::size_t size) {
+    std::string b = bytes;
+    std::memcpy(b.data() + offset, value, size);
+    const std::uint32_t crc = Crc32(b.data() + 16, b.size() - 16);
+    std::memcpy(b.data() + 12, &crc, 4);
+    CompactClipReader reader;
+    return reader.Parse({reinterpret_cast<const std::byte*>(b.data()), b.size()});
+  };
+  const std::uint32_t zero = 0, huge = 0x7FFFFFF0u, one = 1;
+  const std::uint16_t version = 9;
+  const std::uint8_t levels = 9, flags = 0x80;
+  const float nan = std::nanf("");
+  EXPECT_NE(patched(4, &version, 2).find("version 9"), std::string::npos);
+  EXPECT_NE(patched(24, &zero, 4).find("frame count"), std::string::npos);
+  EXPECT_NE(patched(28, &nan, 4).find("sample rate"), std::string::npos);
+  EXPECT_NE(patched(34, &levels, 1).find("level count"), std::string::npos);
+  EXPECT_NE(patched(35, &flags, 1).find("unknown flags"), std::string::npos);
+  EXPECT_NE(patched(36, &huge, 4).find("exceed the file"), std::string::npos);
+  EXPECT_NE(patched(44, &one, 4).find("reserved"), std::string::npos);
+  // One table byte fewer: the blocks no longer add up, or the tables are corrupt.
+  wclip::CompactHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  const std::uint32_t shorter = h.table_size - 1;
+  const std::string e = patched(36, &shorter, 4);
+  EXPECT_TRUE(e.find("coefficient blocks") != std::string::npos || e.find("table stream") != std::string::npos) << e;
+  std::string bad = bytes;
+  bad[13] ^= 1;
+  CompactClipReader reader;
+  EXPECT_NE(reader.Parse({reinterpret_cast<const std::byte*>(bad.data()), bad.size()}).find("checksum"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wavanim
