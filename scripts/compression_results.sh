@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 data=${1:-../shared/data}
 out=${2:-build/compression-results}
 tool=${WAVANIM_TOOL:-build/release/bake/wavanim}  # or another build of the tool
-mkdir -p "$out"/acl "$out"/amc "$out"/foot
+mkdir -p "$out"/acl "$out"/amc "$out"/amc-skeleton "$out"/foot
 
 echo "### ACL clips at ACL's own max virtual-vertex error"
 echo
@@ -26,10 +26,14 @@ printf "| **six long clips** | 1942 | %s | ≤ 0.0495 | **%s** | %s | **%.3f** |
 
 echo "### CMU AMC clips at e_p ≤ 0.5 cm"
 echo
-"$tool" bake "$data/cmu-amc" -o "$out/amc" --ep 0.5 --quiet > "$out/amc/summary.txt"
-python3 - "$out/amc/bake_report.json" <<'PY'
+# Motion only (the engine has the skeleton: raw_bytes counts no skeleton
+# either), and with the skeleton section embedded, for tools.
+"$tool" bake "$data/cmu-amc" -o "$out/amc" --ep 0.5 --strip-skeleton --quiet > "$out/amc/summary.txt"
+"$tool" bake "$data/cmu-amc" -o "$out/amc-skeleton" --ep 0.5 --quiet > "$out/amc-skeleton/summary.txt"
+python3 - "$out/amc/bake_report.json" "$out/amc-skeleton/bake_report.json" <<'PY'
 import json, sys
 rows = [r for r in json.load(open(sys.argv[1])) if 'ratio' in r]
+with_skeleton = [r for r in json.load(open(sys.argv[2])) if 'ratio' in r]
 raw = sum(r['raw_bytes'] for r in rows); comp = sum(r['compressed_bytes'] for r in rows)
 anim = sum(r['frames'] * r['animated_channels'] * 4 for r in rows)
 mean = sum(r['ratio'] for r in rows) / len(rows)
@@ -42,6 +46,7 @@ print(f"| mean ratio (k = all channels) | {mean:.1f} : 1 |")
 print(f"| total ratio (k = all channels) | {raw/comp:.1f} : 1 |")
 print(f"| total ratio (k = animated signals only) | {anim/comp:.1f} : 1 |")
 print(f"| min / max ratio | {min(r['ratio'] for r in rows):.1f} / {max(r['ratio'] for r in rows):.1f} |")
+print(f"| mean ratio with the skeleton section embedded | {sum(r['ratio'] for r in with_skeleton) / len(with_skeleton):.1f} : 1 |")
 print(f"| worst e_p (cm) | {max(r['ep_cm'] for r in rows):.4f} |")
 print(f"| bake time per frame | {ms:.3f} ms |")
 PY
@@ -54,8 +59,8 @@ echo "|---|---|---|---|---|---|---|---|---|"
 for f in "$data/cmu/mb2010/01_01.bvh" "$data/cmu/mb2010/02_01.bvh" "$data/cmu-amc/07/walk_03.amc" "$data/cmu-amc/35/35_01.amc" "$data/cmu-amc/02/02_01.amc"; do
   [ -f "$f" ] || continue
   clip=$(basename "${f%.*}")
-  "$tool" bake "$f" -o "$out/foot/$clip.wclip" --ep 0.5 --quiet --report "$out/foot/$clip.json"
-  "$tool" bake "$f" -o "$out/foot/$clip-ik.wclip" --ep 0.5 --foot-ik --quiet --report "$out/foot/$clip-ik.json"
+  "$tool" bake "$f" -o "$out/foot/$clip.wclip" --ep 0.5 --strip-skeleton --quiet --report "$out/foot/$clip.json"
+  "$tool" bake "$f" -o "$out/foot/$clip-ik.wclip" --ep 0.5 --strip-skeleton --foot-ik --quiet --report "$out/foot/$clip-ik.json"
   python3 -c "
 import json;a=json.load(open('$out/foot/$clip.json'));b=json.load(open('$out/foot/$clip-ik.json'))
 print('| $clip | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f |' % (a['frames'],a['compressed_bytes'],b['compressed_bytes'],a['foot_contact_frames'],a['foot_contact_error_cm'],b['foot_contact_error_cm'],a['foot_contact_max_error_cm'],b['foot_contact_max_error_cm']))"
