@@ -4,7 +4,7 @@
 // down (shift 1 + min(uses, 4)), so short streams learn quickly.
 //
 // The encoder lives in the baker (bake/codec/range_encoder.h); the decoder is
-// here because loading an entropy-coded clip expands it. The two share the
+// here because loading a compact (range-coded) clip expands it. The two share the
 // model (AdaptiveBit) and the binarisation (coefficient_coding.h).
 #pragma once
 
