@@ -414,7 +414,8 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   result.error = std::move(best.error);
   result.target_met = best.met;
   WaveletClipFile file;
-  (void)file.Assign({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, "baked clip");
+  if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, "baked clip"); !why.empty())
+    throw Error("internal: the baked clip does not load: " + why);
   result.runtime_bytes = file.clip().size_bytes();
   for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
   result.dropped_signals = static_cast<int>(p.signals.size()) - result.animated_signals - result.constant_signals;
