@@ -50,6 +50,27 @@ TEST(ClipSignals, RoundTripThroughSignalsIsExactForEulerAndQuaternionClips) {
   }
 }
 
+TEST(ClipSignals, EulerJointsRoundTripThroughRotationVectors) {
+  const ImportedClip walk = Walk(300);
+  const std::vector<std::uint8_t> all(walk.clip.skeleton->joint_count(), 1);
+  const ClipSignals signals = ExtractSignals(walk.clip, all);
+  int vector_joints = 0;
+  for (int j = 0; j < walk.clip.skeleton->joint_count(); ++j)
+    vector_joints += signals.rotation_source[j] == wclip::RotationSource::kRotationVector;
+  EXPECT_GT(vector_joints, 10);
+  Clip back;
+  back.skeleton = walk.clip.skeleton;
+  back.sample_rate = walk.clip.sample_rate;
+  back.Allocate(walk.clip.frame_count);
+  SignalsToClip(signals, &back);
+  EXPECT_LT(MeasureError(walk.clip, back).max_virtual_vertex_error_cm, 1e-4);
+  // Sign-continuous: no sample-to-sample jump of a rotation-vector signal.
+  for (const ClipSignal& s : signals.signals) {
+    if (s.kind < wclip::SignalKind::kRotationVectorX || s.kind > wclip::SignalKind::kRotationVectorZ) continue;
+    for (std::size_t f = 1; f < s.values.size(); ++f) ASSERT_LT(std::abs(s.values[f] - s.values[f - 1]), 0.2) << f;
+  }
+}
+
 TEST(Codec, EveryTargetIsMetAsMeasuredByTheReferenceDecoder) {
   const ImportedClip walk = Walk(240);
   for (const BakeTarget target : {BakeTarget::kMaxVirtualVertexError, BakeTarget::kPositionalDistortion}) {
@@ -67,6 +88,28 @@ TEST(Codec, EveryTargetIsMetAsMeasuredByTheReferenceDecoder) {
       // The search does not stop far below the target (it would waste bytes).
       EXPECT_GT(measured, 0.3 * value) << value;
     }
+  }
+}
+
+TEST(Codec, EulerJointsAsRotationVectorsMeetTheTargetAndAutoKeepsTheSmaller) {
+  const ImportedClip walk = Walk(120);
+  for (const BakeTarget target : {BakeTarget::kMaxVirtualVertexError, BakeTarget::kPositionalDistortion}) {
+    BakeSettings s;
+    s.target = target;
+    s.value = 0.1;
+    s.rotation_signals = RotationSignals::kRotationVector;
+    const BakeResult vector = BakeWaveletClip(walk.clip, s);
+    ASSERT_TRUE(vector.target_met);
+    EXPECT_GT(vector.rotation_vector_joints, 10);
+    WaveletClipFile file = LoadBaked(vector.bytes);
+    const ErrorReport e = MeasureError(walk.clip, DecodeWaveletClip(file.clip(), walk.clip.skeleton));
+    EXPECT_LE(target == BakeTarget::kPositionalDistortion ? e.positional_distortion_cm : e.max_virtual_vertex_error_cm, 0.1);
+    s.rotation_signals = RotationSignals::kSource;
+    const BakeResult euler = BakeWaveletClip(walk.clip, s);
+    EXPECT_EQ(euler.rotation_vector_joints, 0);
+    s.rotation_signals = RotationSignals::kAuto;
+    const BakeResult chosen = BakeWaveletClip(walk.clip, s);
+    EXPECT_EQ(chosen.bytes, vector.bytes.size() < euler.bytes.size() ? vector.bytes : euler.bytes);
   }
 }
 
@@ -290,6 +333,11 @@ TEST(Sampler, AgreesWithTheReferenceDecoderAtEveryFrameAndRandomTimes) {
   ExpectSamplerMatchesReference(Walk(400), s);
   s.levels = 0;
   ExpectSamplerMatchesReference(Walk(50), s);
+  // Euler joints coded as rotation vectors: the sampler plays exp(v), the
+  // reference writes the Euler angles back.
+  s.levels = 3;
+  s.rotation_signals = RotationSignals::kRotationVector;
+  ExpectSamplerMatchesReference(Walk(203), s);
 }
 
 TEST(Sampler, MaskedJointsAreNotWrittenAndLoopingWraps) {

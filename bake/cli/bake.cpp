@@ -39,6 +39,8 @@ const char* kBakeHelp =
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
     "  --coding range|packed  range-coded payload (default; expanded on load) or the packed form, used in place\n"
+    "  --rotations source|vector|auto  Euler joints as Euler angles (default), as rotation vectors, or\n"
+    "                    both, keeping the smaller asset (auto: twice the bake time)\n"
     "  --foot-ik         store foot-correction signals, applied by two-bone IK at decode\n"
     "  --foot NAME[,NAME...]  the feet to correct (default: detected by name)\n"
     "  --foot-error CM   max error of the correction signals (default: the global tolerance)\n"
@@ -82,6 +84,10 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   const std::string coding = args.value("coding").value_or("range");
   if (coding == "packed") s.entropy_coded = false;
   else if (coding != "range") throw UsageError("--coding must be range or packed");
+  const std::string rotations = args.value("rotations").value_or("source");
+  if (rotations == "source") s.rotation_signals = RotationSignals::kSource;
+  else if (rotations == "vector") s.rotation_signals = RotationSignals::kRotationVector;
+  else if (rotations != "auto") throw UsageError("--rotations must be source, vector or auto");
   s.source_unit_in_metres = clip.source.unit_in_metres;
   if (args.flag("foot-ik") || args.value("foot")) {
     const Skeleton& skeleton = *clip.clip.skeleton;
@@ -116,6 +122,7 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["compressed_bytes"] = r.bytes.size();
   j["coding"] = settings.entropy_coded ? "range" : "packed";
   j["runtime_bytes"] = r.runtime_bytes;
+  j["rotation_vector_joints"] = r.rotation_vector_joints;
   j["ratio"] = RawClipBytes(clip.clip) / static_cast<double>(r.bytes.size());
   j["target"] = settings.target == BakeTarget::kRatio ? "ratio" : settings.target == BakeTarget::kPositionalDistortion ? "ep_cm" : "max_vv_error_cm";
   j["target_value"] = settings.value;
@@ -244,7 +251,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
 
 int Bake(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding"}) valued.insert(v);
+  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations"}) valued.insert(v);
   const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik"});
   if (args.help()) {
     std::printf("%s\n%s", kBakeHelp, kImportOptionsHelp);

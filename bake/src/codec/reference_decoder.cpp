@@ -20,7 +20,13 @@ std::vector<double> DequantisedCoefficients(const WaveletClip& clip, int a) {
 ClipSignals DecodeSignals(const WaveletClip& clip, const Skeleton& skeleton) {
   if (std::string why = clip.CheckSkeleton(skeleton); !why.empty()) throw Error("cannot decode the clip: " + why);
   const int n = clip.frame_count();
-  ClipSignals out = SignalLayout(skeleton);
+  // An Euler joint the clip stores as a rotation vector (or, all three
+  // collapsed, as its rest rotation — what the runtime then plays) decodes
+  // through the rotation-vector layout.
+  std::vector<std::uint8_t> as_rotation_vector(clip.joint_count(), 0);
+  for (int j = 0; j < clip.joint_count(); ++j)
+    as_rotation_vector[j] = HasFullEulerRotation(skeleton, j) && clip.joints()[j].rotation_source != static_cast<std::uint8_t>(wclip::RotationSource::kEuler);
+  ClipSignals out = SignalLayout(skeleton, as_rotation_vector);
   out.frame_count = n;
   std::vector<double> scratch(n);
   for (ClipSignal& s : out.signals) s.values.assign(n, DefaultSignalValue(skeleton, s.joint, s.kind));

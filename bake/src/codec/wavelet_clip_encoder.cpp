@@ -87,7 +87,9 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
     if (parent >= 0) finest_scale[parent] = std::min(finest_scale[parent], finest_scale[j]);
   }
 
-  ClipSignals signals = ExtractSignals(clip);
+  std::vector<std::uint8_t> as_rotation_vector;
+  if (settings.rotation_signals == RotationSignals::kRotationVector) as_rotation_vector.assign(J, 1);
+  ClipSignals signals = ExtractSignals(clip, as_rotation_vector);
   p.rotation_source = signals.rotation_source;
   std::vector<double> scratch(n);
   for (ClipSignal& s : signals.signals) {
@@ -165,9 +167,7 @@ struct Plan {
   double tau = 0;  // metres
   std::vector<double> factor;
   float gain[wclip::kMaxSegments] = {1, 1, 1, 1, 1, 1, 1, 1};
-  // Dead zone of detail rounding: it pays for mean-error targets (e_p, more
-  // zeros) and costs for max-error targets (measured on the ACL and CMU clips).
-  double dead_zone = 0.0;
+  double dead_zone = 0.0;  // of detail rounding (DeadZone)
 };
 
 // The asset contents of a plan.
@@ -231,10 +231,36 @@ struct Evaluation {
   bool met = false;
 };
 
+// Dead zone of detail rounding: it pays for mean-error targets (e_p, more
+// zeros) and costs for max-error targets (measured on the ACL and CMU clips).
+double DeadZone(BakeTarget target) { return target == BakeTarget::kPositionalDistortion ? 0.3 : 0.0; }
+
+bool HasFullEulerJoint(const Skeleton& skeleton) {
+  for (int j = 0; j < skeleton.joint_count(); ++j)
+    if (HasFullEulerRotation(skeleton, j)) return true;
+  return false;
+}
+
 }  // namespace
 
 BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
+  if (settings.rotation_signals == RotationSignals::kAuto && clip.skeleton && HasFullEulerJoint(*clip.skeleton) && clip.frame_count > 0) {
+    // Bake both ways, keep the smaller (at the same target). Predicting the
+    // winner was tried and failed: per joint at the tolerance of a first
+    // bake, and per clip from two standard-selection bakes, each picked the
+    // larger asset on half of the CMU clips tried (docs/compression.md#signals).
+    BakeSettings as = settings;
+    as.rotation_signals = RotationSignals::kSource;
+    BakeResult euler = BakeWaveletClip(clip, as);
+    as.rotation_signals = RotationSignals::kRotationVector;
+    BakeResult vector = BakeWaveletClip(clip, as);
+    const bool take_vector = vector.target_met >= euler.target_met && vector.bytes.size() < euler.bytes.size();
+    BakeResult result = std::move(take_vector ? vector : euler);
+    result.evaluations = euler.evaluations + vector.evaluations;
+    result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
   if (std::string e = clip.Validate(); !e.empty()) throw Error("cannot bake: " + e);
   if (clip.frame_count < 1) throw Error("cannot bake: the clip has no frames");
   if (clip.skeleton->joint_count() > 0xFFFF || clip.skeleton->channel_count() > 0xFFFF) throw Error("cannot bake: more than 65535 joints or channels");
@@ -312,7 +338,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
   Plan plan;
   plan.factor.assign(p.signals.size(), 1.0);
-  plan.dead_zone = settings.target == BakeTarget::kPositionalDistortion ? 0.3 : 0.0;
+  plan.dead_zone = DeadZone(settings.target);
   Evaluation best;
   bool have_best = false;
   // Keeps the smallest asset that meets the target.
@@ -418,6 +444,9 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     throw Error("internal: the baked clip does not load: " + why);
   result.runtime_bytes = file.clip().size_bytes();
   for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
+  for (int j = 0; j < file.clip().joint_count(); ++j)
+    result.rotation_vector_joints += HasFullEulerRotation(*clip.skeleton, j) &&
+                                     file.clip().joints()[j].rotation_source == static_cast<std::uint8_t>(wclip::RotationSource::kRotationVector);
   result.dropped_signals = static_cast<int>(p.signals.size()) - result.animated_signals - result.constant_signals;
   result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

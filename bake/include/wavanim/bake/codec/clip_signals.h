@@ -7,8 +7,16 @@
 //  - quaternion channels: the rotation vector log(q) (axis * angle), with the
 //    sign of q chosen continuous over time so the vector never jumps.
 // Channels and signals map one to one except for quaternions (4 -> 3).
+//
+// A joint with all three Euler channels may be given as a rotation vector
+// instead (`as_rotation_vector[j]` != 0): the three signals are then
+// log(pre · EulerToQuat(angles) · post), sign-continuous like a quaternion
+// track's, and are written back as the Euler angles nearest the previous
+// frame's. The baker chooses per joint by bytes (compression.md#signals).
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "wavanim/runtime/clip.h"
@@ -30,10 +38,15 @@ struct ClipSignals {
   std::vector<wclip::RotationSource> rotation_source;
 };
 
-// The signals a skeleton's channels give (values left empty).
-ClipSignals SignalLayout(const Skeleton& skeleton);
+// True when joint j has all three Euler channels (it can be coded as a rotation vector).
+bool HasFullEulerRotation(const Skeleton& skeleton, int j);
+
+// The signals a skeleton's channels give (values left empty); joints flagged
+// in `as_rotation_vector` (per joint; empty = none) that have all three Euler
+// channels get rotation-vector signals.
+ClipSignals SignalLayout(const Skeleton& skeleton, std::span<const std::uint8_t> as_rotation_vector = {});
 // SignalLayout() with every signal's values taken from the clip.
-ClipSignals ExtractSignals(const Clip& clip);
+ClipSignals ExtractSignals(const Clip& clip, std::span<const std::uint8_t> as_rotation_vector = {});
 
 // The value a signal takes when it is left out of an asset: the rest
 // translation / scale component, 0 for an Euler angle, the rest rotation's

@@ -35,6 +35,13 @@ enum class Selection {
   kOptimized,  // then per-signal coarsening while the target holds
 };
 
+// How joints with Euler channels are coded (docs/compression.md#signals).
+enum class RotationSignals {
+  kSource,          // as their Euler angles
+  kRotationVector,  // as rotation vectors of the whole local rotation
+  kAuto,            // both, keeping the smaller asset (twice the bake time)
+};
+
 struct BakeSettings {
   BakeTarget target = BakeTarget::kMaxVirtualVertexError;
   double value = 0.01;  // cm, or the ratio
@@ -52,6 +59,7 @@ struct BakeSettings {
   // Range-coded payload (the default; expanded to the packed form on load)
   // or the packed form itself, usable in place with no expansion.
   bool entropy_coded = true;
+  RotationSignals rotation_signals = RotationSignals::kSource;
   double source_unit_in_metres = 1.0;  // recorded for exports (BVH in the source's unit)
   // Foot correction (foot_correction.h): joints to correct; empty = none.
   std::vector<int> foot_joints;
@@ -66,6 +74,7 @@ struct BakeResult {
   bool target_met = false;
   int evaluations = 0;          // encode + decode + measure rounds
   int animated_signals = 0, constant_signals = 0, dropped_signals = 0;
+  int rotation_vector_joints = 0;  // Euler joints coded as rotation vectors
   double bake_ms = 0.0;
   // Footskate on the contact frames of the feet (the corrected ones, or the
   // detected ones when not correcting), measured on the decoded result.
