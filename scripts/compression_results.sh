@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 data=${1:-../shared/data}
 out=${2:-build/compression-results}
 tool=${WAVANIM_TOOL:-build/release/bake/wavanim}  # or another build of the tool
-mkdir -p "$out"/acl "$out"/amc "$out"/amc-skeleton "$out"/foot
+mkdir -p "$out"/acl "$out"/amc "$out"/amc-skeleton "$out"/amc-auto "$out"/foot
 
 echo "### ACL clips at ACL's own max virtual-vertex error"
 echo
@@ -30,10 +30,12 @@ echo
 # either), and with the skeleton section embedded, for tools.
 "$tool" bake "$data/cmu-amc" -o "$out/amc" --ep 0.5 --strip-skeleton --quiet > "$out/amc/summary.txt"
 "$tool" bake "$data/cmu-amc" -o "$out/amc-skeleton" --ep 0.5 --quiet > "$out/amc-skeleton/summary.txt"
-python3 - "$out/amc/bake_report.json" "$out/amc-skeleton/bake_report.json" <<'PY'
+"$tool" bake "$data/cmu-amc" -o "$out/amc-auto" --ep 0.5 --strip-skeleton --rotations auto --quiet > "$out/amc-auto/summary.txt"
+python3 - "$out/amc/bake_report.json" "$out/amc-skeleton/bake_report.json" "$out/amc-auto/bake_report.json" <<'PY'
 import json, sys
 rows = [r for r in json.load(open(sys.argv[1])) if 'ratio' in r]
 with_skeleton = [r for r in json.load(open(sys.argv[2])) if 'ratio' in r]
+auto = [r for r in json.load(open(sys.argv[3])) if 'ratio' in r]
 raw = sum(r['raw_bytes'] for r in rows); comp = sum(r['compressed_bytes'] for r in rows)
 anim = sum(r['frames'] * r['animated_channels'] * 4 for r in rows)
 mean = sum(r['ratio'] for r in rows) / len(rows)
@@ -49,6 +51,10 @@ print(f"| min / max ratio | {min(r['ratio'] for r in rows):.1f} / {max(r['ratio'
 print(f"| mean ratio with the skeleton section embedded | {sum(r['ratio'] for r in with_skeleton) / len(with_skeleton):.1f} : 1 |")
 print(f"| worst e_p (cm) | {max(r['ep_cm'] for r in rows):.4f} |")
 print(f"| bake time per frame | {ms:.3f} ms |")
+print(f"| `--rotations auto`: mean ratio | {sum(r['ratio'] for r in auto) / len(auto):.1f} : 1 |")
+print(f"| `--rotations auto`: total ratio | {sum(r['raw_bytes'] for r in auto) / sum(r['compressed_bytes'] for r in auto):.1f} : 1 |")
+print(f"| `--rotations auto`: clips that chose rotation vectors | {sum(1 for r in auto if r['rotation_vector_joints'] > 0)} of {len(auto)} |")
+print(f"| `--rotations auto`: worst e_p (cm), bake time per frame | {max(r['ep_cm'] for r in auto):.4f}, {sum(r['bake_ms'] for r in auto) / sum(r['frames'] for r in auto):.3f} ms |")
 PY
 echo
 

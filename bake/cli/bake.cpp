@@ -87,7 +87,8 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   const std::string rotations = args.value("rotations").value_or("source");
   if (rotations == "source") s.rotation_signals = RotationSignals::kSource;
   else if (rotations == "vector") s.rotation_signals = RotationSignals::kRotationVector;
-  else if (rotations != "auto") throw UsageError("--rotations must be source, vector or auto");
+  else if (rotations == "auto") s.rotation_signals = RotationSignals::kAuto;
+  else throw UsageError("--rotations must be source, vector or auto");
   s.source_unit_in_metres = clip.source.unit_in_metres;
   if (args.flag("foot-ik") || args.value("foot")) {
     const Skeleton& skeleton = *clip.clip.skeleton;
