@@ -124,13 +124,15 @@ TEST(CompactClip, ExpandsToThePackedBakeByteForByte) {
       if (!skeleton) {  // (the skeleton section is stored as is)
         EXPECT_LT(compact.size() * 2, packed.size());
       }
-      CompactClipReader reader;
-      ASSERT_EQ(reader.Parse({reinterpret_cast<const std::byte*>(compact.data()), compact.size()}), "");
-      ASSERT_EQ(reader.expanded_size(), packed.size());
       std::vector<std::byte> expanded(packed.size() + 16);
       std::byte* aligned = expanded.data() + (16 - reinterpret_cast<std::uintptr_t>(expanded.data()) % 16) % 16;
-      ASSERT_EQ(reader.Expand({aligned, packed.size()}), "");
-      EXPECT_EQ(std::memcmp(aligned, packed.data(), packed.size()), 0) << "feet " << feet << " skeleton " << skeleton;
+      for (const std::size_t kept : {std::size_t{1} << 24, std::size_t{0}}) {  // coefficients kept from Parse, or decoded again
+        CompactClipReader reader(kept);
+        ASSERT_EQ(reader.Parse({reinterpret_cast<const std::byte*>(compact.data()), compact.size()}), "");
+        ASSERT_EQ(reader.expanded_size(), packed.size());
+        ASSERT_EQ(reader.Expand({aligned, packed.size()}), "");
+        EXPECT_EQ(std::memcmp(aligned, packed.data(), packed.size()), 0) << "feet " << feet << " skeleton " << skeleton << " kept " << kept;
+      }
       // The packed form itself is not mistaken for a compact one, and Load refuses a compact one.
       WaveletClip view;
       std::memcpy(aligned, compact.data(), std::min(compact.size(), packed.size()));

@@ -1,6 +1,8 @@
 #include "wavanim/bake/metrics.h"
 
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/local_pose.h"
@@ -47,9 +49,9 @@ ErrorMeasurer::ErrorMeasurer(const Clip& original, const ErrorMetricsOptions& op
   }
 }
 
-ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
-  const Clip& original = original_;
-  const ErrorMetricsOptions& options = options_;
+namespace {
+
+void CheckComparable(const Clip& original, const Clip& decoded) {
   const Skeleton& a = *original.skeleton;
   const Skeleton& b = *decoded.skeleton;
   if (a.joint_count() != b.joint_count()) throw Error("cannot compare clips: different joint counts");
@@ -61,8 +63,28 @@ ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
   if (original.frame_count != decoded.frame_count)
     throw Error("cannot compare clips: " + std::to_string(original.frame_count) + " vs " +
                 std::to_string(decoded.frame_count) + " frames");
+}
 
-  const int n = original.frame_count, joints = a.joint_count();
+}  // namespace
+
+void ErrorMeasurer::MeasureJoint(int f, int j, const glm::dmat4& mb, double* joint_error, double* vertex_error) const {
+  const int joints = original_.skeleton->joint_count();
+  const glm::dmat4& ma = model_[static_cast<std::size_t>(f) * joints + j];
+  *joint_error = 100.0 * glm::length(Position(ma) - Position(mb));
+  const double shell_m = 0.01 * (options_.per_joint_shell_cm.empty() ? options_.shell_distance_cm : options_.per_joint_shell_cm[j]);
+  double worst = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    glm::dvec4 v(0.0, 0.0, 0.0, 1.0);
+    v[k] = shell_m;
+    worst = std::max(worst, 100.0 * glm::length(glm::dvec3(ma * v) - glm::dvec3(mb * v)));
+  }
+  *vertex_error = worst;
+}
+
+// The report from per (frame, joint) errors; with `kept`, the affected
+// joints' entries come from its candidate. Sums and maxima run over frames,
+// then joints, in order, whichever entries they read.
+ErrorReport ErrorMeasurer::Aggregate(int n, int joints, const double* joint_error, const double* vertex_error, const Kept* kept) const {
   ErrorReport r;
   r.frames = n;
   r.joints = joints;
@@ -70,16 +92,13 @@ ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
   r.per_joint_max_virtual_vertex_error_cm.assign(joints, 0.0);
   r.per_frame_max_joint_error_cm.assign(n, 0.0);
   r.per_frame_max_virtual_vertex_error_cm.assign(n, 0.0);
-
-  std::vector<TransformT<double>> local(joints);
-  std::vector<glm::dmat4> mb(joints);
   double weighted_sum = 0.0;
   for (int f = 0; f < n; ++f) {
-    const glm::dmat4* ma = model_.data() + static_cast<std::size_t>(f) * joints;
-    ClipFrameLocalPose<double>(decoded, f, local);
-    LocalToModel<double>(b, local, mb);
     for (int j = 0; j < joints; ++j) {
-      const double e = 100.0 * glm::length(Position(ma[j]) - Position(mb[j]));
+      const std::size_t i = static_cast<std::size_t>(f) * joints + j;
+      const bool fresh = kept && kept->affected_[j];
+      const double e = fresh ? kept->candidate_joint_error_[i] : joint_error[i];
+      const double ev = fresh ? kept->candidate_vertex_error_[i] : vertex_error[i];
       weighted_sum += weight_[j] * e * e;
       r.per_joint_max_joint_error_cm[j] = std::max(r.per_joint_max_joint_error_cm[j], e);
       r.per_frame_max_joint_error_cm[f] = std::max(r.per_frame_max_joint_error_cm[f], e);
@@ -88,24 +107,99 @@ ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
         r.max_joint_error_joint = j;
         r.max_joint_error_frame = f;
       }
-      const double shell_m =
-          0.01 * (options.per_joint_shell_cm.empty() ? options.shell_distance_cm : options.per_joint_shell_cm[j]);
-      for (int k = 0; k < 3; ++k) {
-        glm::dvec4 v(0.0, 0.0, 0.0, 1.0);
-        v[k] = shell_m;
-        const double ev = 100.0 * glm::length(glm::dvec3(ma[j] * v) - glm::dvec3(mb[j] * v));
-        r.per_joint_max_virtual_vertex_error_cm[j] = std::max(r.per_joint_max_virtual_vertex_error_cm[j], ev);
-        r.per_frame_max_virtual_vertex_error_cm[f] = std::max(r.per_frame_max_virtual_vertex_error_cm[f], ev);
-        if (ev > r.max_virtual_vertex_error_cm) {
-          r.max_virtual_vertex_error_cm = ev;
-          r.max_virtual_vertex_error_joint = j;
-          r.max_virtual_vertex_error_frame = f;
-        }
+      r.per_joint_max_virtual_vertex_error_cm[j] = std::max(r.per_joint_max_virtual_vertex_error_cm[j], ev);
+      r.per_frame_max_virtual_vertex_error_cm[f] = std::max(r.per_frame_max_virtual_vertex_error_cm[f], ev);
+      if (ev > r.max_virtual_vertex_error_cm) {
+        r.max_virtual_vertex_error_cm = ev;
+        r.max_virtual_vertex_error_joint = j;
+        r.max_virtual_vertex_error_frame = f;
       }
     }
   }
   r.positional_distortion_cm = std::sqrt(weighted_sum / n);
   return r;
+}
+
+ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
+  Kept kept;
+  return Measure(decoded, &kept);
+}
+
+ErrorReport ErrorMeasurer::Measure(const Clip& decoded, Kept* kept) const {
+  CheckComparable(original_, decoded);
+  const Skeleton& b = *decoded.skeleton;
+  const int n = original_.frame_count, joints = b.joint_count();
+  const std::size_t size = static_cast<std::size_t>(n) * joints;
+  const std::size_t stride = static_cast<std::size_t>(decoded.frame_count);
+  if (kept->empty() || kept->decoded_.skeleton.get() != decoded.skeleton.get()) {
+    kept->decoded_ = decoded;
+    kept->model_.resize(size);
+    kept->joint_error_.resize(size);
+    kept->vertex_error_.resize(size);
+    kept->affected_.assign(joints, 0);
+    std::vector<TransformT<double>> local(joints);
+    for (int f = 0; f < n; ++f) {
+      ClipFrameLocalPose<double>(decoded, f, local);
+      glm::dmat4* mb = kept->model_.data() + static_cast<std::size_t>(f) * joints;
+      LocalToModel<double>(b, local, std::span<glm::dmat4>(mb, joints));
+      for (int j = 0; j < joints; ++j)
+        MeasureJoint(f, j, mb[j], &kept->joint_error_[static_cast<std::size_t>(f) * joints + j], &kept->vertex_error_[static_cast<std::size_t>(f) * joints + j]);
+    }
+    return Aggregate(n, joints, kept->joint_error_.data(), kept->vertex_error_.data());
+  }
+  // Against the kept clip: the joints with a changed channel, and below them.
+  const int channels = b.channel_count();
+  kept->changed_channel_.assign(channels, 0);
+  std::vector<std::uint8_t> changed(joints, 0);
+  for (int c = 0; c < channels; ++c) {
+    const std::span<const float> now = decoded.channel(c), before = std::as_const(kept->decoded_).channel(c);
+    if (std::memcmp(now.data(), before.data(), sizeof(float) * now.size()) != 0) {
+      kept->changed_channel_[c] = 1;
+      changed[b.channels[c].joint] = 1;
+    }
+  }
+  for (int j = 0; j < joints; ++j) {  // depth-first order: a parent comes before its children
+    const int p = b.joints[j].parent;
+    kept->affected_[j] = changed[j] || (p >= 0 && kept->affected_[p]);
+  }
+  kept->candidate_ = decoded;
+  kept->candidate_model_.resize(size);
+  kept->candidate_joint_error_.resize(size);
+  kept->candidate_vertex_error_.resize(size);
+  for (int f = 0; f < n; ++f) {
+    const std::size_t row = static_cast<std::size_t>(f) * joints;
+    for (int j = 0; j < joints; ++j) {
+      if (!kept->affected_[j]) continue;
+      // The same arithmetic as LocalToModel: model = parent's model * local matrix.
+      const glm::dmat4 m = ToMatrix(ComputeJointLocal<double>(b, j, decoded.samples.data() + f, stride));
+      const int p = b.joints[j].parent;
+      const glm::dmat4* parent = p < 0 ? nullptr : kept->affected_[p] ? &kept->candidate_model_[row + p] : &kept->model_[row + p];
+      kept->candidate_model_[row + j] = parent ? *parent * m : m;
+      MeasureJoint(f, j, kept->candidate_model_[row + j], &kept->candidate_joint_error_[row + j], &kept->candidate_vertex_error_[row + j]);
+    }
+  }
+  return Aggregate(n, joints, kept->joint_error_.data(), kept->vertex_error_.data(), kept);
+}
+
+void ErrorMeasurer::Kept::Accept() {
+  const int joints = static_cast<int>(affected_.size());
+  if (candidate_.frame_count == 0 || joints == 0) return;
+  const std::size_t n = static_cast<std::size_t>(decoded_.frame_count);
+  for (std::size_t f = 0; f < n; ++f)
+    for (int j = 0; j < joints; ++j) {
+      if (!affected_[j]) continue;
+      const std::size_t i = f * joints + j;
+      model_[i] = candidate_model_[i];
+      joint_error_[i] = candidate_joint_error_[i];
+      vertex_error_[i] = candidate_vertex_error_[i];
+    }
+  for (std::size_t c = 0; c < changed_channel_.size(); ++c)
+    if (changed_channel_[c]) {
+      const auto from = candidate_.channel(static_cast<int>(c));
+      std::memcpy(decoded_.channel(static_cast<int>(c)).data(), from.data(), sizeof(float) * from.size());
+    }
+  affected_.assign(joints, 0);
+  changed_channel_.assign(changed_channel_.size(), 0);
 }
 
 ErrorReport MeasureError(const Clip& original, const Clip& decoded, const ErrorMetricsOptions& options) {

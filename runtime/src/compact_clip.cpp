@@ -41,7 +41,7 @@ bool IsCompactClip(std::span<const std::byte> bytes) {
 }
 
 std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
-  *this = CompactClipReader();
+  *this = CompactClipReader(kept_coefficients_);
   const auto* base = reinterpret_cast<const std::uint8_t*>(bytes.data());
   if (bytes.size() < sizeof(CompactHeader)) return "file of " + std::to_string(bytes.size()) + " bytes is shorter than the 48-byte header";
   CompactHeader h;
@@ -128,8 +128,11 @@ std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
   int begin[kMaxSegments + 1];
   SegmentBegins(n, h.levels, begin);
   std::vector<std::int32_t> q(n);
+  const bool keep = p.animated.size() * static_cast<std::size_t>(n) <= kept_coefficients_;
+  if (keep) decoded_.resize(p.animated.size() * static_cast<std::size_t>(n));
   for (std::size_t b = 0; b < block_offset_.size(); ++b) {
     std::string error = DecodeBlock(b, q, [&](std::size_t a, const std::int32_t* values) -> std::string {
+      if (keep) std::memcpy(decoded_.data() + a * n, values, sizeof(std::int32_t) * n);
       AnimatedEntry& e = p.animated[a];
       for (int s = 0; s <= h.levels; ++s) {
         const int w = s == 0 ? ApproximationWidth(values, begin[1], &e.approximation_bias) : DetailWidth(values + begin[s], begin[s + 1] - begin[s]);
@@ -139,12 +142,12 @@ std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
       return {};
     });
     if (!error.empty()) {
-      *this = CompactClipReader();
+      *this = CompactClipReader(kept_coefficients_);
       return error;
     }
   }
   if (std::string e = LayOutPackedClip(p, &layout_); !e.empty()) {
-    *this = CompactClipReader();
+    *this = CompactClipReader(kept_coefficients_);
     return "its packed form: " + e;
   }
   return {};
@@ -172,6 +175,14 @@ std::string CompactClipReader::Expand(std::span<std::byte> out) const {
   auto* file = reinterpret_cast<std::uint8_t*>(out.data());
   std::memset(file, 0, out.size());
   WritePackedClipTables(tables_, layout_, file);
+  if (!decoded_.empty() || tables_.animated.empty()) {
+    for (std::size_t a = 0; a < tables_.animated.size(); ++a)
+      if (!WriteSignalLanes(layout_.planes, tables_.animated, static_cast<int>(a), layout_.segment_begin, decoded_.data() + a * tables_.frame_count,
+                            layout_.payload(file)))
+        return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
+    SealPackedClip(file);
+    return {};
+  }
   std::vector<std::int32_t> q(tables_.frame_count);
   for (std::size_t b = 0; b < block_offset_.size(); ++b) {
     std::string error = DecodeBlock(b, q, [&](std::size_t a, const std::int32_t* values) -> std::string {

@@ -5,10 +5,9 @@
 namespace wavanim {
 
 template <typename T>
-void ComputeLocalPose(const Skeleton& skeleton, const float* values, std::size_t stride, std::span<TransformT<T>> out) {
-  const int n = skeleton.joint_count();
+TransformT<T> ComputeJointLocal(const Skeleton& skeleton, int j, const float* values, std::size_t stride) {
   auto value = [&](std::int32_t c) { return static_cast<T>(values[static_cast<std::size_t>(c) * stride]); };
-  for (int j = 0; j < n; ++j) {
+  {
     const Joint& joint = skeleton.joints[j];
     const JointChannelIndices& idx = skeleton.joint_channels(j);
     TransformT<T> x;
@@ -38,10 +37,18 @@ void ComputeLocalPose(const Skeleton& skeleton, const float* values, std::size_t
     } else {
       x.rotation = glm::qua<T>(joint.rest.rotation);
     }
-    out[j] = x;
+    return x;
   }
 }
 
+template <typename T>
+void ComputeLocalPose(const Skeleton& skeleton, const float* values, std::size_t stride, std::span<TransformT<T>> out) {
+  const int n = skeleton.joint_count();
+  for (int j = 0; j < n; ++j) out[j] = ComputeJointLocal<T>(skeleton, j, values, stride);
+}
+
+template TransformT<float> ComputeJointLocal<float>(const Skeleton&, int, const float*, std::size_t);
+template TransformT<double> ComputeJointLocal<double>(const Skeleton&, int, const float*, std::size_t);
 template void ComputeLocalPose<float>(const Skeleton&, const float*, std::size_t, std::span<TransformT<float>>);
 template void ComputeLocalPose<double>(const Skeleton&, const float*, std::size_t, std::span<TransformT<double>>);
 

@@ -293,6 +293,10 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     ApplyFootCorrection(file.clip(), &decoded);
     return decoded;
   };
+  // Set while the search changes one signal at a time: candidates are then
+  // measured against the current plan's decode (only the joints whose
+  // channels changed, and below them, are recomputed; the same report).
+  ErrorMeasurer::Kept* kept = nullptr;
   auto evaluate = [&](const Plan& plan) {
     ++result.evaluations;
     Evaluation e;
@@ -313,7 +317,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     }
     e.bytes = WriteWaveletClip(contents);
     const Clip decoded = decode(e.bytes);
-    e.error = measurer.Measure(decoded);
+    e.error = kept ? measurer.Measure(decoded, kept) : measurer.Measure(decoded);
     switch (settings.target) {
       case BakeTarget::kMaxVirtualVertexError: {
         double worst = 0;
@@ -423,13 +427,20 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       return (p.signals[a].hi - p.signals[a].lo) * p.signals[a].weight > (p.signals[b].hi - p.signals[b].lo) * p.signals[b].weight;
     });
+    ErrorMeasurer::Kept plan_decode;
+    kept = &plan_decode;
+    (void)evaluate(plan);  // keeps the plan's decode
     for (const double multiplier : {4.0, 2.0, 1.41421356}) {
       for (const int i : order) {
         Plan trial = plan;
         trial.factor[i] *= multiplier;
-        if (consider(trial)) plan = std::move(trial);
+        if (consider(trial)) {
+          plan = std::move(trial);
+          plan_decode.Accept();
+        }
       }
     }
+    kept = nullptr;
   }
 
   {

@@ -50,7 +50,38 @@ class ErrorMeasurer {
   ErrorMeasurer(const Clip& original, const ErrorMetricsOptions& options = {});
   ErrorReport Measure(const Clip& decoded) const;
 
+  // What a measurement keeps of a decoded clip, so that a candidate that
+  // differs from it in a few joints' channels is measured by recomputing
+  // those joints and the joints below them only (a codec's search changes one
+  // signal at a time). The report is the same, bit for bit, as Measure's.
+  class Kept {
+   public:
+    bool empty() const { return decoded_.frame_count == 0; }
+    // Makes the last candidate measured against this state the kept one.
+    void Accept();
+
+   private:
+    friend class ErrorMeasurer;
+    Clip decoded_;                       // the kept clip's channels, to find what a candidate changes
+    std::vector<glm::dmat4> model_;      // frame-major, kept clip
+    std::vector<double> joint_error_, vertex_error_;  // cm per (frame, joint): |p - q|, max over the virtual vertices
+    // The last candidate: its joints below a change (`affected_`), its changed
+    // channels, and its recomputed entries (valid for the affected joints only).
+    Clip candidate_;
+    std::vector<std::uint8_t> affected_, changed_channel_;
+    std::vector<glm::dmat4> candidate_model_;
+    std::vector<double> candidate_joint_error_, candidate_vertex_error_;
+  };
+  // Measures `decoded`; with an empty `kept`, fully, and fills it (the clip is
+  // kept at once); else against it (Accept() keeps the candidate).
+  ErrorReport Measure(const Clip& decoded, Kept* kept) const;
+
  private:
+  // Model matrices and per (frame, joint) errors of joint j at frame f.
+  void MeasureJoint(int f, int j, const glm::dmat4& model, double* joint_error, double* vertex_error) const;
+  ErrorReport Aggregate(int n, int joints, const double* joint_error, const double* vertex_error,
+                        const Kept* kept = nullptr) const;
+
   const Clip& original_;
   ErrorMetricsOptions options_;
   std::vector<double> weight_;     // l_j / L

@@ -106,6 +106,10 @@ bool IsCompactClip(std::span<const std::byte> bytes);
 // per-frame path (allocates).
 class CompactClipReader {
  public:
+  // Parse keeps the decoded coefficients for Expand when they number at most
+  // `kept_coefficients` (64 MB by default); beyond, Expand decodes them again.
+  explicit CompactClipReader(std::size_t kept_coefficients = std::size_t{1} << 24) : kept_coefficients_(kept_coefficients) {}
+
   // Validates the header and checksum, decodes the tables and every
   // coefficient stream (for the widths of the packed form). Empty on success,
   // else what is wrong and where ("byte N: ..."). `bytes` must outlive the reader.
@@ -126,6 +130,8 @@ class CompactClipReader {
   wclip::PackedClipLayout layout_;
   std::vector<std::uint32_t> block_offset_;
   std::vector<std::uint32_t> block_size_;
+  std::size_t kept_coefficients_;
+  std::vector<std::int32_t> decoded_;  // kept by Parse, signal after signal (or empty)
 };
 
 }  // namespace wavanim

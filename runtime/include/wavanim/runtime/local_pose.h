@@ -10,7 +10,11 @@
 
 namespace wavanim {
 
-// `values[c * stride]` is the value of channel c. `out` has one entry per joint.
+// `values[c * stride]` is the value of channel c. The local transform of joint j:
+template <typename T>
+TransformT<T> ComputeJointLocal(const Skeleton& skeleton, int j, const float* values, std::size_t stride);
+
+// Every joint's; `out` has one entry per joint.
 template <typename T>
 void ComputeLocalPose(const Skeleton& skeleton, const float* values, std::size_t stride,
                       std::span<TransformT<T>> out);
