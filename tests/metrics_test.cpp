@@ -91,3 +91,47 @@ TEST(Metrics, MismatchedClipsAreRejected) {
 
 }  // namespace
 }  // namespace wavanim
+
+namespace wavanim {
+namespace {
+
+void ExpectSameReport(const ErrorReport& a, const ErrorReport& b, const char* what) {
+  EXPECT_EQ(a.positional_distortion_cm, b.positional_distortion_cm) << what;
+  EXPECT_EQ(a.max_joint_error_cm, b.max_joint_error_cm) << what;
+  EXPECT_EQ(a.max_joint_error_joint, b.max_joint_error_joint) << what;
+  EXPECT_EQ(a.max_joint_error_frame, b.max_joint_error_frame) << what;
+  EXPECT_EQ(a.max_virtual_vertex_error_cm, b.max_virtual_vertex_error_cm) << what;
+  EXPECT_EQ(a.max_virtual_vertex_error_joint, b.max_virtual_vertex_error_joint) << what;
+  EXPECT_EQ(a.max_virtual_vertex_error_frame, b.max_virtual_vertex_error_frame) << what;
+  EXPECT_EQ(a.per_joint_max_joint_error_cm, b.per_joint_max_joint_error_cm) << what;
+  EXPECT_EQ(a.per_joint_max_virtual_vertex_error_cm, b.per_joint_max_virtual_vertex_error_cm) << what;
+  EXPECT_EQ(a.per_frame_max_joint_error_cm, b.per_frame_max_joint_error_cm) << what;
+  EXPECT_EQ(a.per_frame_max_virtual_vertex_error_cm, b.per_frame_max_virtual_vertex_error_cm) << what;
+}
+
+// A search's sequence: candidates that each change one channel of the kept
+// clip, some accepted. Every incremental report equals the full one, bit for bit.
+TEST(Metrics, IncrementalMeasurementEqualsTheFullOne) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 60});
+  const ErrorMeasurer measurer(walk.clip);
+  Clip current = walk.clip;
+  for (float& v : current.samples) v += 0.001f;  // a decode with some error everywhere
+  ErrorMeasurer::Kept kept;
+  ExpectSameReport(measurer.Measure(current, &kept), measurer.Measure(current), "first");
+  const int channels = current.skeleton->channel_count();
+  for (int step = 0; step < 12; ++step) {
+    Clip candidate = current;
+    const int c = (step * 7 + 3) % channels;
+    for (int f = 0; f < candidate.frame_count; ++f) candidate.channel(c)[f] += 0.01f * static_cast<float>((f % 5) - 2);
+    ExpectSameReport(measurer.Measure(candidate, &kept), measurer.Measure(candidate), "candidate");
+    if (step % 3 != 1) {  // accepted: the candidate becomes the kept clip
+      kept.Accept();
+      current = candidate;
+    }
+  }
+  // Unchanged from the kept clip: the kept clip's report.
+  ExpectSameReport(measurer.Measure(current, &kept), measurer.Measure(current), "unchanged");
+}
+
+}  // namespace
+}  // namespace wavanim
