@@ -233,7 +233,10 @@ struct Evaluation {
 
 // Dead zone of detail rounding: it pays for mean-error targets (e_p, more
 // zeros) and costs for max-error targets (measured on the ACL and CMU clips).
-double DeadZone(BakeTarget target) { return target == BakeTarget::kPositionalDistortion ? 0.3 : 0.0; }
+// 0.5 rounds details toward zero (q = trunc(c / step)): on the 41 AMC clips at
+// e_p 0.5 cm the mean ratio is 82.7 at 0.3, 86.1 at 0.45, 87.0 at 0.5; above
+// 0.5 the search collapses (3x larger assets at 0.55).
+double DeadZone(BakeTarget target) { return target == BakeTarget::kPositionalDistortion ? 0.5 : 0.0; }
 
 bool HasFullEulerJoint(const Skeleton& skeleton) {
   for (int j = 0; j < skeleton.joint_count(); ++j)
