@@ -41,5 +41,23 @@ TEST(PaperBaseline, FewerCoefficientsGiveFewerBytesAndLargerErrors) {
   EXPECT_EQ(none.bytes, 16 + (4 + 2) * (all.coefficients / walk.clip.frame_count));
 }
 
+// Algorithm 1 moves kept coefficients between signals: the count stays, e_p
+// does not grow (and drops on the walk), the same seed gives the same result.
+TEST(PaperBaseline, OptimizedSelectionKeepsTheCountAndLowersPositionalDistortion) {
+  SyntheticWalkOptions options;
+  options.frames = 64;
+  const ImportedClip walk = MakeSyntheticWalk(options);
+  const std::size_t kept = walk.clip.frame_count * walk.clip.skeleton->channel_count() / 32;
+  const PaperCodingResult standard = PaperCompress(walk.clip, kept, 7);
+  PaperSearchStats stats;
+  const PaperCodingResult optimized = PaperCompressOptimized(walk.clip, kept, 7, {}, 1, &stats);
+  EXPECT_EQ(optimized.kept, standard.kept);
+  EXPECT_LT(optimized.error.positional_distortion_cm, standard.error.positional_distortion_cm);
+  EXPECT_GT(stats.steps, 10);
+  const PaperCodingResult again = PaperCompressOptimized(walk.clip, kept, 7, {}, 1);
+  EXPECT_EQ(again.bytes, optimized.bytes);
+  EXPECT_EQ(again.error.positional_distortion_cm, optimized.error.positional_distortion_cm);
+}
+
 }  // namespace
 }  // namespace wavanim

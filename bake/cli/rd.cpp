@@ -45,7 +45,7 @@ std::vector<double> ParseList(const std::string& text) {
 
 constexpr int kPaperLevels = 7;  // the paper decomposes as far as the clip allows (up to the format's 7)
 
-const char* kMethods[] = {"pca", "paper", "standard", "optimized", "optimized+foot-ik"};
+const char* kMethods[] = {"pca", "paper", "standard", "optimized", "optimized+foot-ik", "paper-optimized"};
 
 // The smallest k in [1, most] whose error meets the target (errors fall with
 // k; doubling then bisection), or `most` when none does.
@@ -67,9 +67,9 @@ std::size_t FewestMeeting(std::size_t most, double target, ErrorOf error_of) {
 int Rd(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   for (const char* v : {"output", "targets", "metric", "threads"}) valued.insert(v);
-  const Arguments args(argv, valued, {"quiet"});
+  const Arguments args(argv, valued, {"quiet", "paper-optimized"});
   if (args.help()) {
-    std::printf("usage: wavanim rd IN... -o OUTDIR [--metric vv|ep] [--targets E1,E2,...] [--threads N] [import options]\n\n"
+    std::printf("usage: wavanim rd IN... -o OUTDIR [--metric vv|ep] [--targets E1,E2,...] [--threads N] [--paper-optimized] [import options]\n\n"
                 "Rate-distortion sweep: every clip (files, or clips under folders) compressed by PCA (paper 002 §3.2),\n"
                 "the paper's wavelet codec (kn/r largest coefficients, 16-bit + run-length coding, §4), our standard\n"
                 "and optimized wavelet selection, and optimized + foot IK, at each target error\n"
@@ -77,7 +77,8 @@ int Rd(const std::vector<std::string>& argv) {
                 "0.01,0.02,0.05,0.1,0.2,0.5,1). Writes OUTDIR/rd.csv (clip, method, target, raw and compressed bytes,\n"
                 "ratio, e_p, max vv error), OUTDIR/rd_ratio.svg (total ratio vs target) and OUTDIR/rd_ep.svg\n"
                 "(total ratio vs mean e_p). PCA and the paper's codec take the fewest components / coefficients that\n"
-                "meet the target.\n\n%s",
+                "meet the target. --paper-optimized adds the paper's Algorithm 1 (coefficients moved between\n"
+                "signals to lower e_p) on the paper codec's coefficient count: slow, seconds per clip and target.\n\n%s",
                 kImportOptionsHelp);
     return 0;
   }
@@ -127,6 +128,11 @@ int Rd(const std::vector<std::string>& argv) {
         const PaperCodingResult paper = PaperCompress(clip.clip, kept, kPaperLevels, metrics);
         per_clip[i].push_back({inputs[i], "paper", target, raw, static_cast<double>(paper.bytes), paper.error.positional_distortion_cm,
                                paper.error.max_virtual_vertex_error_cm, measure(paper.error) <= target});
+        if (args.flag("paper-optimized")) {  // Algorithm 1 on the same number of kept coefficients (seed 1)
+          const PaperCodingResult optimized = PaperCompressOptimized(clip.clip, kept, kPaperLevels, metrics, 1);
+          per_clip[i].push_back({inputs[i], "paper-optimized", target, raw, static_cast<double>(optimized.bytes), optimized.error.positional_distortion_cm,
+                                 optimized.error.max_virtual_vertex_error_cm, measure(optimized.error) <= target});
+        }
         for (int method = 2; method < 5; ++method) {
           if (method == 4 && feet.empty()) continue;
           BakeSettings s;

@@ -37,4 +37,18 @@ std::size_t PaperTokenCount(const std::vector<std::int32_t>& q);
 // (clamped to the clip's maximum).
 PaperCodingResult PaperCompress(const Clip& clip, std::size_t kept, int levels, const ErrorMetricsOptions& metrics = {});
 
+// The paper's optimized selection (§5, Algorithm 1) of the same number of
+// coefficients: start from the standard selection's count m_i per signal
+// (signal i keeps its m_i largest coefficients); repeatedly take
+// d = min(s, m_i) from a random signal i and give it to the signal j whose
+// m_j + d gives the smallest e_p, if that is smaller than now (else a
+// failure); after 10 successive failures halve s (first max m / 2); stop at
+// s = 0. The kept count never changes; e_p never grows. Deterministic for a
+// seed. Each step measures every other signal (incrementally, ErrorMeasurer::Kept).
+struct PaperSearchStats {
+  int steps = 0, evaluations = 0;
+};
+PaperCodingResult PaperCompressOptimized(const Clip& clip, std::size_t kept, int levels, const ErrorMetricsOptions& metrics,
+                                         std::uint32_t seed, PaperSearchStats* stats = nullptr);
+
 }  // namespace wavanim
