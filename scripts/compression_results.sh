@@ -23,6 +23,13 @@ for row in 104_30:0.0225:24377 13_07:0.0120:17917 27_06:0.0399:45181 49_09:0.012
   printf "| %s | %s | %s | %s | %s | %s | %.3f | %.4f | %s |\n" "$clip" "$frames" "$acl" "$err" "$bytes" "$mem" "$(echo "$bytes / $acl" | bc -l)" "$vv" "$ms"
 done
 printf "| **six long clips** | 1942 | %s | ≤ 0.0495 | **%s** | %s | **%.3f** | | |\n\n" "$acl_total" "$total" "$mem_total" "$(echo "$total / $acl_total" | bc -l)"
+auto_total=0
+for row in 104_30:0.0225 13_07:0.0120 27_06:0.0399 49_09:0.0122 49_15:0.0118 81_18:0.0495; do
+  IFS=: read -r clip err <<< "$row"
+  "$tool" bake "$data/acl-cmu/$clip.acl.sjson" -o "$out/acl/$clip-auto.wclip" --max-error "$err" --strip-skeleton --levels auto --quiet --report "$out/acl/$clip-auto.json"
+  auto_total=$((auto_total + $(python3 -c "import json;print(json.load(open('$out/acl/$clip-auto.json'))['compressed_bytes'])")))
+done
+printf "With \`--levels auto\` (levels 1–4 baked, the smallest kept): %s bytes, %.3f× ACL's.\n\n" "$auto_total" "$(echo "$auto_total / $acl_total" | bc -l)"
 
 echo "### CMU AMC clips at e_p ≤ 0.5 cm"
 echo

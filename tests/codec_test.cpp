@@ -113,6 +113,26 @@ TEST(Codec, EulerJointsAsRotationVectorsMeetTheTargetAndAutoKeepsTheSmaller) {
   }
 }
 
+TEST(Codec, AutoLevelsKeepTheSmallestOfOneToFour) {
+  const ImportedClip walk = Walk(100);
+  BakeSettings s;
+  s.value = 0.1;
+  s.selection = Selection::kStandard;
+  std::size_t smallest = SIZE_MAX;
+  int best_levels = 0;
+  for (int levels = 1; levels <= 4; ++levels) {
+    s.levels = levels;
+    const BakeResult r = BakeWaveletClip(walk.clip, s);
+    ASSERT_TRUE(r.target_met);
+    EXPECT_EQ(r.levels, levels);
+    if (r.bytes.size() < smallest) smallest = r.bytes.size(), best_levels = levels;
+  }
+  s.levels = -1;
+  const BakeResult chosen = BakeWaveletClip(walk.clip, s);
+  EXPECT_EQ(chosen.bytes.size(), smallest);
+  EXPECT_EQ(chosen.levels, best_levels);
+}
+
 TEST(Codec, LooserTargetsGiveSmallerFilesAndRatioTargetsAreReached) {
   const ImportedClip walk = Walk(240);
   std::size_t previous = SIZE_MAX;

@@ -35,7 +35,7 @@ const char* kBakeHelp =
     "Options:\n"
     "  --selection standard|optimized   one global tolerance, or then per-signal coarsening (default)\n"
     "  --shell CM        shell distance of the virtual vertices (default 3; ACL clips: their vertex_distance)\n"
-    "  --levels N        wavelet levels (default 3, at most 7)\n"
+    "  --levels N|auto   wavelet levels (default 3, at most 7); auto: 1 to 4, keeping the smallest asset\n"
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
     "  --coding range|packed  range-coded payload (default; expanded on load) or the packed form, used in place\n"
@@ -77,8 +77,12 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   else if (selection != "optimized") throw UsageError("--selection must be standard or optimized");
   s.shell_cm = args.number("shell", 3.0);
   if (!args.value("shell") && !clip.source.acl_vertex_distance_cm.empty()) s.per_joint_shell_cm = clip.source.acl_vertex_distance_cm;
-  s.levels = static_cast<int>(args.number("levels", 3));
-  if (s.levels < 0 || s.levels > 7) throw UsageError("--levels must be in [0, 7]");
+  if (args.value("levels") == std::optional<std::string>("auto")) {
+    s.levels = -1;
+  } else {
+    s.levels = static_cast<int>(args.number("levels", 3));
+    if (s.levels < 0 || s.levels > 7) throw UsageError("--levels must be auto or in [0, 7]");
+  }
   if (auto j = args.value("joint-error")) s.joint_error_scale = ParseJointErrors(*j);
   s.embed_skeleton = !args.flag("strip-skeleton");
   const std::string coding = args.value("coding").value_or("range");
@@ -124,6 +128,7 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["coding"] = settings.entropy_coded ? "range" : "packed";
   j["runtime_bytes"] = r.runtime_bytes;
   j["rotation_vector_joints"] = r.rotation_vector_joints;
+  j["levels"] = r.levels;
   j["ratio"] = RawClipBytes(clip.clip) / static_cast<double>(r.bytes.size());
   j["target"] = settings.target == BakeTarget::kRatio ? "ratio" : settings.target == BakeTarget::kPositionalDistortion ? "ep_cm" : "max_vv_error_cm";
   j["target_value"] = settings.value;

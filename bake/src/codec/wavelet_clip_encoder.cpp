@@ -248,21 +248,37 @@ bool HasFullEulerJoint(const Skeleton& skeleton) {
 
 BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
+  // The "auto" settings bake every alternative and keep the smallest asset
+  // that meets the target (the first of equals). Predicting the winner was
+  // tried and failed for the rotation form: per joint at the tolerance of a
+  // first bake, and per clip from two standard-selection bakes, each picked
+  // the larger asset on half of the CMU clips tried (docs/compression.md#signals).
+  auto smallest = [&](const std::vector<BakeSettings>& alternatives) {
+    BakeResult best;
+    int evaluations = 0;
+    for (std::size_t a = 0; a < alternatives.size(); ++a) {
+      BakeResult r = BakeWaveletClip(clip, alternatives[a]);
+      evaluations += r.evaluations;
+      if (a == 0 || (r.target_met && !best.target_met) || (r.target_met == best.target_met && r.bytes.size() < best.bytes.size())) best = std::move(r);
+    }
+    best.evaluations = evaluations;
+    best.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return best;
+  };
+  if (settings.levels < 0 && clip.frame_count > 0) {
+    std::vector<BakeSettings> alternatives;
+    for (int levels = 1; levels <= std::min(4, wavelet::LevelCount(clip.frame_count)); ++levels) {
+      alternatives.push_back(settings);
+      alternatives.back().levels = levels;
+    }
+    if (alternatives.empty()) alternatives.push_back(settings), alternatives.back().levels = 0;
+    return smallest(alternatives);
+  }
   if (settings.rotation_signals == RotationSignals::kAuto && clip.skeleton && HasFullEulerJoint(*clip.skeleton) && clip.frame_count > 0) {
-    // Bake both ways, keep the smaller (at the same target). Predicting the
-    // winner was tried and failed: per joint at the tolerance of a first
-    // bake, and per clip from two standard-selection bakes, each picked the
-    // larger asset on half of the CMU clips tried (docs/compression.md#signals).
-    BakeSettings as = settings;
-    as.rotation_signals = RotationSignals::kSource;
-    BakeResult euler = BakeWaveletClip(clip, as);
-    as.rotation_signals = RotationSignals::kRotationVector;
-    BakeResult vector = BakeWaveletClip(clip, as);
-    const bool take_vector = vector.target_met >= euler.target_met && vector.bytes.size() < euler.bytes.size();
-    BakeResult result = std::move(take_vector ? vector : euler);
-    result.evaluations = euler.evaluations + vector.evaluations;
-    result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return result;
+    BakeSettings euler = settings, vector = settings;
+    euler.rotation_signals = RotationSignals::kSource;
+    vector.rotation_signals = RotationSignals::kRotationVector;
+    return smallest({euler, vector});
   }
   if (std::string e = clip.Validate(); !e.empty()) throw Error("cannot bake: " + e);
   if (clip.frame_count < 1) throw Error("cannot bake: the clip has no frames");
@@ -458,6 +474,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     throw Error("internal: the baked clip does not load: " + why);
   result.runtime_bytes = file.clip().size_bytes();
   for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
+  result.levels = file.clip().levels();
   for (int j = 0; j < file.clip().joint_count(); ++j)
     result.rotation_vector_joints += HasFullEulerRotation(*clip.skeleton, j) &&
                                      file.clip().joints()[j].rotation_source == static_cast<std::uint8_t>(wclip::RotationSource::kRotationVector);

@@ -54,7 +54,7 @@ struct BakeSettings {
   // > 0: skip the search and quantise at this tolerance (cm) — for tests and
   // tools that need one fixed quantisation, not a target.
   double fixed_tolerance_cm = 0.0;
-  int levels = 3;  // clamped to [0, min(LevelCount(n), 7)]
+  int levels = 3;  // clamped to [0, min(LevelCount(n), 7)]; -1: bake at 1..4 and keep the smallest
   bool embed_skeleton = true;
   // Range-coded payload (the default; expanded to the packed form on load)
   // or the packed form itself, usable in place with no expansion.
@@ -75,6 +75,7 @@ struct BakeResult {
   int evaluations = 0;          // encode + decode + measure rounds
   int animated_signals = 0, constant_signals = 0, dropped_signals = 0;
   int rotation_vector_joints = 0;  // Euler joints coded as rotation vectors
+  int levels = 0;                  // wavelet levels of the asset
   double bake_ms = 0.0;
   // Footskate on the contact frames of the feet (the corrected ones, or the
   // detected ones when not correcting), measured on the decoded result.
