@@ -92,6 +92,14 @@ ErrorReport ErrorMeasurer::Aggregate(int n, int joints, const double* joint_erro
   r.per_joint_max_virtual_vertex_error_cm.assign(joints, 0.0);
   r.per_frame_max_joint_error_cm.assign(n, 0.0);
   r.per_frame_max_virtual_vertex_error_cm.assign(n, 0.0);
+  // One error of joint j at frame f into its per-joint and per-frame maxima
+  // and the overall maximum (the first (frame, joint) of equals).
+  auto track = [](double e, int f, int j, std::vector<double>& per_joint, std::vector<double>& per_frame, double* max, int* max_joint,
+                  int* max_frame) {
+    per_joint[j] = std::max(per_joint[j], e);
+    per_frame[f] = std::max(per_frame[f], e);
+    if (e > *max) *max = e, *max_joint = j, *max_frame = f;
+  };
   double weighted_sum = 0.0;
   for (int f = 0; f < n; ++f) {
     for (int j = 0; j < joints; ++j) {
@@ -100,20 +108,10 @@ ErrorReport ErrorMeasurer::Aggregate(int n, int joints, const double* joint_erro
       const double e = fresh ? kept->candidate_joint_error_[i] : joint_error[i];
       const double ev = fresh ? kept->candidate_vertex_error_[i] : vertex_error[i];
       weighted_sum += weight_[j] * e * e;
-      r.per_joint_max_joint_error_cm[j] = std::max(r.per_joint_max_joint_error_cm[j], e);
-      r.per_frame_max_joint_error_cm[f] = std::max(r.per_frame_max_joint_error_cm[f], e);
-      if (e > r.max_joint_error_cm) {
-        r.max_joint_error_cm = e;
-        r.max_joint_error_joint = j;
-        r.max_joint_error_frame = f;
-      }
-      r.per_joint_max_virtual_vertex_error_cm[j] = std::max(r.per_joint_max_virtual_vertex_error_cm[j], ev);
-      r.per_frame_max_virtual_vertex_error_cm[f] = std::max(r.per_frame_max_virtual_vertex_error_cm[f], ev);
-      if (ev > r.max_virtual_vertex_error_cm) {
-        r.max_virtual_vertex_error_cm = ev;
-        r.max_virtual_vertex_error_joint = j;
-        r.max_virtual_vertex_error_frame = f;
-      }
+      track(e, f, j, r.per_joint_max_joint_error_cm, r.per_frame_max_joint_error_cm, &r.max_joint_error_cm, &r.max_joint_error_joint,
+            &r.max_joint_error_frame);
+      track(ev, f, j, r.per_joint_max_virtual_vertex_error_cm, r.per_frame_max_virtual_vertex_error_cm, &r.max_virtual_vertex_error_cm,
+            &r.max_virtual_vertex_error_joint, &r.max_virtual_vertex_error_frame);
     }
   }
   r.positional_distortion_cm = std::sqrt(weighted_sum / n);
