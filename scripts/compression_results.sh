@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 data=${1:-../shared/data}
 out=${2:-build/compression-results}
 tool=${WAVANIM_TOOL:-build/release/bake/wavanim}  # or another build of the tool
-mkdir -p "$out"/acl "$out"/amc "$out"/amc-skeleton "$out"/amc-auto "$out"/foot
+mkdir -p "$out"/acl "$out"/amc "$out"/amc-skeleton "$out"/amc-auto "$out"/amc-smallest "$out"/foot
 
 echo "### ACL clips at ACL's own max virtual-vertex error"
 echo
@@ -38,11 +38,13 @@ echo
 "$tool" bake "$data/cmu-amc" -o "$out/amc" --ep 0.5 --strip-skeleton --quiet > "$out/amc/summary.txt"
 "$tool" bake "$data/cmu-amc" -o "$out/amc-skeleton" --ep 0.5 --quiet > "$out/amc-skeleton/summary.txt"
 "$tool" bake "$data/cmu-amc" -o "$out/amc-auto" --ep 0.5 --strip-skeleton --rotations auto --quiet > "$out/amc-auto/summary.txt"
-python3 - "$out/amc/bake_report.json" "$out/amc-skeleton/bake_report.json" "$out/amc-auto/bake_report.json" <<'PY'
-import json, sys
+"$tool" bake "$data/cmu-amc" -o "$out/amc-smallest" --ep 0.5 --strip-skeleton --rotations auto --levels auto --quiet > "$out/amc-smallest/summary.txt"
+python3 - "$out/amc/bake_report.json" "$out/amc-skeleton/bake_report.json" "$out/amc-auto/bake_report.json" "$out/amc-smallest/bake_report.json" <<'PY'
+import json, statistics, sys
 rows = [r for r in json.load(open(sys.argv[1])) if 'ratio' in r]
 with_skeleton = [r for r in json.load(open(sys.argv[2])) if 'ratio' in r]
 auto = [r for r in json.load(open(sys.argv[3])) if 'ratio' in r]
+smallest = [r for r in json.load(open(sys.argv[4])) if 'ratio' in r]
 raw = sum(r['raw_bytes'] for r in rows); comp = sum(r['compressed_bytes'] for r in rows)
 anim = sum(r['frames'] * r['animated_channels'] * 4 for r in rows)
 mean = sum(r['ratio'] for r in rows) / len(rows)
@@ -62,6 +64,12 @@ print(f"| `--rotations auto`: mean ratio | {sum(r['ratio'] for r in auto) / len(
 print(f"| `--rotations auto`: total ratio | {sum(r['raw_bytes'] for r in auto) / sum(r['compressed_bytes'] for r in auto):.1f} : 1 |")
 print(f"| `--rotations auto`: clips that chose rotation vectors | {sum(1 for r in auto if r['rotation_vector_joints'] > 0)} of {len(auto)} |")
 print(f"| `--rotations auto`: worst e_p (cm), bake time per frame | {max(r['ep_cm'] for r in auto):.4f}, {sum(r['bake_ms'] for r in auto) / sum(r['frames'] for r in auto):.3f} ms |")
+ratios = [r['ratio'] for r in smallest]
+print(f"| `--rotations auto --levels auto`: mean / median / min ratio | **{sum(ratios) / len(ratios):.1f}** / {statistics.median(ratios):.1f} / {min(ratios):.1f} : 1 |")
+print(f"| `--rotations auto --levels auto`: total ratio | {sum(r['raw_bytes'] for r in smallest) / sum(r['compressed_bytes'] for r in smallest):.1f} : 1 |")
+levels = sorted(set(r['levels'] for r in smallest))
+print(f"| `--rotations auto --levels auto`: levels chosen | " + ", ".join(f"{l}: {sum(1 for r in smallest if r['levels'] == l)} clips" for l in levels) + " |")
+print(f"| `--rotations auto --levels auto`: worst e_p (cm), bake time per frame | {max(r['ep_cm'] for r in smallest):.4f}, {sum(r['bake_ms'] for r in smallest) / sum(r['frames'] for r in smallest):.3f} ms |")
 PY
 echo
 
