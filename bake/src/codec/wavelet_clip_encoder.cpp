@@ -121,7 +121,8 @@ double RoundToSignificantBits(double x, int bits) {
 
 // A constant rounded to the power-of-two grid just finer than an eighth of
 // its tolerance (it moves by at most 1/16 of the tolerance), for the same
-// reason: 0.0123456789 at a 0.1 mm tolerance keeps 8 bits, not 24.
+// reason: 0.0123456789 at a 0.1 mm tolerance lands on the grid 2^-17 and
+// keeps at most 11 significant bits, not 24.
 double RoundToGrid(double x, double tolerance) {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return x;
   const double grid = std::exp2(std::floor(std::log2(tolerance / 8.0)));
