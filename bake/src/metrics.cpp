@@ -118,9 +118,26 @@ ErrorReport ErrorMeasurer::Aggregate(int n, int joints, const double* joint_erro
   return r;
 }
 
+void ErrorMeasurer::MeasureAllJoints(const Clip& decoded, glm::dmat4* model, double* joint_error, double* vertex_error) const {
+  const Skeleton& b = *decoded.skeleton;
+  const int n = original_.frame_count, joints = b.joint_count();
+  std::vector<TransformT<double>> local(joints);
+  std::vector<glm::dmat4> frame_model(model ? 0 : joints);
+  for (int f = 0; f < n; ++f) {
+    const std::size_t row = static_cast<std::size_t>(f) * joints;
+    ClipFrameLocalPose<double>(decoded, f, local);
+    glm::dmat4* mb = model ? model + row : frame_model.data();
+    LocalToModel<double>(b, local, std::span<glm::dmat4>(mb, joints));
+    for (int j = 0; j < joints; ++j) MeasureJoint(f, j, mb[j], &joint_error[row + j], &vertex_error[row + j]);
+  }
+}
+
 ErrorReport ErrorMeasurer::Measure(const Clip& decoded) const {
-  Kept kept;
-  return Measure(decoded, &kept);
+  CheckComparable(original_, decoded);
+  const int n = original_.frame_count, joints = decoded.skeleton->joint_count();
+  std::vector<double> joint_error(static_cast<std::size_t>(n) * joints), vertex_error(joint_error.size());
+  MeasureAllJoints(decoded, nullptr, joint_error.data(), vertex_error.data());
+  return Aggregate(n, joints, joint_error.data(), vertex_error.data());
 }
 
 ErrorReport ErrorMeasurer::Measure(const Clip& decoded, Kept* kept) const {
@@ -135,14 +152,7 @@ ErrorReport ErrorMeasurer::Measure(const Clip& decoded, Kept* kept) const {
     kept->joint_error_.resize(size);
     kept->vertex_error_.resize(size);
     kept->affected_.assign(joints, 0);
-    std::vector<TransformT<double>> local(joints);
-    for (int f = 0; f < n; ++f) {
-      ClipFrameLocalPose<double>(decoded, f, local);
-      glm::dmat4* mb = kept->model_.data() + static_cast<std::size_t>(f) * joints;
-      LocalToModel<double>(b, local, std::span<glm::dmat4>(mb, joints));
-      for (int j = 0; j < joints; ++j)
-        MeasureJoint(f, j, mb[j], &kept->joint_error_[static_cast<std::size_t>(f) * joints + j], &kept->vertex_error_[static_cast<std::size_t>(f) * joints + j]);
-    }
+    MeasureAllJoints(decoded, kept->model_.data(), kept->joint_error_.data(), kept->vertex_error_.data());
     return Aggregate(n, joints, kept->joint_error_.data(), kept->vertex_error_.data());
   }
   // Against the kept clip: the joints with a changed channel, and below them.

@@ -77,7 +77,10 @@ class ErrorMeasurer {
   ErrorReport Measure(const Clip& decoded, Kept* kept) const;
 
  private:
-  // Model matrices and per (frame, joint) errors of joint j at frame f.
+  // Every joint at every frame: errors into joint_error / vertex_error (frame
+  // major), model matrices into `model` (frame major) when not null.
+  void MeasureAllJoints(const Clip& decoded, glm::dmat4* model, double* joint_error, double* vertex_error) const;
+  // The errors of joint j at frame f, given its decoded model matrix.
   void MeasureJoint(int f, int j, const glm::dmat4& model, double* joint_error, double* vertex_error) const;
   ErrorReport Aggregate(int n, int joints, const double* joint_error, const double* vertex_error,
                         const Kept* kept = nullptr) const;
