@@ -175,21 +175,21 @@ std::string CompactClipReader::Expand(std::span<std::byte> out) const {
   auto* file = reinterpret_cast<std::uint8_t*>(out.data());
   std::memset(file, 0, out.size());
   WritePackedClipTables(tables_, layout_, file);
-  if (!decoded_.empty() || tables_.animated.empty()) {
-    for (std::size_t a = 0; a < tables_.animated.size(); ++a)
-      if (!WriteSignalLanes(layout_.planes, tables_.animated, static_cast<int>(a), layout_.segment_begin, decoded_.data() + a * tables_.frame_count,
-                            layout_.payload(file)))
-        return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
-    SealPackedClip(file);
+  auto write_lanes = [&](std::size_t a, const std::int32_t* values) -> std::string {
+    if (!WriteSignalLanes(layout_.planes, tables_.animated, static_cast<int>(a), layout_.segment_begin, values, layout_.payload(file)))
+      return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
     return {};
-  }
-  std::vector<std::int32_t> q(tables_.frame_count);
+  };
+  const bool kept = !decoded_.empty() || tables_.animated.empty();  // Parse kept every coefficient
+  std::vector<std::int32_t> q(kept ? 0 : tables_.frame_count);
   for (std::size_t b = 0; b < block_offset_.size(); ++b) {
-    std::string error = DecodeBlock(b, q, [&](std::size_t a, const std::int32_t* values) -> std::string {
-      if (!WriteSignalLanes(layout_.planes, tables_.animated, static_cast<int>(a), layout_.segment_begin, values, layout_.payload(file)))
-        return "animated signal " + std::to_string(a) + ": a decoded value does not fit its width";
-      return {};
-    });
+    std::string error;
+    if (kept) {
+      for (std::size_t a = b * kBlockSignals; a < std::min(tables_.animated.size(), (b + 1) * kBlockSignals) && error.empty(); ++a)
+        error = write_lanes(a, decoded_.data() + a * tables_.frame_count);
+    } else {
+      error = DecodeBlock(b, q, write_lanes);
+    }
     if (!error.empty()) return error;
   }
   SealPackedClip(file);
