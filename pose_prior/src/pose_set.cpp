@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/runtime/fnv1a.h"
 
 namespace wavanim {
 
@@ -40,11 +41,12 @@ std::string PoseLayout::DofName(int i) const {
 }
 
 std::uint64_t PoseLayout::Hash() const {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = kFnv1aOffset;
   for (const PoseDof& d : dofs_) {
-    for (const char c : d.joint) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-    h = (h ^ 0xffu) * 1099511628211ull;
-    h = (h ^ static_cast<unsigned>(d.type)) * 1099511628211ull;
+    const std::uint8_t separator = 0xff, type = static_cast<std::uint8_t>(d.type);
+    h = Fnv1a64(d.joint.data(), d.joint.size(), h);
+    h = Fnv1a64(&separator, 1, h);
+    h = Fnv1a64(&type, 1, h);
   }
   return h;
 }

@@ -3,21 +3,13 @@
 #include <cstring>
 
 #include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/fnv1a.h"
 
 namespace wavanim::wclip {
 
 namespace {
 
 std::uint64_t Align(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
-
-std::uint64_t Fnv1a64(const std::uint8_t* data, std::size_t size) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= data[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 }  // namespace
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "wavanim/runtime/fnv1a.h"
+
 namespace wavanim {
 
 namespace {
@@ -89,14 +91,8 @@ std::vector<double> Skeleton::BoneLengths() const {
 }
 
 std::uint64_t Skeleton::LayoutHash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      h ^= bytes[i];
-      h *= 1099511628211ull;
-    }
-  };
+  std::uint64_t h = kFnv1aOffset;
+  auto mix = [&h](const void* data, std::size_t size) { h = Fnv1a64(data, size, h); };
   for (const Joint& joint : joints) {
     mix(joint.name.data(), joint.name.size() + 1);
     const std::int32_t parent = joint.parent;
