@@ -13,6 +13,7 @@ add_library(wavanim_runtime
   src/wavelet_clip.cpp
   src/sampling_job.cpp
   src/signal_pose.cpp
+  src/clip_base_pose.cpp
   src/blending_job.cpp
   src/joint_mask.cpp
   src/two_bone_ik.cpp

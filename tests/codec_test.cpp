@@ -464,6 +464,79 @@ TEST(Sampler, TheCursorCacheNeverChangesAResult) {
   }
 }
 
+TEST(Sampler, TheBasePoseGivesTheSameBits) {
+  // With a ClipBasePose only the joints with animated signals are converted;
+  // every output must be bit-identical to the conversion of every joint, for
+  // Euler, rotation-vector and rest joints, constant and animated signals,
+  // masks, seeks, interpolated times and foot corrections.
+  BakeSettings euler;
+  euler.value = 0.05;
+  euler.foot_joints = DetectFeet(*Walk(120).clip.skeleton);
+  BakeSettings vectors = euler;
+  vectors.rotation_signals = RotationSignals::kRotationVector;
+  BakeSettings coarse;  // loose enough that some joints are constant or dropped
+  coarse.fixed_tolerance_cm = 2.0;
+  const std::pair<ImportedClip, BakeSettings> cases[] = {{Walk(120), euler}, {Walk(120), vectors}, {testing::QuaternionWalk(90), coarse}};
+  bool saw_static_joint = false, saw_constant = false;
+  for (const auto& [clip, settings] : cases) {
+    WaveletClipFile file = LoadBaked(BakeWaveletClip(clip.clip, settings).bytes);
+    const WaveletClip& wc = file.clip();
+    const Skeleton& skeleton = *clip.clip.skeleton;
+    ClipBasePose base;
+    ASSERT_EQ(base.Build(wc, skeleton), "");
+    ASSERT_TRUE(base.Fits(wc));
+    saw_static_joint = saw_static_joint || base.animated_joints().size() < static_cast<std::size_t>(wc.joint_count());
+    saw_constant = saw_constant || !wc.constants().empty();
+    std::vector<std::uint8_t> upper(skeleton.joint_count(), 1);
+    for (int j = 0; j < skeleton.joint_count(); ++j) upper[j] = j % 3 != 1;
+    const std::span<const std::uint8_t> masks[] = {{}, upper};
+    SamplingContext with_context(wc), without_context(wc);
+    std::vector<Transform> a(skeleton.joint_count()), b(skeleton.joint_count());
+    std::mt19937 rng(3);
+    for (int call = 0; call < 400; ++call) {
+      SamplingJob job;
+      job.clip = &wc;
+      job.skeleton = &skeleton;
+      job.time = call % 4 == 0 ? (rng() % 1000) * 0.001f * wc.duration() : std::fmod(call * 0.37f / wc.sample_rate(), wc.duration());
+      job.joint_mask = masks[call % 5 == 0];
+      job.base_pose = &base;
+      job.context = &with_context;
+      job.output = a;
+      ASSERT_TRUE(job.Run());
+      job.base_pose = nullptr;
+      job.context = &without_context;
+      job.output = b;
+      ASSERT_TRUE(job.Run());
+      for (int j = 0; j < skeleton.joint_count(); ++j) {
+        if (!job.joint_mask.empty() && job.joint_mask[j] == 0) continue;
+        ASSERT_EQ(std::memcmp(&a[j], &b[j], sizeof(Transform)), 0) << "call " << call << " joint " << skeleton.joints[j].name;
+      }
+    }
+  }
+  EXPECT_TRUE(saw_static_joint);
+  EXPECT_TRUE(saw_constant);
+
+  // A base pose is refused for another clip and built only for the clip's skeleton.
+  const ImportedClip walk = Walk(60), other = Walk(61);
+  WaveletClipFile one = LoadBaked(BakeWaveletClip(walk.clip, euler).bytes), two = LoadBaked(BakeWaveletClip(other.clip, euler).bytes);
+  ClipBasePose base;
+  ASSERT_EQ(base.Build(one.clip(), *walk.clip.skeleton), "");
+  EXPECT_FALSE(base.Fits(two.clip()));
+  SamplingContext context(two.clip());
+  std::vector<Transform> out(walk.clip.skeleton->joint_count());
+  SamplingJob job;
+  job.clip = &two.clip();
+  job.skeleton = other.clip.skeleton.get();
+  job.base_pose = &base;
+  job.context = &context;
+  job.output = out;
+  EXPECT_FALSE(job.Validate());
+  Skeleton renamed = *walk.clip.skeleton;
+  renamed.joints[1].name += "_x";
+  EXPECT_NE(base.Build(one.clip(), renamed), "");
+  EXPECT_FALSE(base.Fits(one.clip()));
+}
+
 // ---- the reader rejects corrupt assets ----
 
 std::string FixChecksum(std::string bytes) {

@@ -48,9 +48,12 @@ TEST(DataCodec, SamplerAgreesWithTheReferenceDecoderOnEveryClip) {
     const Clip reference = DecodeWaveletClip(wc, clip.clip.skeleton);
     SamplingContext context(wc);
     std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
+    ClipBasePose base_pose;
+    ASSERT_EQ(base_pose.Build(wc, skeleton), "") << file;
     SamplingJob job;
     job.clip = &wc;
     job.skeleton = &skeleton;
+    job.base_pose = &base_pose;
     job.context = &context;
     job.output = sampled;
     for (int f = 0; f < wc.frame_count(); ++f) {

@@ -60,9 +60,12 @@ int main() {
   std::vector<std::uint8_t> upper_mask(n), lower_mask(n);
   for (int j = 0; j < n; ++j) upper_mask[j] = upper[j] > 0, lower_mask[j] = lower[j] > 0;
   RestPose(skeleton, rest);
+  ClipBasePose base_pose;
+  if (!base_pose.Build(file.clip(), skeleton).empty()) return 2;
   SamplingJob sa, sb;
   sa.clip = sb.clip = &file.clip();
   sa.skeleton = sb.skeleton = &skeleton;
+  sa.base_pose = &base_pose;  // sb converts every joint: both paths are checked
   sa.context = &a, sb.context = &b;
   sa.output = pa, sb.output = pb;
   sa.joint_mask = lower_mask, sb.joint_mask = upper_mask;

@@ -111,9 +111,12 @@ int Demo(const std::vector<std::string>& argv) {
   RestPose(skeleton, rest);
   std::vector<glm::mat4> model(n);
   std::vector<SamplingContext> contexts(2 * count, SamplingContext(file.clip()));
+  ClipBasePose base_pose;
+  if (std::string e = base_pose.Build(file.clip(), skeleton); !e.empty()) throw Error(e);
   SamplingJob sample;
   sample.clip = &file.clip();
   sample.skeleton = &skeleton;
+  sample.base_pose = &base_pose;
   sample.loop = true;
   const BlendLayer base{a, 1.0f, lower}, overlay{b, 1.0f, upper};
   BlendingJob blend;

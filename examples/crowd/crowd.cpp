@@ -136,9 +136,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "wavanim-crowd: clip 0: %s\n", e.c_str());
     return 1;
   }
-  for (const auto& f : files) {
-    if (std::string e = f.clip().CheckSkeleton(skeleton); !e.empty()) {
-      std::fprintf(stderr, "wavanim-crowd: %s\n", e.c_str());
+  // One base pose per clip on this skeleton (it also checks that the clip
+  // fits the skeleton), shared by every character.
+  ClipBasePose base_poses[2];
+  for (int c = 0; c < 2; ++c) {
+    if (std::string e = base_poses[c].Build(files[c].clip(), skeleton); !e.empty()) {
+      std::fprintf(stderr, "wavanim-crowd: clip %d: %s\n", c, e.c_str());
       return 1;
     }
   }
@@ -196,6 +199,7 @@ int main(int argc, char** argv) {
         for (int c = 0; c < 2; ++c) {
           ch.time[c] += dt * ch.speed[c];
           sample.clip = &files[c].clip();
+          sample.base_pose = &base_poses[c];
           sample.time = ch.time[c];
           sample.joint_mask = mask[c];
           sample.context = &ch.context[c];

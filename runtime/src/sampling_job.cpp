@@ -304,6 +304,7 @@ bool SamplingJob::Validate() const {
   if (skeleton->joint_count() != clip->joint_count()) return false;
   if (output.size() < static_cast<std::size_t>(clip->joint_count())) return false;
   if (!joint_mask.empty() && joint_mask.size() < static_cast<std::size_t>(clip->joint_count())) return false;
+  if (base_pose != nullptr && !base_pose->Fits(*clip)) return false;
   return context->Fits(*clip);
 }
 
@@ -352,7 +353,7 @@ bool SamplingJob::Run() const {
   const bool blended = frame < 0;
   ctx.frame_ = frame;
   const float* v1 = need_next && !blended ? ctx.values_[1].data() : nullptr;
-  SignalsToLocalPose(*clip, *skeleton, ctx.values_[0].data(), v1, alpha, joint_mask, output);
+  SignalsToLocalPose(*clip, *skeleton, base_pose, ctx.values_[0].data(), v1, alpha, joint_mask, output);
   if (!clip->feet().empty()) ApplyFootCorrections(*clip, *skeleton, joint_mask, ctx.values_[0].data(), v1, alpha, output);
   return true;
 }

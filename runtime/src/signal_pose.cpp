@@ -23,71 +23,112 @@ glm::vec3 QuatToRotationVector(const glm::quat& q_in) {
   return xyz * (angle / s);
 }
 
-// Joints are converted in chunks of kChunk, in passes that the compiler
-// vectorises where it matters: gather each joint's signals (translation and
-// scale straight into the output, the three rotation signals into SoA
-// arrays); the lengths of the rotation vectors; one sincos over all half
-// angles (x/2, y/2, z/2 for Euler joints, |v|/2 for rotation vectors); then
-// the quaternions.
-void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1,
-                        float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
-  constexpr int kChunk = 16;
+namespace {
+
+constexpr int kChunk = 16;
+
+// Converts the joints list[0..count) (count <= kChunk) in three passes:
+// - gather: each joint's signals into nine slots (translation, rotation,
+//   scale) that start at the rest values, without a branch per signal — a
+//   constant reads the constant table with weight 0 for the interpolation, an
+//   animated signal the two decoded frames (a branch on each signal's kind
+//   and flags cost more than the decode);
+// - one vectorised sincos over the half angles the chunk needs (three per
+//   Euler joint, one per rotation-vector joint, none for rest rotations);
+// - the quaternions.
+void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std::uint16_t* list, int count, const float* values0,
+                   const float* values1, float alpha, std::span<Transform> output) {
+  // Slot of each SignalKind: translation 0-2, rotation 3-5 (Euler angles or a
+  // rotation vector; a joint has one rotation source), scale 6-8.
+  static constexpr std::uint8_t kSlot[wclip::kSignalKindCount] = {0, 1, 2, 3, 4, 5, 3, 4, 5, 6, 7, 8};
   const glm::quat kIdentity(1.0f, 0.0f, 0.0f, 0.0f);
   const auto joints = clip.joints();
-  const auto signals = clip.signals();
-  for (int first = 0; first < clip.joint_count(); first += kChunk) {
-    const int count = std::min(kChunk, clip.joint_count() - first);
-    // half[a * kChunk + c]: a = 0..2 the axes' half angles, a = 3 half the rotation-vector length.
-    float rotation[3][kChunk] = {}, length[kChunk], half[4 * kChunk], half_sin[4 * kChunk], half_cos[4 * kChunk];
-    for (int c = 0; c < count; ++c) {
-      const int j = first + c;
-      if (!mask.empty() && mask[j] == 0) continue;
-      const wclip::JointEntry& je = joints[j];
-      Transform& x = output[j];
-      x = skeleton.joints[j].rest;
-      for (int i = je.first_signal; i < je.first_signal + je.signal_count; ++i) {
-        const wclip::SignalEntry& e = signals[i];
-        float v;
-        if (e.flags & wclip::kAnimated) v = values1 ? values0[e.index] + alpha * (values1[e.index] - values0[e.index]) : values0[e.index];
-        else v = clip.ConstantValue(e);
-        const int kind = e.kind;
-        if (kind <= static_cast<int>(wclip::SignalKind::kTranslationZ)) x.translation[kind] = v;
-        else if (kind <= static_cast<int>(wclip::SignalKind::kRotationVectorZ)) rotation[(kind - 3) % 3][c] = v;
-        else x.scale[kind - static_cast<int>(wclip::SignalKind::kScaleX)] = v;
+  const wclip::SignalEntry* signals = clip.signals().data();
+  const float* constants = clip.constants().data();
+  float rotation[kChunk][3];
+  float half[3 * kChunk], half_sin[3 * kChunk], half_cos[3 * kChunk];
+  std::uint8_t half_at[kChunk];  // the joint's first entry in half[]
+  int halves = 0;
+  for (int c = 0; c < count; ++c) {
+    const int j = list[c];
+    const wclip::JointEntry& je = joints[j];
+    const Transform& rest = skeleton.joints[j].rest;
+    float slot[9] = {rest.translation.x, rest.translation.y, rest.translation.z, 0.0f, 0.0f, 0.0f, rest.scale.x, rest.scale.y, rest.scale.z};
+    const wclip::SignalEntry* end = signals + je.first_signal + je.signal_count;
+    for (const wclip::SignalEntry* e = signals + je.first_signal; e < end; ++e) {
+      const bool animated = (e->flags & wclip::kAnimated) != 0;
+      const float* a = animated ? values0 : constants;
+      const float* b = animated ? values1 : constants;
+      const float va = a[e->index];
+      slot[kSlot[e->kind]] = va + alpha * (b[e->index] - va);
+    }
+    Transform& x = output[j];
+    x.translation = glm::vec3(slot[0], slot[1], slot[2]);
+    x.scale = glm::vec3(slot[6], slot[7], slot[8]);
+    x.rotation = rest.rotation;
+    half_at[c] = static_cast<std::uint8_t>(halves);
+    switch (static_cast<wclip::RotationSource>(je.rotation_source)) {
+      case wclip::RotationSource::kRest: break;
+      case wclip::RotationSource::kEuler:
+        for (int k = 0; k < 3; ++k) half[halves++] = 0.5f * slot[3 + k];
+        break;
+      case wclip::RotationSource::kRotationVector:
+        for (int k = 0; k < 3; ++k) rotation[c][k] = slot[3 + k];
+        half[halves++] = 0.5f * std::sqrt(slot[3] * slot[3] + slot[4] * slot[4] + slot[5] * slot[5]);
+        break;
+    }
+  }
+  SinCosBatch(half, half_sin, half_cos, halves);
+  for (int c = 0; c < count; ++c) {
+    const int j = list[c];
+    const Joint& joint = skeleton.joints[j];
+    const int h = half_at[c];
+    switch (static_cast<wclip::RotationSource>(joints[j].rotation_source)) {
+      case wclip::RotationSource::kRest: break;
+      case wclip::RotationSource::kEuler: {
+        glm::quat q = EulerHalfAnglesToQuat(joint.rotation_order, half_sin + h, half_cos + h);
+        // Most skeletons (BVH, ASF) have no pre/post rotations: skip the two products.
+        if (joint.pre_rotation != kIdentity) q = joint.pre_rotation * q;
+        if (joint.post_rotation != kIdentity) q = q * joint.post_rotation;
+        output[j].rotation = q;
+        break;
       }
-    }
-    for (int c = 0; c < kChunk; ++c) {
-      length[c] = std::sqrt(rotation[0][c] * rotation[0][c] + rotation[1][c] * rotation[1][c] + rotation[2][c] * rotation[2][c]);
-      for (int a = 0; a < 3; ++a) half[a * kChunk + c] = 0.5f * rotation[a][c];
-      half[3 * kChunk + c] = 0.5f * length[c];
-    }
-    SinCosBatch(half, half_sin, half_cos, 4 * kChunk);
-    for (int c = 0; c < count; ++c) {
-      const int j = first + c;
-      if (!mask.empty() && mask[j] == 0) continue;
-      const Joint& joint = skeleton.joints[j];
-      switch (static_cast<wclip::RotationSource>(joints[j].rotation_source)) {
-        case wclip::RotationSource::kRest: break;
-        case wclip::RotationSource::kEuler: {
-          const float s[3] = {half_sin[c], half_sin[kChunk + c], half_sin[2 * kChunk + c]};
-          const float k[3] = {half_cos[c], half_cos[kChunk + c], half_cos[2 * kChunk + c]};
-          glm::quat q = EulerHalfAnglesToQuat(joint.rotation_order, s, k);
-          // Most skeletons (BVH, ASF) have no pre/post rotations: skip the two products.
-          if (joint.pre_rotation != kIdentity) q = joint.pre_rotation * q;
-          if (joint.post_rotation != kIdentity) q = q * joint.post_rotation;
-          output[j].rotation = q;
-          break;
-        }
-        case wclip::RotationSource::kRotationVector: {
-          // exp(v) = (cos |v|/2, sin(|v|/2) / |v| * v), the factor by its series near 0.
-          const float angle = length[c];
-          const float f = angle < 1e-4f ? 0.5f - angle * angle / 48.0f : half_sin[3 * kChunk + c] / angle;
-          output[j].rotation = glm::quat(half_cos[3 * kChunk + c], f * rotation[0][c], f * rotation[1][c], f * rotation[2][c]);
-          break;
-        }
+      case wclip::RotationSource::kRotationVector: {
+        // exp(v) = (cos |v|/2, sin(|v|/2) / |v| * v), the factor by its series near 0.
+        const float angle = 2.0f * half[h];
+        const float f = angle < 1e-4f ? 0.5f - angle * angle / 48.0f : half_sin[h] / angle;
+        output[j].rotation = glm::quat(half_cos[h], f * rotation[c][0], f * rotation[c][1], f * rotation[c][2]);
+        break;
       }
     }
   }
+}
+
+}  // namespace
+
+void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose* base, const float* values0,
+                        const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
+  if (values1 == nullptr) values1 = values0, alpha = 0.0f;
+  const int joint_count = clip.joint_count();
+  std::uint16_t chunk[kChunk];
+  int n = 0;
+  auto add = [&](int j) {
+    chunk[n++] = static_cast<std::uint16_t>(j);
+    if (n == kChunk) ConvertJoints(clip, skeleton, chunk, n, values0, values1, alpha, output), n = 0;
+  };
+  if (base) {
+    const Transform* b = base->transforms().data();
+    if (mask.empty()) std::copy(b, b + joint_count, output.begin());
+    else
+      for (int j = 0; j < joint_count; ++j)
+        if (mask[j] != 0) output[j] = b[j];
+    for (const std::uint16_t j : base->animated_joints())
+      if (mask.empty() || mask[j] != 0) add(j);
+  } else {
+    for (int j = 0; j < joint_count; ++j)
+      if (mask.empty() || mask[j] != 0) add(j);
+  }
+  if (n > 0) ConvertJoints(clip, skeleton, chunk, n, values0, values1, alpha, output);
 }
 
 }  // namespace wavanim

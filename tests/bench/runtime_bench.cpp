@@ -38,6 +38,7 @@ struct BakedClip {
   std::string name;
   ImportedClip source;
   std::unique_ptr<WaveletClipFile> file;
+  std::unique_ptr<ClipBasePose> base;  // shared by every sampler of the clip, as a game would
 };
 
 std::vector<BakedClip>& Clips() {
@@ -52,7 +53,9 @@ void AddClip(const std::string& name, ImportedClip clip) {
   const BakeResult r = BakeWaveletClip(clip.clip, settings);
   auto file = std::make_unique<WaveletClipFile>();
   if (std::string e = file->Assign({reinterpret_cast<const std::byte*>(r.bytes.data()), r.bytes.size()}, name); !e.empty()) std::abort();
-  Clips().push_back({name, std::move(clip), std::move(file)});
+  auto base = std::make_unique<ClipBasePose>();
+  if (!base->Build(file->clip(), *clip.clip.skeleton).empty()) std::abort();
+  Clips().push_back({name, std::move(clip), std::move(file), std::move(base)});
 }
 
 void LoadClips() {
@@ -91,6 +94,7 @@ struct Sampler {
         out(c.source.clip.skeleton->joint_count()) {
     job.clip = &c.file->clip();
     job.skeleton = c.source.clip.skeleton.get();
+    job.base_pose = c.base.get();
     job.context = &context;
     job.output = out;
   }

@@ -32,8 +32,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   job.skeleton = &skeleton;
   job.context = &context;
   job.output = pose;
+  wavanim::ClipBasePose base;
+  if (!base.Build(clip, skeleton).empty()) __builtin_trap();  // CheckSkeleton passed
   for (const float t : {0.0f, 0.013f, 0.5f * clip.duration(), clip.duration(), -1.0f, 1e9f}) {
     job.time = t;
+    job.base_pose = nullptr;
+    if (!job.Run()) __builtin_trap();
+    job.base_pose = &base;
     if (!job.Run()) __builtin_trap();
   }
   return 0;

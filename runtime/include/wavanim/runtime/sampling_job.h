@@ -19,6 +19,7 @@
 #include <span>
 #include <vector>
 
+#include "wavanim/runtime/clip_base_pose.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/transform.h"
 #include "wavanim/runtime/wavelet_clip.h"
@@ -75,6 +76,11 @@ struct SamplingJob {
   // empty; check once when binding, not per frame): rest transforms, rotation
   // orders and pre/post rotations.
   const Skeleton* skeleton = nullptr;
+  // Optional, and what a game should pass: the clip's base pose on this
+  // skeleton (ClipBasePose::Build, once per clip and skeleton, shared by every
+  // character). With it only the joints with animated signals are converted;
+  // the result is the same. It must fit the clip (Validate checks the content id).
+  const ClipBasePose* base_pose = nullptr;
   // Seconds. loop = false clamps to [0, duration]; loop = true wraps with
   // period duration = (frame_count - 1) / sample_rate, frame n-1 meeting frame 0.
   float time = 0.0f;

@@ -12,6 +12,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "wavanim/runtime/clip_base_pose.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/transform.h"
 #include "wavanim/runtime/wavelet_clip.h"
@@ -25,8 +26,11 @@ glm::vec3 QuatToRotationVector(const glm::quat& q);
 
 // values0[a] (and values1[a] when not null, blended with weight alpha) is the
 // value of animated signal a of the clip; constant signals come from the
-// clip's constant table. Joints where `mask` is zero are skipped.
-void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1,
-                        float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output);
+// clip's constant table. Joints where `mask` is zero are skipped. With `base`
+// (built for this clip and skeleton: base->Fits(clip)) the joints without
+// animated signals are copied from it and only the others are converted;
+// without, every joint is converted (the same result).
+void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose* base, const float* values0,
+                        const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output);
 
 }  // namespace wavanim

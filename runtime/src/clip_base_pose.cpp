@@ -1,0 +1,28 @@
+#include "wavanim/runtime/clip_base_pose.h"
+
+#include "wavanim/runtime/signal_pose.h"
+
+namespace wavanim {
+
+std::string ClipBasePose::Build(const WaveletClip& clip, const Skeleton& skeleton) {
+  *this = ClipBasePose();
+  if (clip.empty()) return "the clip is empty";
+  if (std::string problem = clip.CheckSkeleton(skeleton); !problem.empty()) return problem;
+  // Every joint converted with the animated signals at 0: the entries of the
+  // joints with animated signals are converted again per sample anyway.
+  const std::vector<float> zeros(clip.animated().size(), 0.0f);
+  transforms_.resize(static_cast<std::size_t>(clip.joint_count()));
+  SignalsToLocalPose(clip, skeleton, nullptr, zeros.data(), nullptr, 0.0f, {}, transforms_);
+  const auto joints = clip.joints();
+  const auto signals = clip.signals();
+  for (int j = 0; j < clip.joint_count(); ++j)
+    for (int i = joints[j].first_signal; i < joints[j].first_signal + joints[j].signal_count; ++i)
+      if (signals[i].flags & wclip::kAnimated) {
+        animated_joints_.push_back(static_cast<std::uint16_t>(j));
+        break;
+      }
+  content_id_ = clip.content_id();
+  return {};
+}
+
+}  // namespace wavanim
