@@ -27,15 +27,18 @@ namespace {
 
 constexpr int kChunk = 16;
 
-// Converts the joints list[0..count) (count <= kChunk) in three passes:
+// Converts the joints list[0..count) (count <= kChunk) in passes:
 // - gather: each joint's signals into nine slots (translation, rotation,
 //   scale) that start at the rest values, without a branch per signal — a
 //   constant reads the constant table with weight 0 for the interpolation, an
 //   animated signal the two decoded frames (a branch on each signal's kind
 //   and flags cost more than the decode);
-// - one vectorised sincos over the half angles the chunk needs (three per
-//   Euler joint, one per rotation-vector joint, none for rest rotations);
-// - the quaternions.
+// - the half angles the chunk needs (three per Euler joint, one per
+//   rotation-vector joint, none for rest rotations), read from the slots only
+//   once every joint is gathered: the slots are written one float at a time,
+//   and reading them back wider right away stalls on store forwarding;
+// - one vectorised sincos over those half angles;
+// - the output transforms.
 void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std::uint16_t* list, int count, const float* values0,
                    const float* values1, float alpha, std::span<Transform> output) {
   // Slot of each SignalKind: translation 0-2, rotation 3-5 (Euler angles or a
@@ -45,15 +48,13 @@ void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std:
   const auto joints = clip.joints();
   const wclip::SignalEntry* signals = clip.signals().data();
   const float* constants = clip.constants().data();
-  float rotation[kChunk][3];
-  float half[3 * kChunk], half_sin[3 * kChunk], half_cos[3 * kChunk];
-  std::uint8_t half_at[kChunk];  // the joint's first entry in half[]
-  int halves = 0;
+  float slots[kChunk][9];
   for (int c = 0; c < count; ++c) {
     const int j = list[c];
     const wclip::JointEntry& je = joints[j];
     const Transform& rest = skeleton.joints[j].rest;
-    float slot[9] = {rest.translation.x, rest.translation.y, rest.translation.z, 0.0f, 0.0f, 0.0f, rest.scale.x, rest.scale.y, rest.scale.z};
+    float* slot = slots[c];
+    for (int k = 0; k < 3; ++k) slot[k] = rest.translation[k], slot[3 + k] = 0.0f, slot[6 + k] = rest.scale[k];
     const wclip::SignalEntry* end = signals + je.first_signal + je.signal_count;
     for (const wclip::SignalEntry* e = signals + je.first_signal; e < end; ++e) {
       const bool animated = (e->flags & wclip::kAnimated) != 0;
@@ -62,18 +63,19 @@ void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std:
       const float va = a[e->index];
       slot[kSlot[e->kind]] = va + alpha * (b[e->index] - va);
     }
-    Transform& x = output[j];
-    x.translation = glm::vec3(slot[0], slot[1], slot[2]);
-    x.scale = glm::vec3(slot[6], slot[7], slot[8]);
-    x.rotation = rest.rotation;
+  }
+  float half[3 * kChunk], half_sin[3 * kChunk], half_cos[3 * kChunk];
+  std::uint8_t half_at[kChunk];  // the joint's first entry in half[]
+  int halves = 0;
+  for (int c = 0; c < count; ++c) {
+    const float* slot = slots[c];
     half_at[c] = static_cast<std::uint8_t>(halves);
-    switch (static_cast<wclip::RotationSource>(je.rotation_source)) {
+    switch (static_cast<wclip::RotationSource>(joints[list[c]].rotation_source)) {
       case wclip::RotationSource::kRest: break;
       case wclip::RotationSource::kEuler:
         for (int k = 0; k < 3; ++k) half[halves++] = 0.5f * slot[3 + k];
         break;
       case wclip::RotationSource::kRotationVector:
-        for (int k = 0; k < 3; ++k) rotation[c][k] = slot[3 + k];
         half[halves++] = 0.5f * std::sqrt(slot[3] * slot[3] + slot[4] * slot[4] + slot[5] * slot[5]);
         break;
     }
@@ -82,22 +84,26 @@ void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std:
   for (int c = 0; c < count; ++c) {
     const int j = list[c];
     const Joint& joint = skeleton.joints[j];
+    const float* slot = slots[c];
     const int h = half_at[c];
+    Transform& x = output[j];
+    x.translation = glm::vec3(slot[0], slot[1], slot[2]);
+    x.scale = glm::vec3(slot[6], slot[7], slot[8]);
     switch (static_cast<wclip::RotationSource>(joints[j].rotation_source)) {
-      case wclip::RotationSource::kRest: break;
+      case wclip::RotationSource::kRest: x.rotation = joint.rest.rotation; break;
       case wclip::RotationSource::kEuler: {
         glm::quat q = EulerHalfAnglesToQuat(joint.rotation_order, half_sin + h, half_cos + h);
         // Most skeletons (BVH, ASF) have no pre/post rotations: skip the two products.
         if (joint.pre_rotation != kIdentity) q = joint.pre_rotation * q;
         if (joint.post_rotation != kIdentity) q = q * joint.post_rotation;
-        output[j].rotation = q;
+        x.rotation = q;
         break;
       }
       case wclip::RotationSource::kRotationVector: {
         // exp(v) = (cos |v|/2, sin(|v|/2) / |v| * v), the factor by its series near 0.
         const float angle = 2.0f * half[h];
         const float f = angle < 1e-4f ? 0.5f - angle * angle / 48.0f : half_sin[h] / angle;
-        output[j].rotation = glm::quat(half_cos[h], f * rotation[c][0], f * rotation[c][1], f * rotation[c][2]);
+        x.rotation = glm::quat(half_cos[h], f * slot[3], f * slot[4], f * slot[5]);
         break;
       }
     }
