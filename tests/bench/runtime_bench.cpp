@@ -135,15 +135,21 @@ void SamplePoseRandom(benchmark::State& state, const BakedClip* clip) {
 // Cold: the 100 evenly spaced times, each after evicting the caches (not
 // timed) and dropping the context's cached frames (a cold seek). kSweep
 // evicts everything (a 32 MiB sweep: code, skeleton, context and clip);
-// kFlushClip flushes only the clip's bytes with clflush, the protocol of ACL's
+// kFlushClip flushes only the clip's bytes (and its base pose) with clflush, the protocol of ACL's
 // decompression benchmark (the compressed data is cold, the decoder is not).
 enum class Eviction { kSweep, kFlushClip };
 
-void EvictClip(const WaveletClip& clip, std::vector<char>& sweep) {
+// The clip's base pose is per-clip data too (ACL's clips hold their constant
+// tracks): flushed with the clip.
+void EvictClip(const WaveletClip& clip, const ClipBasePose& base, std::vector<char>& sweep) {
 #if defined(__x86_64__) || defined(_M_X64)
   (void)sweep;
-  const char* bytes = reinterpret_cast<const char*>(&clip.header());
-  for (std::size_t k = 0; k < clip.size_bytes(); k += 64) _mm_clflush(bytes + k);
+  auto flush = [](const void* p, std::size_t size) {
+    for (std::size_t k = 0; k < size; k += 64) _mm_clflush(static_cast<const char*>(p) + k);
+  };
+  flush(&clip.header(), clip.size_bytes());
+  flush(base.transforms().data(), base.transforms().size_bytes());
+  flush(base.animated_joints().data(), base.animated_joints().size_bytes());
   _mm_mfence();
 #else
   for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
@@ -162,7 +168,7 @@ void SamplePoseCold(benchmark::State& state, const BakedClip* clip, Eviction evi
     if (eviction == Eviction::kSweep) {
       for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
     } else {
-      EvictClip(clip->file->clip(), sweep);
+      EvictClip(clip->file->clip(), *clip->base, sweep);
     }
     benchmark::ClobberMemory();
     s.context.Invalidate();
