@@ -120,14 +120,23 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   }
   // Plain IK from a good start reaches exact six-point constraints.
   EXPECT_LT(j["methods"]["ik"]["residual_mm"].get<double>(), 1.0);
-  // The six points as pixels: plain IK reaches them on screen (the depth is free).
-  const Result screen = RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") +
-                                " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1 --constraints six2d");
+  // The six points as pixels: with the depth free, plain IK reaches them on screen.
+  const std::string screen_args = "eval-poser --train " + Path("train") + " --test " + Path("test") +
+                                  " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1 --constraints six2d";
+  const Result screen = RunTool(screen_args + " --free-depth");
   ASSERT_EQ(screen.exit_code, 0) << screen.out;
   const auto s = nlohmann::json::parse(screen.out.substr(screen.out.find('{')));
   EXPECT_EQ(s["constraints"], "six2d");
   for (const char* method : {"ik", "mfa"}) EXPECT_EQ(s["methods"][method]["limit_violations"], 0) << method;
   EXPECT_LT(s["methods"]["ik"]["residual_px"].get<double>(), 0.5);
+  // By default the root keeps the start's (the true) depth: the solutions
+  // come closer to the truth, the prior's still on its pixels.
+  const Result held = RunTool(screen_args);
+  ASSERT_EQ(held.exit_code, 0) << held.out;
+  const auto h = nlohmann::json::parse(held.out.substr(held.out.find('{')));
+  for (const char* method : {"ik", "mfa"})
+    EXPECT_LT(h["methods"][method]["mean_cm"].get<double>(), s["methods"][method]["mean_cm"].get<double>()) << method;
+  EXPECT_LT(h["methods"]["mfa"]["residual_px"].get<double>(), 0.5);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --constraints four").exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train")).exit_code, 2);
   // Leave one folder out: each folder is tested once; the table pools both folds.

@@ -77,7 +77,9 @@ TEST(Constraints, JacobiansMatchFiniteDifferences) {
     Constraint fixed = MakeConstraint(ConstraintType::kFixed, ConstraintSpace::kWorld, {foot}, {}, {0.1, 0.05, 0.3});
     Constraint look = MakeConstraint(ConstraintType::kLookAt, ConstraintSpace::kWorld, {head}, {}, {1.0, 1.6, 2.0});
     look.axis = {0, 0, 1};
-    cs.insert(cs.end(), {fixed, look});
+    Constraint depth = MakeConstraint(ConstraintType::kDepth, ConstraintSpace::kScreen, {hand, {0.02, 0.01, 0.0}}, {});
+    depth.distance = 3.0;
+    cs.insert(cs.end(), {fixed, look, depth});
 
     const std::vector<float> values = walk.clip.FrameValues(7);
     FkJacobian fk(*skeleton);
@@ -106,6 +108,34 @@ TEST(Constraints, JacobiansMatchFiniteDifferences) {
       }
     }
   }
+}
+
+// The depth of a point through a perspective camera is its distance along the
+// view axis: with the eye at z = 4 looking down -z, a point at z has depth 4 - z.
+TEST(Constraints, DepthIsTheDistanceAlongTheViewAxis) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 5});
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  ScreenCamera cam;
+  cam.view_projection = glm::perspective(glm::radians(40.0), 16.0 / 9.0, 0.1, 100.0) *
+                        glm::lookAt(glm::dvec3(0.3, 1.0, 4.0), glm::dvec3(0.3, 1.0, 0.0), glm::dvec3(0, 1, 0));
+  cam.viewport = {0, 0, 1920, 1080};
+  FkJacobian fk(skeleton);
+  fk.SetPose(walk.clip.FrameValues(2));
+  Eigen::Matrix<double, 3, Eigen::Dynamic> ja(3, skeleton.channel_count()), jb(3, skeleton.channel_count());
+  for (const char* name : {"Hips", "LeftHand", "RightFoot"}) {
+    Constraint c = MakeConstraint(ConstraintType::kDepth, ConstraintSpace::kScreen, {skeleton.FindJoint(name)}, {});
+    c.distance = 1.5;
+    ASSERT_EQ(ValidateConstraint(c, skeleton.joint_count()), "");
+    Eigen::VectorXd r(1);
+    EvaluateConstraint(c, fk, cam, r, nullptr, ja, jb);
+    const glm::dvec3 p = fk.PointPosition(c.a.joint);
+    EXPECT_NEAR(r[0], 100.0 * (4.0 - p.z - 1.5), 1e-9) << name;  // cm
+  }
+  Constraint world = MakeConstraint(ConstraintType::kDepth, ConstraintSpace::kWorld, {0}, {});
+  world.distance = 2.0;
+  EXPECT_NE(ValidateConstraint(world, skeleton.joint_count()), "");
+  Constraint zero = MakeConstraint(ConstraintType::kDepth, ConstraintSpace::kScreen, {0}, {});
+  EXPECT_NE(ValidateConstraint(zero, skeleton.joint_count()), "");  // depth 0
 }
 
 // A textbook case: a planar two-link arm (1 m and 0.8 m, z rotations) reaching

@@ -90,6 +90,7 @@ struct EvalSettings {
   EmOptions em;
   PoserOptions poser;
   std::optional<std::string> prior_path;
+  bool free_depth = false;  // six2d without the root depth constraint
 };
 
 // Poses per second, ≥ 1 frame apart, at most max_poses (evenly thinned).
@@ -177,6 +178,16 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       points.push_back(c.a);
       constraints.push_back(c);
     }
+    // six2d: the root keeps the start's depth (the camera's distance to the
+    // true root, where the start is placed): pixels leave it free.
+    if (settings.screen && !settings.free_depth) {
+      Constraint depth;
+      depth.type = ConstraintType::kDepth;
+      depth.space = ConstraintSpace::kScreen;
+      depth.a.joint = 0;
+      depth.distance = (pose_options.camera.view_projection * glm::dvec4(fk.PointPosition(0), 1.0)).w;
+      constraints.push_back(depth);
+    }
     std::vector<glm::dvec3> true_positions(s.joints.size());
     for (int j = 0; j < s.joint_count(); ++j) true_positions[j] = fk.PointPosition(j);
 
@@ -231,7 +242,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       m.residual_mm.push_back(sol.max_point_residual_mm);
       double px = 0.0;  // largest screen miss (six2d)
       for (const Constraint& c : constraints)
-        if (c.space == ConstraintSpace::kScreen)
+        if (c.space == ConstraintSpace::kScreen && c.type == ConstraintType::kPoint)
           px = std::max(px, glm::length(ProjectToScreen(o.camera, solved.PointPosition(c.a.joint), nullptr) - glm::dvec2(c.target)));
       m.residual_px.push_back(px);
       for (int c = 0; c < s.channel_count(); ++c)
@@ -257,17 +268,18 @@ std::vector<std::string> SplitList(const std::string& list) {
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"train", "test", "folds", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
-                 "neighbours", "test-fps", "prior-weight"});
-  const Arguments args(argv, valued, {"json"});
+                 "neighbours", "test-fps", "prior-weight", "psi-floor"});
+  const Arguments args(argv, valued, {"json", "free-depth"});
   if (args.help()) {
     std::printf(
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
         "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
-        "                          [--factors q] [--background W] [--prior-weight W] [--json]\n\n"
+        "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth] [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
         "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
-        "pixels through a camera 4 m in front of the true root, 1920 x 1080, 40 degrees; --noise adds Gaussian\n"
+        "pixels through a camera 4 m in front of the true root, 1920 x 1080, 40 degrees, and a depth constraint\n"
+        "holding the root at the start's depth, the true root's, unless --free-depth; --noise adds Gaussian\n"
         "noise of that many cm to each target point, before projection), and solves with every method from the\n"
         "same start (the prior component mean of lowest constraint energy, root aligned to the targets) with the\n"
         "same LM:\n"
@@ -276,6 +288,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "  mfa   the MFA prior (default K = 10, q = 10, --background 0.2: the global factor analyzer's weight)\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
         "others train; the table pools every fold's test poses (--max-poses per fold).\n"
+        "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
         "--prior-weight W is lambda_prior (default 0.5, chosen by --folds over CMU subjects; constraint\n"
         "residuals are in cm).\n"
         "Prints per method the mean / median / p90 joint error (cm, all joints), the median error after removing\n"
@@ -300,10 +313,13 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.em.factors = static_cast<int>(args.number("factors", 10));
   settings.em.background_weight = args.number("background", 0.2);
   settings.em.max_iterations = 50;
+  settings.em.psi_floor_fraction = args.number("psi-floor", settings.em.psi_floor_fraction);
+  if (!(settings.em.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
   if (settings.em.background_weight < 0 || settings.em.background_weight >= 1) throw UsageError("--background must be in [0, 1)");
   settings.poser.lm.max_iterations = 100;
   settings.poser.weights.prior = args.number("prior-weight", 0.5);
   settings.prior_path = args.value("prior");
+  settings.free_depth = args.flag("free-depth");
 
   std::vector<MethodStats> stats;
   for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {

@@ -46,7 +46,8 @@ class ConstraintFile {
       if (!w.is_object()) Fail("weights", "must be an object");
       const std::pair<const char*, double*> fields[] = {{"point", &options.weights.point},     {"distance", &options.weights.distance},
                                                         {"orientation", &options.weights.orientation}, {"fixed", &options.weights.fixed},
-                                                        {"look_at", &options.weights.look_at}, {"prior", &options.weights.prior}};
+                                                        {"look_at", &options.weights.look_at}, {"depth", &options.weights.depth},
+                                                        {"prior", &options.weights.prior}};
       for (const auto& [name, target] : fields)
         if (w.contains(name)) *target = Number(w, "weights", name);
     }
@@ -65,7 +66,8 @@ class ConstraintFile {
       else if (type == "orientation") c.type = ConstraintType::kOrientation;
       else if (type == "fixed") c.type = ConstraintType::kFixed;
       else if (type == "look_at") c.type = ConstraintType::kLookAt;
-      else Fail(where + ".type", "unknown type '" + type + "' (point, distance, orientation, fixed, look_at)");
+      else if (type == "depth") c.type = ConstraintType::kDepth, c.space = ConstraintSpace::kScreen;
+      else Fail(where + ".type", "unknown type '" + type + "' (point, distance, orientation, fixed, look_at, depth)");
       if (j.contains("space")) {
         const std::string space = String(j, where, "space");
         if (space == "screen") c.space = ConstraintSpace::kScreen;
@@ -81,6 +83,11 @@ class ConstraintFile {
         c.target = glm::dvec3(t[0], t[1], target_size == 3 ? t[2] : 0.0);
       }
       if (c.type == ConstraintType::kDistance) c.distance = Number(j, where, "distance");
+      if (c.type == ConstraintType::kDepth) {
+        if (!root_.contains("camera")) Fail(where, "a depth constraint needs the camera");
+        if (j.contains("depth")) c.distance = Number(j, where, "depth");
+        else c.distance = (options.camera.view_projection * glm::dvec4(fk.PointPosition(c.a.joint, c.a.offset), 1.0)).w;  // where it is now
+      }
       if (c.type == ConstraintType::kOrientation) {
         const auto d = Numbers(j, where, "direction", target_size);
         c.direction = glm::dvec3(d[0], d[1], target_size == 3 ? d[2] : 0.0);

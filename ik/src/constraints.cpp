@@ -14,7 +14,8 @@ Eigen::Vector3d ToEigen(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 int ResidualCount(const Constraint& c) {
   switch (c.type) {
-    case ConstraintType::kDistance: return 1;
+    case ConstraintType::kDistance:
+    case ConstraintType::kDepth: return 1;
     case ConstraintType::kPoint:
     case ConstraintType::kOrientation: return c.space == ConstraintSpace::kScreen ? 2 : 3;
     case ConstraintType::kFixed:
@@ -38,6 +39,8 @@ std::string ValidateConstraint(const Constraint& c, int joint_count) {
   if (c.type == ConstraintType::kDistance && c.distance < 0) return "negative distance";
   if ((c.type == ConstraintType::kFixed || c.type == ConstraintType::kLookAt) && c.space == ConstraintSpace::kScreen)
     return "fixed and look-at constraints are 3D only";
+  if (c.type == ConstraintType::kDepth && c.space != ConstraintSpace::kScreen) return "a depth constraint is through the camera (screen space)";
+  if (c.type == ConstraintType::kDepth && !(c.distance > 0)) return "a depth constraint needs a positive depth";
   return {};
 }
 
@@ -111,6 +114,13 @@ void EvaluateConstraint(const Constraint& c, const FkJacobian& fk, const ScreenC
         r = n - ToEigen(glm::normalize(c.direction));
         if (J) J->noalias() = ((Eigen::Matrix3d::Identity() - n * n.transpose()) / len) * (jb - ja);
       }
+      return;
+    }
+    case ConstraintType::kDepth: {
+      // w = row 3 of view_projection . (p, 1); residual in cm like a 3D miss.
+      const glm::dmat4& m = camera.view_projection;  // m[column][row]
+      r[0] = kCentimetres * (m[0][3] * pa.x + m[1][3] * pa.y + m[2][3] * pa.z + m[3][3] - c.distance);
+      if (J) J->noalias() = kCentimetres * Eigen::RowVector3d(m[0][3], m[1][3], m[2][3]) * ja;
       return;
     }
     case ConstraintType::kLookAt: {

@@ -18,6 +18,7 @@ double TypeWeight(const PoserWeights& w, ConstraintType t) {
     case ConstraintType::kOrientation: return w.orientation;
     case ConstraintType::kFixed: return w.fixed;
     case ConstraintType::kLookAt: return w.look_at;
+    case ConstraintType::kDepth: return w.depth;
   }
   return 1.0;
 }

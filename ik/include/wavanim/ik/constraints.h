@@ -34,6 +34,8 @@ enum class ConstraintType {
   kOrientation,  // the direction from a to b matches direction (3D, or direction.xy on screen)
   kFixed,        // a stays at target (3D): point with its own weight, for local control
   kLookAt,       // the joint of a's local `axis` points at target (3D)
+  kDepth,        // a's depth through the camera (clip-space w: metres along the view axis
+                 // of a perspective projection) is `distance` (screen): what pixels leave free
 };
 enum class ConstraintSpace { kWorld, kScreen };
 

@@ -29,6 +29,7 @@ struct PoserWeights {
   double orientation = 1000.0;
   double fixed = 10.0;
   double look_at = 10.0;
+  double depth = 1.0;
   double prior = 100.0;
 };
 
