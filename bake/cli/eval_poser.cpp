@@ -72,7 +72,7 @@ double Percentile(std::vector<double> v, double p) {
 
 struct MethodStats {
   std::string name;
-  std::vector<double> error_cm, aligned_cm, residual_mm, residual_px, ms;
+  std::vector<double> error_cm, aligned_cm, residual_mm, residual_px, ms, iterations;
   long limit_violations = 0;
 };
 
@@ -224,6 +224,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       const auto t0 = std::chrono::steady_clock::now();
       const PoseSolution sol = poser.Solve(start, o);
       m.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      m.iterations.push_back(sol.lm.iterations);
       FkJacobian solved(s);
       solved.SetPose(sol.values);
       // Joint error as is, and after moving the solution by the mean joint
@@ -376,7 +377,9 @@ int EvalPoser(const std::vector<std::string>& argv) {
                                         {"residual_px", Percentile(m.residual_px, 50)},
                                         {"limit_violations", m.limit_violations},
                                         {"ms_median", Percentile(m.ms, 50)},
-                                        {"ms_p99", Percentile(m.ms, 99)}};
+                                        {"ms_p99", Percentile(m.ms, 99)},
+                                        {"lm_iterations_median", Percentile(m.iterations, 50)},
+                                        {"lm_iterations_p90", Percentile(m.iterations, 90)}};
     out["methods"][m.name] = row;
     if (!args.flag("json"))
       std::printf("%-6s %9.2f %9.2f %9.2f %9.2f %12.2f %10ld %10.2f %10.2f\n", m.name.c_str(), mean, row["median_cm"].get<double>(),

@@ -36,7 +36,11 @@ struct LmOptions {
   double time_budget_ms = 0.0;          // 0: no budget
   double gradient_tolerance = 1e-9;     // on the projected gradient, infinity norm
   double step_tolerance = 1e-12;        // relative to |x|
-  double energy_tolerance = 1e-10;      // converged when an accepted step gains less than this, relative to E
+  // Converged when an accepted step gains less than this, relative to E. On
+  // held-out CMU poses (eval-poser --folds, 200 poses per fold) 1e-5 gave the
+  // joint errors of 1e-10 (six points, mfa 4.089 against 4.089 cm; six2d
+  // 15.31 against 15.37) in a third of the iterations (median 9 against 29).
+  double energy_tolerance = 1e-5;
   // mu0 as a fraction of max diag(H). Small: the poser's Gauss-Newton model is
   // good near the start (warm drags, component-mean starts), and on held-out
   // CMU poses 1e-7 gave both lower joint errors and fewer iterations than 1e-3
