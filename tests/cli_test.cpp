@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
@@ -179,6 +180,30 @@ TEST_F(Cli, PoseSolvesAConstraintFile) {
   Result bad = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("bad.json"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.out.find("bad.json:constraints[0].joint: unknown joint 'LeftHnd'"), std::string::npos) << bad.out;
+  // Screen constraints with a camera; a depth constraint holds the root
+  // where it is (no "depth" given), needs the camera and is screen-only.
+  const glm::dmat4 vp = glm::perspective(glm::radians(40.0), 16.0 / 9.0, 0.1, 100.0) *
+                        glm::lookAt(glm::dvec3(0.0, 1.0, 4.0), glm::dvec3(0.0, 1.0, 0.0), glm::dvec3(0, 1, 0));
+  nlohmann::json camera = {{"viewport", {0, 0, 1920, 1080}}};
+  for (int col = 0; col < 4; ++col)
+    for (int row = 0; row < 4; ++row) camera["view_projection"].push_back(vp[col][row]);
+  nlohmann::json screen = {{"camera", camera},
+                           {"constraints", {{{"type", "point"}, {"space", "screen"}, {"joint", "LeftHand"}, {"target", {900, 400}}},
+                                            {{"type", "depth"}, {"joint", "Hips"}}}}};
+  write("screen.json", screen.dump());
+  const Result on_screen = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("screen.json") + " -o " + Path("screen_pose.json"));
+  EXPECT_EQ(on_screen.exit_code, 0) << on_screen.out;
+  screen["constraints"][1]["space"] = "world";
+  write("depth_world.json", screen.dump());
+  bad = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("depth_world.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("depth_world.json:constraints[1]: a depth constraint is through the camera"), std::string::npos) << bad.out;
+  screen.erase("camera");
+  screen["constraints"][1].erase("space");
+  write("depth_no_camera.json", screen.dump());
+  bad = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("depth_no_camera.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("needs the camera"), std::string::npos) << bad.out;
   write("empty.json", R"({"constraints": []})");
   bad = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("empty.json"));
   EXPECT_EQ(bad.exit_code, 1);

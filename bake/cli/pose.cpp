@@ -71,7 +71,8 @@ class ConstraintFile {
       if (j.contains("space")) {
         const std::string space = String(j, where, "space");
         if (space == "screen") c.space = ConstraintSpace::kScreen;
-        else if (space != "world") Fail(where + ".space", "must be world or screen");
+        else if (space == "world") c.space = ConstraintSpace::kWorld;
+        else Fail(where + ".space", "must be world or screen");
       }
       c.a = Point(j, where, "joint", "offset");
       if (c.type == ConstraintType::kDistance || c.type == ConstraintType::kOrientation) c.b = Point(j, where, "joint_b", "offset_b");
