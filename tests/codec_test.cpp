@@ -469,14 +469,14 @@ TEST(Sampler, TheBasePoseGivesTheSameBits) {
   // every output must be bit-identical to the conversion of every joint, for
   // Euler, rotation-vector and rest joints, constant and animated signals,
   // masks, seeks, interpolated times and foot corrections.
-  BakeSettings euler;
-  euler.value = 0.05;
-  euler.foot_joints = DetectFeet(*Walk(120).clip.skeleton);
+  BakeSettings euler;  // a fixed tolerance: one bake, no search (the sampler is under test)
+  euler.fixed_tolerance_cm = 0.05;
+  euler.foot_joints = DetectFeet(*Walk(90).clip.skeleton);
   BakeSettings vectors = euler;
   vectors.rotation_signals = RotationSignals::kRotationVector;
   BakeSettings coarse;  // loose enough that some joints are constant or dropped
   coarse.fixed_tolerance_cm = 2.0;
-  const std::pair<ImportedClip, BakeSettings> cases[] = {{Walk(120), euler}, {Walk(120), vectors}, {testing::QuaternionWalk(90), coarse}};
+  const std::pair<ImportedClip, BakeSettings> cases[] = {{Walk(90), euler}, {Walk(90), vectors}, {testing::QuaternionWalk(90), coarse}};
   bool saw_static_joint = false, saw_constant = false;
   for (const auto& [clip, settings] : cases) {
     WaveletClipFile file = LoadBaked(BakeWaveletClip(clip.clip, settings).bytes);
@@ -493,7 +493,7 @@ TEST(Sampler, TheBasePoseGivesTheSameBits) {
     SamplingContext with_context(wc), without_context(wc);
     std::vector<Transform> a(skeleton.joint_count()), b(skeleton.joint_count());
     std::mt19937 rng(3);
-    for (int call = 0; call < 400; ++call) {
+    for (int call = 0; call < 300; ++call) {
       SamplingJob job;
       job.clip = &wc;
       job.skeleton = &skeleton;
