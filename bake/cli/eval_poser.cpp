@@ -185,7 +185,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       depth.type = ConstraintType::kDepth;
       depth.space = ConstraintSpace::kScreen;
       depth.a.joint = 0;
-      depth.distance = (pose_options.camera.view_projection * glm::dvec4(fk.PointPosition(0), 1.0)).w;
+      depth.distance = CameraDepth(pose_options.camera, fk.PointPosition(0));
       constraints.push_back(depth);
     }
     std::vector<glm::dvec3> true_positions(s.joints.size());

@@ -87,7 +87,7 @@ class ConstraintFile {
       if (c.type == ConstraintType::kDepth) {
         if (!root_.contains("camera")) Fail(where, "a depth constraint needs the camera");
         if (j.contains("depth")) c.distance = Number(j, where, "depth");
-        else c.distance = (options.camera.view_projection * glm::dvec4(fk.PointPosition(c.a.joint, c.a.offset), 1.0)).w;  // where it is now
+        else c.distance = CameraDepth(options.camera, fk.PointPosition(c.a.joint, c.a.offset));  // where it is now
       }
       if (c.type == ConstraintType::kOrientation) {
         const auto d = Numbers(j, where, "direction", target_size);

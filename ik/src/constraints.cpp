@@ -44,6 +44,8 @@ std::string ValidateConstraint(const Constraint& c, int joint_count) {
   return {};
 }
 
+double CameraDepth(const ScreenCamera& camera, const glm::dvec3& p) { return (camera.view_projection * glm::dvec4(p, 1.0)).w; }
+
 glm::dvec2 ProjectToScreen(const ScreenCamera& camera, const glm::dvec3& p, Eigen::Matrix<double, 2, 3>* derivative) {
   const glm::dvec4 clip = camera.view_projection * glm::dvec4(p, 1.0);
   const double w = clip.w;
@@ -117,9 +119,9 @@ void EvaluateConstraint(const Constraint& c, const FkJacobian& fk, const ScreenC
       return;
     }
     case ConstraintType::kDepth: {
-      // w = row 3 of view_projection . (p, 1); residual in cm like a 3D miss.
+      // w = row 3 of view_projection . (p, 1), so dw/dp = that row; residual in cm like a 3D miss.
       const glm::dmat4& m = camera.view_projection;  // m[column][row]
-      r[0] = kCentimetres * (m[0][3] * pa.x + m[1][3] * pa.y + m[2][3] * pa.z + m[3][3] - c.distance);
+      r[0] = kCentimetres * (CameraDepth(camera, pa) - c.distance);
       if (J) J->noalias() = kCentimetres * Eigen::RowVector3d(m[0][3], m[1][3], m[2][3]) * ja;
       return;
     }

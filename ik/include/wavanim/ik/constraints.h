@@ -69,6 +69,11 @@ void EvaluateConstraint(const Constraint& c, const FkJacobian& fk, const ScreenC
                         Eigen::Ref<Eigen::VectorXd> residual, Eigen::MatrixXd* jacobian, Eigen::Matrix<double, 3, Eigen::Dynamic>& scratch_a,
                         Eigen::Matrix<double, 3, Eigen::Dynamic>& scratch_b);
 
+// A model-space point's depth through the camera: clip-space w, for a
+// perspective projection its distance (metres) along the view axis — what a
+// depth constraint holds.
+double CameraDepth(const ScreenCamera& camera, const glm::dvec3& p);
+
 // Window coordinates of a model-space point, and d(window.xy)/d(point).
 glm::dvec2 ProjectToScreen(const ScreenCamera& camera, const glm::dvec3& p, Eigen::Matrix<double, 2, 3>* derivative);
 
