@@ -127,10 +127,30 @@ TEST(Codec, AutoLevelsKeepTheSmallestOfOneToFour) {
     EXPECT_EQ(r.levels, levels);
     if (r.bytes.size() < smallest) smallest = r.bytes.size(), best_levels = levels;
   }
-  s.levels = -1;
+  s.levels = kLevelsAuto;
   const BakeResult chosen = BakeWaveletClip(walk.clip, s);
   EXPECT_EQ(chosen.bytes.size(), smallest);
   EXPECT_EQ(chosen.levels, best_levels);
+}
+
+TEST(Codec, DefaultLevelsFollowTheRateForMaxErrorTargetsAndStayThreeOtherwise) {
+  EXPECT_EQ(DefaultLevels(24.0, BakeTarget::kMaxVirtualVertexError), 1);
+  EXPECT_EQ(DefaultLevels(60.0, BakeTarget::kMaxVirtualVertexError), 1);
+  EXPECT_EQ(DefaultLevels(100.0, BakeTarget::kMaxVirtualVertexError), 2);
+  EXPECT_EQ(DefaultLevels(119.88, BakeTarget::kMaxVirtualVertexError), 2);
+  EXPECT_EQ(DefaultLevels(120.0, BakeTarget::kMaxVirtualVertexError), 2);
+  EXPECT_EQ(DefaultLevels(240.0, BakeTarget::kMaxVirtualVertexError), 3);
+  EXPECT_EQ(DefaultLevels(1.0e6, BakeTarget::kMaxVirtualVertexError), 7);
+  EXPECT_EQ(DefaultLevels(120.0, BakeTarget::kPositionalDistortion), 3);
+  EXPECT_EQ(DefaultLevels(24.0, BakeTarget::kRatio), 3);
+  // A bake given no level count uses the rule: the walk is 120 Hz.
+  const ImportedClip walk = Walk(100);
+  BakeSettings s;
+  s.value = 0.1;
+  s.selection = Selection::kStandard;
+  EXPECT_EQ(BakeWaveletClip(walk.clip, s).levels, 2);
+  s.target = BakeTarget::kPositionalDistortion;
+  EXPECT_EQ(BakeWaveletClip(walk.clip, s).levels, 3);
 }
 
 TEST(Codec, LooserTargetsGiveSmallerFilesAndRatioTargetsAreReached) {

@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -132,8 +133,11 @@ void SamplePoseRandom(benchmark::State& state, const BakedClip* clip) {
   state.SetItemsProcessed(state.iterations());
 }
 
-// Cold: the 100 evenly spaced times, each after evicting the caches (not
-// timed) and dropping the context's cached frames (a cold seek). kSweep
+// Cold: the 100 evenly spaced times, each after evicting the caches and
+// dropping the context's cached frames (a cold seek). Only the Run() is timed,
+// by the wall clock around it (manual time): PauseTiming / ResumeTiming read
+// the thread CPU clock, a system call on a VM, and added ~2 us per call here
+// (google/benchmark#179) — more than the decode. kSweep
 // evicts everything (a 32 MiB sweep: code, skeleton, context and clip);
 // kFlushClip flushes only the clip's bytes (and its base pose) with clflush, the protocol of ACL's
 // decompression benchmark (the compressed data is cold, the decoder is not).
@@ -162,9 +166,10 @@ void SamplePoseCold(benchmark::State& state, const BakedClip* clip, Eviction evi
   std::vector<char> sweep(32 << 20);
   s.job.time = times[0];
   s.job.Run();  // binds the clip to the context (lane selection)
+  std::vector<double> ns;  // per call, for the median (ACL reports the median)
+  ns.reserve(static_cast<std::size_t>(state.max_iterations));
   std::size_t i = 0;
   for (auto _ : state) {
-    state.PauseTiming();
     if (eviction == Eviction::kSweep) {
       for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
     } else {
@@ -172,12 +177,18 @@ void SamplePoseCold(benchmark::State& state, const BakedClip* clip, Eviction evi
     }
     benchmark::ClobberMemory();
     s.context.Invalidate();
-    state.ResumeTiming();
     s.job.time = times[i++ % times.size()];
+    const auto start = std::chrono::steady_clock::now();
     s.job.Run();
     benchmark::DoNotOptimize(s.out.data());
+    benchmark::ClobberMemory();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.SetIterationTime(seconds);
+    ns.push_back(seconds * 1e9);
   }
   state.SetItemsProcessed(state.iterations());
+  std::nth_element(ns.begin(), ns.begin() + ns.size() / 2, ns.end());
+  state.counters["median_ns"] = ns.empty() ? 0.0 : ns[ns.size() / 2];
 }
 
 void SampleMasked(benchmark::State& state, const BakedClip* clip) {
@@ -331,8 +342,8 @@ void RegisterRuntimeBenchmarks() {
   for (const BakedClip& c : Clips()) {
     benchmark::RegisterBenchmark(("BM_SamplePose/" + c.name).c_str(), SamplePose, &c);
     benchmark::RegisterBenchmark(("BM_SamplePoseRandom/" + c.name).c_str(), SamplePoseRandom, &c);
-    benchmark::RegisterBenchmark(("BM_SamplePoseCold/" + c.name).c_str(), SamplePoseCold, &c, Eviction::kSweep)->Iterations(2000);
-    benchmark::RegisterBenchmark(("BM_SamplePoseColdClip/" + c.name).c_str(), SamplePoseCold, &c, Eviction::kFlushClip)->Iterations(2000);
+    benchmark::RegisterBenchmark(("BM_SamplePoseCold/" + c.name).c_str(), SamplePoseCold, &c, Eviction::kSweep)->Iterations(2000)->UseManualTime();
+    benchmark::RegisterBenchmark(("BM_SamplePoseColdClip/" + c.name).c_str(), SamplePoseCold, &c, Eviction::kFlushClip)->Iterations(2000)->UseManualTime();
     benchmark::RegisterBenchmark(("BM_SampleMasked/" + c.name).c_str(), SampleMasked, &c);
     benchmark::RegisterBenchmark(("BM_Blend2Masked/" + c.name).c_str(), Blend2Masked, &c);
     benchmark::RegisterBenchmark(("BM_LocalToModel/" + c.name).c_str(), LocalToModelBench, &c);

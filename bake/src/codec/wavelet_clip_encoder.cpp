@@ -247,7 +247,21 @@ bool HasFullEulerJoint(const Skeleton& skeleton) {
 
 }  // namespace
 
+int DefaultLevels(double sample_rate, BakeTarget target) {
+  if (target != BakeTarget::kMaxVirtualVertexError) return 3;
+  // The most levels, at least 1, that keep the approximation at >= 25 Hz
+  // (120 and 119.88 Hz: 2; 60 Hz: 1; a 24 Hz clip: 1, at 12 Hz).
+  int levels = 1;
+  while (levels < 7 && sample_rate >= 25.0 * std::ldexp(1.0, levels + 1)) ++levels;
+  return levels;
+}
+
 BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
+  if (settings.levels == kLevelsDefault) {
+    BakeSettings resolved = settings;
+    resolved.levels = DefaultLevels(clip.sample_rate, settings.target);
+    return BakeWaveletClip(clip, resolved);
+  }
   const auto start = std::chrono::steady_clock::now();
   // The "auto" settings bake every alternative and keep the smallest asset
   // that meets the target (the first of equals). Predicting the winner was
@@ -266,7 +280,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     best.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return best;
   };
-  if (settings.levels < 0 && clip.frame_count > 0) {
+  if (settings.levels == kLevelsAuto && clip.frame_count > 0) {
     std::vector<BakeSettings> alternatives;
     for (int levels = 1; levels <= std::min(4, wavelet::LevelCount(clip.frame_count)); ++levels) {
       alternatives.push_back(settings);

@@ -42,6 +42,20 @@ enum class RotationSignals {
   kAuto,            // both, keeping the smaller asset (twice the bake time)
 };
 
+// BakeSettings::levels: a level count in [0, 7], or one of these.
+inline constexpr int kLevelsAuto = -1;     // bake at 1..4 levels and keep the smallest asset
+inline constexpr int kLevelsDefault = -2;  // DefaultLevels(sample rate, target)
+
+// The level count a bake uses when none is given (docs/compression.md#levels).
+// Max-error targets (game precision, where almost every coefficient is kept):
+// the most levels (at least 1) that keep the coarsest approximation at 25 Hz
+// or above — 1 level up to 60 Hz, 2 at 120 Hz. It was the smallest or within 2 % of it on the ACL and CMU clips
+// measured, and each level fewer saves ~6 synthesis terms per sampled frame
+// (1 level against 3: a third less decode time). Mean-error and ratio targets
+// (coarse, most details dropped) keep 3 levels: their assets shrink with depth
+// (e_p 0.5 cm: 1 level is 58 % larger than 3).
+int DefaultLevels(double sample_rate, BakeTarget target);
+
 struct BakeSettings {
   BakeTarget target = BakeTarget::kMaxVirtualVertexError;
   double value = 0.01;  // cm, or the ratio
@@ -54,7 +68,7 @@ struct BakeSettings {
   // > 0: skip the search and quantise at this tolerance (cm) — for tests and
   // tools that need one fixed quantisation, not a target.
   double fixed_tolerance_cm = 0.0;
-  int levels = 3;  // clamped to [0, min(LevelCount(n), 7)]; -1: bake at 1..4 and keep the smallest
+  int levels = kLevelsDefault;  // clamped to [0, min(LevelCount(n), 7)], or kLevelsAuto / kLevelsDefault
   bool embed_skeleton = true;
   // Range-coded payload (the default; expanded to the packed form on load)
   // or the packed form itself, usable in place with no expansion.
