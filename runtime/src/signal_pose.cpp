@@ -23,47 +23,49 @@ glm::vec3 QuatToRotationVector(const glm::quat& q_in) {
   return xyz * (angle / s);
 }
 
+// Slot of each SignalKind: translation 0-2, rotation 3-5 (Euler angles or a
+// rotation vector; a joint has one rotation source), scale 6-8.
+int SlotOfSignalKind(int signal_kind) {
+  static constexpr std::uint8_t kSlot[wclip::kSignalKindCount] = {0, 1, 2, 3, 4, 5, 3, 4, 5, 6, 7, 8};
+  return kSlot[signal_kind];
+}
+
+// Without a branch per signal: a constant reads the constant table with
+// weight 0 for the interpolation, an animated signal the two decoded frames
+// (a branch on each signal's kind and flags cost more than the decode).
+void GatherJointSlots(const WaveletClip& clip, const Skeleton& skeleton, int j, const float* values0, const float* values1, float alpha,
+                      float* slot) {
+  const wclip::JointEntry& je = clip.joints()[j];
+  const Transform& rest = skeleton.joints[j].rest;
+  const wclip::SignalEntry* signals = clip.signals().data();
+  const float* constants = clip.constants().data();
+  for (int k = 0; k < 3; ++k) slot[k] = rest.translation[k], slot[3 + k] = 0.0f, slot[6 + k] = rest.scale[k];
+  const wclip::SignalEntry* end = signals + je.first_signal + je.signal_count;
+  for (const wclip::SignalEntry* e = signals + je.first_signal; e < end; ++e) {
+    const bool animated = (e->flags & wclip::kAnimated) != 0;
+    const float* a = animated ? values0 : constants;
+    const float* b = animated ? values1 : constants;
+    const float va = a[e->index];
+    slot[SlotOfSignalKind(e->kind)] = va + alpha * (b[e->index] - va);
+  }
+}
+
 namespace {
 
 constexpr int kChunk = 16;
 
-// Converts the joints list[0..count) (count <= kChunk) in passes:
-// - gather: each joint's signals into nine slots (translation, rotation,
-//   scale) that start at the rest values, without a branch per signal — a
-//   constant reads the constant table with weight 0 for the interpolation, an
-//   animated signal the two decoded frames (a branch on each signal's kind
-//   and flags cost more than the decode);
+// Converts the gathered slots of the joints list[0..count) (count <= kChunk)
+// into their transforms:
 // - the half angles the chunk needs (three per Euler joint, one per
 //   rotation-vector joint, none for rest rotations), read from the slots only
 //   once every joint is gathered: the slots are written one float at a time,
 //   and reading them back wider right away stalls on store forwarding;
 // - one vectorised sincos over those half angles;
 // - the output transforms.
-void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std::uint16_t* list, int count, const float* values0,
-                   const float* values1, float alpha, std::span<Transform> output) {
-  // Slot of each SignalKind: translation 0-2, rotation 3-5 (Euler angles or a
-  // rotation vector; a joint has one rotation source), scale 6-8.
-  static constexpr std::uint8_t kSlot[wclip::kSignalKindCount] = {0, 1, 2, 3, 4, 5, 3, 4, 5, 6, 7, 8};
+void SlotsToTransforms(const WaveletClip& clip, const Skeleton& skeleton, const std::uint16_t* list, int count, const float (*slots)[9],
+                       std::span<Transform> output) {
   const glm::quat kIdentity(1.0f, 0.0f, 0.0f, 0.0f);
   const auto joints = clip.joints();
-  const wclip::SignalEntry* signals = clip.signals().data();
-  const float* constants = clip.constants().data();
-  float slots[kChunk][9];
-  for (int c = 0; c < count; ++c) {
-    const int j = list[c];
-    const wclip::JointEntry& je = joints[j];
-    const Transform& rest = skeleton.joints[j].rest;
-    float* slot = slots[c];
-    for (int k = 0; k < 3; ++k) slot[k] = rest.translation[k], slot[3 + k] = 0.0f, slot[6 + k] = rest.scale[k];
-    const wclip::SignalEntry* end = signals + je.first_signal + je.signal_count;
-    for (const wclip::SignalEntry* e = signals + je.first_signal; e < end; ++e) {
-      const bool animated = (e->flags & wclip::kAnimated) != 0;
-      const float* a = animated ? values0 : constants;
-      const float* b = animated ? values1 : constants;
-      const float va = a[e->index];
-      slot[kSlot[e->kind]] = va + alpha * (b[e->index] - va);
-    }
-  }
   float half[3 * kChunk], half_sin[3 * kChunk], half_cos[3 * kChunk];
   std::uint8_t half_at[kChunk];  // the joint's first entry in half[]
   int halves = 0;
@@ -110,31 +112,61 @@ void ConvertJoints(const WaveletClip& clip, const Skeleton& skeleton, const std:
   }
 }
 
+// Every joint not masked out, each gathered from all its signals.
+void ConvertAllJoints(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1, float alpha,
+                      std::span<const std::uint8_t> mask, std::span<Transform> output) {
+  std::uint16_t list[kChunk];
+  float slots[kChunk][9];
+  int n = 0;
+  const int joint_count = clip.joint_count();
+  for (int j = 0; j < joint_count; ++j) {
+    if (!mask.empty() && mask[j] == 0) continue;
+    GatherJointSlots(clip, skeleton, j, values0, values1, alpha, slots[n]);
+    list[n++] = static_cast<std::uint16_t>(j);
+    if (n == kChunk) SlotsToTransforms(clip, skeleton, list, n, slots, output), n = 0;
+  }
+  if (n > 0) SlotsToTransforms(clip, skeleton, list, n, slots, output);
+}
+
+// The base pose's joints, then the animated joints not masked out: their
+// slots copied from the base and only their animated signals gathered.
+void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
+                           const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
+  const int joint_count = clip.joint_count();
+  const Transform* b = base.transforms().data();
+  if (mask.empty()) std::copy(b, b + joint_count, output.begin());
+  else
+    for (int j = 0; j < joint_count; ++j)
+      if (mask[j] != 0) output[j] = b[j];
+  const auto animated = base.animated_joints();
+  const float* base_slots = base.slots().data();
+  const ClipBasePose::SignalSlot* signal_slots = base.signal_slots().data();
+  const std::uint32_t* slot_begin = base.slot_begin().data();
+  std::uint16_t list[kChunk];
+  float slots[kChunk][9];
+  int n = 0;
+  for (std::size_t k = 0; k < animated.size(); ++k) {
+    const int j = animated[k];
+    if (!mask.empty() && mask[j] == 0) continue;
+    float* slot = slots[n];
+    std::copy(base_slots + 9 * k, base_slots + 9 * k + 9, slot);
+    for (std::uint32_t i = slot_begin[k]; i < slot_begin[k + 1]; ++i) {
+      const float va = values0[signal_slots[i].signal];
+      slot[signal_slots[i].slot] = va + alpha * (values1[signal_slots[i].signal] - va);
+    }
+    list[n++] = static_cast<std::uint16_t>(j);
+    if (n == kChunk) SlotsToTransforms(clip, skeleton, list, n, slots, output), n = 0;
+  }
+  if (n > 0) SlotsToTransforms(clip, skeleton, list, n, slots, output);
+}
+
 }  // namespace
 
 void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose* base, const float* values0,
                         const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
   if (values1 == nullptr) values1 = values0, alpha = 0.0f;
-  const int joint_count = clip.joint_count();
-  std::uint16_t chunk[kChunk];
-  int n = 0;
-  auto add = [&](int j) {
-    chunk[n++] = static_cast<std::uint16_t>(j);
-    if (n == kChunk) ConvertJoints(clip, skeleton, chunk, n, values0, values1, alpha, output), n = 0;
-  };
-  if (base) {
-    const Transform* b = base->transforms().data();
-    if (mask.empty()) std::copy(b, b + joint_count, output.begin());
-    else
-      for (int j = 0; j < joint_count; ++j)
-        if (mask[j] != 0) output[j] = b[j];
-    for (const std::uint16_t j : base->animated_joints())
-      if (mask.empty() || mask[j] != 0) add(j);
-  } else {
-    for (int j = 0; j < joint_count; ++j)
-      if (mask.empty() || mask[j] != 0) add(j);
-  }
-  if (n > 0) ConvertJoints(clip, skeleton, chunk, n, values0, values1, alpha, output);
+  if (base) ConvertAnimatedJoints(clip, skeleton, *base, values0, values1, alpha, mask, output);
+  else ConvertAllJoints(clip, skeleton, values0, values1, alpha, mask, output);
 }
 
 }  // namespace wavanim

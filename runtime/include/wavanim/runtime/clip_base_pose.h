@@ -37,10 +37,27 @@ class ClipBasePose {
   // The joints with at least one animated signal, in increasing order.
   std::span<const std::uint16_t> animated_joints() const { return animated_joints_; }
 
+  // For animated joint k (animated_joints()[k]): its nine conversion slots
+  // (translation, rotation signals, scale: signal_pose.h) with the rest values
+  // and the constant signals in place, slots()[9k .. 9k + 9), and the animated
+  // signals that fill the others, signal_slots()[slot_begin()[k] ..
+  // slot_begin()[k + 1]). A sample copies the nine and gathers only these:
+  // an ACL joint has nine signals, most of them constant.
+  struct SignalSlot {
+    std::uint16_t signal;  // animated signal index
+    std::uint8_t slot;     // 0..8
+  };
+  std::span<const float> slots() const { return slots_; }
+  std::span<const SignalSlot> signal_slots() const { return signal_slots_; }
+  std::span<const std::uint32_t> slot_begin() const { return slot_begin_; }
+
  private:
   std::uint64_t content_id_ = 0;
   std::vector<Transform> transforms_;
   std::vector<std::uint16_t> animated_joints_;
+  std::vector<float> slots_;
+  std::vector<SignalSlot> signal_slots_;
+  std::vector<std::uint32_t> slot_begin_;
 };
 
 }  // namespace wavanim
