@@ -321,6 +321,13 @@ bool SamplingJob::Run() const {
   PrefetchRange(clip->joints().data(), clip->joints().size_bytes());
   PrefetchRange(clip->signals().data(), clip->signals().size_bytes());
   PrefetchRange(clip->constants().data(), clip->constants().size_bytes());
+  if (base_pose != nullptr) {
+    PrefetchRange(base_pose->transforms().data(), base_pose->transforms().size_bytes());
+    PrefetchRange(base_pose->animated_joints().data(), base_pose->animated_joints().size_bytes());
+    PrefetchRange(base_pose->slots().data(), base_pose->slots().size_bytes());
+    PrefetchRange(base_pose->signal_slots().data(), base_pose->signal_slots().size_bytes());
+    PrefetchRange(base_pose->slot_begin().data(), base_pose->slot_begin().size_bytes());
+  }
   const bool same_mask = joint_mask.empty() ? ctx.mask_empty_ : !ctx.mask_empty_ && std::memcmp(joint_mask.data(), ctx.mask_.data(), joints) == 0;
   if (ctx.clip_id_ != clip->content_id() || !ctx.have_selection_ || !same_mask) {
     ctx.Invalidate();

@@ -154,6 +154,9 @@ void EvictClip(const WaveletClip& clip, const ClipBasePose& base, std::vector<ch
   flush(&clip.header(), clip.size_bytes());
   flush(base.transforms().data(), base.transforms().size_bytes());
   flush(base.animated_joints().data(), base.animated_joints().size_bytes());
+  flush(base.slots().data(), base.slots().size_bytes());
+  flush(base.signal_slots().data(), base.signal_slots().size_bytes());
+  flush(base.slot_begin().data(), base.slot_begin().size_bytes());
   _mm_mfence();
 #else
   for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
