@@ -2,7 +2,8 @@
 # Regenerates the runtime table of docs/benchmarks.md: builds wavanim-bench
 # for the compiler's baseline ISA and for x86-64-v3 (AVX2 + FMA), runs the
 # runtime benchmarks on the data clips (--data, default ../shared/data) and
-# prints one markdown table per build: median per item of 5 repetitions.
+# prints one markdown table per build: median per item of 5 repetitions (the
+# cold rows: the median call).
 # Needs python3 (Debian package python3) to format the table. (-Wno-array-bounds
 # for the x86-64-v3 build: GCC 12 misreads Eigen's AVX packet loads of
 # 3-vectors in the baker and the poser; the default build stays warning-free.)
@@ -25,14 +26,19 @@ rows, clips, extra, asset = {}, [], {}, {}
 for b in runs:
     if b.get("aggregate_name") != "median":
         continue
-    name = b["run_name"].replace("/iterations:2000", "")
+    name = b["run_name"].replace("/iterations:2000", "").replace("/manual_time", "")
     m = re.match(r"(BM_\w+)/([^/]+)(/\d+)?$", name)
     if not m:
         continue
     stage, clip = m.group(1) + (m.group(3) or ""), m.group(2)
     if clip not in clips:
         clips.append(clip)
-    per_item = 1e9 / b["items_per_second"] if "items_per_second" in b else b["real_time"]
+    # The cold benchmarks time each call (manual time) and report its median
+    # (ACL's statistic); the others the mean per item.
+    if "median_ns" in b:
+        per_item = b["median_ns"]
+    else:
+        per_item = 1e9 / b["items_per_second"] if "items_per_second" in b else b["real_time"]
     rows.setdefault(stage, {})[clip] = per_item
     if "context_bytes" in b:
         extra[clip] = b["context_bytes"]

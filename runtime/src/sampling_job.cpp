@@ -10,11 +10,26 @@
 
 namespace wavanim {
 
+namespace {
+
+// Lanes per block of the tail-free accumulation (AccumulatePlane): two SSE
+// vectors of 32-bit lanes, of 16- and 8-bit lanes after widening.
+template <typename Lane>
+constexpr int kLaneBlock = sizeof(Lane) == 4 ? 4 : 8;
+constexpr int kMaxLaneBlock = 8;
+
+// The accumulators hold a whole plane rounded up to the largest block.
+std::size_t AccumulatorLanes(const WaveletClip& clip) {
+  return (static_cast<std::size_t>(clip.planes().max_plane_lanes) + kMaxLaneBlock - 1) / kMaxLaneBlock * kMaxLaneBlock;
+}
+
+}  // namespace
+
 void SamplingContext::Reserve(const WaveletClip& clip) {
   if (clip.empty() || Fits(clip)) return;
   const std::size_t animated = std::max(values_[0].size(), static_cast<std::size_t>(clip.animated().size()));
   const std::size_t lanes = std::max(runs_.size(), static_cast<std::size_t>(clip.planes().lane_count));
-  const std::size_t plane = std::max(accumulator_[0].size(), static_cast<std::size_t>(clip.planes().max_plane_lanes));
+  const std::size_t plane = std::max(accumulator_[0].size(), AccumulatorLanes(clip));
   for (int i = 0; i < 2; ++i) {
     values_[i].assign(animated, 0.0f);
     accumulator_[i].assign(plane, 0.0f);
@@ -29,7 +44,7 @@ void SamplingContext::Reserve(const WaveletClip& clip) {
 
 bool SamplingContext::Fits(const WaveletClip& clip) const {
   return values_[0].size() >= clip.animated().size() && mask_.size() >= static_cast<std::size_t>(clip.joint_count()) && runs_.size() >= clip.planes().lane_count &&
-         accumulator_[0].size() >= clip.planes().max_plane_lanes;
+         accumulator_[0].size() >= AccumulatorLanes(clip);
 }
 
 void SamplingContext::Invalidate() {
@@ -124,9 +139,60 @@ const Lane* PlaneRow(const Lane* data, std::size_t stride, std::uint32_t index, 
 // acc_f[j] = sum over the row terms of segment s of  weight_f * lane j of the
 // term's plane row, for the selected runs of lanes. The inner loop is a
 // contiguous convert-multiply-add that compilers vectorise.
+//
+// Planes are small (1-70 lanes), so a vectorised loop's scalar remainder
+// cost as much as its vector body. When the whole plane is selected and the
+// bytes after its last needed row stay inside the payload (`readable_end`),
+// the lanes go in whole blocks: the pad lanes read the next row's (or
+// plane's, or the payload padding's) bytes into accumulator lanes that are
+// never scattered.
+template <typename Lane, int kFrames>
+bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const FramePairRow& row, int k_begin, int k_end, int segment_begin,
+                           const std::uint8_t* readable_end, float* acc0, float* acc1) {
+  constexpr int B = kLaneBlock<Lane>;
+  const int padded = static_cast<int>((lanes + B - 1) / B * B);
+  const std::size_t stride = lanes;
+  // The rows of a segment's terms come in increasing order: check the last.
+  // (As integers: a pointer past the buffer may not even be formed.)
+  const auto last_row = reinterpret_cast<std::uintptr_t>(PlaneRow(data, stride, row.index[k_end - 1], segment_begin));
+  if (last_row + sizeof(Lane) * static_cast<std::size_t>(padded) > reinterpret_cast<std::uintptr_t>(readable_end)) return false;
+  for (int j = 0; j < padded; ++j) {
+    acc0[j] = 0.0f;
+    if constexpr (kFrames == 2) acc1[j] = 0.0f;
+  }
+  int k = k_begin;
+  for (; k + 1 < k_end; k += 2) {
+    const Lane* src0 = PlaneRow(data, stride, row.index[k], segment_begin);
+    const Lane* src1 = PlaneRow(data, stride, row.index[k + 1], segment_begin);
+    const float w00 = row.weight[0][k], w01 = row.weight[0][k + 1], w10 = row.weight[1][k], w11 = row.weight[1][k + 1];
+    for (int jb = 0; jb < padded; jb += B)
+      for (int u = 0; u < B; ++u) {
+        const int j = jb + u;
+        const float a = static_cast<float>(src0[j]), b = static_cast<float>(src1[j]);
+        acc0[j] += w00 * a + w01 * b;
+        if constexpr (kFrames == 2) acc1[j] += w10 * a + w11 * b;
+      }
+  }
+  for (; k < k_end; ++k) {
+    const Lane* src = PlaneRow(data, stride, row.index[k], segment_begin);
+    const float w0 = row.weight[0][k], w1 = row.weight[1][k];
+    for (int jb = 0; jb < padded; jb += B)
+      for (int u = 0; u < B; ++u) {
+        const int j = jb + u;
+        const float v = static_cast<float>(src[j]);
+        acc0[j] += w0 * v;
+        if constexpr (kFrames == 2) acc1[j] += w1 * v;
+      }
+  }
+  return true;
+}
+
 template <typename Lane, int kFrames>
 void AccumulatePlane(const Lane* data, std::uint32_t lanes, const FramePairRow& row, int k_begin, int k_end, int segment_begin,
-                     const SamplingContext::Run* runs, int run_count, float* acc0, float* acc1) {
+                     const SamplingContext::Run* runs, int run_count, const std::uint8_t* readable_end, float* acc0, float* acc1) {
+  if (k_end > k_begin && run_count == 1 && runs[0].begin == 0 && runs[0].end == lanes &&
+      AccumulatePlaneBlocks<Lane, kFrames>(data, lanes, row, k_begin, k_end, segment_begin, readable_end, acc0, acc1))
+    return;
   for (int r = 0; r < run_count; ++r)
     for (int j = runs[r].begin; j < runs[r].end; ++j) {
       acc0[j] = 0.0f;
@@ -245,6 +311,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   std::memcpy(v0, base, animated * sizeof(float));
   if (frames == 2) std::memcpy(v1, base, animated * sizeof(float));
   const std::uint16_t* lane_table = clip->lane_table();
+  const std::uint8_t* readable_end = clip->payload() + clip->planes().payload_size;
   float* acc0 = ctx.accumulator_[0].data();
   float* acc1 = ctx.accumulator_[1].data();
   for (int s = 0; s < segments; ++s) {
@@ -256,12 +323,12 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
       if (run_count == 0) continue;
       const int begin = clip->SegmentBegin(s);
       switch (p.lane_bytes * 2 + (frames == 2)) {
-        case 8: AccumulatePlane<std::int32_t, 1>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
-        case 9: AccumulatePlane<std::int32_t, 2>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
-        case 4: AccumulatePlane<std::int16_t, 1>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
-        case 5: AccumulatePlane<std::int16_t, 2>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
-        case 2: AccumulatePlane<std::int8_t, 1>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
-        default: AccumulatePlane<std::int8_t, 2>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, acc0, acc1); break;
+        case 8: AccumulatePlane<std::int32_t, 1>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
+        case 9: AccumulatePlane<std::int32_t, 2>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
+        case 4: AccumulatePlane<std::int16_t, 1>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
+        case 5: AccumulatePlane<std::int16_t, 2>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
+        case 2: AccumulatePlane<std::int8_t, 1>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
+        default: AccumulatePlane<std::int8_t, 2>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
       }
       const std::uint16_t* lane_signal = lane_table + p.first_lane;
       const float* lane_scale = clip->lane_scales() + p.first_lane;
