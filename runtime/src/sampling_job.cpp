@@ -146,6 +146,31 @@ const Lane* PlaneRow(const Lane* data, std::size_t stride, std::uint32_t index, 
 // the lanes go in whole blocks: the pad lanes read the next row's (or
 // plane's, or the payload padding's) bytes into accumulator lanes that are
 // never scattered.
+// One pass of kTerms row terms over `padded` lanes (a multiple of the block):
+// acc_f[j] (= when kFirst, else +=) sum_t w_f[t] src[t][j].
+template <typename Lane, int kFrames, int kTerms, bool kFirst>
+void BlockPass(const Lane* const* rows, const float* weights0, const float* weights1, int padded, float* __restrict acc0,
+               float* __restrict acc1) {
+  constexpr int B = kLaneBlock<Lane>;
+  // Local copies: the accumulator stores could otherwise alias them.
+  const Lane* src[kTerms];
+  float w0[kTerms], w1[kTerms];
+  for (int t = 0; t < kTerms; ++t) src[t] = rows[t], w0[t] = weights0[t], w1[t] = weights1[t];
+  for (int jb = 0; jb < padded; jb += B)
+    for (int u = 0; u < B; ++u) {
+      const int j = jb + u;
+      float s0 = kFirst ? 0.0f : acc0[j], s1 = 0.0f;
+      if constexpr (kFrames == 2) s1 = kFirst ? 0.0f : acc1[j];
+      for (int t = 0; t < kTerms; ++t) {
+        const float v = static_cast<float>(src[t][j]);
+        s0 += w0[t] * v;
+        if constexpr (kFrames == 2) s1 += w1[t] * v;
+      }
+      acc0[j] = s0;
+      if constexpr (kFrames == 2) acc1[j] = s1;
+    }
+}
+
 template <typename Lane, int kFrames>
 bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const FramePairRow& row, int k_begin, int k_end, int segment_begin,
                            const std::uint8_t* readable_end, float* acc0, float* acc1) {
@@ -156,33 +181,26 @@ bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const FramePai
   // (As integers: a pointer past the buffer may not even be formed.)
   const auto last_row = reinterpret_cast<std::uintptr_t>(PlaneRow(data, stride, row.index[k_end - 1], segment_begin));
   if (last_row + sizeof(Lane) * static_cast<std::size_t>(padded) > reinterpret_cast<std::uintptr_t>(readable_end)) return false;
-  for (int j = 0; j < padded; ++j) {
-    acc0[j] = 0.0f;
-    if constexpr (kFrames == 2) acc1[j] = 0.0f;
-  }
-  int k = k_begin;
-  for (; k + 1 < k_end; k += 2) {
-    const Lane* src0 = PlaneRow(data, stride, row.index[k], segment_begin);
-    const Lane* src1 = PlaneRow(data, stride, row.index[k + 1], segment_begin);
-    const float w00 = row.weight[0][k], w01 = row.weight[0][k + 1], w10 = row.weight[1][k], w11 = row.weight[1][k + 1];
-    for (int jb = 0; jb < padded; jb += B)
-      for (int u = 0; u < B; ++u) {
-        const int j = jb + u;
-        const float a = static_cast<float>(src0[j]), b = static_cast<float>(src1[j]);
-        acc0[j] += w00 * a + w01 * b;
-        if constexpr (kFrames == 2) acc1[j] += w10 * a + w11 * b;
-      }
-  }
-  for (; k < k_end; ++k) {
-    const Lane* src = PlaneRow(data, stride, row.index[k], segment_begin);
-    const float w0 = row.weight[0][k], w1 = row.weight[1][k];
-    for (int jb = 0; jb < padded; jb += B)
-      for (int u = 0; u < B; ++u) {
-        const int j = jb + u;
-        const float v = static_cast<float>(src[j]);
-        acc0[j] += w0 * v;
-        if constexpr (kFrames == 2) acc1[j] += w1 * v;
-      }
+  // Up to four row terms per pass, the first pass writing the accumulators
+  // (no zeroing pass): a segment has 2-8 terms, so most planes take one or
+  // two passes over their lanes.
+  const Lane* src[4];
+  for (int k = k_begin; k < k_end; k += 4) {
+    const int n = std::min(4, k_end - k);
+    for (int t = 0; t < n; ++t) src[t] = PlaneRow(data, stride, row.index[k + t], segment_begin);
+    const float* w0 = row.weight[0] + k;
+    const float* w1 = row.weight[1] + k;
+    const bool first = k == k_begin;
+    switch (n * 2 + first) {
+      case 2: BlockPass<Lane, kFrames, 1, false>(src, w0, w1, padded, acc0, acc1); break;
+      case 3: BlockPass<Lane, kFrames, 1, true>(src, w0, w1, padded, acc0, acc1); break;
+      case 4: BlockPass<Lane, kFrames, 2, false>(src, w0, w1, padded, acc0, acc1); break;
+      case 5: BlockPass<Lane, kFrames, 2, true>(src, w0, w1, padded, acc0, acc1); break;
+      case 6: BlockPass<Lane, kFrames, 3, false>(src, w0, w1, padded, acc0, acc1); break;
+      case 7: BlockPass<Lane, kFrames, 3, true>(src, w0, w1, padded, acc0, acc1); break;
+      case 8: BlockPass<Lane, kFrames, 4, false>(src, w0, w1, padded, acc0, acc1); break;
+      default: BlockPass<Lane, kFrames, 4, true>(src, w0, w1, padded, acc0, acc1); break;
+    }
   }
   return true;
 }
@@ -226,6 +244,18 @@ void AccumulatePlane(const Lane* data, std::uint32_t lanes, const FramePairRow& 
       }
     }
   }
+}
+
+// v_f[signal of lane j] += scale_j * acc_f[j] over the selected runs.
+template <int kFrames>
+void ScatterPlane(const std::uint16_t* lane_signal, const float* lane_scale, const SamplingContext::Run* runs, int run_count,
+                  const float* acc0, const float* acc1, float* v0, float* v1) {
+  for (int r = 0; r < run_count; ++r)
+    for (int j = runs[r].begin; j < runs[r].end; ++j) {
+      const int a = lane_signal[j];
+      v0[a] += lane_scale[j] * acc0[j];
+      if constexpr (kFrames == 2) v1[a] += lane_scale[j] * acc1[j];
+    }
 }
 
 }  // namespace
@@ -332,12 +362,8 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
       }
       const std::uint16_t* lane_signal = lane_table + p.first_lane;
       const float* lane_scale = clip->lane_scales() + p.first_lane;
-      for (int r = 0; r < run_count; ++r)
-        for (int j = runs[r].begin; j < runs[r].end; ++j) {
-          const int a = lane_signal[j];
-          v0[a] += lane_scale[j] * acc0[j];
-          if (frames == 2) v1[a] += lane_scale[j] * acc1[j];
-        }
+      if (frames == 2) ScatterPlane<2>(lane_signal, lane_scale, runs, run_count, acc0, acc1, v0, v1);
+      else ScatterPlane<1>(lane_signal, lane_scale, runs, run_count, acc0, acc1, v0, v1);
     }
   }
 }
