@@ -321,15 +321,22 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   }
 
   // Every plane row the pose needs is known now: ask for them all before
-  // reading any, so that cold misses overlap instead of queueing.
+  // reading any, so that cold misses overlap instead of queueing. A
+  // segment's terms are a few neighbouring coefficients, increasing: their
+  // rows are one short run of the plane, fetched as one range.
   for (int s = 0; s < segments; ++s) {
     const int k_begin = s == 0 ? 0 : row.segment_end[s - 1], k_end = row.segment_end[s];
+    if (k_end == k_begin) continue;
+    const std::size_t span_rows = std::size_t{row.index[k_end - 1]} - row.index[k_begin] + 1;
     for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
       const wclip::Plane& p = clip->plane(s, c);
       const std::size_t row_bytes = std::size_t{p.lanes} * p.lane_bytes;
       if (row_bytes == 0) continue;
       const auto* data = clip->PlaneData<char>(p);
-      for (int k = k_begin; k < k_end; ++k) PrefetchRange(PlaneRow(data, row_bytes, row.index[k], clip->SegmentBegin(s)), row_bytes);
+      if (span_rows <= 2 * static_cast<std::size_t>(k_end - k_begin))
+        PrefetchRange(PlaneRow(data, row_bytes, row.index[k_begin], clip->SegmentBegin(s)), span_rows * row_bytes);
+      else  // spread out (not the rows SynthesisWeights gives today): row by row
+        for (int k = k_begin; k < k_end; ++k) PrefetchRange(PlaneRow(data, row_bytes, row.index[k], clip->SegmentBegin(s)), row_bytes);
     }
   }
 
