@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -177,6 +178,34 @@ TEST(WaveletSynthesis, FastRowsEqualTheTransposedLiftingForEveryTime) {
           ASSERT_EQ(a.index[k], b.index[k]) << "n=" << n << " L=" << levels << " t=" << t;
           ASSERT_NEAR(a.weight[k], b.weight[k], 1e-6f);
         }
+      }
+    }
+  }
+}
+
+TEST(WaveletSynthesis, FastPairRowsEqualTheMergedRowsOfBothFramesForEveryTime) {
+  for (const int n : {1, 2, 40, 159, 160, 161, 333, 1001}) {
+    for (int levels = 0; levels <= std::min(wavelet::LevelCount(n), wavelet::kMaxTableLevels); ++levels) {
+      for (int t = 0; t < n; ++t) {
+        wavelet::SynthesisRow r0, r1;
+        wavelet::SynthesisWeights(n, levels, t, &r0);
+        wavelet::SynthesisWeights(n, levels, std::min(t + 1, n - 1), &r1);
+        auto a = std::make_unique<wavelet::SynthesisPairRow>(), b = std::make_unique<wavelet::SynthesisPairRow>();
+        wavelet::MergeSynthesisRows(r0, &r1, levels + 1, a.get());
+        wavelet::SynthesisPairWeightsFast(n, levels, t, b.get());
+        ASSERT_EQ(a->count, b->count) << "n=" << n << " L=" << levels << " t=" << t;
+        for (int s = 0; s <= levels; ++s) ASSERT_EQ(a->segment_end[s], b->segment_end[s]);
+        for (int k = 0; k < a->count; ++k) {
+          ASSERT_EQ(a->index[k], b->index[k]) << "n=" << n << " L=" << levels << " t=" << t;
+          ASSERT_NEAR(a->weight[0][k], b->weight[0][k], 1e-6f);
+          ASSERT_NEAR(a->weight[1][k], b->weight[1][k], 1e-6f);
+        }
+        // The merge keeps every coefficient once, in index order, and each row's weights.
+        for (int k = 1; k < a->count; ++k) ASSERT_LT(a->index[k - 1], a->index[k]);
+        float w0 = 0.0f, m0 = 0.0f;
+        for (int k = 0; k < r0.count; ++k) w0 += r0.weight[k];
+        for (int k = 0; k < a->count; ++k) m0 += a->weight[0][k];
+        ASSERT_NEAR(w0, m0, 1e-5f);
       }
     }
   }

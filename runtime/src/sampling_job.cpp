@@ -103,32 +103,6 @@ bool FootChainSampled(const Skeleton& skeleton, std::span<const std::uint8_t> ma
   return true;
 }
 
-// The synthesis rows of one or two stored frames, merged segment by segment
-// on the coefficient index, so each coefficient is read once for both.
-struct FramePairRow {
-  int count = 0;
-  std::uint32_t index[2 * wavelet::kMaxSynthesisTerms];
-  float weight[2][2 * wavelet::kMaxSynthesisTerms];
-  std::uint8_t segment_end[wavelet::kMaxLevels + 1];
-};
-
-void MergeRows(const wavelet::SynthesisRow& r0, const wavelet::SynthesisRow* r1, int segments, FramePairRow* out) {
-  int k = 0, a = 0, b = 0;
-  for (int s = 0; s < segments; ++s) {
-    const int a_end = r0.segment_end[s], b_end = r1 ? r1->segment_end[s] : 0;
-    while (a < a_end || b < b_end) {
-      const bool take_a = a < a_end && (b >= b_end || r0.index[a] <= r1->index[b]);
-      const bool take_b = b < b_end && (a >= a_end || r1->index[b] <= r0.index[a]);
-      out->index[k] = take_a ? r0.index[a] : r1->index[b];
-      out->weight[0][k] = take_a ? r0.weight[a++] : 0.0f;
-      out->weight[1][k] = take_b ? r1->weight[b++] : 0.0f;
-      ++k;
-    }
-    out->segment_end[s] = static_cast<std::uint8_t>(k);
-  }
-  out->count = k;
-}
-
 // Row of a plane holding coefficient `index` (absolute, as in a synthesis
 // row) of a segment that begins at `segment_begin`; `stride` elements per row.
 template <typename Lane>
@@ -172,7 +146,7 @@ void BlockPass(const Lane* const* rows, const float* weights0, const float* weig
 }
 
 template <typename Lane, int kFrames>
-bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const FramePairRow& row, int k_begin, int k_end, int segment_begin,
+bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
                            const std::uint8_t* readable_end, float* acc0, float* acc1) {
   constexpr int B = kLaneBlock<Lane>;
   const int padded = static_cast<int>((lanes + B - 1) / B * B);
@@ -206,7 +180,7 @@ bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const FramePai
 }
 
 template <typename Lane, int kFrames>
-void AccumulatePlane(const Lane* data, std::uint32_t lanes, const FramePairRow& row, int k_begin, int k_end, int segment_begin,
+void AccumulatePlane(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
                      const SamplingContext::Run* runs, int run_count, const std::uint8_t* readable_end, float* acc0, float* acc1) {
   if (k_end > k_begin && run_count == 1 && runs[0].begin == 0 && runs[0].end == lanes &&
       AccumulatePlaneBlocks<Lane, kFrames>(data, lanes, row, k_begin, k_end, segment_begin, readable_end, acc0, acc1))
@@ -310,11 +284,14 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   PrefetchRange(clip->lane_table(), std::size_t{2} * clip->planes().lane_count);
   PrefetchRange(clip->lane_scales(), std::size_t{4} * clip->planes().lane_count);
   PrefetchRange(clip->approximation_bases(), std::size_t{4} * clip->animated().size());
-  wavelet::SynthesisRow r0, r1;
-  wavelet::SynthesisWeightsFast(n, clip->levels(), frame, &r0);
-  if (frames == 2) wavelet::SynthesisWeightsFast(n, clip->levels(), std::min(frame + 1, n - 1), &r1);
-  FramePairRow row;
-  MergeRows(r0, frames == 2 ? &r1 : nullptr, segments, &row);
+  wavelet::SynthesisPairRow row;
+  if (frames == 2) {
+    wavelet::SynthesisPairWeightsFast(n, clip->levels(), frame, &row);
+  } else {
+    wavelet::SynthesisRow r0;
+    wavelet::SynthesisWeightsFast(n, clip->levels(), frame, &r0);
+    wavelet::MergeSynthesisRows(r0, nullptr, segments, &row);
+  }
   if (blend >= 0.0f) {
     for (int k = 0; k < row.count; ++k) row.weight[0][k] = (1.0f - blend) * row.weight[0][k] + blend * row.weight[1][k];
     frames = 1;

@@ -1,5 +1,6 @@
 #include "wavanim/runtime/wavelet_synthesis.h"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <memory>
@@ -96,6 +97,23 @@ void SynthesisWeights(int n, int levels, int t, SynthesisRow* row) {
   row->count = count;
 }
 
+void MergeSynthesisRows(const SynthesisRow& r0, const SynthesisRow* r1, int segments, SynthesisPairRow* out) {
+  int k = 0, a = 0, b = 0;
+  for (int s = 0; s < segments; ++s) {
+    const int a_end = r0.segment_end[s], b_end = r1 ? r1->segment_end[s] : 0;
+    while (a < a_end || b < b_end) {
+      const bool take_a = a < a_end && (b >= b_end || r0.index[a] <= r1->index[b]);
+      const bool take_b = b < b_end && (a >= a_end || r1->index[b] <= r0.index[a]);
+      out->index[k] = take_a ? r0.index[a] : r1->index[b];
+      out->weight[0][k] = take_a ? r0.weight[a++] : 0.0f;
+      out->weight[1][k] = take_b ? r1->weight[b++] : 0.0f;
+      ++k;
+    }
+    out->segment_end[s] = static_cast<std::uint8_t>(k);
+  }
+  out->count = k;
+}
+
 namespace {
 
 // Canonical rows for one level count: rows for t = kCentre * P + r, r in [0, P),
@@ -123,14 +141,102 @@ const CanonicalRows& Canonical(int levels) {
   return *tables[levels];
 }
 
+// Canonical merged pairs (t, t + 1) for t = kCentre * P + r, r in [0, P),
+// their entries stored one pair after another (pair r: entries
+// [begin[r], begin[r + 1])).
+struct CanonicalPairs {
+  std::vector<int> begin;
+  std::vector<std::uint32_t> index;
+  std::vector<float> weight0, weight1;
+  std::vector<std::array<std::uint8_t, kMaxLevels + 1>> segment_end;  // relative to the pair's first entry
+};
+
+const CanonicalPairs& CanonicalPair(int levels) {
+  static const std::array<std::unique_ptr<CanonicalPairs>, kMaxTableLevels + 1> tables = [] {
+    std::array<std::unique_ptr<CanonicalPairs>, kMaxTableLevels + 1> t;
+    for (int l = 0; l <= kMaxTableLevels; ++l) {
+      const CanonicalRows& rows = Canonical(l);
+      auto c = std::make_unique<CanonicalPairs>();
+      c->begin.push_back(0);
+      for (int r = 0; r < rows.period; ++r) {
+        const int at = CanonicalRows::kCentre * rows.period + r;
+        SynthesisRow r0, r1;
+        SynthesisWeights(rows.n, l, at, &r0);
+        SynthesisWeights(rows.n, l, at + 1, &r1);
+        const auto merged = std::make_unique<SynthesisPairRow>();
+        MergeSynthesisRows(r0, &r1, l + 1, merged.get());
+        for (int k = 0; k < merged->count; ++k) {
+          c->index.push_back(merged->index[k]);
+          c->weight0.push_back(merged->weight[0][k]);
+          c->weight1.push_back(merged->weight[1][k]);
+        }
+        std::array<std::uint8_t, kMaxLevels + 1> end{};
+        for (int s = 0; s <= l; ++s) end[s] = merged->segment_end[s];
+        c->segment_end.push_back(end);
+        c->begin.push_back(static_cast<int>(c->index.size()));
+      }
+      t[l] = std::move(c);
+    }
+    return t;
+  }();
+  return *tables[levels];
+}
+
+// Per segment s of a row for `levels` levels of a length-n signal: the
+// amount to add to a canonical index of that segment, for a time that lies
+// `shift_periods` periods from the canonical one.
+void SegmentShifts(int n, int levels, int canonical_n, int shift_periods, int* shift) {
+  const int period = 1 << levels;
+  int canonical_length[kMaxTableLevels + 2], length[kMaxTableLevels + 2];
+  canonical_length[0] = canonical_n, length[0] = n;
+  for (int l = 1; l <= levels; ++l) canonical_length[l] = (canonical_length[l - 1] + 1) / 2, length[l] = (length[l - 1] + 1) / 2;
+  for (int s = 0; s <= levels; ++s) {
+    const int l = s == 0 ? levels : levels - s + 1;          // level of this segment
+    const int from = s == 0 ? 0 : canonical_length[l];      // segment start, canonical signal
+    const int to = s == 0 ? 0 : length[l];                  // segment start, this signal
+    shift[s] = to - from + shift_periods * (period >> l);
+  }
+}
+
+constexpr int kMargin = 5;  // periods from either end: rows there are all interior
+
 }  // namespace
 
-void PrepareSynthesisTables() { (void)Canonical(0); }
+void SynthesisPairWeightsFast(int n, int levels, int t, SynthesisPairRow* out) {
+  const int period = 1 << levels;
+  if (levels > kMaxTableLevels || t < kMargin * period || t + 1 >= n - kMargin * period) {
+    SynthesisRow r0, r1;
+    SynthesisWeightsFast(n, levels, t, &r0);
+    SynthesisWeightsFast(n, levels, std::min(t + 1, n - 1), &r1);
+    MergeSynthesisRows(r0, &r1, levels + 1, out);
+    return;
+  }
+  const CanonicalPairs& c = CanonicalPair(levels);
+  const int q = t / period, r = t % period;
+  int shift[kMaxTableLevels + 1];
+  SegmentShifts(n, levels, Canonical(levels).n, q - CanonicalRows::kCentre, shift);
+  const int first = c.begin[r], count = c.begin[r + 1] - first;
+  out->count = count;
+  int k = 0;
+  for (int s = 0; s <= levels; ++s) {
+    const int end = c.segment_end[r][s];
+    for (; k < end; ++k) {
+      out->index[k] = static_cast<std::uint32_t>(static_cast<int>(c.index[first + k]) + shift[s]);
+      out->weight[0][k] = c.weight0[first + k];
+      out->weight[1][k] = c.weight1[first + k];
+    }
+    out->segment_end[s] = static_cast<std::uint8_t>(end);
+  }
+}
+
+void PrepareSynthesisTables() {
+  (void)Canonical(0);
+  (void)CanonicalPair(0);
+}
 
 // Rows are interior when t is at least kMargin periods from either end
 // (tests check the fast path against SynthesisWeights for every t of many n).
 void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row) {
-  constexpr int kMargin = 5;
   const int period = 1 << levels;
   if (levels > kMaxTableLevels || t < kMargin * period || t >= n - kMargin * period) {
     SynthesisWeights(n, levels, t, row);
@@ -139,22 +245,16 @@ void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row) {
   const CanonicalRows& c = Canonical(levels);
   const int q = t / period, r = t % period;
   const SynthesisRow& src = c.rows[r];
-  const int shift_periods = q - CanonicalRows::kCentre;
   // Segment s covers level l = levels - s + 1 (s >= 1) or the approximation (s = 0,
-  // level `levels`); its coefficients move by shift_periods * 2^(levels - l)
+  // level `levels`); its coefficients move by (q - kCentre) * 2^(levels - l)
   // positions, and the segment itself starts elsewhere in a length-n signal.
-  int canonical_length[kMaxTableLevels + 2], length[kMaxTableLevels + 2];
-  canonical_length[0] = c.n, length[0] = n;
-  for (int l = 1; l <= levels; ++l) canonical_length[l] = (canonical_length[l - 1] + 1) / 2, length[l] = (length[l - 1] + 1) / 2;
+  int shift[kMaxTableLevels + 1];
+  SegmentShifts(n, levels, c.n, q - CanonicalRows::kCentre, shift);
   row->count = src.count;
   int k = 0;
   for (int s = 0; s <= levels; ++s) {
-    const int l = s == 0 ? levels : levels - s + 1;          // level of this segment
-    const int from = s == 0 ? 0 : canonical_length[l];      // segment start, canonical signal
-    const int to = s == 0 ? 0 : length[l];                  // segment start, this signal
-    const int move = shift_periods * (period >> l);
     for (; k < src.segment_end[s]; ++k) {
-      row->index[k] = static_cast<std::uint32_t>(static_cast<int>(src.index[k]) - from + to + move);
+      row->index[k] = static_cast<std::uint32_t>(static_cast<int>(src.index[k]) + shift[s]);
       row->weight[k] = src.weight[k];
     }
     row->segment_end[s] = src.segment_end[s];

@@ -41,6 +41,28 @@ void SynthesisWeights(int n, int levels, int t, SynthesisRow* row);
 inline constexpr int kMaxTableLevels = 7;
 void SynthesisWeightsFast(int n, int levels, int t, SynthesisRow* row);
 
+// The rows of two frames (or one), merged segment by segment on the
+// coefficient index so that a sampler reads each coefficient once for both:
+// entry k is coefficient index[k] with weight[0][k] in the first row and
+// weight[1][k] in the second (0 where a row lacks it).
+struct SynthesisPairRow {
+  int count = 0;
+  std::uint32_t index[2 * kMaxSynthesisTerms];
+  float weight[2][2 * kMaxSynthesisTerms];
+  std::uint8_t segment_end[kMaxLevels + 1];
+};
+
+// Merges r0 and r1 (null: one frame, its weights in weight[0], weight[1] 0)
+// over `segments` = levels + 1 segments.
+void MergeSynthesisRows(const SynthesisRow& r0, const SynthesisRow* r1, int segments, SynthesisPairRow* out);
+
+// Rows t and min(t + 1, n - 1) merged, as MergeSynthesisRows of the two
+// SynthesisWeights rows, fast: away from the ends from a canonical table of
+// merged pairs (one per t mod 2^L), shifted as SynthesisWeightsFast shifts.
+// A seek samples between two frames: this is one table lookup instead of
+// two rows and a merge.
+void SynthesisPairWeightsFast(int n, int levels, int t, SynthesisPairRow* out);
+
 // Builds the canonical tables now (WaveletClip::Load calls it), so that the
 // first sample of the first clip does not allocate them in a frame.
 void PrepareSynthesisTables();
