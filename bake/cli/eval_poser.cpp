@@ -317,7 +317,6 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.em.psi_floor_fraction = args.number("psi-floor", settings.em.psi_floor_fraction);
   if (!(settings.em.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
   if (settings.em.background_weight < 0 || settings.em.background_weight >= 1) throw UsageError("--background must be in [0, 1)");
-  settings.poser.lm.max_iterations = 100;
   settings.poser.weights.prior = args.number("prior-weight", 0.5);
   settings.prior_path = args.value("prior");
   settings.free_depth = args.flag("free-depth");

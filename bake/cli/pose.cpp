@@ -172,7 +172,7 @@ int Pose(const std::vector<std::string>& argv) {
   if (const auto p = args.value("prior")) prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(*p));
   Poser poser(clip.clip.skeleton, prior);
   PoserOptions options;
-  options.lm.max_iterations = static_cast<int>(args.number("iterations", 100));
+  options.lm.max_iterations = static_cast<int>(args.number("iterations", LmOptions{}.max_iterations));
   std::vector<Constraint> constraints;
   ConstraintFile(*constraints_path, *clip.clip.skeleton, current).ReadInto(options, constraints);
   options.weights.prior = args.number("prior-weight", options.weights.prior);

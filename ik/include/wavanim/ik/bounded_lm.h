@@ -32,7 +32,11 @@ enum class LmStatus { kConverged, kSmallStep, kIterationCap, kTimeBudget };
 const char* LmStatusName(LmStatus status);
 
 struct LmOptions {
-  int max_iterations = 100;
+  // Iterations past 50 did not change the held-out errors (eval-poser
+  // --folds, 2 147 poses: six points mfa 4.26 / 4.27 cm at 100 / 50, six2d
+  // 14.98 / 14.96) but made the slowest tenth of screen solves (they hit the
+  // cap) twice as slow: six2d p99 2.5-3.3 -> 1.4 ms.
+  int max_iterations = 50;
   double time_budget_ms = 0.0;          // 0: no budget
   double gradient_tolerance = 1e-9;     // on the projected gradient, infinity norm
   double step_tolerance = 1e-12;        // relative to |x|
