@@ -110,16 +110,6 @@ const Lane* PlaneRow(const Lane* data, std::size_t stride, std::uint32_t index, 
   return data + static_cast<std::size_t>(static_cast<int>(index) - segment_begin) * stride;
 }
 
-// acc_f[j] = sum over the row terms of segment s of  weight_f * lane j of the
-// term's plane row, for the selected runs of lanes. The inner loop is a
-// contiguous convert-multiply-add that compilers vectorise.
-//
-// Planes are small (1-70 lanes), so a vectorised loop's scalar remainder
-// cost as much as its vector body. When the whole plane is selected and the
-// bytes after its last needed row stay inside the payload (`readable_end`),
-// the lanes go in whole blocks: the pad lanes read the next row's (or
-// plane's, or the payload padding's) bytes into accumulator lanes that are
-// never scattered.
 // One pass of kTerms row terms over `padded` lanes (a multiple of the block):
 // acc_f[j] (= when kFirst, else +=) sum_t w_f[t] src[t][j].
 template <typename Lane, int kFrames, int kTerms, bool kFirst>
@@ -145,6 +135,12 @@ void BlockPass(const Lane* const* rows, const float* weights0, const float* weig
     }
 }
 
+// AccumulatePlane over a whole plane in blocks of lanes, when the bytes
+// after its last needed row stay inside the payload (`readable_end`); false
+// (nothing done) otherwise. Planes are small (1-70 lanes), so a vectorised
+// loop's scalar remainder cost as much as its vector body; here the pad lanes
+// read the next row's (or plane's, or the payload padding's) bytes into
+// accumulator lanes that are never scattered.
 template <typename Lane, int kFrames>
 bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
                            const std::uint8_t* readable_end, float* acc0, float* acc1) {
@@ -179,6 +175,9 @@ bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const wavelet:
   return true;
 }
 
+// acc_f[j] = sum over the row terms of segment s of  weight_f * lane j of the
+// term's plane row, for the selected runs of lanes. The inner loop is a
+// contiguous convert-multiply-add that compilers vectorise.
 template <typename Lane, int kFrames>
 void AccumulatePlane(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
                      const SamplingContext::Run* runs, int run_count, const std::uint8_t* readable_end, float* acc0, float* acc1) {
