@@ -428,6 +428,45 @@ TEST(Sampler, MaskedJointsAreNotWrittenAndLoopingWraps) {
   EXPECT_FALSE(job.Run());
 }
 
+// A layer's mask decides which joints are decoded, never their values: the
+// wholly selected planes go through the block path, the cut ones through the
+// run path, and both must sum in the same order.
+TEST(Sampler, AJointsPoseDoesNotDependOnTheMask) {
+  const ImportedClip walk = Walk(241);
+  BakeSettings fixed;
+  fixed.fixed_tolerance_cm = 0.01;
+  for (const int levels : {1, 2, 3}) {
+    fixed.levels = levels;
+    WaveletClipFile file = LoadBaked(BakeWaveletClip(walk.clip, fixed).bytes);
+    const Skeleton& skeleton = *walk.clip.skeleton;
+    std::vector<std::uint8_t> mask(skeleton.joint_count());
+    for (int j = 0; j < skeleton.joint_count(); ++j) mask[j] = j % 3 != 2;  // cuts every plane into runs
+    SamplingContext full_context(file.clip()), masked_context(file.clip());
+    std::vector<Transform> full(skeleton.joint_count()), masked(skeleton.joint_count());
+    std::mt19937 rng(11);
+    for (int call = 0; call < 200; ++call) {
+      // Forward steps, single frames, seeks between frames.
+      const float t = call % 3 == 0 ? (rng() % 10000) * 1e-4f * file.clip().duration()
+                                    : static_cast<float>(call / 3) / file.clip().sample_rate() * (call % 3 == 1 ? 1.0f : 1.37f);
+      SamplingJob job;
+      job.clip = &file.clip();
+      job.skeleton = &skeleton;
+      job.time = t;
+      job.context = &full_context;
+      job.output = full;
+      ASSERT_TRUE(job.Run());
+      job.joint_mask = mask;
+      job.context = &masked_context;
+      job.output = masked;
+      ASSERT_TRUE(job.Run());
+      for (int j = 0; j < skeleton.joint_count(); ++j) {
+        if (mask[j] == 0) continue;
+        ASSERT_EQ(std::memcmp(&full[j], &masked[j], sizeof(Transform)), 0) << "levels " << levels << " call " << call << " joint " << j;
+      }
+    }
+  }
+}
+
 TEST(Sampler, TheCursorCacheNeverChangesAResult) {
   // One context over a long sequence of seeks (stored frames, fractions,
   // repeats, steps of one frame forward and back, jumps, mask changes) must

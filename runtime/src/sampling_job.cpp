@@ -110,17 +110,19 @@ const Lane* PlaneRow(const Lane* data, std::size_t stride, std::uint32_t index, 
   return data + static_cast<std::size_t>(static_cast<int>(index) - segment_begin) * stride;
 }
 
-// One pass of kTerms row terms over `padded` lanes (a multiple of the block):
-// acc_f[j] (= when kFirst, else +=) sum_t w_f[t] src[t][j].
-template <typename Lane, int kFrames, int kTerms, bool kFirst>
-void BlockPass(const Lane* const* rows, const float* weights0, const float* weights1, int padded, float* __restrict acc0,
-               float* __restrict acc1) {
-  constexpr int B = kLaneBlock<Lane>;
+// One pass of kTerms row terms over lanes [begin, end):
+//   acc_f[j] (= when kFirst, else +=) sum_t w_f[t] src[t][j], in t order.
+// The block path and the masked (run) path both sum this way, so a lane's
+// value does not depend on the mask. kBlocks: [begin, end) is whole blocks.
+template <typename Lane, int kFrames, int kTerms, bool kFirst, bool kBlocks>
+void Pass(const Lane* const* rows, const float* weights0, const float* weights1, int begin, int end, float* __restrict acc0,
+          float* __restrict acc1) {
   // Local copies: the accumulator stores could otherwise alias them.
   const Lane* src[kTerms];
   float w0[kTerms], w1[kTerms];
   for (int t = 0; t < kTerms; ++t) src[t] = rows[t], w0[t] = weights0[t], w1[t] = weights1[t];
-  for (int jb = 0; jb < padded; jb += B)
+  constexpr int B = kBlocks ? kLaneBlock<Lane> : 1;
+  for (int jb = begin; jb < end; jb += B)
     for (int u = 0; u < B; ++u) {
       const int j = jb + u;
       float s0 = kFirst ? 0.0f : acc0[j], s1 = 0.0f;
@@ -133,6 +135,31 @@ void BlockPass(const Lane* const* rows, const float* weights0, const float* weig
       acc0[j] = s0;
       if constexpr (kFrames == 2) acc1[j] = s1;
     }
+}
+
+// The passes of one plane's row terms k_begin..k_end (up to four terms a
+// pass, the first writing the accumulators: a segment has 2-9 terms, so
+// most planes take one or two passes) over lanes [begin, end).
+template <typename Lane, int kFrames, bool kBlocks>
+void Passes(const Lane* data, std::size_t stride, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin, int begin,
+            int end, float* acc0, float* acc1) {
+  const Lane* src[4];
+  for (int k = k_begin; k < k_end; k += 4) {
+    const int n = std::min(4, k_end - k);
+    for (int t = 0; t < n; ++t) src[t] = PlaneRow(data, stride, row.index[k + t], segment_begin);
+    const float* w0 = row.weight[0] + k;
+    const float* w1 = row.weight[1] + k;
+    switch (n * 2 + (k == k_begin)) {
+      case 2: Pass<Lane, kFrames, 1, false, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      case 3: Pass<Lane, kFrames, 1, true, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      case 4: Pass<Lane, kFrames, 2, false, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      case 5: Pass<Lane, kFrames, 2, true, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      case 6: Pass<Lane, kFrames, 3, false, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      case 7: Pass<Lane, kFrames, 3, true, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      case 8: Pass<Lane, kFrames, 4, false, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+      default: Pass<Lane, kFrames, 4, true, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
+    }
+  }
 }
 
 // AccumulatePlane over a whole plane in blocks of lanes, when the bytes
@@ -151,72 +178,21 @@ bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const wavelet:
   // (As integers: a pointer past the buffer may not even be formed.)
   const auto last_row = reinterpret_cast<std::uintptr_t>(PlaneRow(data, stride, row.index[k_end - 1], segment_begin));
   if (last_row + sizeof(Lane) * static_cast<std::size_t>(padded) > reinterpret_cast<std::uintptr_t>(readable_end)) return false;
-  // Up to four row terms per pass, the first pass writing the accumulators
-  // (no zeroing pass): a segment has 2-8 terms, so most planes take one or
-  // two passes over their lanes.
-  const Lane* src[4];
-  for (int k = k_begin; k < k_end; k += 4) {
-    const int n = std::min(4, k_end - k);
-    for (int t = 0; t < n; ++t) src[t] = PlaneRow(data, stride, row.index[k + t], segment_begin);
-    const float* w0 = row.weight[0] + k;
-    const float* w1 = row.weight[1] + k;
-    const bool first = k == k_begin;
-    switch (n * 2 + first) {
-      case 2: BlockPass<Lane, kFrames, 1, false>(src, w0, w1, padded, acc0, acc1); break;
-      case 3: BlockPass<Lane, kFrames, 1, true>(src, w0, w1, padded, acc0, acc1); break;
-      case 4: BlockPass<Lane, kFrames, 2, false>(src, w0, w1, padded, acc0, acc1); break;
-      case 5: BlockPass<Lane, kFrames, 2, true>(src, w0, w1, padded, acc0, acc1); break;
-      case 6: BlockPass<Lane, kFrames, 3, false>(src, w0, w1, padded, acc0, acc1); break;
-      case 7: BlockPass<Lane, kFrames, 3, true>(src, w0, w1, padded, acc0, acc1); break;
-      case 8: BlockPass<Lane, kFrames, 4, false>(src, w0, w1, padded, acc0, acc1); break;
-      default: BlockPass<Lane, kFrames, 4, true>(src, w0, w1, padded, acc0, acc1); break;
-    }
-  }
+  Passes<Lane, kFrames, true>(data, stride, row, k_begin, k_end, segment_begin, 0, padded, acc0, acc1);
   return true;
 }
 
-// acc_f[j] = sum over the row terms of segment s of  weight_f * lane j of the
-// term's plane row, for the selected runs of lanes. The inner loop is a
-// contiguous convert-multiply-add that compilers vectorise.
+// acc_f[j] = sum over the row terms of segment s (at least one) of
+// weight_f * lane j of the term's plane row, for the selected runs of lanes.
+// The inner loop is a contiguous convert-multiply-add that compilers vectorise.
 template <typename Lane, int kFrames>
 void AccumulatePlane(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
                      const SamplingContext::Run* runs, int run_count, const std::uint8_t* readable_end, float* acc0, float* acc1) {
-  if (k_end > k_begin && run_count == 1 && runs[0].begin == 0 && runs[0].end == lanes &&
+  if (run_count == 1 && runs[0].begin == 0 && runs[0].end == lanes &&
       AccumulatePlaneBlocks<Lane, kFrames>(data, lanes, row, k_begin, k_end, segment_begin, readable_end, acc0, acc1))
     return;
   for (int r = 0; r < run_count; ++r)
-    for (int j = runs[r].begin; j < runs[r].end; ++j) {
-      acc0[j] = 0.0f;
-      if constexpr (kFrames == 2) acc1[j] = 0.0f;
-    }
-  // Two row terms per pass over the lanes: half the accumulator traffic.
-  const std::size_t stride = lanes;
-  int k = k_begin;
-  for (; k + 1 < k_end; k += 2) {
-    const Lane* src0 = PlaneRow(data, stride, row.index[k], segment_begin);
-    const Lane* src1 = PlaneRow(data, stride, row.index[k + 1], segment_begin);
-    const float w00 = row.weight[0][k], w01 = row.weight[0][k + 1], w10 = row.weight[1][k], w11 = row.weight[1][k + 1];
-    for (int r = 0; r < run_count; ++r) {
-      const int end = runs[r].end;
-      for (int j = runs[r].begin; j < end; ++j) {
-        const float a = static_cast<float>(src0[j]), b = static_cast<float>(src1[j]);
-        acc0[j] += w00 * a + w01 * b;
-        if constexpr (kFrames == 2) acc1[j] += w10 * a + w11 * b;
-      }
-    }
-  }
-  for (; k < k_end; ++k) {
-    const Lane* src = PlaneRow(data, stride, row.index[k], segment_begin);
-    const float w0 = row.weight[0][k], w1 = row.weight[1][k];
-    for (int r = 0; r < run_count; ++r) {
-      const int end = runs[r].end;
-      for (int j = runs[r].begin; j < end; ++j) {
-        const float v = static_cast<float>(src[j]);
-        acc0[j] += w0 * v;
-        if constexpr (kFrames == 2) acc1[j] += w1 * v;
-      }
-    }
-  }
+    Passes<Lane, kFrames, false>(data, lanes, row, k_begin, k_end, segment_begin, runs[r].begin, runs[r].end, acc0, acc1);
 }
 
 // v_f[signal of lane j] += scale_j * acc_f[j] over the selected runs.
@@ -333,7 +309,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
       const wclip::Plane& p = clip->plane(s, c);
       const SamplingContext::Run* runs = ctx.runs_.data() + ctx.plane_runs_[s][c][0];
       const int run_count = static_cast<int>(ctx.plane_runs_[s][c][1] - ctx.plane_runs_[s][c][0]);
-      if (run_count == 0) continue;
+      if (run_count == 0 || k_end == k_begin) continue;  // nothing selected, or no terms: the plane adds nothing
       const int begin = clip->SegmentBegin(s);
       switch (p.lane_bytes * 2 + (frames == 2)) {
         case 8: AccumulatePlane<std::int32_t, 1>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
