@@ -10,3 +10,10 @@ if(Ceres_FOUND)
   target_link_libraries(wavanim-bench PRIVATE Ceres::ceres)
   target_compile_definitions(wavanim-bench PRIVATE WAVANIM_HAVE_CERES)
 endif()
+
+# Times SamplingJob::Run on one .wclip (forward, random, clip-flushed cold,
+# the random / forward ratio): the A/B harness behind docs/benchmarks.md's
+# per-change rows. The runtime library alone, no Google Benchmark.
+add_executable(wavanim-sample-timing sample_timing.cpp)
+target_link_libraries(wavanim-sample-timing PRIVATE wavanim::runtime)
+wavanim_warnings(wavanim-sample-timing)

@@ -1,0 +1,143 @@
+// wavanim-sample-timing: times SamplingJob::Run on one .wclip, for A/B runs
+// of two builds (docs/benchmarks.md#runtime: the per-change rows).
+//
+//   wavanim-sample-timing CLIP.wclip [CALLS]
+//
+// Prints, in ns per call: forward playback at 60 Hz, random times (1 024
+// uniform), the median of 2 000 clip-flushed cold seeks at 100 evenly spaced
+// times (ACL's protocol, as BM_SamplePoseColdClip), and the random / forward
+// ratio measured as 40 alternating bursts of 2 000 calls of each (the median
+// of the per-round ratios cancels the VM's drift between minutes).
+// The clip must embed its skeleton (not baked with --strip-skeleton).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#if defined(__x86_64__) || defined(_M_X64)
+#include <immintrin.h>
+#endif
+
+#include "wavanim/runtime/clip_base_pose.h"
+#include "wavanim/runtime/sampling_job.h"
+#include "wavanim/runtime/wavelet_clip.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Nanoseconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::nano>(b - a).count(); }
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The clip's bytes and its base pose out of every cache level (x86-64; a
+// no-op elsewhere, where the cold figure is then a warm seek).
+void FlushClip(const wavanim::WaveletClip& clip, const wavanim::ClipBasePose& base) {
+#if defined(__x86_64__) || defined(_M_X64)
+  auto flush = [](const void* p, std::size_t size) {
+    for (std::size_t k = 0; k < size; k += 64) _mm_clflush(static_cast<const char*>(p) + k);
+  };
+  flush(&clip.header(), clip.size_bytes());
+  flush(base.transforms().data(), base.transforms().size_bytes());
+  flush(base.animated_joints().data(), base.animated_joints().size_bytes());
+  flush(base.slots().data(), base.slots().size_bytes());
+  flush(base.signal_slots().data(), base.signal_slots().size_bytes());
+  flush(base.slot_begin().data(), base.slot_begin().size_bytes());
+  _mm_mfence();
+#else
+  (void)clip, (void)base;
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace wavanim;
+  if (argc < 2 || argc > 3) {
+    std::fprintf(stderr, "usage: wavanim-sample-timing CLIP.wclip [CALLS (default 20000)]\n");
+    return 2;
+  }
+  const int calls = argc == 3 ? std::max(1, std::atoi(argv[2])) : 20000;
+  WaveletClipFile file;
+  if (std::string e = file.Open(argv[1]); !e.empty()) {
+    std::fprintf(stderr, "%s\n", e.c_str());
+    return 1;
+  }
+  const WaveletClip& clip = file.clip();
+  Skeleton skeleton;
+  if (std::string e = ReadEmbeddedSkeleton(clip, &skeleton); !e.empty()) {
+    std::fprintf(stderr, "%s: %s\n", argv[1], e.c_str());
+    return 1;
+  }
+  ClipBasePose base;
+  if (std::string e = base.Build(clip, skeleton); !e.empty()) {
+    std::fprintf(stderr, "%s: %s\n", argv[1], e.c_str());
+    return 1;
+  }
+  SamplingContext context(clip);
+  std::vector<Transform> out(static_cast<std::size_t>(skeleton.joint_count()));
+  SamplingJob job;
+  job.clip = &clip;
+  job.skeleton = &skeleton;
+  job.base_pose = &base;
+  job.context = &context;
+  job.output = out;
+
+  const float duration = clip.duration();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> uniform(0.0f, duration);
+  std::vector<float> random_times(1024);
+  for (float& t : random_times) t = uniform(rng);
+  float forward_time = 0.0f;
+  std::size_t next_random = 0;
+  auto forward = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      job.time = forward_time;
+      job.Run();
+      forward_time += 1.0f / 60.0f;
+      if (forward_time > duration) forward_time = 0.0f;
+    }
+  };
+  auto random = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      job.time = random_times[next_random++ & 1023];
+      job.Run();
+    }
+  };
+
+  auto a = Clock::now();
+  forward(calls);
+  auto b = Clock::now();
+  random(calls);
+  auto c = Clock::now();
+  const double forward_ns = Nanoseconds(a, b) / calls, random_ns = Nanoseconds(b, c) / calls;
+
+  std::vector<double> cold;
+  for (int i = 0; i < 2000; ++i) {
+    FlushClip(clip, base);
+    context.Invalidate();
+    job.time = duration * static_cast<float>(i % 100) / 99.0f;
+    const auto start = Clock::now();
+    job.Run();
+    cold.push_back(Nanoseconds(start, Clock::now()));
+  }
+
+  std::vector<double> ratio;
+  for (int round = 0; round < 40; ++round) {
+    const auto t0 = Clock::now();
+    forward(2000);
+    const auto t1 = Clock::now();
+    random(2000);
+    const auto t2 = Clock::now();
+    ratio.push_back(Nanoseconds(t1, t2) / Nanoseconds(t0, t1));
+  }
+  std::printf("%s: forward %.0f ns, random %.0f ns, cold (clip flushed, median) %.0f ns, random / forward %.2f (median of 40 rounds)\n",
+              argv[1], forward_ns, random_ns, Median(cold), Median(ratio));
+  return 0;
+}
