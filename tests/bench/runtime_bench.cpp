@@ -15,10 +15,7 @@
 #include <memory>
 #include <random>
 
-#if defined(__x86_64__) || defined(_M_X64)
-#include <immintrin.h>
-#endif
-
+#include "clip_flush.h"
 #include "runtime_bench.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
@@ -146,21 +143,9 @@ enum class Eviction { kSweep, kFlushClip };
 // The clip's base pose is per-clip data too (ACL's clips hold their constant
 // tracks): flushed with the clip.
 void EvictClip(const WaveletClip& clip, const ClipBasePose& base, std::vector<char>& sweep) {
-#if defined(__x86_64__) || defined(_M_X64)
-  (void)sweep;
-  auto flush = [](const void* p, std::size_t size) {
-    for (std::size_t k = 0; k < size; k += 64) _mm_clflush(static_cast<const char*>(p) + k);
-  };
-  flush(&clip.header(), clip.size_bytes());
-  flush(base.transforms().data(), base.transforms().size_bytes());
-  flush(base.animated_joints().data(), base.animated_joints().size_bytes());
-  flush(base.slots().data(), base.slots().size_bytes());
-  flush(base.signal_slots().data(), base.signal_slots().size_bytes());
-  flush(base.slot_begin().data(), base.slot_begin().size_bytes());
-  _mm_mfence();
-#else
-  for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
-#endif
+  if (kCanFlushLines) FlushClip(clip, base);
+  else
+    for (std::size_t k = 0; k < sweep.size(); k += 64) sweep[k] = static_cast<char>(sweep[k] + 1);
 }
 
 void SamplePoseCold(benchmark::State& state, const BakedClip* clip, Eviction eviction) {

@@ -17,10 +17,7 @@
 #include <string>
 #include <vector>
 
-#if defined(__x86_64__) || defined(_M_X64)
-#include <immintrin.h>
-#endif
-
+#include "clip_flush.h"
 #include "wavanim/runtime/clip_base_pose.h"
 #include "wavanim/runtime/sampling_job.h"
 #include "wavanim/runtime/wavelet_clip.h"
@@ -34,25 +31,6 @@ double Nanoseconds(Clock::time_point a, Clock::time_point b) { return std::chron
 double Median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
-}
-
-// The clip's bytes and its base pose out of every cache level (x86-64; a
-// no-op elsewhere, where the cold figure is then a warm seek).
-void FlushClip(const wavanim::WaveletClip& clip, const wavanim::ClipBasePose& base) {
-#if defined(__x86_64__) || defined(_M_X64)
-  auto flush = [](const void* p, std::size_t size) {
-    for (std::size_t k = 0; k < size; k += 64) _mm_clflush(static_cast<const char*>(p) + k);
-  };
-  flush(&clip.header(), clip.size_bytes());
-  flush(base.transforms().data(), base.transforms().size_bytes());
-  flush(base.animated_joints().data(), base.animated_joints().size_bytes());
-  flush(base.slots().data(), base.slots().size_bytes());
-  flush(base.signal_slots().data(), base.signal_slots().size_bytes());
-  flush(base.slot_begin().data(), base.slot_begin().size_bytes());
-  _mm_mfence();
-#else
-  (void)clip, (void)base;
-#endif
 }
 
 }  // namespace
@@ -120,7 +98,7 @@ int main(int argc, char** argv) {
 
   std::vector<double> cold;
   for (int i = 0; i < 2000; ++i) {
-    FlushClip(clip, base);
+    bench::FlushClip(clip, base);  // a no-op off x86-64: the cold figure is then a warm seek
     context.Invalidate();
     job.time = duration * static_cast<float>(i % 100) / 99.0f;
     const auto start = Clock::now();
