@@ -252,7 +252,7 @@ int DefaultLevels(double sample_rate, BakeTarget target) {
   // The most levels, at least 1, that keep the approximation at >= 25 Hz
   // (120 and 119.88 Hz: 2; 60 Hz: 1; a 24 Hz clip: 1, at 12 Hz).
   int levels = 1;
-  while (levels < 7 && sample_rate >= 25.0 * std::ldexp(1.0, levels + 1)) ++levels;
+  while (levels < wclip::kMaxSegments - 1 && sample_rate >= 25.0 * std::ldexp(1.0, levels + 1)) ++levels;
   return levels;
 }
 
