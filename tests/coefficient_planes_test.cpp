@@ -43,42 +43,49 @@ std::vector<std::uint8_t> Write(const PlaneLayout& layout, const std::vector<Ani
 TEST(CoefficientPlanes, ExactLayoutOfASmallCase) {
   const std::vector<AnimatedEntry> e = Entries();
   const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
-  // Lanes in plane order: (s0, 4 B) a1; (s0, 1 B) a0; (s1, 2 B) a0; (s1, 1 B) a2.
-  EXPECT_EQ(layout.lane_count, 4u);
+  // One lane size per signal, from its widest segment: a1 4 B (20 bits),
+  // a0 2 B (10), a2 1 B (8). Lanes: a1, a0, a2, in every segment.
+  EXPECT_EQ(layout.lane_count, 3u);
   EXPECT_EQ(layout.max_plane_lanes, 1u);
-  EXPECT_EQ(layout.lane_scale_offset, 16u);  // 4 x u16, padded to 16
-  EXPECT_EQ(layout.base_offset, 32u);        // 4 x f32
+  EXPECT_EQ(layout.lane_scale_offset, 16u);  // 3 x u16, padded to 16
+  EXPECT_EQ(layout.base_offset, 32u);        // 3 x f32, padded
   EXPECT_EQ(layout.plane[0][0].offset, 48u);  // 3 bases (12 bytes), padded
-  EXPECT_EQ(layout.plane[0][0].lanes, 1u);
-  EXPECT_EQ(layout.plane[0][1].lanes, 0u);
-  EXPECT_EQ(layout.plane[0][2].offset, 64u);  // after 3 rows x 4 bytes, aligned
-  EXPECT_EQ(layout.plane[1][1].offset, 80u);
-  EXPECT_EQ(layout.plane[1][2].offset, 96u);
-  EXPECT_EQ(layout.plane[1][2].first_lane, 3u);
-  EXPECT_EQ(layout.payload_size, 112u + kPayloadPadding);
+  EXPECT_EQ(layout.plane[0][1].offset, 64u);  // after 3 rows x 4 bytes
+  EXPECT_EQ(layout.plane[0][2].offset, 80u);  // after 3 rows x 2 bytes, aligned
+  EXPECT_EQ(layout.plane[1][0].offset, 96u);
+  EXPECT_EQ(layout.plane[1][1].offset, 112u);
+  EXPECT_EQ(layout.plane[1][2].offset, 128u);
+  for (int s = 0; s < 2; ++s)
+    for (int c = 0; c < kLaneSizeCount; ++c) {
+      EXPECT_EQ(layout.plane[s][c].lanes, 1u) << s << " " << c;
+      EXPECT_EQ(layout.plane[s][c].first_lane, static_cast<std::uint32_t>(c)) << s << " " << c;
+    }
+  EXPECT_EQ(layout.payload_size, 144u + kPayloadPadding);
 
   const std::vector<std::uint8_t> p = Write(layout, e);
-  const std::uint16_t lanes[4] = {1, 0, 0, 2};
-  for (int l = 0; l < 4; ++l) EXPECT_EQ(At<std::uint16_t>(p, 2 * l), lanes[l]) << l;
-  EXPECT_EQ(At<float>(p, 16), 2.0f);    // a1 step x gain 1
-  EXPECT_EQ(At<float>(p, 20), 0.25f);   // a0, segment 0
-  EXPECT_EQ(At<float>(p, 24), 0.125f);  // a0, segment 1: gain 0.5
-  EXPECT_EQ(At<float>(p, 28), 0.5f);    // a2, segment 1
+  const std::uint16_t lanes[3] = {1, 0, 2};
+  for (int l = 0; l < 3; ++l) EXPECT_EQ(At<std::uint16_t>(p, 2 * l), lanes[l]) << l;
+  EXPECT_EQ(At<float>(p, 16), 2.0f);    // a1: its step (the segment gains are the sampler's)
+  EXPECT_EQ(At<float>(p, 20), 0.25f);   // a0
+  EXPECT_EQ(At<float>(p, 24), 1.0f);    // a2
   EXPECT_EQ(At<float>(p, 32), 0.25f * (-3 + 4));          // a0 base: (bias + 2^(3-1)) step
   EXPECT_EQ(At<float>(p, 36), 2.0f * (100 + (1 << 19)));  // a1
   EXPECT_EQ(At<float>(p, 40), 7.0f);                      // a2: width 0, the bias
-  // Approximation lanes hold q - bias - 2^(w-1).
+  // Approximation lanes hold q - bias - 2^(w-1) (0 for width 0).
   EXPECT_EQ(At<std::int32_t>(p, 48), -(1 << 19));
   EXPECT_EQ(At<std::int32_t>(p, 52), (1 << 19) - 1);
   EXPECT_EQ(At<std::int32_t>(p, 56), 5000 - 100 - (1 << 19));
-  EXPECT_EQ(static_cast<std::int8_t>(p[64]), -4);
-  EXPECT_EQ(static_cast<std::int8_t>(p[65]), 3);
-  EXPECT_EQ(static_cast<std::int8_t>(p[66]), 0);
-  // Details are stored as they are.
-  EXPECT_EQ(At<std::int16_t>(p, 80), -512);
-  EXPECT_EQ(At<std::int16_t>(p, 82), 511);
-  EXPECT_EQ(static_cast<std::int8_t>(p[96]), -128);
-  EXPECT_EQ(static_cast<std::int8_t>(p[97]), 127);
+  EXPECT_EQ(At<std::int16_t>(p, 64), -4);
+  EXPECT_EQ(At<std::int16_t>(p, 66), 3);
+  EXPECT_EQ(At<std::int16_t>(p, 68), 0);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(p[80 + i], 0) << i;
+  // Details are stored as they are; a width-0 segment holds zeros.
+  EXPECT_EQ(At<std::int32_t>(p, 96), 0);
+  EXPECT_EQ(At<std::int32_t>(p, 100), 0);
+  EXPECT_EQ(At<std::int16_t>(p, 112), -512);
+  EXPECT_EQ(At<std::int16_t>(p, 114), 511);
+  EXPECT_EQ(static_cast<std::int8_t>(p[128]), -128);
+  EXPECT_EQ(static_cast<std::int8_t>(p[129]), 127);
   EXPECT_EQ(CheckPlanes(layout, e, kBegin, kGain, p.data()), "");
 }
 
@@ -117,10 +124,13 @@ TEST(CoefficientPlanes, CheckNamesEveryInconsistency) {
   EXPECT_NE(check(0, 2).find("lane table entry 0"), std::string::npos);
   EXPECT_NE(check(17, 0x7F).find("scale of lane 0"), std::string::npos);
   EXPECT_NE(check(33, 0x11).find("base of animated signal 0"), std::string::npos);
-  // An int8 lane of width 3 holds [-4, 3]; an int16 lane of width 10 holds [-512, 511].
+  // a0's int16 lanes hold [-4, 3] in segment 0 (width 3) and [-512, 511] in segment 1 (width 10).
   EXPECT_NE(check(64, 4).find("does not fit its width 3"), std::string::npos);
-  EXPECT_NE(check(81, 0x7F).find("does not fit its width 10"), std::string::npos);
-  EXPECT_EQ(check(64, 0xFC), "");  // -4 fits
+  EXPECT_NE(check(113, 0x7F).find("does not fit its width 10"), std::string::npos);
+  EXPECT_EQ(check(64, 0xFD), "");  // -3 fits
+  // A width-0 segment of a signal with lanes must hold zeros.
+  EXPECT_NE(check(96, 1).find("segment 1 of animated signal 1 does not fit its width 0"), std::string::npos);
+  EXPECT_NE(check(81, 1).find("segment 0 of animated signal 2 does not fit its width 0"), std::string::npos);
 }
 
 }  // namespace

@@ -11,13 +11,13 @@ namespace {
 
 std::uint64_t Align16(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
 
-// The lane of signal a in its plane of segment s: the signals before it in
-// the same plane come first. -1 when it stores nothing in s.
-int LaneOf(std::span<const AnimatedEntry> animated, int a, int s) {
-  const int c = LaneClass(animated[a].width[s]);
+// The lane of signal a in the planes of its lane size (every segment's):
+// the signals of that size before it come first. -1 when it stores nothing.
+int LaneOf(std::span<const AnimatedEntry> animated, int segments, int a) {
+  const int c = SignalLaneClass(animated[a], segments);
   if (c < 0) return -1;
   int lane = 0;
-  for (int b = 0; b < a; ++b) lane += LaneClass(animated[b].width[s]) == c;
+  for (int b = 0; b < a; ++b) lane += SignalLaneClass(animated[b], segments) == c;
   return lane;
 }
 
@@ -78,14 +78,20 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias) {
 PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin) {
   PlaneLayout layout;
   layout.segments = levels + 1;
+  std::uint32_t lanes[kLaneSizeCount] = {}, first_lane[kLaneSizeCount] = {};
+  for (const AnimatedEntry& e : animated)
+    if (const int c = SignalLaneClass(e, layout.segments); c >= 0) ++lanes[c];
+  for (int c = 0; c < kLaneSizeCount; ++c) {
+    first_lane[c] = layout.lane_count;
+    layout.lane_count += lanes[c];
+    layout.max_plane_lanes = std::max(layout.max_plane_lanes, lanes[c]);
+  }
   for (int s = 0; s < layout.segments; ++s)
     for (int c = 0; c < kLaneSizeCount; ++c) {
       Plane& p = layout.plane[s][c];
       p.lane_bytes = static_cast<std::uint32_t>(kLaneSizes[c]);
-      for (const AnimatedEntry& e : animated) p.lanes += LaneClass(e.width[s]) == c;
-      p.first_lane = layout.lane_count;
-      layout.lane_count += p.lanes;
-      layout.max_plane_lanes = std::max(layout.max_plane_lanes, p.lanes);
+      p.lanes = lanes[c];
+      p.first_lane = first_lane[c];
     }
   std::uint64_t at = Align16(std::uint64_t{2} * layout.lane_count);
   layout.lane_scale_offset = static_cast<std::uint32_t>(at);
@@ -104,16 +110,15 @@ PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int leve
 
 void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const float* segment_gain, std::uint8_t* payload) {
   std::uint32_t lane = 0;
-  for (int s = 0; s < layout.segments; ++s)
-    for (int c = 0; c < kLaneSizeCount; ++c)
-      for (std::size_t a = 0; a < animated.size(); ++a)
-        if (LaneClass(animated[a].width[s]) == c) {
-          const auto index = static_cast<std::uint16_t>(a);
-          const float scale = LaneScale(animated[a], segment_gain[s]);
-          std::memcpy(payload + 2 * lane, &index, 2);
-          std::memcpy(payload + layout.lane_scale_offset + 4 * lane, &scale, 4);
-          ++lane;
-        }
+  for (int c = 0; c < kLaneSizeCount; ++c)
+    for (std::size_t a = 0; a < animated.size(); ++a)
+      if (SignalLaneClass(animated[a], layout.segments) == c) {
+        const auto index = static_cast<std::uint16_t>(a);
+        const float scale = LaneScale(animated[a]);
+        std::memcpy(payload + 2 * lane, &index, 2);
+        std::memcpy(payload + layout.lane_scale_offset + 4 * lane, &scale, 4);
+        ++lane;
+      }
   for (std::size_t a = 0; a < animated.size(); ++a) {
     const float base = ApproximationBase(animated[a], segment_gain[0]);
     std::memcpy(payload + layout.base_offset + 4 * a, &base, 4);
@@ -123,14 +128,15 @@ void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> a
 bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
                       const std::int32_t* q, std::uint8_t* payload) {
   const AnimatedEntry& e = animated[a];
+  const int lane = LaneOf(animated, layout.segments, a), c = SignalLaneClass(e, layout.segments);
   for (int s = 0; s < layout.segments; ++s) {
-    const int w = e.width[s], lane = LaneOf(animated, a, s);
+    const int w = e.width[s];
     const std::int64_t lo = w ? -(std::int64_t{1} << (w - 1)) : 0, hi = w ? (std::int64_t{1} << (w - 1)) - 1 : 0;
     for (int i = segment_begin[s]; i < segment_begin[s + 1]; ++i) {
       const std::int64_t v = ToLane(e, s, q[i]);
       if (v < lo || v > hi) return false;
       if (lane < 0) continue;
-      const Plane& p = layout.plane[s][LaneClass(w)];
+      const Plane& p = layout.plane[s][c];
       const std::uint64_t row = static_cast<std::uint64_t>(i - segment_begin[s]);
       LaneWrite(payload + LaneAt(p, row, static_cast<std::uint64_t>(lane)), static_cast<int>(p.lane_bytes), v);
     }
@@ -141,12 +147,12 @@ bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> 
 void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
                      const std::uint8_t* payload, std::int32_t* q) {
   const AnimatedEntry& e = animated[a];
+  const int lane = LaneOf(animated, layout.segments, a), c = SignalLaneClass(e, layout.segments);
   for (int s = 0; s < layout.segments; ++s) {
-    const int lane = LaneOf(animated, a, s);
     for (int i = segment_begin[s]; i < segment_begin[s + 1]; ++i) {
       std::int64_t v = 0;
       if (lane >= 0) {
-        const Plane& p = layout.plane[s][LaneClass(e.width[s])];
+        const Plane& p = layout.plane[s][c];
         const std::uint64_t row = static_cast<std::uint64_t>(i - segment_begin[s]);
         v = LaneRead(payload + LaneAt(p, row, static_cast<std::uint64_t>(lane)), static_cast<int>(p.lane_bytes));
       }
@@ -162,22 +168,22 @@ std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry
     if (!same_float(layout.base_offset + 4 * a, ApproximationBase(animated[a], segment_gain[0])))
       return "payload byte " + std::to_string(layout.base_offset + 4 * a) + ": base of animated signal " + std::to_string(a) + " is not its derived value";
   std::uint32_t lane = 0;
-  for (int s = 0; s < layout.segments; ++s)
-    for (int c = 0; c < kLaneSizeCount; ++c) {
-      const Plane& p = layout.plane[s][c];
-      const std::uint64_t rows = static_cast<std::uint64_t>(segment_begin[s + 1] - segment_begin[s]);
-      std::uint32_t j = 0;
-      for (std::size_t a = 0; a < animated.size(); ++a) {
-        if (LaneClass(animated[a].width[s]) != c) continue;
-        std::uint16_t index;
-        std::memcpy(&index, payload + 2 * lane, 2);
-        if (index != a)
-          return "payload byte " + std::to_string(2 * lane) + ": lane table entry " + std::to_string(lane) + " is " + std::to_string(index) +
-                 ", expected animated signal " + std::to_string(a);
-        if (!same_float(layout.lane_scale_offset + 4 * lane, LaneScale(animated[a], segment_gain[s])))
-          return "payload byte " + std::to_string(layout.lane_scale_offset + 4 * lane) + ": scale of lane " + std::to_string(lane) + " is not its derived value";
+  for (int c = 0; c < kLaneSizeCount; ++c) {
+    std::uint32_t j = 0;  // the lane's column in the planes of size c
+    for (std::size_t a = 0; a < animated.size(); ++a) {
+      if (SignalLaneClass(animated[a], layout.segments) != c) continue;
+      std::uint16_t index;
+      std::memcpy(&index, payload + 2 * lane, 2);
+      if (index != a)
+        return "payload byte " + std::to_string(2 * lane) + ": lane table entry " + std::to_string(lane) + " is " + std::to_string(index) +
+               ", expected animated signal " + std::to_string(a);
+      if (!same_float(layout.lane_scale_offset + 4 * lane, LaneScale(animated[a])))
+        return "payload byte " + std::to_string(layout.lane_scale_offset + 4 * lane) + ": scale of lane " + std::to_string(lane) + " is not its derived value";
+      for (int s = 0; s < layout.segments; ++s) {
+        const Plane& p = layout.plane[s][c];
+        const std::uint64_t rows = static_cast<std::uint64_t>(segment_begin[s + 1] - segment_begin[s]);
         const int w = animated[a].width[s];
-        const std::int64_t lo = -(std::int64_t{1} << (w - 1)), hi = (std::int64_t{1} << (w - 1)) - 1;
+        const std::int64_t lo = w ? -(std::int64_t{1} << (w - 1)) : 0, hi = w ? (std::int64_t{1} << (w - 1)) - 1 : 0;
         for (std::uint64_t i = 0; i < rows; ++i) {
           const std::uint64_t at = LaneAt(p, i, j);
           const std::int64_t v = LaneRead(payload + at, static_cast<int>(p.lane_bytes));
@@ -185,9 +191,10 @@ std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry
             return "payload byte " + std::to_string(at) + ": coefficient " + std::to_string(i) + " of segment " + std::to_string(s) +
                    " of animated signal " + std::to_string(a) + " does not fit its width " + std::to_string(w);
         }
-        ++lane, ++j;
       }
+      ++lane, ++j;
     }
+  }
   return {};
 }
 

@@ -18,7 +18,7 @@ template <typename Lane>
 constexpr int kLaneBlock = sizeof(Lane) == 4 ? 4 : 8;
 constexpr int kMaxLaneBlock = 8;
 
-// The accumulators hold a whole plane rounded up to the largest block.
+// The accumulators hold a plane's lanes rounded up to the largest block.
 std::size_t AccumulatorLanes(const WaveletClip& clip) {
   return (static_cast<std::size_t>(clip.planes().max_plane_lanes) + kMaxLaneBlock - 1) / kMaxLaneBlock * kMaxLaneBlock;
 }
@@ -138,18 +138,18 @@ void Pass(const Lane* const* rows, const float* weights0, const float* weights1,
 }
 
 // The passes of one plane's row terms k_begin..k_end (up to four terms a
-// pass, the first writing the accumulators: a segment has 2-9 terms, so
-// most planes take one or two passes) over lanes [begin, end).
+// pass: a segment has 1-9 terms, so most planes take one or two passes) over
+// lanes [begin, end); with `first`, the first pass writes the accumulators.
 template <typename Lane, int kFrames, bool kBlocks>
-void Passes(const Lane* data, std::size_t stride, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin, int begin,
-            int end, float* acc0, float* acc1) {
+void Passes(const Lane* data, std::size_t stride, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin, bool first,
+            int begin, int end, float* acc0, float* acc1) {
   const Lane* src[4];
   for (int k = k_begin; k < k_end; k += 4) {
     const int n = std::min(4, k_end - k);
     for (int t = 0; t < n; ++t) src[t] = PlaneRow(data, stride, row.index[k + t], segment_begin);
     const float* w0 = row.weight[0] + k;
     const float* w1 = row.weight[1] + k;
-    switch (n * 2 + (k == k_begin)) {
+    switch (n * 2 + (first && k == k_begin)) {
       case 2: Pass<Lane, kFrames, 1, false, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
       case 3: Pass<Lane, kFrames, 1, true, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
       case 4: Pass<Lane, kFrames, 2, false, kBlocks>(src, w0, w1, begin, end, acc0, acc1); break;
@@ -170,7 +170,7 @@ void Passes(const Lane* data, std::size_t stride, const wavelet::SynthesisPairRo
 // accumulator lanes that are never scattered.
 template <typename Lane, int kFrames>
 bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
-                           const std::uint8_t* readable_end, float* acc0, float* acc1) {
+                           bool first, const std::uint8_t* readable_end, float* acc0, float* acc1) {
   constexpr int B = kLaneBlock<Lane>;
   const int padded = static_cast<int>((lanes + B - 1) / B * B);
   const std::size_t stride = lanes;
@@ -178,38 +178,57 @@ bool AccumulatePlaneBlocks(const Lane* data, std::uint32_t lanes, const wavelet:
   // (As integers: a pointer past the buffer may not even be formed.)
   const auto last_row = reinterpret_cast<std::uintptr_t>(PlaneRow(data, stride, row.index[k_end - 1], segment_begin));
   if (last_row + sizeof(Lane) * static_cast<std::size_t>(padded) > reinterpret_cast<std::uintptr_t>(readable_end)) return false;
-  Passes<Lane, kFrames, true>(data, stride, row, k_begin, k_end, segment_begin, 0, padded, acc0, acc1);
+  Passes<Lane, kFrames, true>(data, stride, row, k_begin, k_end, segment_begin, first, 0, padded, acc0, acc1);
   return true;
 }
 
-// acc_f[j] = sum over the row terms of segment s (at least one) of
-// weight_f * lane j of the term's plane row, for the selected runs of lanes.
-// The inner loop is a contiguous convert-multiply-add that compilers vectorise.
+// acc_f[j] (= when `first`, else +=) the sum over the row terms of segment s
+// (at least one) of weight_f * lane j of the term's plane row, for the
+// selected runs of lanes. The inner loop is a contiguous
+// convert-multiply-add that compilers vectorise.
 template <typename Lane, int kFrames>
 void AccumulatePlane(const Lane* data, std::uint32_t lanes, const wavelet::SynthesisPairRow& row, int k_begin, int k_end, int segment_begin,
-                     const SamplingContext::Run* runs, int run_count, const std::uint8_t* readable_end, float* acc0, float* acc1) {
+                     bool first, const SamplingContext::Run* runs, int run_count, const std::uint8_t* readable_end, float* acc0, float* acc1) {
   if (run_count == 1 && runs[0].begin == 0 && runs[0].end == lanes &&
-      AccumulatePlaneBlocks<Lane, kFrames>(data, lanes, row, k_begin, k_end, segment_begin, readable_end, acc0, acc1))
+      AccumulatePlaneBlocks<Lane, kFrames>(data, lanes, row, k_begin, k_end, segment_begin, first, readable_end, acc0, acc1))
     return;
   for (int r = 0; r < run_count; ++r)
-    Passes<Lane, kFrames, false>(data, lanes, row, k_begin, k_end, segment_begin, runs[r].begin, runs[r].end, acc0, acc1);
+    Passes<Lane, kFrames, false>(data, lanes, row, k_begin, k_end, segment_begin, first, runs[r].begin, runs[r].end, acc0, acc1);
 }
 
-// v_f[signal of lane j] += scale_j * acc_f[j] over the selected runs.
+// The planes of lane size class c, every segment with terms, summed into
+// one accumulator per frame: a signal keeps its lane in every segment.
+template <typename Lane, int kFrames>
+void AccumulateLaneSize(const WaveletClip& clip, int c, const wavelet::SynthesisPairRow& row, const SamplingContext::Run* runs, int run_count,
+                        float* acc0, float* acc1) {
+  const std::uint8_t* readable_end = clip.payload() + clip.planes().payload_size;
+  bool first = true;
+  for (int s = 0; s <= clip.levels(); ++s) {
+    const int k_begin = s == 0 ? 0 : row.segment_end[s - 1], k_end = row.segment_end[s];
+    if (k_end == k_begin) continue;  // no terms: the segment adds nothing
+    const wclip::Plane& p = clip.plane(s, c);
+    AccumulatePlane<Lane, kFrames>(clip.PlaneData<Lane>(p), p.lanes, row, k_begin, k_end, clip.SegmentBegin(s), first, runs, run_count,
+                                   readable_end, acc0, acc1);
+    first = false;
+  }
+}
+
+// v_f[a] = base[a] + scale_j * acc_f[j], a the signal of lane j, over the
+// selected runs (a signal has one lane: this is its only write).
 template <int kFrames>
-void ScatterPlane(const std::uint16_t* lane_signal, const float* lane_scale, const SamplingContext::Run* runs, int run_count,
-                  const float* acc0, const float* acc1, float* v0, float* v1) {
+void ScatterLanes(const std::uint16_t* lane_signal, const float* lane_scale, const float* base, const SamplingContext::Run* runs,
+                  int run_count, const float* acc0, const float* acc1, float* v0, float* v1) {
   for (int r = 0; r < run_count; ++r)
     for (int j = runs[r].begin; j < runs[r].end; ++j) {
       const int a = lane_signal[j];
-      v0[a] += lane_scale[j] * acc0[j];
-      if constexpr (kFrames == 2) v1[a] += lane_scale[j] * acc1[j];
+      v0[a] = base[a] + lane_scale[j] * acc0[j];
+      if constexpr (kFrames == 2) v1[a] = base[a] + lane_scale[j] * acc1[j];
     }
 }
 
 }  // namespace
 
-// Which animated signals the mask samples, and the runs of their lanes in every plane.
+// Which animated signals the mask samples, and the runs of their lanes in each lane size.
 void SamplingJob::SelectLanes() const {
   SamplingContext& ctx = *context;
   const int animated = static_cast<int>(clip->animated().size());
@@ -229,21 +248,20 @@ void SamplingJob::SelectLanes() const {
   }
   const std::uint16_t* lane_table = clip->lane_table();
   std::uint32_t run = 0;
-  for (int s = 0; s <= clip->levels(); ++s)
-    for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
-      const wclip::Plane& p = clip->plane(s, c);
-      ctx.plane_runs_[s][c][0] = run;
-      bool open = false;
-      for (std::uint32_t j = 0; j < p.lanes; ++j) {
-        const bool on = ctx.selected_[lane_table[p.first_lane + j]] != 0;
-        if (on && !open) ctx.runs_[run] = {static_cast<std::uint16_t>(j), static_cast<std::uint16_t>(j + 1)};
-        else if (on) ctx.runs_[run].end = static_cast<std::uint16_t>(j + 1);
-        else if (open) ++run;
-        open = on;
-      }
-      if (open) ++run;
-      ctx.plane_runs_[s][c][1] = run;
+  for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
+    const wclip::Plane& p = clip->plane(0, c);  // every segment's plane of size c has these lanes
+    ctx.class_runs_[c][0] = run;
+    bool open = false;
+    for (std::uint32_t j = 0; j < p.lanes; ++j) {
+      const bool on = ctx.selected_[lane_table[p.first_lane + j]] != 0;
+      if (on && !open) ctx.runs_[run] = {static_cast<std::uint16_t>(j), static_cast<std::uint16_t>(j + 1)};
+      else if (on) ctx.runs_[run].end = static_cast<std::uint16_t>(j + 1);
+      else if (open) ++run;
+      open = on;
     }
+    if (open) ++run;
+    ctx.class_runs_[c][1] = run;
+  }
   ctx.have_selection_ = true;
 }
 
@@ -271,6 +289,14 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
     for (int k = 0; k < row.count; ++k) row.weight[0][k] = (1.0f - blend) * row.weight[0][k] + blend * row.weight[1][k];
     frames = 1;
   }
+  // A coefficient of segment s is worth lane * step * gain_s: the gains go
+  // in the weights, so that one accumulator serves every segment and the
+  // lane scale is the step alone.
+  for (int s = 0, k = 0; s < segments; ++s)
+    for (const float gain = clip->header().segment_gain[s]; k < row.segment_end[s]; ++k) {
+      row.weight[0][k] *= gain;
+      if (frames == 2) row.weight[1][k] *= gain;
+    }
 
   // Every plane row the pose needs is known now: ask for them all before
   // reading any, so that cold misses overlap instead of queueing. A
@@ -294,36 +320,35 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
 
   float* v0 = ctx.values_[first].data();
   float* v1 = ctx.values_[1].data();
-  // Approximation offsets first: the approximation weights of a row sum to 1.
+  // A signal's value is its approximation offset (the approximation weights
+  // of a row sum to 1) plus its lane's sum: ScatterLanes writes both, once
+  // per signal. A signal storing no lanes (every width 0) is its base alone.
   const float* base = clip->approximation_bases();
   const std::size_t animated = clip->animated().size();
-  std::memcpy(v0, base, animated * sizeof(float));
-  if (frames == 2) std::memcpy(v1, base, animated * sizeof(float));
+  if (clip->planes().lane_count < animated) {
+    std::memcpy(v0, base, animated * sizeof(float));
+    if (frames == 2) std::memcpy(v1, base, animated * sizeof(float));
+  }
   const std::uint16_t* lane_table = clip->lane_table();
-  const std::uint8_t* readable_end = clip->payload() + clip->planes().payload_size;
   float* acc0 = ctx.accumulator_[0].data();
   float* acc1 = ctx.accumulator_[1].data();
-  for (int s = 0; s < segments; ++s) {
-    const int k_begin = s == 0 ? 0 : row.segment_end[s - 1], k_end = row.segment_end[s];
-    for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
-      const wclip::Plane& p = clip->plane(s, c);
-      const SamplingContext::Run* runs = ctx.runs_.data() + ctx.plane_runs_[s][c][0];
-      const int run_count = static_cast<int>(ctx.plane_runs_[s][c][1] - ctx.plane_runs_[s][c][0]);
-      if (run_count == 0 || k_end == k_begin) continue;  // nothing selected, or no terms: the plane adds nothing
-      const int begin = clip->SegmentBegin(s);
-      switch (p.lane_bytes * 2 + (frames == 2)) {
-        case 8: AccumulatePlane<std::int32_t, 1>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
-        case 9: AccumulatePlane<std::int32_t, 2>(clip->PlaneData<std::int32_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
-        case 4: AccumulatePlane<std::int16_t, 1>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
-        case 5: AccumulatePlane<std::int16_t, 2>(clip->PlaneData<std::int16_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
-        case 2: AccumulatePlane<std::int8_t, 1>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
-        default: AccumulatePlane<std::int8_t, 2>(clip->PlaneData<std::int8_t>(p), p.lanes, row, k_begin, k_end, begin, runs, run_count, readable_end, acc0, acc1); break;
-      }
-      const std::uint16_t* lane_signal = lane_table + p.first_lane;
-      const float* lane_scale = clip->lane_scales() + p.first_lane;
-      if (frames == 2) ScatterPlane<2>(lane_signal, lane_scale, runs, run_count, acc0, acc1, v0, v1);
-      else ScatterPlane<1>(lane_signal, lane_scale, runs, run_count, acc0, acc1, v0, v1);
+  for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
+    const wclip::Plane& p = clip->plane(0, c);
+    const SamplingContext::Run* runs = ctx.runs_.data() + ctx.class_runs_[c][0];
+    const int run_count = static_cast<int>(ctx.class_runs_[c][1] - ctx.class_runs_[c][0]);
+    if (run_count == 0) continue;  // nothing selected
+    switch (p.lane_bytes * 2 + (frames == 2)) {
+      case 8: AccumulateLaneSize<std::int32_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
+      case 9: AccumulateLaneSize<std::int32_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
+      case 4: AccumulateLaneSize<std::int16_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
+      case 5: AccumulateLaneSize<std::int16_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
+      case 2: AccumulateLaneSize<std::int8_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
+      default: AccumulateLaneSize<std::int8_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
     }
+    const std::uint16_t* lane_signal = lane_table + p.first_lane;
+    const float* lane_scale = clip->lane_scales() + p.first_lane;
+    if (frames == 2) ScatterLanes<2>(lane_signal, lane_scale, base, runs, run_count, acc0, acc1, v0, v1);
+    else ScatterLanes<1>(lane_signal, lane_scale, base, runs, run_count, acc0, acc1, v0, v1);
   }
 }
 

@@ -3,19 +3,23 @@
 // The sampler evaluates every signal of a clip at the same stored frame with
 // the same synthesis row (wavelet_synthesis.h): the same coefficient
 // positions, the same weights. So the payload is laid out position-major:
-// for each segment s (0 = approximation, 1..L = d_L..d_1) and each lane size
-// b in {4, 2, 1} bytes, a plane whose row i holds coefficient i of the
-// segment for every signal whose width fits b (1: width <= 8, 2: <= 16,
-// 4: <= 24; width 0 stores nothing). A row term of the synthesis is then one
+// each signal has one lane size b in {4, 2, 1} bytes, the smallest that holds
+// its widest segment (1: width <= 8, 2: <= 16, 4: <= 24; all widths 0 stores
+// nothing), and for each segment s (0 = approximation, 1..L = d_L..d_1) and
+// each lane size a plane whose row i holds coefficient i of the segment for
+// every signal of that size. A row term of the synthesis is then one
 // contiguous run of small integers multiplied by one weight: vectorisable,
 // and a whole pose touches a few dozen cache lines instead of one per
-// coefficient.
+// coefficient. As a signal keeps its lane in every segment, the sampler sums
+// all segments of a lane size into one accumulator (the segment gains folded
+// into the row weights) and moves each signal's value out of it once.
 //
 // Lane values: a detail coefficient q is stored as is (signed); an
 // approximation coefficient as q - bias - 2^(w-1), so every lane value lies
-// in [-2^(w-1), 2^(w-1)) for its width w. The approximation's offset
-// bias + 2^(w-1) is added once per signal (ApproximationOffset): the
-// approximation weights of every synthesis row sum to 1.
+// in [-2^(w-1), 2^(w-1)) for its segment's width w (0 when w = 0). The
+// approximation's offset bias + 2^(w-1) is added once per signal
+// (ApproximationOffset): the approximation weights of every synthesis row
+// sum to 1.
 #pragma once
 
 #include <cstdint>
@@ -33,6 +37,14 @@ inline constexpr int kLaneSizes[kLaneSizeCount] = {4, 2, 1};
 // Index into kLaneSizes of the lane that holds width w, or -1 for width 0.
 constexpr int LaneClass(int width) { return width == 0 ? -1 : width <= 8 ? 2 : width <= 16 ? 1 : 0; }
 
+// The lane size class of a signal: the one holding its widest segment
+// (-1: every segment has width 0, the signal stores no lanes).
+inline int SignalLaneClass(const AnimatedEntry& e, int segments) {
+  int widest = 0;
+  for (int s = 0; s < segments; ++s) widest = widest > e.width[s] ? widest : e.width[s];
+  return LaneClass(widest);
+}
+
 // The integer added back to an approximation lane value: q = lane + offset.
 inline std::int64_t ApproximationOffset(const AnimatedEntry& e) {
   return static_cast<std::int64_t>(e.approximation_bias) + (e.width[0] ? std::int64_t{1} << (e.width[0] - 1) : 0);
@@ -40,15 +52,17 @@ inline std::int64_t ApproximationOffset(const AnimatedEntry& e) {
 
 struct Plane {
   std::uint32_t offset = 0;      // bytes from the payload start, 16-byte aligned
-  std::uint32_t lanes = 0;       // signals stored in the plane (row stride = lanes * lane_bytes)
-  std::uint32_t first_lane = 0;  // its first entry in the lane table
+  std::uint32_t lanes = 0;       // signals of its lane size (row stride = lanes * lane_bytes), the same in every segment
+  std::uint32_t first_lane = 0;  // the first lane table entry of its lane size, the same in every segment
   std::uint32_t lane_bytes = 0;
 };
 
 // Where everything in a packed payload lies; a function of the widths alone.
 // Payload, each part 16-byte aligned:
-//   lane table   u16 per lane: its animated signal, lanes in plane order
-//   lane scales  f32 per lane: LaneScale (the step of its signal's segment)
+//   lane table   u16 per lane: its animated signal; lane size 4, then 2, then 1,
+//                each in increasing animated index (one entry per signal that
+//                stores lanes: a lane is a signal's column in every segment)
+//   lane scales  f32 per lane: LaneScale (its signal's step)
 //   bases        f32 per animated signal: ApproximationBase
 //   the planes   in order (segment, then lane size)
 //   kPayloadPadding zero bytes.
@@ -64,8 +78,9 @@ struct PlaneLayout {
   std::uint64_t payload_size = 0;
 };
 
-// The dequantisation step of a signal's segment s: step * segment_gain[s].
-inline float LaneScale(const AnimatedEntry& e, float segment_gain) { return e.step * segment_gain; }
+// The scale of a signal's lane: its step. A coefficient of segment s is worth
+// lane * step * segment_gain[s]; the sampler puts the gains in the weights.
+inline float LaneScale(const AnimatedEntry& e) { return e.step; }
 // A signal's value before its lanes are added: its approximation offset
 // times the approximation step.
 inline float ApproximationBase(const AnimatedEntry& e, float approximation_gain) {
@@ -86,7 +101,8 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
 PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin);
 
 // Writes the lane table, lane scales and bases into a zeroed payload of
-// layout.payload_size bytes (`segment_gain` as in the header).
+// layout.payload_size bytes (`segment_gain` as in the header: the bases use
+// the approximation's).
 void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const float* segment_gain, std::uint8_t* payload);
 
 // Writes the coefficients q[0..n) of animated signal a (the segments one

@@ -50,7 +50,7 @@ class SamplingContext {
   void Invalidate();
   std::size_t size_bytes() const;
 
-  struct Run {  // lanes [begin, end) of one coefficient plane
+  struct Run {  // lanes [begin, end) of the planes of one lane size
     std::uint16_t begin, end;
   };
 
@@ -64,10 +64,10 @@ class SamplingContext {
   std::int64_t seek_frame_ = -2;  // the pair of the last seek, decoded blended (not cached)
   bool have_next_ = false;
   std::vector<float> values_[2];        // per animated signal
-  std::vector<float> accumulator_[2];   // per lane of the plane being decoded
+  std::vector<float> accumulator_[2];   // per lane of the lane size being decoded
   std::vector<std::uint8_t> selected_;  // per animated signal: its joint (or foot chain) is sampled
-  std::vector<Run> runs_;               // the selected lanes of every plane, plane after plane
-  std::uint32_t plane_runs_[wclip::kMaxSegments][wclip::kLaneSizeCount][2] = {};  // [first, end) into runs_
+  std::vector<Run> runs_;               // the selected lanes of each lane size, one size after another
+  std::uint32_t class_runs_[wclip::kLaneSizeCount][2] = {};  // [first, end) into runs_
 };
 
 struct SamplingJob {

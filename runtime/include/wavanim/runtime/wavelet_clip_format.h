@@ -9,7 +9,7 @@
 namespace wavanim::wclip {
 
 inline constexpr char kMagic[4] = {'W', 'C', 'L', 'P'};
-inline constexpr std::uint16_t kVersion = 2;  // 2: packed payloads hold coefficient planes
+inline constexpr std::uint16_t kVersion = 3;  // 2: coefficient planes; 3: one lane size per signal in every segment
 inline constexpr std::uint16_t kByteOrderMark = 0xFEFF;  // bytes FF FE on disk
 inline constexpr std::uint32_t kAlignment = 16;
 inline constexpr int kMaxSegments = 8;  // approximation + up to 7 detail levels
