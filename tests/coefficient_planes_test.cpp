@@ -44,48 +44,51 @@ TEST(CoefficientPlanes, ExactLayoutOfASmallCase) {
   const std::vector<AnimatedEntry> e = Entries();
   const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
   // One lane size per signal, from its widest segment: a1 4 B (20 bits),
-  // a0 2 B (10), a2 1 B (8). Lanes: a1, a0, a2, in every segment.
+  // a0 2 B (10), a2 1 B (8). Lanes (and value positions): a1, a0, a2, in every segment.
   EXPECT_EQ(layout.lane_count, 3u);
   EXPECT_EQ(layout.max_plane_lanes, 1u);
-  EXPECT_EQ(layout.lane_scale_offset, 16u);  // 3 x u16, padded to 16
-  EXPECT_EQ(layout.base_offset, 32u);        // 3 x f32, padded
-  EXPECT_EQ(layout.plane[0][0].offset, 48u);  // 3 bases (12 bytes), padded
-  EXPECT_EQ(layout.plane[0][1].offset, 64u);  // after 3 rows x 4 bytes
-  EXPECT_EQ(layout.plane[0][2].offset, 80u);  // after 3 rows x 2 bytes, aligned
-  EXPECT_EQ(layout.plane[1][0].offset, 96u);
-  EXPECT_EQ(layout.plane[1][1].offset, 112u);
-  EXPECT_EQ(layout.plane[1][2].offset, 128u);
+  EXPECT_EQ(layout.position_offset, 16u);    // 3 x u16 lane table, padded to 16
+  EXPECT_EQ(layout.lane_scale_offset, 32u);  // 3 x u16 positions, padded
+  EXPECT_EQ(layout.base_offset, 48u);        // 3 x f32 scales, padded
+  EXPECT_EQ(layout.plane[0][0].offset, 64u);  // 3 bases (12 bytes), padded
+  EXPECT_EQ(layout.plane[0][1].offset, 80u);  // after 3 rows x 4 bytes
+  EXPECT_EQ(layout.plane[0][2].offset, 96u);  // after 3 rows x 2 bytes, aligned
+  EXPECT_EQ(layout.plane[1][0].offset, 112u);
+  EXPECT_EQ(layout.plane[1][1].offset, 128u);
+  EXPECT_EQ(layout.plane[1][2].offset, 144u);
   for (int s = 0; s < 2; ++s)
     for (int c = 0; c < kLaneSizeCount; ++c) {
       EXPECT_EQ(layout.plane[s][c].lanes, 1u) << s << " " << c;
       EXPECT_EQ(layout.plane[s][c].first_lane, static_cast<std::uint32_t>(c)) << s << " " << c;
     }
-  EXPECT_EQ(layout.payload_size, 144u + kPayloadPadding);
+  EXPECT_EQ(layout.payload_size, 160u + kPayloadPadding);
 
   const std::vector<std::uint8_t> p = Write(layout, e);
-  const std::uint16_t lanes[3] = {1, 0, 2};
+  const std::uint16_t lanes[3] = {1, 0, 2}, positions[3] = {1, 0, 2};
   for (int l = 0; l < 3; ++l) EXPECT_EQ(At<std::uint16_t>(p, 2 * l), lanes[l]) << l;
-  EXPECT_EQ(At<float>(p, 16), 2.0f);    // a1: its step (the segment gains are the sampler's)
-  EXPECT_EQ(At<float>(p, 20), 0.25f);   // a0
-  EXPECT_EQ(At<float>(p, 24), 1.0f);    // a2
-  EXPECT_EQ(At<float>(p, 32), 0.25f * (-3 + 4));          // a0 base: (bias + 2^(3-1)) step
-  EXPECT_EQ(At<float>(p, 36), 2.0f * (100 + (1 << 19)));  // a1
-  EXPECT_EQ(At<float>(p, 40), 7.0f);                      // a2: width 0, the bias
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(At<std::uint16_t>(p, 16 + 2 * a), positions[a]) << a;
+  EXPECT_EQ(At<float>(p, 32), 2.0f);    // a1: its step (the segment gains are the sampler's)
+  EXPECT_EQ(At<float>(p, 36), 0.25f);   // a0
+  EXPECT_EQ(At<float>(p, 40), 1.0f);    // a2
+  // Bases by value position.
+  EXPECT_EQ(At<float>(p, 48), 2.0f * (100 + (1 << 19)));  // a1
+  EXPECT_EQ(At<float>(p, 52), 0.25f * (-3 + 4));          // a0: (bias + 2^(3-1)) step
+  EXPECT_EQ(At<float>(p, 56), 7.0f);                      // a2: width 0, the bias
   // Approximation lanes hold q - bias - 2^(w-1) (0 for width 0).
-  EXPECT_EQ(At<std::int32_t>(p, 48), -(1 << 19));
-  EXPECT_EQ(At<std::int32_t>(p, 52), (1 << 19) - 1);
-  EXPECT_EQ(At<std::int32_t>(p, 56), 5000 - 100 - (1 << 19));
-  EXPECT_EQ(At<std::int16_t>(p, 64), -4);
-  EXPECT_EQ(At<std::int16_t>(p, 66), 3);
-  EXPECT_EQ(At<std::int16_t>(p, 68), 0);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(p[80 + i], 0) << i;
+  EXPECT_EQ(At<std::int32_t>(p, 64), -(1 << 19));
+  EXPECT_EQ(At<std::int32_t>(p, 68), (1 << 19) - 1);
+  EXPECT_EQ(At<std::int32_t>(p, 72), 5000 - 100 - (1 << 19));
+  EXPECT_EQ(At<std::int16_t>(p, 80), -4);
+  EXPECT_EQ(At<std::int16_t>(p, 82), 3);
+  EXPECT_EQ(At<std::int16_t>(p, 84), 0);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(p[96 + i], 0) << i;
   // Details are stored as they are; a width-0 segment holds zeros.
-  EXPECT_EQ(At<std::int32_t>(p, 96), 0);
-  EXPECT_EQ(At<std::int32_t>(p, 100), 0);
-  EXPECT_EQ(At<std::int16_t>(p, 112), -512);
-  EXPECT_EQ(At<std::int16_t>(p, 114), 511);
-  EXPECT_EQ(static_cast<std::int8_t>(p[128]), -128);
-  EXPECT_EQ(static_cast<std::int8_t>(p[129]), 127);
+  EXPECT_EQ(At<std::int32_t>(p, 112), 0);
+  EXPECT_EQ(At<std::int32_t>(p, 116), 0);
+  EXPECT_EQ(At<std::int16_t>(p, 128), -512);
+  EXPECT_EQ(At<std::int16_t>(p, 130), 511);
+  EXPECT_EQ(static_cast<std::int8_t>(p[144]), -128);
+  EXPECT_EQ(static_cast<std::int8_t>(p[145]), 127);
   EXPECT_EQ(CheckPlanes(layout, e, kBegin, kGain, p.data()), "");
 }
 
@@ -122,15 +125,16 @@ TEST(CoefficientPlanes, CheckNamesEveryInconsistency) {
     return CheckPlanes(layout, e, kBegin, kGain, p.data());
   };
   EXPECT_NE(check(0, 2).find("lane table entry 0"), std::string::npos);
-  EXPECT_NE(check(17, 0x7F).find("scale of lane 0"), std::string::npos);
-  EXPECT_NE(check(33, 0x11).find("base of animated signal 0"), std::string::npos);
+  EXPECT_NE(check(16, 0).find("value position of animated signal 0 is 0, expected 1"), std::string::npos);
+  EXPECT_NE(check(33, 0x7F).find("scale of lane 0"), std::string::npos);
+  EXPECT_NE(check(53, 0x11).find("base of animated signal 0"), std::string::npos);
   // a0's int16 lanes hold [-4, 3] in segment 0 (width 3) and [-512, 511] in segment 1 (width 10).
-  EXPECT_NE(check(64, 4).find("does not fit its width 3"), std::string::npos);
-  EXPECT_NE(check(113, 0x7F).find("does not fit its width 10"), std::string::npos);
-  EXPECT_EQ(check(64, 0xFD), "");  // -3 fits
+  EXPECT_NE(check(80, 4).find("does not fit its width 3"), std::string::npos);
+  EXPECT_NE(check(129, 0x7F).find("does not fit its width 10"), std::string::npos);
+  EXPECT_EQ(check(80, 0xFD), "");  // -3 fits
   // A width-0 segment of a signal with lanes must hold zeros.
-  EXPECT_NE(check(96, 1).find("segment 1 of animated signal 1 does not fit its width 0"), std::string::npos);
-  EXPECT_NE(check(81, 1).find("segment 0 of animated signal 2 does not fit its width 0"), std::string::npos);
+  EXPECT_NE(check(112, 1).find("segment 1 of animated signal 1 does not fit its width 0"), std::string::npos);
+  EXPECT_NE(check(97, 1).find("segment 0 of animated signal 2 does not fit its width 0"), std::string::npos);
 }
 
 }  // namespace

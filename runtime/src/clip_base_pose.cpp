@@ -22,7 +22,7 @@ std::string ClipBasePose::Build(const WaveletClip& clip, const Skeleton& skeleto
     const std::size_t first = signal_slots_.size();
     for (int i = joints[j].first_signal; i < joints[j].first_signal + joints[j].signal_count; ++i)
       if (signals[i].flags & wclip::kAnimated)
-        signal_slots_.push_back({signals[i].index, static_cast<std::uint8_t>(SlotOfSignalKind(signals[i].kind))});
+        signal_slots_.push_back({clip.value_positions()[signals[i].index], static_cast<std::uint8_t>(SlotOfSignalKind(signals[i].kind))});
     if (signal_slots_.size() == first) continue;
     animated_joints_.push_back(static_cast<std::uint16_t>(j));
     slot_begin_.push_back(static_cast<std::uint32_t>(signal_slots_.size()));

@@ -21,6 +21,27 @@ int LaneOf(std::span<const AnimatedEntry> animated, int segments, int a) {
   return lane;
 }
 
+// Value positions of the signals taken in increasing animated index: a
+// signal's lane (the lanes of the larger sizes first), or after every lane
+// for a signal without lanes. O(1) a signal, so Load stays linear.
+class ValuePositions {
+ public:
+  ValuePositions(const PlaneLayout& layout, std::span<const AnimatedEntry> animated) : layout_(layout), animated_(animated) {
+    for (int c = 0; c < kLaneSizeCount; ++c) next_[c] = layout.plane[0][c].first_lane;
+    next_[kLaneSizeCount] = layout.lane_count;
+  }
+  // The position of the next signal (call for a = 0, 1, 2, ... in order).
+  std::uint16_t Next(int a) {
+    const int c = SignalLaneClass(animated_[a], layout_.segments);
+    return static_cast<std::uint16_t>(next_[c >= 0 ? c : kLaneSizeCount]++);
+  }
+
+ private:
+  const PlaneLayout& layout_;
+  std::span<const AnimatedEntry> animated_;
+  std::uint32_t next_[kLaneSizeCount + 1];
+};
+
 // Byte offset in the payload of lane `lane` of row `row` of plane `p`.
 std::uint64_t LaneAt(const Plane& p, std::uint64_t row, std::uint64_t lane) { return p.offset + (row * p.lanes + lane) * p.lane_bytes; }
 
@@ -94,6 +115,8 @@ PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int leve
       p.first_lane = first_lane[c];
     }
   std::uint64_t at = Align16(std::uint64_t{2} * layout.lane_count);
+  layout.position_offset = static_cast<std::uint32_t>(at);
+  at = Align16(at + std::uint64_t{2} * animated.size());
   layout.lane_scale_offset = static_cast<std::uint32_t>(at);
   at = Align16(at + std::uint64_t{4} * layout.lane_count);
   layout.base_offset = static_cast<std::uint32_t>(at);
@@ -119,9 +142,12 @@ void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> a
         std::memcpy(payload + layout.lane_scale_offset + 4 * lane, &scale, 4);
         ++lane;
       }
+  ValuePositions positions(layout, animated);
   for (std::size_t a = 0; a < animated.size(); ++a) {
+    const std::uint16_t position = positions.Next(static_cast<int>(a));
     const float base = ApproximationBase(animated[a], segment_gain[0]);
-    std::memcpy(payload + layout.base_offset + 4 * a, &base, 4);
+    std::memcpy(payload + layout.position_offset + 2 * a, &position, 2);
+    std::memcpy(payload + layout.base_offset + 4 * std::size_t{position}, &base, 4);
   }
 }
 
@@ -164,9 +190,18 @@ void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> a
 std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const int* segment_begin,
                         const float* segment_gain, const std::uint8_t* payload) {
   auto same_float = [payload](std::uint64_t at, float expected) { return std::memcmp(payload + at, &expected, 4) == 0; };
-  for (std::size_t a = 0; a < animated.size(); ++a)
-    if (!same_float(layout.base_offset + 4 * a, ApproximationBase(animated[a], segment_gain[0])))
-      return "payload byte " + std::to_string(layout.base_offset + 4 * a) + ": base of animated signal " + std::to_string(a) + " is not its derived value";
+  ValuePositions positions(layout, animated);
+  for (std::size_t a = 0; a < animated.size(); ++a) {
+    const std::uint16_t expected = positions.Next(static_cast<int>(a));
+    std::uint16_t position;
+    std::memcpy(&position, payload + layout.position_offset + 2 * a, 2);
+    if (position != expected)
+      return "payload byte " + std::to_string(layout.position_offset + 2 * a) + ": value position of animated signal " + std::to_string(a) + " is " +
+             std::to_string(position) + ", expected " + std::to_string(expected);
+    if (!same_float(layout.base_offset + 4 * std::size_t{position}, ApproximationBase(animated[a], segment_gain[0])))
+      return "payload byte " + std::to_string(layout.base_offset + 4 * std::size_t{position}) + ": base of animated signal " + std::to_string(a) +
+             " is not its derived value";
+  }
   std::uint32_t lane = 0;
   for (int c = 0; c < kLaneSizeCount; ++c) {
     std::uint32_t j = 0;  // the lane's column in the planes of size c

@@ -213,16 +213,16 @@ void AccumulateLaneSize(const WaveletClip& clip, int c, const wavelet::Synthesis
   }
 }
 
-// v_f[a] = base[a] + scale_j * acc_f[j], a the signal of lane j, over the
-// selected runs (a signal has one lane: this is its only write).
+// v_f[p] = base[p] + scale[p] * acc_f[j], p = first_lane + j the value
+// position of lane j, over the selected runs: contiguous (value order is
+// lane order), and a signal's only write.
 template <int kFrames>
-void ScatterLanes(const std::uint16_t* lane_signal, const float* lane_scale, const float* base, const SamplingContext::Run* runs,
-                  int run_count, const float* acc0, const float* acc1, float* v0, float* v1) {
+void ScatterLanes(const float* __restrict lane_scale, const float* __restrict base, const SamplingContext::Run* runs, int run_count,
+                  const float* __restrict acc0, const float* __restrict acc1, float* __restrict v0, float* __restrict v1) {
   for (int r = 0; r < run_count; ++r)
     for (int j = runs[r].begin; j < runs[r].end; ++j) {
-      const int a = lane_signal[j];
-      v0[a] = base[a] + lane_scale[j] * acc0[j];
-      if constexpr (kFrames == 2) v1[a] = base[a] + lane_scale[j] * acc1[j];
+      v0[j] = base[j] + lane_scale[j] * acc0[j];
+      if constexpr (kFrames == 2) v1[j] = base[j] + lane_scale[j] * acc1[j];
     }
 }
 
@@ -274,7 +274,6 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   SamplingContext& ctx = *context;
   const int n = clip->frame_count(), segments = clip->levels() + 1;
   // The per-lane tables are read after the rows: start fetching them now.
-  PrefetchRange(clip->lane_table(), std::size_t{2} * clip->planes().lane_count);
   PrefetchRange(clip->lane_scales(), std::size_t{4} * clip->planes().lane_count);
   PrefetchRange(clip->approximation_bases(), std::size_t{4} * clip->animated().size());
   wavelet::SynthesisPairRow row;
@@ -322,14 +321,14 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   float* v1 = ctx.values_[1].data();
   // A signal's value is its approximation offset (the approximation weights
   // of a row sum to 1) plus its lane's sum: ScatterLanes writes both, once
-  // per signal. A signal storing no lanes (every width 0) is its base alone.
+  // per signal. A signal storing no lanes (every width 0; after the lanes in
+  // value order) is its base alone.
   const float* base = clip->approximation_bases();
-  const std::size_t animated = clip->animated().size();
-  if (clip->planes().lane_count < animated) {
-    std::memcpy(v0, base, animated * sizeof(float));
-    if (frames == 2) std::memcpy(v1, base, animated * sizeof(float));
+  const std::size_t animated = clip->animated().size(), lane_count = clip->planes().lane_count;
+  if (lane_count < animated) {
+    std::memcpy(v0 + lane_count, base + lane_count, (animated - lane_count) * sizeof(float));
+    if (frames == 2) std::memcpy(v1 + lane_count, base + lane_count, (animated - lane_count) * sizeof(float));
   }
-  const std::uint16_t* lane_table = clip->lane_table();
   float* acc0 = ctx.accumulator_[0].data();
   float* acc1 = ctx.accumulator_[1].data();
   for (int c = 0; c < wclip::kLaneSizeCount; ++c) {
@@ -345,10 +344,9 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
       case 2: AccumulateLaneSize<std::int8_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
       default: AccumulateLaneSize<std::int8_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
     }
-    const std::uint16_t* lane_signal = lane_table + p.first_lane;
-    const float* lane_scale = clip->lane_scales() + p.first_lane;
-    if (frames == 2) ScatterLanes<2>(lane_signal, lane_scale, base, runs, run_count, acc0, acc1, v0, v1);
-    else ScatterLanes<1>(lane_signal, lane_scale, base, runs, run_count, acc0, acc1, v0, v1);
+    const std::size_t lane0 = p.first_lane;  // the lane size's first value position
+    if (frames == 2) ScatterLanes<2>(clip->lane_scales() + lane0, base + lane0, runs, run_count, acc0, acc1, v0 + lane0, v1 + lane0);
+    else ScatterLanes<1>(clip->lane_scales() + lane0, base + lane0, runs, run_count, acc0, acc1, v0 + lane0, v1 + lane0);
   }
 }
 
@@ -367,7 +365,7 @@ void ApplyFootCorrections(const WaveletClip& clip, const Skeleton& skeleton, std
     const Transform foot_model = Compose(Compose(Compose(parent, pose[hip]), pose[knee]), pose[foot]);
     glm::vec3 correction;
     for (int a = 0; a < 3; ++a) {
-      const int slot = static_cast<int>(clip.feet()[f].first_animated) + a;
+      const int slot = clip.value_positions()[clip.feet()[f].first_animated + a];
       correction[a] = v1 ? v0[slot] + alpha * (v1[slot] - v0[slot]) : v0[slot];
     }
     TwoBoneIk<float>(parent, &pose[hip], &pose[knee], pose[foot], foot_model.translation + correction);

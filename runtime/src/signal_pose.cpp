@@ -40,13 +40,15 @@ void GatherJointSlots(const WaveletClip& clip, const Skeleton& skeleton, int j, 
   const wclip::SignalEntry* signals = clip.signals().data();
   const float* constants = clip.constants().data();
   for (int k = 0; k < 3; ++k) slot[k] = rest.translation[k], slot[3 + k] = 0.0f, slot[6 + k] = rest.scale[k];
+  const std::uint16_t* positions = clip.value_positions();
   const wclip::SignalEntry* end = signals + je.first_signal + je.signal_count;
   for (const wclip::SignalEntry* e = signals + je.first_signal; e < end; ++e) {
     const bool animated = (e->flags & wclip::kAnimated) != 0;
     const float* a = animated ? values0 : constants;
     const float* b = animated ? values1 : constants;
-    const float va = a[e->index];
-    slot[SlotOfSignalKind(e->kind)] = va + alpha * (b[e->index] - va);
+    const int i = animated ? positions[e->index] : e->index;
+    const float va = a[i];
+    slot[SlotOfSignalKind(e->kind)] = va + alpha * (b[i] - va);
   }
 }
 
@@ -151,8 +153,8 @@ void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, co
     float* slot = slots[n];
     std::copy(base_slots + 9 * k, base_slots + 9 * k + 9, slot);
     for (std::uint32_t i = slot_begin[k]; i < slot_begin[k + 1]; ++i) {
-      const float va = values0[signal_slots[i].signal];
-      slot[signal_slots[i].slot] = va + alpha * (values1[signal_slots[i].signal] - va);
+      const float va = values0[signal_slots[i].value];
+      slot[signal_slots[i].slot] = va + alpha * (values1[signal_slots[i].value] - va);
     }
     list[n++] = static_cast<std::uint16_t>(j);
     if (n == kChunk) SlotsToTransforms(clip, skeleton, list, n, slots, output), n = 0;

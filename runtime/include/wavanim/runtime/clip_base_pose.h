@@ -44,7 +44,7 @@ class ClipBasePose {
   // slot_begin()[k + 1]). A sample copies the nine and gathers only these:
   // an ACL joint has nine signals, most of them constant.
   struct SignalSlot {
-    std::uint16_t signal;  // animated signal index
+    std::uint16_t value;   // the animated signal's value position (WaveletClip::value_positions)
     std::uint8_t slot;     // 0..8
   };
   std::span<const float> slots() const { return slots_; }

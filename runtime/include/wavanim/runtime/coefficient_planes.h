@@ -58,21 +58,28 @@ struct Plane {
 };
 
 // Where everything in a packed payload lies; a function of the widths alone.
+// The sampler keeps a clip's decoded values in value order: the signals with
+// lanes in lane order (value position = lane), then the signals without, in
+// increasing animated index. Moving a lane size's sums into the values is
+// then one contiguous loop.
+//
 // Payload, each part 16-byte aligned:
 //   lane table   u16 per lane: its animated signal; lane size 4, then 2, then 1,
 //                each in increasing animated index (one entry per signal that
 //                stores lanes: a lane is a signal's column in every segment)
+//   positions    u16 per animated signal: its value position
 //   lane scales  f32 per lane: LaneScale (its signal's step)
-//   bases        f32 per animated signal: ApproximationBase
+//   bases        f32 per value position: ApproximationBase of its signal
 //   the planes   in order (segment, then lane size)
 //   kPayloadPadding zero bytes.
-// The scales and bases are derived values, stored so that the sampler reads
-// them contiguously; Load checks them bit for bit.
+// The positions, scales and bases are derived values, stored so that the
+// sampler reads them contiguously; Load checks them bit for bit.
 struct PlaneLayout {
   int segments = 0;
   Plane plane[kMaxSegments][kLaneSizeCount];
   std::uint32_t lane_count = 0;
   std::uint32_t max_plane_lanes = 0;
+  std::uint32_t position_offset = 0;
   std::uint32_t lane_scale_offset = 0;
   std::uint32_t base_offset = 0;
   std::uint64_t payload_size = 0;
@@ -100,7 +107,7 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
 // `segment_begin[s]` (s = 0..levels + 1) as WaveletClip::SegmentBegin.
 PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin);
 
-// Writes the lane table, lane scales and bases into a zeroed payload of
+// Writes the lane table, positions, lane scales and bases into a zeroed payload of
 // layout.payload_size bytes (`segment_gain` as in the header: the bases use
 // the approximation's).
 void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const float* segment_gain, std::uint8_t* payload);
@@ -117,7 +124,7 @@ void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> a
                      const std::uint8_t* payload, std::int32_t* q);
 
 // Checks a payload against its layout: the lane table is the canonical one,
-// the scales and bases are the derived values, and every lane value fits its
+// the positions, scales and bases are the derived values, and every lane value fits its
 // signal's width. Empty when valid, else what
 // is wrong (with the payload-relative byte offset).
 std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, const int* segment_begin,

@@ -27,15 +27,17 @@ glm::vec3 QuatToRotationVector(const glm::quat& q);
 // The nine conversion slots of joint j — translation x, y, z; the rotation
 // signals (Euler angles or a rotation vector); scale x, y, z — from the rest
 // transform and the joint's signals, an animated signal a read as
-// values0[a] + alpha (values1[a] - values0[a]) and a constant the same way
+// values0[p] + alpha (values1[p] - values0[p]), p = clip.value_positions()[a]
+// (the sampler's value order), and a constant the same way
 // from the constant table (so c + 0: the same bits either way). The slot of
 // each signal kind is SlotOfSignalKind(kind).
 void GatherJointSlots(const WaveletClip& clip, const Skeleton& skeleton, int j, const float* values0, const float* values1, float alpha,
                       float* slot);
 int SlotOfSignalKind(int signal_kind);
 
-// values0[a] (and values1[a] when not null, blended with weight alpha) is the
-// value of animated signal a of the clip; constant signals come from the
+// values0[p] (and values1[p] when not null, blended with weight alpha) is the
+// value of the animated signal at value position p (clip.value_positions():
+// the sampler's value order); constant signals come from the
 // clip's constant table. Joints where `mask` is zero are skipped. With `base`
 // (built for this clip and skeleton: base->Fits(clip)) the joints without
 // animated signals are copied from it and only the others are converted;

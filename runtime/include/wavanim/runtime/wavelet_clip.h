@@ -59,7 +59,10 @@ class WaveletClip {
   const wclip::PlaneLayout& planes() const { return planes_; }
   const wclip::Plane& plane(int segment, int lane_class) const { return planes_.plane[segment][lane_class]; }
   const std::uint16_t* lane_table() const { return reinterpret_cast<const std::uint16_t*>(payload()); }
+  // Per animated signal: where the sampler keeps its value (coefficient_planes.h: value order).
+  const std::uint16_t* value_positions() const { return reinterpret_cast<const std::uint16_t*>(payload() + planes_.position_offset); }
   const float* lane_scales() const { return reinterpret_cast<const float*>(payload() + planes_.lane_scale_offset); }
+  // Per value position: the signal's value before its lanes are added.
   const float* approximation_bases() const { return reinterpret_cast<const float*>(payload() + planes_.base_offset); }
   template <typename Lane>
   const Lane* PlaneData(const wclip::Plane& p) const { return reinterpret_cast<const Lane*>(payload() + p.offset); }
