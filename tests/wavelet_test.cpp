@@ -165,8 +165,17 @@ TEST(WaveletSynthesis, RowTimesCoefficientsIsTheInverseTransformAtEverySample) {
 namespace wavanim {
 namespace {
 
+// Every length below 200 (all residues of the period up to 2^7, so the end
+// margins are checked for every level count) and a few long ones.
+std::vector<int> FastRowLengths() {
+  std::vector<int> n;
+  for (int i = 1; i < 200; ++i) n.push_back(i);
+  for (const int i : {333, 500, 1001, 2048}) n.push_back(i);
+  return n;
+}
+
 TEST(WaveletSynthesis, FastRowsEqualTheTransposedLiftingForEveryTime) {
-  for (const int n : {1, 2, 40, 159, 160, 161, 333, 500, 1001, 2048}) {
+  for (const int n : FastRowLengths()) {
     for (int levels = 0; levels <= std::min(wavelet::LevelCount(n), wavelet::kMaxTableLevels); ++levels) {
       for (int t = 0; t < n; ++t) {
         wavelet::SynthesisRow a, b;
@@ -184,7 +193,7 @@ TEST(WaveletSynthesis, FastRowsEqualTheTransposedLiftingForEveryTime) {
 }
 
 TEST(WaveletSynthesis, FastPairRowsEqualTheMergedRowsOfBothFramesForEveryTime) {
-  for (const int n : {1, 2, 40, 159, 160, 161, 333, 1001}) {
+  for (const int n : FastRowLengths()) {
     for (int levels = 0; levels <= std::min(wavelet::LevelCount(n), wavelet::kMaxTableLevels); ++levels) {
       for (int t = 0; t < n; ++t) {
         wavelet::SynthesisRow r0, r1;
