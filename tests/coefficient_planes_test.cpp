@@ -42,7 +42,7 @@ std::vector<std::uint8_t> Write(const PlaneLayout& layout, const std::vector<Ani
 
 TEST(CoefficientPlanes, ExactLayoutOfASmallCase) {
   const std::vector<AnimatedEntry> e = Entries();
-  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin, 1);
   // One lane size per signal, from its widest segment: a1 4 B (20 bits),
   // a0 2 B (10), a2 1 B (8). Lanes (and value positions): a1, a0, a2, in every segment.
   EXPECT_EQ(layout.lane_count, 3u);
@@ -94,7 +94,7 @@ TEST(CoefficientPlanes, ExactLayoutOfASmallCase) {
 
 TEST(CoefficientPlanes, ReadBackEqualsWhatWasWritten) {
   const std::vector<AnimatedEntry> e = Entries();
-  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin, 1);
   const std::vector<std::uint8_t> p = Write(layout, e);
   for (int a = 0; a < 3; ++a) {
     std::int32_t q[5];
@@ -105,7 +105,7 @@ TEST(CoefficientPlanes, ReadBackEqualsWhatWasWritten) {
 
 TEST(CoefficientPlanes, ValuesThatDoNotFitTheirWidthAreRefused) {
   const std::vector<AnimatedEntry> e = Entries();
-  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin, 1);
   std::vector<std::uint8_t> p(layout.payload_size, 0);
   const std::int32_t wide_detail[5] = {-3, 4, 1, 512, 0};  // 512 needs 11 bits, width is 10
   EXPECT_FALSE(WriteSignalLanes(layout, e, 0, kBegin, wide_detail, p.data()));
@@ -117,7 +117,7 @@ TEST(CoefficientPlanes, ValuesThatDoNotFitTheirWidthAreRefused) {
 
 TEST(CoefficientPlanes, CheckNamesEveryInconsistency) {
   const std::vector<AnimatedEntry> e = Entries();
-  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin, 1);
   const std::vector<std::uint8_t> good = Write(layout, e);
   auto check = [&](std::size_t offset, std::uint8_t value) {
     std::vector<std::uint8_t> p = good;
@@ -135,6 +135,30 @@ TEST(CoefficientPlanes, CheckNamesEveryInconsistency) {
   // A width-0 segment of a signal with lanes must hold zeros.
   EXPECT_NE(check(112, 1).find("segment 1 of animated signal 1 does not fit its width 0"), std::string::npos);
   EXPECT_NE(check(97, 1).find("segment 0 of animated signal 2 does not fit its width 0"), std::string::npos);
+}
+
+// The format's rule: a lane size with fewer than kMinLanesPerSize signals
+// joins the next wider size in use (the narrowest first).
+TEST(CoefficientPlanes, SmallLaneSizesJoinTheNextWiderOne) {
+  auto entries = [](int wide, int mid, int narrow) {
+    std::vector<AnimatedEntry> e;
+    for (int i = 0; i < wide + mid + narrow; ++i) {
+      AnimatedEntry a{};
+      a.step = 1.0f, a.width[0] = i < wide ? 20 : i < wide + mid ? 12 : 5;
+      e.push_back(a);
+    }
+    return e;
+  };
+  const auto lanes = [](const PlaneLayout& l) { return std::vector<std::uint32_t>{l.plane[0][0].lanes, l.plane[0][1].lanes, l.plane[0][2].lanes}; };
+  using V = std::vector<std::uint32_t>;
+  EXPECT_EQ(lanes(ComputePlaneLayout(entries(2, 9, 8), 1, kBegin)), (V{2, 9, 8}));   // each size has enough, or is the widest
+  EXPECT_EQ(lanes(ComputePlaneLayout(entries(2, 9, 7), 1, kBegin)), (V{2, 16, 0}));  // 7 narrow join the 16-bit lanes
+  EXPECT_EQ(lanes(ComputePlaneLayout(entries(2, 3, 4), 1, kBegin)), (V{9, 0, 0}));   // 8- into 16-bit, then those 7 into 32-bit
+  EXPECT_EQ(lanes(ComputePlaneLayout(entries(2, 0, 3), 1, kBegin)), (V{5, 0, 0}));   // past an unused size
+  EXPECT_EQ(lanes(ComputePlaneLayout(entries(0, 0, 3), 1, kBegin)), (V{0, 0, 3}));   // no wider size in use: stays
+  const std::vector<AnimatedEntry> e = entries(2, 3, 4);
+  const PlaneLayout layout = ComputePlaneLayout(e, 1, kBegin);
+  for (const AnimatedEntry& a : e) EXPECT_EQ(SignalLaneClass(layout, a), 0);
 }
 
 }  // namespace

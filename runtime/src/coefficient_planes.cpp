@@ -13,11 +13,11 @@ std::uint64_t Align16(std::uint64_t x) { return (x + kAlignment - 1) / kAlignmen
 
 // The lane of signal a in the planes of its lane size (every segment's):
 // the signals of that size before it come first. -1 when it stores nothing.
-int LaneOf(std::span<const AnimatedEntry> animated, int segments, int a) {
-  const int c = SignalLaneClass(animated[a], segments);
+int LaneOf(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a) {
+  const int c = SignalLaneClass(layout, animated[a]);
   if (c < 0) return -1;
   int lane = 0;
-  for (int b = 0; b < a; ++b) lane += SignalLaneClass(animated[b], segments) == c;
+  for (int b = 0; b < a; ++b) lane += SignalLaneClass(layout, animated[b]) == c;
   return lane;
 }
 
@@ -32,7 +32,7 @@ class ValuePositions {
   }
   // The position of the next signal (call for a = 0, 1, 2, ... in order).
   std::uint16_t Next(int a) {
-    const int c = SignalLaneClass(animated_[a], layout_.segments);
+    const int c = SignalLaneClass(layout_, animated_[a]);
     return static_cast<std::uint16_t>(next_[c >= 0 ? c : kLaneSizeCount]++);
   }
 
@@ -96,12 +96,23 @@ int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias) {
   return w;
 }
 
-PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin) {
+PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin, std::uint32_t min_lanes_per_size) {
   PlaneLayout layout;
   layout.segments = levels + 1;
   std::uint32_t lanes[kLaneSizeCount] = {}, first_lane[kLaneSizeCount] = {};
   for (const AnimatedEntry& e : animated)
-    if (const int c = SignalLaneClass(e, layout.segments); c >= 0) ++lanes[c];
+    if (const int c = WidestLaneClass(e, layout.segments); c >= 0) ++lanes[c];
+  // Narrowest first: a size with too few signals joins the next wider one in use.
+  for (int c = kLaneSizeCount - 1; c > 0; --c) {
+    if (lanes[c] == 0 || lanes[c] >= min_lanes_per_size) continue;
+    int wider = c - 1;
+    while (wider > 0 && lanes[wider] == 0) --wider;
+    if (lanes[wider] == 0) continue;  // no wider size in use
+    lanes[wider] += lanes[c];
+    lanes[c] = 0;
+    for (int& stored : layout.stored_class)
+      if (stored == c) stored = wider;
+  }
   for (int c = 0; c < kLaneSizeCount; ++c) {
     first_lane[c] = layout.lane_count;
     layout.lane_count += lanes[c];
@@ -135,7 +146,7 @@ void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> a
   std::uint32_t lane = 0;
   for (int c = 0; c < kLaneSizeCount; ++c)
     for (std::size_t a = 0; a < animated.size(); ++a)
-      if (SignalLaneClass(animated[a], layout.segments) == c) {
+      if (SignalLaneClass(layout, animated[a]) == c) {
         const auto index = static_cast<std::uint16_t>(a);
         const float scale = LaneScale(animated[a]);
         std::memcpy(payload + 2 * lane, &index, 2);
@@ -154,7 +165,7 @@ void WriteLaneTables(const PlaneLayout& layout, std::span<const AnimatedEntry> a
 bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
                       const std::int32_t* q, std::uint8_t* payload) {
   const AnimatedEntry& e = animated[a];
-  const int lane = LaneOf(animated, layout.segments, a), c = SignalLaneClass(e, layout.segments);
+  const int lane = LaneOf(layout, animated, a), c = SignalLaneClass(layout, e);
   for (int s = 0; s < layout.segments; ++s) {
     const int w = e.width[s];
     const std::int64_t lo = w ? -(std::int64_t{1} << (w - 1)) : 0, hi = w ? (std::int64_t{1} << (w - 1)) - 1 : 0;
@@ -173,7 +184,7 @@ bool WriteSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> 
 void ReadSignalLanes(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a, const int* segment_begin,
                      const std::uint8_t* payload, std::int32_t* q) {
   const AnimatedEntry& e = animated[a];
-  const int lane = LaneOf(animated, layout.segments, a), c = SignalLaneClass(e, layout.segments);
+  const int lane = LaneOf(layout, animated, a), c = SignalLaneClass(layout, e);
   for (int s = 0; s < layout.segments; ++s) {
     for (int i = segment_begin[s]; i < segment_begin[s + 1]; ++i) {
       std::int64_t v = 0;
@@ -206,7 +217,7 @@ std::string CheckPlanes(const PlaneLayout& layout, std::span<const AnimatedEntry
   for (int c = 0; c < kLaneSizeCount; ++c) {
     std::uint32_t j = 0;  // the lane's column in the planes of size c
     for (std::size_t a = 0; a < animated.size(); ++a) {
-      if (SignalLaneClass(animated[a], layout.segments) != c) continue;
+      if (SignalLaneClass(layout, animated[a]) != c) continue;
       std::uint16_t index;
       std::memcpy(&index, payload + 2 * lane, 2);
       if (index != a)

@@ -37,13 +37,19 @@ inline constexpr int kLaneSizes[kLaneSizeCount] = {4, 2, 1};
 // Index into kLaneSizes of the lane that holds width w, or -1 for width 0.
 constexpr int LaneClass(int width) { return width == 0 ? -1 : width <= 8 ? 2 : width <= 16 ? 1 : 0; }
 
-// The lane size class of a signal: the one holding its widest segment
-// (-1: every segment has width 0, the signal stores no lanes).
-inline int SignalLaneClass(const AnimatedEntry& e, int segments) {
+// The lane size class that holds a signal's widest segment (-1: every
+// segment has width 0, the signal stores no lanes). PlaneLayout may widen it.
+inline int WidestLaneClass(const AnimatedEntry& e, int segments) {
   int widest = 0;
   for (int s = 0; s < segments; ++s) widest = widest > e.width[s] ? widest : e.width[s];
   return LaneClass(widest);
 }
+
+// A lane size with fewer signals than this joins the next wider size that
+// has signals: each lane size in use costs the sampler a fixed overhead per
+// sample (its passes and its move into the values) worth more than the few
+// bytes the narrower lanes would save.
+inline constexpr std::uint32_t kMinLanesPerSize = 8;
 
 // The integer added back to an approximation lane value: q = lane + offset.
 inline std::int64_t ApproximationOffset(const AnimatedEntry& e) {
@@ -79,6 +85,9 @@ struct PlaneLayout {
   Plane plane[kMaxSegments][kLaneSizeCount];
   std::uint32_t lane_count = 0;
   std::uint32_t max_plane_lanes = 0;
+  // The lane size class of a signal whose widest segment fits class c:
+  // stored_class[c] (c itself, or a wider class: kMinLanesPerSize).
+  int stored_class[kLaneSizeCount] = {0, 1, 2};
   std::uint32_t position_offset = 0;
   std::uint32_t lane_scale_offset = 0;
   std::uint32_t base_offset = 0;
@@ -94,6 +103,12 @@ inline float ApproximationBase(const AnimatedEntry& e, float approximation_gain)
   return static_cast<float>(static_cast<double>(e.step) * approximation_gain * static_cast<double>(ApproximationOffset(e)));
 }
 
+// The lane size class a signal is stored in (-1: none).
+inline int SignalLaneClass(const PlaneLayout& layout, const AnimatedEntry& e) {
+  const int c = WidestLaneClass(e, layout.segments);
+  return c < 0 ? -1 : layout.stored_class[c];
+}
+
 // segment_begin[s] for s = 0..levels + 1 (WaveletClip::SegmentBegin): where
 // segment s of n coefficients starts, with segment_begin[levels + 1] = n.
 void SegmentBegins(int n, int levels, int* segment_begin);
@@ -105,7 +120,10 @@ int DetailWidth(const std::int32_t* q, int count);
 int ApproximationWidth(const std::int32_t* q, int count, std::int32_t* bias);
 
 // `segment_begin[s]` (s = 0..levels + 1) as WaveletClip::SegmentBegin.
-PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin);
+// The format's layout uses kMinLanesPerSize; a test passes 1 to see every
+// lane size in a case of a few signals.
+PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int levels, const int* segment_begin,
+                               std::uint32_t min_lanes_per_size = kMinLanesPerSize);
 
 // Writes the lane table, positions, lane scales and bases into a zeroed payload of
 // layout.payload_size bytes (`segment_gain` as in the header: the bases use
