@@ -63,7 +63,7 @@ class SamplingContext {
   std::int64_t frame_ = -1;  // values_[0] holds frame_; values_[1] frame_ + 1 when have_next_
   std::int64_t seek_frame_ = -2;  // the pair of the last seek, decoded blended (not cached)
   bool have_next_ = false;
-  std::vector<float> values_[2];        // per animated signal
+  std::vector<float> values_[2];        // per value position (WaveletClip::value_positions)
   std::vector<float> accumulator_[2];   // per lane of the lane size being decoded
   std::vector<std::uint8_t> selected_;  // per animated signal: its joint (or foot chain) is sampled
   std::vector<Run> runs_;               // the selected lanes of each lane size, one size after another
