@@ -17,6 +17,7 @@
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/packed_clip_builder.h"
 #include "wavanim/runtime/sampling_job.h"
 #include "wavanim/runtime/two_bone_ik.h"
 #include "wavanim/bake/codec/foot_correction.h"
@@ -289,14 +290,11 @@ TEST(FootCorrection, CorrectionCutsFootErrorAtTheSameTarget) {
 
 // ---- the runtime sampler against the reference decoder ----
 
-void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settings) {
-  settings.fixed_tolerance_cm = 0.005;  // the sampler is under test, not the search
-  const BakeResult r = BakeWaveletClip(clip.clip, settings);
-  WaveletClipFile file = LoadBaked(r.bytes);
-  const WaveletClip& wc = file.clip();
-  const Skeleton& skeleton = *clip.clip.skeleton;
+// The sampler against the reference decoder on one loaded clip.
+void ExpectClipSamplesMatchReference(const WaveletClip& wc, const std::shared_ptr<const Skeleton>& skeleton_ptr) {
+  const Skeleton& skeleton = *skeleton_ptr;
   ASSERT_EQ(wc.CheckSkeleton(skeleton), "");
-  const Clip reference = DecodeWaveletClip(wc, clip.clip.skeleton);
+  const Clip reference = DecodeWaveletClip(wc, skeleton_ptr);
   SamplingContext context(wc);
   std::vector<Transform> sampled(skeleton.joint_count()), expected(skeleton.joint_count());
   SamplingJob job;
@@ -337,11 +335,63 @@ void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settin
     ClipSignals mix = signals;
     for (ClipSignal& s : mix.signals) s.values = {s.values[f] + alpha * (s.values[g] - s.values[f])};
     Clip one;
-    one.skeleton = clip.clip.skeleton;
+    one.skeleton = skeleton_ptr;
     one.Allocate(1);
     SignalsToClip(mix, &one);
     ClipFrameLocalPose<float>(one, 0, expected);
     compare("random", job.time);
+  }
+}
+
+void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settings) {
+  settings.fixed_tolerance_cm = 0.005;  // the sampler is under test, not the search
+  WaveletClipFile file = LoadBaked(BakeWaveletClip(clip.clip, settings).bytes);
+  ExpectClipSamplesMatchReference(file.clip(), clip.clip.skeleton);
+}
+
+// The packed clip `wc` rebuilt with animated signal `flat` flattened to its
+// approximation bias: every width 0, so it stores no lanes and sits after
+// the lanes in value order. The baker marks such a signal constant, but a
+// valid file may hold one and the sampler must play it.
+std::string WithFlatSignal(const WaveletClip& wc, int flat) {
+  wclip::PackedClipTables t;
+  t.skeleton_hash = wc.skeleton_hash();
+  t.frame_count = static_cast<std::uint32_t>(wc.frame_count());
+  t.sample_rate = wc.sample_rate();
+  t.levels = wc.levels();
+  for (int s = 0; s < wclip::kMaxSegments; ++s) t.segment_gain[s] = wc.header().segment_gain[s];
+  t.joints.assign(wc.joints().begin(), wc.joints().end());
+  t.signals.assign(wc.signals().begin(), wc.signals().end());
+  t.constants.assign(wc.constants().begin(), wc.constants().end());
+  t.animated.assign(wc.animated().begin(), wc.animated().end());
+  t.feet.assign(wc.feet().begin(), wc.feet().end());
+  t.skeleton_section = wc.skeleton_section();
+  for (std::uint8_t& w : t.animated[flat].width) w = 0;
+  wclip::PackedClipLayout layout;
+  EXPECT_EQ(wclip::LayOutPackedClip(t, &layout), "");
+  std::string bytes(layout.header.total_size, '\0');
+  auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
+  wclip::WritePackedClipTables(t, layout, file);
+  std::vector<std::int32_t> q(static_cast<std::size_t>(wc.frame_count()));
+  for (int a = 0; a < static_cast<int>(t.animated.size()); ++a) {
+    wc.ReadQuantised(a, q.data());
+    if (a == flat)
+      for (int i = 0; i < wc.frame_count(); ++i) q[i] = i < wc.SegmentLength(0) ? t.animated[a].approximation_bias : 0;
+    EXPECT_TRUE(wclip::WriteSignalLanes(layout.planes, t.animated, a, layout.segment_begin, q.data(), layout.payload(file))) << a;
+  }
+  wclip::SealPackedClip(file);
+  return bytes;
+}
+
+TEST(Sampler, PlaysASignalThatStoresNoLanes) {
+  const ImportedClip walk = Walk(150);
+  BakeSettings fixed;
+  fixed.fixed_tolerance_cm = 0.005;
+  WaveletClipFile baked = LoadBaked(BakeWaveletClip(walk.clip, fixed).bytes);
+  for (const int flat : {0, static_cast<int>(baked.clip().animated().size()) / 2}) {
+    WaveletClipFile file = LoadBaked(WithFlatSignal(baked.clip(), flat));
+    ASSERT_LT(file.clip().planes().lane_count, file.clip().animated().size());
+    ExpectClipSamplesMatchReference(file.clip(), walk.clip.skeleton);
   }
 }
 
