@@ -3,12 +3,14 @@
 // names what is wrong in a corrupt file.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <random>
 
 #include "codec_support.h"
+#include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/range_encoder.h"
 #include "wavanim/runtime/compact_clip.h"
@@ -75,35 +77,120 @@ TEST(RangeCoding, FloatsRoundTripExactlyAndCoarseOnesAreCheap) {
   EXPECT_EQ(std::bit_cast<std::uint32_t>(out), 0u);
 }
 
-TEST(RangeCoding, CoefficientsOfABlockRoundTripWithSharedModels) {
+// Codes `signals` as one block with the predictions ChoosePredictions picks
+// (or `forced`, when given, for every signal but the first), decodes them and
+// checks values and predictions come back exactly; returns the stream size.
+std::size_t ExpectBlockRoundTrips(const std::vector<std::vector<std::int32_t>>& signals, const int* begin, int levels,
+                                  const SegmentPrediction* forced = nullptr) {
+  std::vector<const std::int32_t*> pointers;
+  for (const auto& q : signals) pointers.push_back(q.data());
+  rc::RangeEncoder encoder;
+  CoefficientModels models;
+  std::vector<std::array<SegmentPrediction, wclip::kMaxSegments>> chosen(signals.size());
+  for (std::size_t a = 0; a < signals.size(); ++a) {
+    if (forced && a > 0) std::copy(forced, forced + levels + 1, chosen[a].begin());
+    else ChoosePredictions(pointers, static_cast<int>(a), begin, levels + 1, chosen[a].data());
+    std::vector<std::int32_t> q = signals[a];
+    const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
+    EXPECT_TRUE(CodeCoefficients(encoder, models, q.data(), begin, levels + 1, chosen[a].data(), available,
+                                 [&](int d) { return pointers[a - d]; }));
+    EXPECT_EQ(q, signals[a]);
+  }
+  const std::string bytes = encoder.Finish();
+  rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  CoefficientModels decoder_models;
+  std::vector<std::vector<std::int32_t>> out(signals.size(), std::vector<std::int32_t>(signals[0].size(), 12345));
+  for (std::size_t a = 0; a < signals.size(); ++a) {
+    SegmentPrediction decoded[wclip::kMaxSegments];
+    const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
+    EXPECT_TRUE(CodeCoefficients(decoder, decoder_models, out[a].data(), begin, levels + 1, decoded, available,
+                                 [&](int d) -> const std::int32_t* { return out[a - d].data(); }));
+    EXPECT_EQ(out[a], signals[a]) << "signal " << a << " of " << signals[0].size() << " values, " << levels << " levels";
+    for (int s = 0; s <= levels; ++s) {
+      EXPECT_EQ(decoded[s].distance, chosen[a][s].distance) << a << " " << s;
+      EXPECT_EQ(decoded[s].weight, chosen[a][s].weight) << a << " " << s;
+    }
+  }
+  EXPECT_FALSE(decoder.overrun());
+  return bytes.size();
+}
+
+TEST(RangeCoding, CoefficientsOfABlockRoundTripWithSharedModelsAndPredictions) {
   std::mt19937 rng(11);
   for (const int n : {1, 2, 7, 64, 301}) {
     for (const int levels : {0, 1, 3, 7}) {
       if (levels > wavelet::LevelCount(n)) continue;
       int begin[wclip::kMaxSegments + 1];
       wclip::SegmentBegins(n, levels, begin);
+      // Mostly small, some zero runs, a few near the 2^30 limit (approximations
+      // as differences too); then 20 signals (more than the window) that follow
+      // a smooth one, scaled and with noise, so that predictions are chosen.
       std::vector<std::vector<std::int32_t>> signals(5, std::vector<std::int32_t>(n));
       for (std::size_t a = 0; a < signals.size(); ++a)
         for (int i = 0; i < n; ++i) {
-          // Mostly small, some zero runs, a few near the 2^30 limit (approximations as differences too).
           const int kind = static_cast<int>(rng() % 10);
           const std::int32_t big = (1 << 29) - 1;
           signals[a][i] = kind < 4 ? 0 : kind < 8 ? static_cast<std::int32_t>(rng() % 9) - 4 : kind == 8 ? big : -big;
         }
-      rc::RangeEncoder encoder;
-      CoefficientModels models;
-      for (auto q : signals) ASSERT_TRUE(CodeCoefficients(encoder, models, q.data(), begin, levels + 1));
-      const std::string bytes = encoder.Finish();
-      rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-      CoefficientModels decoder_models;
-      for (const auto& q : signals) {
-        std::vector<std::int32_t> out(n, 12345);
-        ASSERT_TRUE(CodeCoefficients(decoder, decoder_models, out.data(), begin, levels + 1));
-        ASSERT_EQ(out, q) << "n " << n << " levels " << levels;
+      std::vector<std::int32_t> smooth(n);
+      for (int i = 0; i < n; ++i) smooth[i] = static_cast<std::int32_t>(std::lround(40000.0 * std::sin(0.05 * i) + (rng() % 2001) - 1000.0));
+      for (int a = 0; a < 20; ++a) {
+        std::vector<std::int32_t> q(n);
+        const double scale = (a % 7 - 3) * 0.37;
+        for (int i = 0; i < n; ++i) q[i] = static_cast<std::int32_t>(std::lround(scale * smooth[i])) + static_cast<std::int32_t>(rng() % 21) - 10;
+        signals.push_back(q);
       }
-      EXPECT_FALSE(decoder.overrun());
+      ExpectBlockRoundTrips(signals, begin, levels);
+      // Every segment predicted, with the extreme weights.
+      for (const int weight : {kMaxPredictionWeight, -kMaxPredictionWeight, 1, -1}) {
+        std::vector<std::vector<std::int32_t>> pair = {signals[1], signals[0]};
+        SegmentPrediction forced[wclip::kMaxSegments];
+        for (int s = 0; s <= levels; ++s) forced[s] = {1, weight};
+        for (auto& v : pair[0]) v /= 256;  // reference differences below 2^22, so |k x| < 2^27
+        for (auto& v : pair[1]) v /= 4;    // and residuals below 2^28 + 2^27
+        ExpectBlockRoundTrips(pair, begin, levels, forced);
+      }
     }
   }
+}
+
+// ChoosePredictions names the signal a segment follows and its weight, and
+// the prediction makes the block smaller; a signal unrelated to all before it
+// is not predicted.
+TEST(RangeCoding, PredictionFindsTheSignalASegmentFollows) {
+  std::mt19937 rng(5);
+  const int n = 240, levels = 1;
+  int begin[wclip::kMaxSegments + 1];
+  wclip::SegmentBegins(n, levels, begin);
+  auto noise = [&](int amplitude) { return static_cast<std::int32_t>(rng() % (2 * amplitude + 1)) - amplitude; };
+  std::vector<std::vector<std::int32_t>> signals(6, std::vector<std::int32_t>(n));
+  for (int a = 0; a < 6; ++a)
+    for (int i = 0; i < n; ++i) signals[a][i] = static_cast<std::int32_t>(std::lround(3000.0 * std::sin(0.1 * i + a))) + noise(300);
+  // Signal 6 is 1.5 × signal 2 (4 signals back) plus small noise.
+  std::vector<std::int32_t> follower(n);
+  for (int i = 0; i < n; ++i) follower[i] = static_cast<std::int32_t>(std::lround(1.5 * signals[2][i])) + noise(2);
+  signals.push_back(follower);
+  // Signal 7: noise independent of all before it.
+  std::vector<std::int32_t> unrelated(n);
+  for (std::int32_t& v : unrelated) v = noise(3000);
+  signals.push_back(unrelated);
+  std::vector<const std::int32_t*> pointers;
+  for (const auto& q : signals) pointers.push_back(q.data());
+  SegmentPrediction p[wclip::kMaxSegments];
+  ChoosePredictions(pointers, 6, begin, levels + 1, p);
+  for (int s = 0; s <= levels; ++s) {
+    EXPECT_EQ(p[s].distance, 4) << s;
+    EXPECT_NEAR(p[s].weight, 48, 1) << s;  // 1.5 in units of 2^-5
+  }
+  ChoosePredictions(pointers, 0, begin, levels + 1, p);
+  for (int s = 0; s <= levels; ++s) EXPECT_EQ(p[s].distance, 0);
+  ChoosePredictions(pointers, 7, begin, levels + 1, p);
+  for (int s = 0; s <= levels; ++s) EXPECT_EQ(p[s].distance, 0) << s << " " << p[s].weight;
+
+  const std::size_t predicted = ExpectBlockRoundTrips(signals, begin, levels);
+  SegmentPrediction none[wclip::kMaxSegments];
+  const std::size_t plain = ExpectBlockRoundTrips(signals, begin, levels, none);
+  EXPECT_LT(predicted, plain);
 }
 
 // A compact bake and a packed bake of the same clip at the same fixed

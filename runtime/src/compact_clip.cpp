@@ -127,24 +127,21 @@ std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
   // Widths and biases: the smallest that hold each signal's coefficients.
   int begin[kMaxSegments + 1];
   SegmentBegins(n, h.levels, begin);
-  std::vector<std::int32_t> q(n);
   const bool keep = p.animated.size() * static_cast<std::size_t>(n) <= kept_coefficients_;
   if (keep) decoded_.resize(p.animated.size() * static_cast<std::size_t>(n));
-  for (std::size_t b = 0; b < block_offset_.size(); ++b) {
-    std::string error = DecodeBlock(b, q, [&](std::size_t a, const std::int32_t* values) -> std::string {
-      if (keep) std::memcpy(decoded_.data() + a * n, values, sizeof(std::int32_t) * n);
-      AnimatedEntry& e = p.animated[a];
-      for (int s = 0; s <= h.levels; ++s) {
-        const int w = s == 0 ? ApproximationWidth(values, begin[1], &e.approximation_bias) : DetailWidth(values + begin[s], begin[s + 1] - begin[s]);
-        if (w > kMaxWidth) return "animated signal " + std::to_string(a) + ": a coefficient exceeds the format's " + std::to_string(kMaxWidth) + "-bit width";
-        e.width[s] = static_cast<std::uint8_t>(w);
-      }
-      return {};
-    });
-    if (!error.empty()) {
-      *this = CompactClipReader(kept_coefficients_);
-      return error;
+  std::string error = DecodeSignals([&](std::size_t a, const std::int32_t* values) -> std::string {
+    if (keep) std::memcpy(decoded_.data() + a * n, values, sizeof(std::int32_t) * n);
+    AnimatedEntry& e = p.animated[a];
+    for (int s = 0; s <= h.levels; ++s) {
+      const int w = s == 0 ? ApproximationWidth(values, begin[1], &e.approximation_bias) : DetailWidth(values + begin[s], begin[s + 1] - begin[s]);
+      if (w > kMaxWidth) return "animated signal " + std::to_string(a) + ": a coefficient exceeds the format's " + std::to_string(kMaxWidth) + "-bit width";
+      e.width[s] = static_cast<std::uint8_t>(w);
     }
+    return {};
+  });
+  if (!error.empty()) {
+    *this = CompactClipReader(kept_coefficients_);
+    return error;
   }
   if (std::string e = LayOutPackedClip(p, &layout_); !e.empty()) {
     *this = CompactClipReader(kept_coefficients_);
@@ -154,16 +151,27 @@ std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
 }
 
 template <typename Visit>
-std::string CompactClipReader::DecodeBlock(std::size_t b, std::vector<std::int32_t>& q, Visit visit) const {
+std::string CompactClipReader::DecodeSignals(Visit visit) const {
+  const std::size_t n = tables_.frame_count, count = tables_.animated.size();
   int begin[kMaxSegments + 1];
-  SegmentBegins(static_cast<int>(tables_.frame_count), tables_.levels, begin);
-  rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes_.data()) + block_offset_[b], block_size_[b]);
-  CoefficientModels models;
-  const std::size_t first = b * kBlockSignals, last = std::min(tables_.animated.size(), first + kBlockSignals);
-  for (std::size_t a = first; a < last; ++a) {
-    if (!CodeCoefficients(decoder, models, q.data(), begin, tables_.levels + 1) || decoder.overrun())
-      return Where(block_offset_[b], "coefficient block " + std::to_string(b) + " is corrupt (animated signal " + std::to_string(a) + ")");
-    if (std::string e = visit(a, q.data()); !e.empty()) return Where(block_offset_[b], e);
+  SegmentBegins(static_cast<int>(n), tables_.levels, begin);
+  // The last kPredictionWindow signals (the references a prediction may
+  // name) and the one being decoded, in a ring.
+  const std::size_t slots = std::min<std::size_t>(count, kPredictionWindow + 1);
+  std::vector<std::int32_t> ring(slots * n);
+  auto values = [&](std::size_t a) { return ring.data() + (a % slots) * n; };
+  for (std::size_t b = 0; b < block_offset_.size(); ++b) {
+    rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes_.data()) + block_offset_[b], block_size_[b]);
+    CoefficientModels models;
+    for (std::size_t a = b * kBlockSignals; a < std::min(count, (b + 1) * kBlockSignals); ++a) {
+      SegmentPrediction prediction[kMaxSegments];
+      const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
+      if (!CodeCoefficients(decoder, models, values(a), begin, tables_.levels + 1, prediction, available,
+                            [&](int d) -> const std::int32_t* { return values(a - static_cast<std::size_t>(d)); }) ||
+          decoder.overrun())
+        return Where(block_offset_[b], "coefficient block " + std::to_string(b) + " is corrupt (animated signal " + std::to_string(a) + ")");
+      if (std::string e = visit(a, values(a)); !e.empty()) return Where(block_offset_[b], e);
+    }
   }
   return {};
 }
@@ -181,16 +189,11 @@ std::string CompactClipReader::Expand(std::span<std::byte> out) const {
     return {};
   };
   const bool kept = !decoded_.empty() || tables_.animated.empty();  // Parse kept every coefficient
-  std::vector<std::int32_t> q(kept ? 0 : tables_.frame_count);
-  for (std::size_t b = 0; b < block_offset_.size(); ++b) {
-    std::string error;
-    if (kept) {
-      for (std::size_t a = b * kBlockSignals; a < std::min(tables_.animated.size(), (b + 1) * kBlockSignals) && error.empty(); ++a)
-        error = write_lanes(a, decoded_.data() + a * tables_.frame_count);
-    } else {
-      error = DecodeBlock(b, q, write_lanes);
-    }
-    if (!error.empty()) return error;
+  if (kept) {
+    for (std::size_t a = 0; a < tables_.animated.size(); ++a)
+      if (std::string error = write_lanes(a, decoded_.data() + a * tables_.frame_count); !error.empty()) return error;
+  } else if (std::string error = DecodeSignals(write_lanes); !error.empty()) {
+    return error;
   }
   SealPackedClip(file);
   return {};

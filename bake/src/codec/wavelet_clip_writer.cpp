@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "wavanim/bake/binary_io.h"
+#include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/bake/codec/range_encoder.h"
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/packed_clip_builder.h"
@@ -166,12 +167,19 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
   int begin[kMaxSegments + 1];
   SegmentBegins(c.frame_count, c.levels, begin);
   std::string blocks;
+  std::vector<const std::int32_t*> signals;
+  for (const auto& e : c.animated) signals.push_back(e.q.data());
   for (std::size_t first = 0; first < c.animated.size(); first += kBlockSignals) {
     rc::RangeEncoder encoder;
     CoefficientModels models;
     for (std::size_t a = first; a < std::min(c.animated.size(), first + kBlockSignals); ++a) {
+      SegmentPrediction prediction[kMaxSegments];
+      ChoosePredictions(signals, static_cast<int>(a), begin, c.levels + 1, prediction);
       std::vector<std::int32_t> q = c.animated[a].q;
-      CodeCoefficients(encoder, models, q.data(), begin, c.levels + 1);
+      const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
+      if (!CodeCoefficients(encoder, models, q.data(), begin, c.levels + 1, prediction, available,
+                            [&](int d) { return signals[a - static_cast<std::size_t>(d)]; }))
+        throw Error("wavelet clip writer: animated signal " + std::to_string(a) + " has a coefficient beyond the coder's 2^30");
     }
     const std::string stream = encoder.Finish();
     t.block_sizes.push_back(static_cast<std::uint32_t>(stream.size()));

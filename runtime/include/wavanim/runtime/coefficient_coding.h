@@ -8,21 +8,26 @@
 // model length[min(i, 15)], i = 1, 2, ...), the bit below the leading one with
 // model mantissa[min(k, 15)], and the k - 2 lower bits direct.
 //
-// Coefficients: per segment s (0 = approximation, coded as differences of
-// consecutive values; s >= 1 details), per coefficient v with neighbourhood
-// class c = class of the previous value of the segment (0: zero, 1: |v| <= 2,
-// 2: more):
+// Coefficients: per signal, per segment s (0 = approximation, coded as
+// differences of consecutive values; s >= 1 details): the segment's
+// prediction (a flag, then the reference's distance and the weight, below),
+// then per value v (minus its prediction) with neighbourhood class c = the
+// bit length of the mean magnitude of the three values before it, at most 8:
 //   zero flag               model zero[s][c]
 //   sign                    model sign[s]
 //   |v|                     the magnitude code with length[s][c][.], mantissa[s][.]
 // The models live as long as the caller keeps them: a compact clip codes the
 // signals of a block of 16 one after another with one set (they share what
 // the models learn; fresh models per signal cost 5 % more on the ACL clips).
+// Measured on the six long ACL clips (coefficient bytes at ACL's error):
+// prediction from an earlier signal -11 %, the 9-class context -1 % (against
+// a 3-class one: zero, |v| <= 2, more).
 // (Tried and measured worse on the ACL and CMU clips: a class from the parent
 // coefficient of the coarser level — more model learning than it saved — and
 // linear extrapolation instead of differences for the approximation.)
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -109,39 +114,99 @@ bool CodeFloat(Coder& coder, FloatModels& m, float in, float* out) {
   return true;
 }
 
+// Prediction of a segment from an earlier signal's (docs/format.md#prediction).
+// Signals of one skeleton move together — the x, y, z of a joint's rotation,
+// a spine's joints — so a segment's series (approximation differences, or the
+// detail values) is often close to a multiple of an earlier signal's: the
+// encoder picks one of the kPredictionWindow signals before it and a weight k
+// in units of 2^-kPredictionShift, and codes r = y - floor((k x + 2^(shift-1)) / 2^shift).
+// The prediction is lossless (integers in, integers out): it changes the bytes,
+// never the decoded coefficients.
+inline constexpr int kPredictionWindow = 16;
+inline constexpr int kPredictionShift = 5;
+inline constexpr int kMaxPredictionWeight = 1024;  // |k| <= 32 (in units of 2^-5)
+
+struct SegmentPrediction {
+  int distance = 0;  // 0: not predicted, else the reference is the signal `distance` before this one
+  int weight = 0;    // k, nonzero when predicted
+};
+
+// The series a segment is coded as: the approximation (s = 0) as differences
+// of consecutive values (the first from 0), details as they are.
+inline std::int64_t SeriesValue(const std::int32_t* q, const int* begin, int s, int i) {
+  return s == 0 && i > begin[0] ? static_cast<std::int64_t>(q[i]) - q[i - 1] : q[i];
+}
+
+// The prediction of value i of segment s from reference signal `reference`.
+// The approximation's first value is not predicted (its series value is the
+// level itself, not a difference).
+inline std::int64_t PredictedValue(const std::int32_t* reference, const int* begin, int s, int i, int weight) {
+  if (s == 0 && i == begin[0]) return 0;
+  const std::int64_t x = SeriesValue(reference, begin, s, i);
+  return (weight * x + (std::int64_t{1} << (kPredictionShift - 1))) >> kPredictionShift;  // floor: arithmetic shift
+}
+
+// Neighbourhood class of a value: the bit length of the mean magnitude of
+// the (up to) three values before it in the segment, at most kClasses - 1.
+// A local scale, so the models follow a signal's loud and quiet stretches.
 struct CoefficientModels {
-  static constexpr int kClasses = 3;
+  static constexpr int kClasses = 9;
   rc::AdaptiveBit zero[wclip::kMaxSegments][kClasses];
   rc::AdaptiveBit sign[wclip::kMaxSegments];
   rc::AdaptiveBit length[wclip::kMaxSegments][kClasses][kMagnitudeLengths];
   rc::AdaptiveBit mantissa[wclip::kMaxSegments][kMagnitudeLengths];
+  rc::AdaptiveBit predicted[wclip::kMaxSegments];
+  IntegerModels distance, weight;
 };
 
-// Codes (or decodes into) q[begin[s] .. begin[s + 1]) for s in [0, segments).
-// Values are limited to |v| < 2^30 (approximation differences too); a decoder
-// that meets a longer length or a value beyond 32 bits stops and returns false.
-template <typename Coder>
-bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const int* begin, int segments) {
+// Codes (or decodes into) q[begin[s] .. begin[s + 1]) for s in [0, segments),
+// each segment preceded by its prediction (prediction[s]: input to an
+// encoder, output of a decoder). `available` is how many signals before this
+// one can be referenced (at most kPredictionWindow); reference(d) returns the
+// values of the signal d before this one, 1 <= d <= available.
+// Values are limited to |v| < 2^30 (residuals of approximation differences
+// too); a decoder that meets a longer length, an impossible prediction or a
+// value beyond 32 bits stops and returns false.
+template <typename Coder, typename Reference>
+bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const int* begin, int segments, SegmentPrediction* prediction,
+                      int available, Reference reference) {
   for (int s = 0; s < segments; ++s) {
-    int cls = 0;
-    std::int64_t previous = 0;  // approximation: the previous value, for differences
+    SegmentPrediction& p = prediction[s];
+    const std::int32_t* ref = nullptr;
+    // With no signal before it (the first of a clip) a segment is not
+    // predicted and the flag is not coded.
+    if (available > 0 && coder.Bit(m.predicted[s], p.distance != 0)) {
+      std::int64_t distance, weight;
+      if (!CodeSigned(coder, m.distance, p.distance - 1, &distance) || !CodeSigned(coder, m.weight, p.weight, &weight)) return false;
+      if (distance < 0 || distance >= available || weight == 0 || weight < -kMaxPredictionWeight || weight > kMaxPredictionWeight) return false;
+      p.distance = static_cast<int>(distance) + 1, p.weight = static_cast<int>(weight);
+      ref = reference(p.distance);
+    } else {
+      p = {};
+    }
+    std::uint32_t recent[3] = {0, 0, 0};  // magnitudes of the last three values, for the class
+    int seen = 0;
     for (int i = begin[s]; i < begin[s + 1]; ++i) {
-      const std::int64_t actual = s == 0 ? static_cast<std::int64_t>(q[i]) - previous : q[i];
-      const std::uint32_t magnitude_in = static_cast<std::uint32_t>(actual < 0 ? -actual : actual);
-      std::int64_t v = 0;
+      const std::int64_t predicted = ref ? PredictedValue(ref, begin, s, i, p.weight) : 0;
+      const std::int64_t actual = SeriesValue(q, begin, s, i) - predicted;
+      const std::uint32_t magnitude_in = actual < 0 ? (actual < -(1 << 30) ? 1u << 30 : static_cast<std::uint32_t>(-actual))
+                                                    : (actual > (1 << 30) ? 1u << 30 : static_cast<std::uint32_t>(actual));
+      const int count = seen < 3 ? seen : 3;
+      const std::uint32_t mean = count ? (recent[0] + recent[1] + recent[2]) / static_cast<std::uint32_t>(count) : 0;
+      const int width = static_cast<int>(std::bit_width(mean));
+      const int cls = width < CoefficientModels::kClasses - 1 ? width : CoefficientModels::kClasses - 1;
+      std::uint32_t magnitude = 0;
+      int negative = 0;
       if (coder.Bit(m.zero[s][cls], magnitude_in != 0)) {
-        const int negative = coder.Bit(m.sign[s], actual < 0);
-        std::uint32_t magnitude;
+        negative = coder.Bit(m.sign[s], actual < 0);
         if (!CodeMagnitude(coder, m.length[s][cls], m.mantissa[s], magnitude_in, &magnitude)) return false;
-        v = negative ? -static_cast<std::int64_t>(magnitude) : magnitude;
-        cls = magnitude <= 2 ? 1 : 2;
-      } else {
-        cls = 0;
       }
-      const std::int64_t value = s == 0 ? previous + v : v;
+      recent[seen % 3] = magnitude;
+      ++seen;
+      const std::int64_t series = predicted + (negative ? -static_cast<std::int64_t>(magnitude) : magnitude);
+      const std::int64_t value = s == 0 && i > begin[0] ? q[i - 1] + series : series;
       if (value < INT32_MIN || value > INT32_MAX) return false;
       q[i] = static_cast<std::int32_t>(value);
-      if (s == 0) previous = value;
     }
   }
   return true;

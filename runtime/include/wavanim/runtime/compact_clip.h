@@ -121,9 +121,9 @@ class CompactClipReader {
   std::string Expand(std::span<std::byte> out) const;
 
  private:
-  // Decodes block b's signals; calls visit(a, q) for each.
+  // Decodes every block's signals in order; calls visit(a, q) for each.
   template <typename Visit>
-  std::string DecodeBlock(std::size_t b, std::vector<std::int32_t>& q, Visit visit) const;
+  std::string DecodeSignals(Visit visit) const;
 
   std::span<const std::byte> bytes_;
   wclip::PackedClipTables tables_;
