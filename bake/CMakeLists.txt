@@ -22,6 +22,7 @@ add_library(wavanim_bake
   src/export/export.cpp
   src/export/gltf.cpp
   src/codec/clip_signals.cpp
+  src/codec/closed_loop_rounding.cpp
   src/codec/coefficient_prediction.cpp
   src/codec/foot_correction.cpp
   src/codec/pca_baseline.cpp

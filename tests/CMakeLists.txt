@@ -10,6 +10,7 @@ add_executable(wavanim_tests
   cli_test.cpp
   codec_support.cpp
   codec_test.cpp
+  closed_loop_rounding_test.cpp
   compact_clip_test.cpp
   paper_baseline_test.cpp
   coefficient_planes_test.cpp

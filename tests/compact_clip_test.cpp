@@ -89,9 +89,9 @@ std::size_t ExpectBlockRoundTrips(const std::vector<std::vector<std::int32_t>>& 
   std::vector<std::array<SegmentPrediction, wclip::kMaxSegments>> chosen(signals.size());
   for (std::size_t a = 0; a < signals.size(); ++a) {
     if (forced && a > 0) std::copy(forced, forced + levels + 1, chosen[a].begin());
-    else ChoosePredictions(pointers, static_cast<int>(a), begin, levels + 1, chosen[a].data());
+    else ChoosePredictions(pointers, static_cast<int>(a), static_cast<int>(a), begin, levels + 1, chosen[a].data());
     std::vector<std::int32_t> q = signals[a];
-    const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
+    const int available = static_cast<int>(a);  // one block
     EXPECT_TRUE(CodeCoefficients(encoder, models, q.data(), begin, levels + 1, chosen[a].data(), available,
                                  [&](int d) { return pointers[a - d]; }));
     EXPECT_EQ(q, signals[a]);
@@ -102,7 +102,7 @@ std::size_t ExpectBlockRoundTrips(const std::vector<std::vector<std::int32_t>>& 
   std::vector<std::vector<std::int32_t>> out(signals.size(), std::vector<std::int32_t>(signals[0].size(), 12345));
   for (std::size_t a = 0; a < signals.size(); ++a) {
     SegmentPrediction decoded[wclip::kMaxSegments];
-    const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
+    const int available = static_cast<int>(a);  // one block
     EXPECT_TRUE(CodeCoefficients(decoder, decoder_models, out[a].data(), begin, levels + 1, decoded, available,
                                  [&](int d) -> const std::int32_t* { return out[a - d].data(); }));
     EXPECT_EQ(out[a], signals[a]) << "signal " << a << " of " << signals[0].size() << " values, " << levels << " levels";
@@ -123,7 +123,7 @@ TEST(RangeCoding, CoefficientsOfABlockRoundTripWithSharedModelsAndPredictions) {
       int begin[wclip::kMaxSegments + 1];
       wclip::SegmentBegins(n, levels, begin);
       // Mostly small, some zero runs, a few near the 2^30 limit (approximations
-      // as differences too); then 20 signals (more than the window) that follow
+      // as differences too); then 20 signals that follow
       // a smooth one, scaled and with noise, so that predictions are chosen.
       std::vector<std::vector<std::int32_t>> signals(5, std::vector<std::int32_t>(n));
       for (std::size_t a = 0; a < signals.size(); ++a)
@@ -177,14 +177,14 @@ TEST(RangeCoding, PredictionFindsTheSignalASegmentFollows) {
   std::vector<const std::int32_t*> pointers;
   for (const auto& q : signals) pointers.push_back(q.data());
   SegmentPrediction p[wclip::kMaxSegments];
-  ChoosePredictions(pointers, 6, begin, levels + 1, p);
+  ChoosePredictions(pointers, 6, 6, begin, levels + 1, p);
   for (int s = 0; s <= levels; ++s) {
     EXPECT_EQ(p[s].distance, 4) << s;
     EXPECT_NEAR(p[s].weight, 48, 1) << s;  // 1.5 in units of 2^-5
   }
-  ChoosePredictions(pointers, 0, begin, levels + 1, p);
+  ChoosePredictions(pointers, 0, 0, begin, levels + 1, p);
   for (int s = 0; s <= levels; ++s) EXPECT_EQ(p[s].distance, 0);
-  ChoosePredictions(pointers, 7, begin, levels + 1, p);
+  ChoosePredictions(pointers, 7, 7, begin, levels + 1, p);
   for (int s = 0; s <= levels; ++s) EXPECT_EQ(p[s].distance, 0) << s << " " << p[s].weight;
 
   const std::size_t predicted = ExpectBlockRoundTrips(signals, begin, levels);

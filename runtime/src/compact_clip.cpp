@@ -155,18 +155,19 @@ std::string CompactClipReader::DecodeSignals(Visit visit) const {
   const std::size_t n = tables_.frame_count, count = tables_.animated.size();
   int begin[kMaxSegments + 1];
   SegmentBegins(static_cast<int>(n), tables_.levels, begin);
-  // The last kPredictionWindow signals (the references a prediction may
-  // name) and the one being decoded, in a ring.
-  const std::size_t slots = std::min<std::size_t>(count, kPredictionWindow + 1);
-  std::vector<std::int32_t> ring(slots * n);
-  auto values = [&](std::size_t a) { return ring.data() + (a % slots) * n; };
+  // The block's decoded signals, which its predictions may reference. A
+  // block's size bounds its coefficient count (Parse), so this is bounded by
+  // the file's size.
+  std::vector<std::int32_t> block;
   for (std::size_t b = 0; b < block_offset_.size(); ++b) {
+    const std::size_t first = b * kBlockSignals, last = std::min(count, first + kBlockSignals);
+    block.resize((last - first) * n);
+    auto values = [&](std::size_t a) { return block.data() + (a - first) * n; };
     rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes_.data()) + block_offset_[b], block_size_[b]);
     CoefficientModels models;
-    for (std::size_t a = b * kBlockSignals; a < std::min(count, (b + 1) * kBlockSignals); ++a) {
+    for (std::size_t a = first; a < last; ++a) {
       SegmentPrediction prediction[kMaxSegments];
-      const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
-      if (!CodeCoefficients(decoder, models, values(a), begin, tables_.levels + 1, prediction, available,
+      if (!CodeCoefficients(decoder, models, values(a), begin, tables_.levels + 1, prediction, static_cast<int>(a - first),
                             [&](int d) -> const std::int32_t* { return values(a - static_cast<std::size_t>(d)); }) ||
           decoder.overrun())
         return Where(block_offset_[b], "coefficient block " + std::to_string(b) + " is corrupt (animated signal " + std::to_string(a) + ")");

@@ -23,7 +23,8 @@ std::int64_t ResidualBits(const std::int32_t* y, const std::int32_t* x, const in
 
 }  // namespace
 
-void ChoosePredictions(const std::vector<const std::int32_t*>& signals, int a, const int* begin, int segments, SegmentPrediction* out) {
+void ChoosePredictions(const std::vector<const std::int32_t*>& signals, int a, int available, const int* begin, int segments,
+                       SegmentPrediction* out) {
   const std::int32_t* y = signals[a];
   for (int s = 0; s < segments; ++s) {
     out[s] = {};
@@ -31,7 +32,7 @@ void ChoosePredictions(const std::vector<const std::int32_t*>& signals, int a, c
     std::int64_t best = plain;
     // The approximation's first value is not predicted (PredictedValue).
     const int first = s == 0 ? begin[0] + 1 : begin[s];
-    for (int d = 1; d <= std::min(a, kPredictionWindow); ++d) {
+    for (int d = 1; d <= std::min(a, available); ++d) {
       const std::int32_t* x = signals[a - d];
       double xx = 0, xy = 0;
       for (int i = first; i < begin[s + 1]; ++i) {
@@ -43,6 +44,16 @@ void ChoosePredictions(const std::vector<const std::int32_t*>& signals, int a, c
       if (k == 0 || std::abs(k) > kMaxPredictionWeight) continue;
       const std::int64_t bits = ResidualBits(y, x, begin, s, static_cast<int>(k));
       if (bits >= 0 && bits < best) best = bits, out[s] = {d, static_cast<int>(k)};
+    }
+    // The least-squares weight minimises the squared residual, not its bits:
+    // try the weights around it.
+    if (out[s].distance) {
+      const int fitted = out[s].weight;
+      for (int k = fitted - 3; k <= fitted + 3; ++k) {
+        if (k == 0 || k == fitted || std::abs(k) > kMaxPredictionWeight) continue;
+        const std::int64_t bits = ResidualBits(y, signals[a - out[s].distance], begin, s, k);
+        if (bits >= 0 && bits < best) best = bits, out[s].weight = k;
+      }
     }
     if (100 * best > 97 * plain) out[s] = {};
   }

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "wavanim/bake/codec/clip_signals.h"
+#include "wavanim/bake/codec/closed_loop_rounding.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
@@ -26,6 +27,7 @@ struct PreparedSignal {
   double weight = 1.0;      // metres of point motion per unit of the signal
   double lo = 0, hi = 0;    // sample range
   double fallback = 0;      // DefaultSignalValue
+  std::vector<double> samples;
   std::vector<double> coefficients;  // forward transform of the samples
 };
 
@@ -37,6 +39,7 @@ struct Prepared {
   std::vector<wclip::RotationSource> rotation_source;
   std::vector<PreparedSignal> signals;
   std::vector<double> joint_scale;  // error scale per joint
+  SynthesisBasis basis;             // of (frame count, levels), for the closed-loop rounding
 };
 
 bool IsAngleOrScale(wclip::SignalKind k) { return k >= wclip::SignalKind::kEulerX; }
@@ -49,6 +52,7 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
   p.source_unit_in_metres = settings.source_unit_in_metres;
   p.entropy_coded = settings.entropy_coded;
   p.levels = std::clamp(settings.levels, 0, std::min(wavelet::LevelCount(n), wclip::kMaxSegments - 1));
+  p.basis = SynthesisBasis(n, p.levels);
   p.joint_scale.assign(J, 1.0);
   for (const auto& [name, scale] : settings.joint_error_scale) {
     const int j = skeleton.FindJoint(name);
@@ -101,7 +105,8 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
     ps.lo = *lo;
     ps.hi = *hi;
     ps.fallback = DefaultSignalValue(skeleton, s.joint, s.kind);
-    ps.coefficients = std::move(s.values);
+    ps.samples = std::move(s.values);
+    ps.coefficients = ps.samples;
     wavelet::Forward<double>(ps.coefficients, scratch, p.levels);
     p.signals.push_back(std::move(ps));
   }
@@ -130,9 +135,12 @@ double RoundToGrid(double x, double tolerance) {
 }
 
 // Quantises one transformed signal: q = round(c / (step * gain[segment])),
-// with the smallest widths that hold it (the step doubles in the rare case a
-// width would exceed the format's limit).
-QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, double step, const float* gain, int levels, double dead_zone_of_details) {
+// then, without a dead zone, the closed-loop rounding of `samples` (the
+// signal before the transform) on `basis`; with the smallest widths that
+// hold it (the step doubles in the rare case a width would exceed the
+// format's limit).
+QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, const std::vector<double>& samples, const SynthesisBasis& basis,
+                                     double step, const float* gain, int levels, double dead_zone_of_details) {
   const int n = static_cast<int>(coefficients.size());
   int begin[wclip::kMaxSegments + 1];
   wclip::SegmentBegins(n, levels, begin);
@@ -140,17 +148,21 @@ QuantisedSignal QuantiseCoefficients(const std::vector<double>& coefficients, do
   for (;;) {
     q.step = static_cast<float>(RoundToSignificantBits(step, 8));
     q.q.resize(n);
+    double segment_step[wclip::kMaxSegments];
     for (int seg = 0; seg <= levels; ++seg) {
-      const double segment_step = static_cast<double>(q.step) * gain[seg];
+      segment_step[seg] = static_cast<double>(q.step) * gain[seg];
       // Details may round with a dead zone: values within 0.5 + dead zone steps
       // of zero become zero (cheaper to code; the tolerance search absorbs the error).
       const double dead_zone = seg == 0 ? 0.0 : dead_zone_of_details;
       for (int k = begin[seg]; k < begin[seg + 1]; ++k) {
-        const double x = coefficients[k] / segment_step;
+        const double x = coefficients[k] / segment_step[seg];
         const double v = std::copysign(std::floor(std::abs(x) + 0.5 - dead_zone), x);
         q.q[k] = static_cast<std::int32_t>(std::clamp(v, -1.0e9, 1.0e9));
       }
     }
+    // The dead zone trades error for zeros on purpose (mean-error targets);
+    // the closed loop would undo it.
+    if (dead_zone_of_details == 0.0) RefineRounding(basis, samples, segment_step, q.q);
     bool fits = true;
     for (int seg = 0; seg <= levels; ++seg) {
       const int w = seg == 0 ? wclip::ApproximationWidth(q.q.data(), begin[1], &q.approximation_bias)
@@ -216,7 +228,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
     out.animated = choice[i].animated;
     out.constant = choice[i].constant;
     if (out.animated) {
-      QuantisedSignal q = QuantiseCoefficients(s.coefficients, tau * factor[i] / s.weight, plan.gain, L, plan.dead_zone);
+      QuantisedSignal q = QuantiseCoefficients(s.coefficients, s.samples, p.basis, tau * factor[i] / s.weight, plan.gain, L, plan.dead_zone);
       out.animated_index = static_cast<int>(c.animated.size());
       c.animated.push_back(std::move(q));
     }
@@ -345,7 +357,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
         for (int a = 0; a < 3; ++a) {
           std::vector<double> coefficients = d[3 * f + a];
           wavelet::Forward<double>(coefficients, scratch, p.levels);
-          contents.animated.push_back(QuantiseCoefficients(coefficients, foot_tau, plan.gain, p.levels, plan.dead_zone));
+          contents.animated.push_back(QuantiseCoefficients(coefficients, d[3 * f + a], p.basis, foot_tau, plan.gain, p.levels, plan.dead_zone));
         }
       }
     }
@@ -464,7 +476,7 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     ErrorMeasurer::Kept plan_decode;
     kept = &plan_decode;
     (void)evaluate(plan);  // keeps the plan's decode
-    for (const double multiplier : {4.0, 2.0, 1.41421356}) {
+    for (const double multiplier : {4.0, 2.0, 1.41421356, 1.18920712}) {
       for (const int i : order) {
         Plan trial = plan;
         trial.factor[i] *= multiplier;

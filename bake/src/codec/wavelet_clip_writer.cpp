@@ -173,10 +173,10 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
     rc::RangeEncoder encoder;
     CoefficientModels models;
     for (std::size_t a = first; a < std::min(c.animated.size(), first + kBlockSignals); ++a) {
+      const int available = static_cast<int>(a - first);  // references stay in the block
       SegmentPrediction prediction[kMaxSegments];
-      ChoosePredictions(signals, static_cast<int>(a), begin, c.levels + 1, prediction);
+      ChoosePredictions(signals, static_cast<int>(a), available, begin, c.levels + 1, prediction);
       std::vector<std::int32_t> q = c.animated[a].q;
-      const int available = static_cast<int>(std::min<std::size_t>(a, kPredictionWindow));
       if (!CodeCoefficients(encoder, models, q.data(), begin, c.levels + 1, prediction, available,
                             [&](int d) { return signals[a - static_cast<std::size_t>(d)]; }))
         throw Error("wavelet clip writer: animated signal " + std::to_string(a) + " has a coefficient beyond the coder's 2^30");

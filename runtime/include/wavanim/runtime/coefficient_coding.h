@@ -118,11 +118,11 @@ bool CodeFloat(Coder& coder, FloatModels& m, float in, float* out) {
 // Signals of one skeleton move together — the x, y, z of a joint's rotation,
 // a spine's joints — so a segment's series (approximation differences, or the
 // detail values) is often close to a multiple of an earlier signal's: the
-// encoder picks one of the kPredictionWindow signals before it and a weight k
-// in units of 2^-kPredictionShift, and codes r = y - floor((k x + 2^(shift-1)) / 2^shift).
-// The prediction is lossless (integers in, integers out): it changes the bytes,
-// never the decoded coefficients.
-inline constexpr int kPredictionWindow = 16;
+// encoder picks one of the signals before it in its block (so that a block
+// still decodes on its own) and a weight k in units of 2^-kPredictionShift,
+// and codes r = y - floor((k x + 2^(shift-1)) / 2^shift). The prediction is
+// lossless (integers in, integers out): it changes the bytes, never the
+// decoded coefficients.
 inline constexpr int kPredictionShift = 5;
 inline constexpr int kMaxPredictionWeight = 1024;  // |k| <= 32 (in units of 2^-5)
 
@@ -152,7 +152,7 @@ inline std::int64_t PredictedValue(const std::int32_t* reference, const int* beg
 struct CoefficientModels {
   static constexpr int kClasses = 9;
   rc::AdaptiveBit zero[wclip::kMaxSegments][kClasses];
-  rc::AdaptiveBit sign[wclip::kMaxSegments];
+  rc::AdaptiveBit sign[wclip::kMaxSegments][3];
   rc::AdaptiveBit length[wclip::kMaxSegments][kClasses][kMagnitudeLengths];
   rc::AdaptiveBit mantissa[wclip::kMaxSegments][kMagnitudeLengths];
   rc::AdaptiveBit predicted[wclip::kMaxSegments];
@@ -162,8 +162,8 @@ struct CoefficientModels {
 // Codes (or decodes into) q[begin[s] .. begin[s + 1]) for s in [0, segments),
 // each segment preceded by its prediction (prediction[s]: input to an
 // encoder, output of a decoder). `available` is how many signals before this
-// one can be referenced (at most kPredictionWindow); reference(d) returns the
-// values of the signal d before this one, 1 <= d <= available.
+// one can be referenced (those of its block); reference(d) returns the values
+// of the signal d before this one, 1 <= d <= available.
 // Values are limited to |v| < 2^30 (residuals of approximation differences
 // too); a decoder that meets a longer length, an impossible prediction or a
 // value beyond 32 bits stops and returns false.
@@ -185,6 +185,7 @@ bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const
       p = {};
     }
     std::uint32_t recent[3] = {0, 0, 0};  // magnitudes of the last three values, for the class
+    int previous_sign = 0;
     int seen = 0;
     for (int i = begin[s]; i < begin[s + 1]; ++i) {
       const std::int64_t predicted = ref ? PredictedValue(ref, begin, s, i, p.weight) : 0;
@@ -198,10 +199,11 @@ bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const
       std::uint32_t magnitude = 0;
       int negative = 0;
       if (coder.Bit(m.zero[s][cls], magnitude_in != 0)) {
-        negative = coder.Bit(m.sign[s], actual < 0);
+        negative = coder.Bit(m.sign[s][previous_sign], actual < 0);
         if (!CodeMagnitude(coder, m.length[s][cls], m.mantissa[s], magnitude_in, &magnitude)) return false;
       }
       recent[seen % 3] = magnitude;
+      previous_sign = magnitude == 0 ? 0 : 1 + negative;
       ++seen;
       const std::int64_t series = predicted + (negative ? -static_cast<std::int64_t>(magnitude) : magnitude);
       const std::int64_t value = s == 0 && i > begin[0] ? q[i - 1] + series : series;

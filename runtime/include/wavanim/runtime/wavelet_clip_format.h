@@ -112,7 +112,7 @@ static_assert(sizeof(FootEntry) == 8);
 // the skeleton section, byte after byte.
 inline constexpr char kCompactMagic[4] = {'W', 'C', 'L', 'Z'};
 inline constexpr std::uint16_t kCompactVersion = 2;
-inline constexpr int kBlockSignals = 16;
+inline constexpr int kBlockSignals = 48;
 
 struct CompactHeader {     // 48 bytes
   char magic[4];

@@ -11,11 +11,12 @@ namespace wavanim {
 
 // For signal a of `signals` (each the quantised coefficients of one animated
 // entry, all of one length, segments from `begin`), chooses per segment s <
-// `segments` the reference among the kPredictionWindow signals before a and
-// its least-squares weight that give the residual series the fewest bits
+// `segments` the reference among the `available` signals before a and its
+// least-squares weight that give the residual series the fewest bits
 // (sum of bit lengths: a proxy of the range coder's cost), or no prediction
 // unless it saves at least 3 % of them. Deterministic: ties go to the nearest
 // reference.
-void ChoosePredictions(const std::vector<const std::int32_t*>& signals, int a, const int* begin, int segments, SegmentPrediction* out);
+void ChoosePredictions(const std::vector<const std::int32_t*>& signals, int a, int available, const int* begin, int segments,
+                       SegmentPrediction* out);
 
 }  // namespace wavanim
