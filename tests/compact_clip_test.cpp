@@ -89,7 +89,7 @@ std::size_t ExpectBlockRoundTrips(const std::vector<std::vector<std::int32_t>>& 
   std::vector<std::array<SegmentPrediction, wclip::kMaxSegments>> chosen(signals.size());
   for (std::size_t a = 0; a < signals.size(); ++a) {
     if (forced && a > 0) std::copy(forced, forced + levels + 1, chosen[a].begin());
-    else ChoosePredictions(pointers, static_cast<int>(a), static_cast<int>(a), begin, levels + 1, chosen[a].data());
+    else ChoosePredictions(pointers, static_cast<int>(a), 0, begin, levels + 1, chosen[a].data());
     std::vector<std::int32_t> q = signals[a];
     const int available = static_cast<int>(a);  // one block
     EXPECT_TRUE(CodeCoefficients(encoder, models, q.data(), begin, levels + 1, chosen[a].data(), available,
@@ -177,15 +177,34 @@ TEST(RangeCoding, PredictionFindsTheSignalASegmentFollows) {
   std::vector<const std::int32_t*> pointers;
   for (const auto& q : signals) pointers.push_back(q.data());
   SegmentPrediction p[wclip::kMaxSegments];
-  ChoosePredictions(pointers, 6, 6, begin, levels + 1, p);
+  ChoosePredictions(pointers, 6, 0, begin, levels + 1, p);
   for (int s = 0; s <= levels; ++s) {
     EXPECT_EQ(p[s].distance, 4) << s;
     EXPECT_NEAR(p[s].weight, 48, 1) << s;  // 1.5 in units of 2^-5
   }
   ChoosePredictions(pointers, 0, 0, begin, levels + 1, p);
   for (int s = 0; s <= levels; ++s) EXPECT_EQ(p[s].distance, 0);
-  ChoosePredictions(pointers, 7, 7, begin, levels + 1, p);
+  ChoosePredictions(pointers, 7, 0, begin, levels + 1, p);
   for (int s = 0; s <= levels; ++s) EXPECT_EQ(p[s].distance, 0) << s << " " << p[s].weight;
+
+  // A chooser kept across changes (as the bake's search keeps one) chooses
+  // what a fresh one does.
+  PredictionChooser kept;
+  for (int round = 0; round < 6; ++round) {
+    if (round > 0) signals[(round * 3) % signals.size()][rng() % n] += static_cast<std::int32_t>(rng() % 41) - 20;
+    std::vector<const std::int32_t*> now;
+    for (const auto& q : signals) now.push_back(q.data());
+    kept.Update(now, n, begin, levels + 1);
+    for (int a = 0; a < static_cast<int>(signals.size()); ++a) {
+      SegmentPrediction cached[wclip::kMaxSegments], fresh[wclip::kMaxSegments];
+      kept.Choose(a, 0, cached);
+      ChoosePredictions(now, a, 0, begin, levels + 1, fresh);
+      for (int s = 0; s <= levels; ++s) {
+        EXPECT_EQ(cached[s].distance, fresh[s].distance) << round << " " << a << " " << s;
+        EXPECT_EQ(cached[s].weight, fresh[s].weight) << round << " " << a << " " << s;
+      }
+    }
+  }
 
   const std::size_t predicted = ExpectBlockRoundTrips(signals, begin, levels);
   SegmentPrediction none[wclip::kMaxSegments];

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "wavanim/bake/codec/clip_signals.h"
 #include "wavanim/bake/codec/closed_loop_rounding.h"
+#include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
@@ -239,6 +241,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
 
 struct Evaluation {
   std::string bytes;
+  std::string packed;  // the packed form of a compact `bytes`, which the error was measured on
   ErrorReport error;
   double score = 0;  // the target's measure (cm or ratio)
   bool met = false;
@@ -343,12 +346,17 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   // measured against the current plan's decode (only the joints whose
   // channels changed, and below them, are recomputed; the same report).
   ErrorMeasurer::Kept* kept = nullptr;
+  PredictionChooser predictions;  // kept across the search's candidate assets
   auto evaluate = [&](const Plan& plan) {
     ++result.evaluations;
     Evaluation e;
     WaveletClipContents contents = Quantise(p, plan, settings.embed_skeleton);
     if (!feet.empty()) {
+      // The decode is the same from either form; the packed one is quicker
+      // to write and leaves the chooser to the asset's own signals.
+      contents.entropy_coded = false;
       const Clip uncorrected = decode(WriteWaveletClip(contents));
+      contents.entropy_coded = p.entropy_coded;
       const std::vector<std::vector<double>> d = FootCorrectionSignals(original_positions, uncorrected, feet);
       const double foot_tau = settings.foot_error_cm > 0 ? settings.foot_error_cm / 100.0 : plan.tau;
       std::vector<double> scratch(clip.frame_count);
@@ -361,8 +369,15 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
         }
       }
     }
-    e.bytes = WriteWaveletClip(contents);
-    const Clip decoded = decode(e.bytes);
+    e.bytes = WriteWaveletClip(contents, &predictions);
+    // The error is measured on the packed form, to which the compact file
+    // expands byte for byte (checked for the kept asset at the end): the same
+    // decode without the range decoding.
+    if (contents.entropy_coded) {
+      contents.entropy_coded = false;
+      e.packed = WriteWaveletClip(contents);
+    }
+    const Clip decoded = decode(e.packed.empty() ? e.bytes : e.packed);
     e.error = kept ? measurer.Measure(decoded, kept) : measurer.Measure(decoded);
     switch (settings.target) {
       case BakeTarget::kMaxVirtualVertexError: {
@@ -499,6 +514,9 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   WaveletClipFile file;
   if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, "baked clip"); !why.empty())
     throw Error("internal: the baked clip does not load: " + why);
+  if (!best.packed.empty() &&
+      (file.clip().size_bytes() != best.packed.size() || std::memcmp(&file.clip().header(), best.packed.data(), best.packed.size()) != 0))
+    throw Error("internal: the compact clip does not expand to the packed form its error was measured on");
   result.runtime_bytes = file.clip().size_bytes();
   for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
   result.levels = file.clip().levels();

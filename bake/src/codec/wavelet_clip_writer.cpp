@@ -130,7 +130,7 @@ std::string WritePackedClip(const WaveletClipContents& c, const wclip::PackedCli
 // -0 and +0 are the same value everywhere in a clip; the compact form codes +0.
 float Canonical(float v) { return v == 0.0f ? 0.0f : v; }
 
-std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedClipTables& packed) {
+std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedClipTables& packed, PredictionChooser* chooser) {
   using namespace wclip;
   const int joints = static_cast<int>(packed.joints.size());
   // The compact form derives the signal order (joint, then kind), the
@@ -169,15 +169,17 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
   std::string blocks;
   std::vector<const std::int32_t*> signals;
   for (const auto& e : c.animated) signals.push_back(e.q.data());
+  PredictionChooser local;
+  PredictionChooser& predictions = chooser ? *chooser : local;
+  predictions.Update(signals, c.frame_count, begin, c.levels + 1);
   for (std::size_t first = 0; first < c.animated.size(); first += kBlockSignals) {
     rc::RangeEncoder encoder;
     CoefficientModels models;
     for (std::size_t a = first; a < std::min(c.animated.size(), first + kBlockSignals); ++a) {
-      const int available = static_cast<int>(a - first);  // references stay in the block
       SegmentPrediction prediction[kMaxSegments];
-      ChoosePredictions(signals, static_cast<int>(a), available, begin, c.levels + 1, prediction);
+      predictions.Choose(static_cast<int>(a), static_cast<int>(first), prediction);  // references stay in the block
       std::vector<std::int32_t> q = c.animated[a].q;
-      if (!CodeCoefficients(encoder, models, q.data(), begin, c.levels + 1, prediction, available,
+      if (!CodeCoefficients(encoder, models, q.data(), begin, c.levels + 1, prediction, static_cast<int>(a - first),
                             [&](int d) { return signals[a - static_cast<std::size_t>(d)]; }))
         throw Error("wavelet clip writer: animated signal " + std::to_string(a) + " has a coefficient beyond the coder's 2^30");
     }
@@ -216,10 +218,10 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
 
 }  // namespace
 
-std::string WriteWaveletClip(const WaveletClipContents& c) {
+std::string WriteWaveletClip(const WaveletClipContents& c, PredictionChooser* chooser) {
   const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(*c.skeleton, c.source_unit_in_metres) : std::string();
   const wclip::PackedClipTables tables = PackedTables(c, skeleton_section);
-  return c.entropy_coded ? WriteCompactClip(c, tables) : WritePackedClip(c, tables);
+  return c.entropy_coded ? WriteCompactClip(c, tables, chooser) : WritePackedClip(c, tables);
 }
 
 }  // namespace wavanim

@@ -12,19 +12,27 @@
 // differences of consecutive values; s >= 1 details): the segment's
 // prediction (a flag, then the reference's distance and the weight, below),
 // then per value v (minus its prediction) with neighbourhood class c = the
-// bit length of the mean magnitude of the three values before it, at most 8:
+// bit length of the mean magnitude of the three values before it, at most 8,
+// and p = the previous value's sign (0 zero or none, 1 positive, 2 negative):
 //   zero flag               model zero[s][c]
-//   sign                    model sign[s]
+//   sign                    model sign[s][p]
 //   |v|                     the magnitude code with length[s][c][.], mantissa[s][.]
 // The models live as long as the caller keeps them: a compact clip codes the
-// signals of a block of 16 one after another with one set (they share what
+// signals of a block of 48 one after another with one set (they share what
 // the models learn; fresh models per signal cost 5 % more on the ACL clips).
-// Measured on the six long ACL clips (coefficient bytes at ACL's error):
-// prediction from an earlier signal -11 %, the 9-class context -1 % (against
-// a 3-class one: zero, |v| <= 2, more).
-// (Tried and measured worse on the ACL and CMU clips: a class from the parent
-// coefficient of the coarser level — more model learning than it saved — and
-// linear extrapolation instead of differences for the approximation.)
+// Measured on the six long ACL clips (bytes at ACL's error, each step
+// against the one before): prediction from an earlier signal -11 %, the
+// 9-class context -1 % (against a 3-class one: zero, |v| <= 2, more),
+// blocks of 48 with references inside the block against blocks of 16 with
+// references up to 16 signals back -1 %, the sign context -0.4 % (CMU AMC
+// clips at 0.01 cm: -1.6 %).
+// (Tried and measured worse or no better on the ACL and CMU clips: a class
+// from the parent coefficient of the coarser level — more model learning than
+// it saved —, linear extrapolation instead of differences for the
+// approximation, a model for the second bit below the leading one, slower
+// probability adaptation or two mixed rates (simulated), references shifted
+// by a frame (simulated), classes from the reference's magnitudes
+// (simulated). A second reference saved 0.7 % in a simulation: not done.)
 #pragma once
 
 #include <bit>
@@ -193,7 +201,8 @@ bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const
       const std::uint32_t magnitude_in = actual < 0 ? (actual < -(1 << 30) ? 1u << 30 : static_cast<std::uint32_t>(-actual))
                                                     : (actual > (1 << 30) ? 1u << 30 : static_cast<std::uint32_t>(actual));
       const int count = seen < 3 ? seen : 3;
-      const std::uint32_t mean = count ? (recent[0] + recent[1] + recent[2]) / static_cast<std::uint32_t>(count) : 0;
+      const std::uint32_t sum = recent[0] + recent[1] + recent[2];  // |v| < 2^30 each: no overflow
+      const std::uint32_t mean = count == 3 ? sum / 3 : count == 2 ? sum / 2 : sum;  // constant divisors: no division instruction
       const int width = static_cast<int>(std::bit_width(mean));
       const int cls = width < CoefficientModels::kClasses - 1 ? width : CoefficientModels::kClasses - 1;
       std::uint32_t magnitude = 0;

@@ -3,7 +3,7 @@
 // (wavelet_clip.h). Everything but the 48-byte header is range coded: a table
 // stream (segment gains, per joint its rotation source and which signals it
 // has, constants, steps, feet, block sizes), then one coefficient stream per
-// block of 16 animated signals. What the packed tables hold beyond that —
+// block of 48 animated signals. What the packed tables hold beyond that —
 // offsets, approximation biases, coefficient widths, the plane layout — is
 // derived on expansion, so the packed form of a compact file is byte for byte
 // the file a packed bake of the same clip writes.

@@ -47,8 +47,13 @@ struct WaveletClipContents {
   std::vector<Foot> feet;
 };
 
-// The asset bytes. Throws wavanim::Error when a width exceeds the format's limit.
-std::string WriteWaveletClip(const WaveletClipContents& contents);
+class PredictionChooser;
+
+// The asset bytes. Throws wavanim::Error when a width exceeds the format's
+// limit. A compact file's predictions come from `chooser` when given (a
+// search that writes many similar assets keeps one, so that only what
+// changed is measured again; the bytes are the same either way).
+std::string WriteWaveletClip(const WaveletClipContents& contents, PredictionChooser* chooser = nullptr);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
 std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres);
