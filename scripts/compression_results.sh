@@ -23,6 +23,19 @@ for row in 104_30:0.0225:24377 13_07:0.0120:17917 27_06:0.0399:45181 49_09:0.012
   printf "| %s | %s | %s | %s | %s | %s | %.3f | %.4f | %s |\n" "$clip" "$frames" "$acl" "$err" "$bytes" "$mem" "$(echo "$bytes / $acl" | bc -l)" "$vv" "$ms"
 done
 printf "| **six long clips** | 1942 | %s | ≤ 0.0495 | **%s** | %s | **%.3f** | | |\n\n" "$acl_total" "$total" "$mem_total" "$(echo "$total / $acl_total" | bc -l)"
+# The eleven short clips (ACL's errors from the BRIEF table; "≤ 0.0002" is
+# taken as 0.0002), for the total over all 17.
+short_total=0; short_acl=0
+for row in 09_02:0.0107:3523 127_14:0.0109:3957 102_09:0.0118:2085 140_05:0.0094:1833 103_01:0.0111:1736 93_01:0.0111:1736 \
+           76_07:0.0086:1654 81_16:0.0002:1401 82_01:0.0002:1401 82_18:0.0002:1401 121_10:0.00003:1147; do
+  IFS=: read -r clip err acl <<< "$row"
+  "$tool" bake "$data/acl-cmu/$clip.acl.sjson" -o "$out/acl/$clip.wclip" --max-error "$err" --strip-skeleton --quiet --report "$out/acl/$clip.json"
+  short_total=$((short_total + $(python3 -c "import json;j=json.load(open('$out/acl/$clip.json'));assert j['max_vv_error_cm'] <= $err;print(j['compressed_bytes'])")))
+  short_acl=$((short_acl + acl))
+done
+printf "The eleven short clips (1–31 frames): %s bytes against ACL's %s (%.3f×); all 17 clips: %s against %s, **%.3f×**.\n\n" \
+  "$short_total" "$short_acl" "$(echo "$short_total / $short_acl" | bc -l)" "$((total + short_total))" "$((acl_total + short_acl))" \
+  "$(echo "($total + $short_total) / ($acl_total + $short_acl)" | bc -l)"
 auto_total=0
 for row in 104_30:0.0225 13_07:0.0120 27_06:0.0399 49_09:0.0122 49_15:0.0118 81_18:0.0495; do
   IFS=: read -r clip err <<< "$row"
