@@ -122,6 +122,15 @@ TEST_F(CodecCli, RateDistortionSweepWritesCsvAndPlots) {
   EXPECT_EQ(csv.find(",0\n"), std::string::npos) << "every target met:\n" << csv;
   EXPECT_NE(Slurp(dir_ / "rd" / "rd_ratio.svg").find("<svg"), std::string::npos);
   EXPECT_EQ(RunTool("rd " + P("in/walk0.bvh") + " -o " + P("rd2") + " --metric bogus").exit_code, 2);
+  // A reference codec's total: one more legend entry and point, its ratio
+  // against the inputs' raw bytes printed.
+  const Result with = RunTool("rd " + P("in/walk0.bvh") + " -o " + P("rd3") + " --targets 2 --reference \"Other codec=1000@0.5\"");
+  ASSERT_EQ(with.exit_code, 0) << with.out;
+  EXPECT_NE(with.out.find("Other codec"), std::string::npos) << with.out;
+  EXPECT_NE(Slurp(dir_ / "rd3" / "rd_ratio.svg").find("Other codec"), std::string::npos);
+  const Result bad = RunTool("rd " + P("in/walk0.bvh") + " -o " + P("rd4") + " --reference 1000@0.5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("NAME=BYTES@CM"), std::string::npos) << bad.out;
 }
 
 }  // namespace

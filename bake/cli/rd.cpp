@@ -43,6 +43,34 @@ std::vector<double> ParseList(const std::string& text) {
   return out;
 }
 
+// Another codec's result on the same clips, drawn as one point beside the
+// curves: "NAME=BYTES@CM" (total bytes over the inputs at an error of CM).
+struct Reference {
+  std::string name;
+  double bytes = 0, error_cm = 0;
+};
+
+std::vector<Reference> ParseReferences(const std::string& text) {
+  std::vector<Reference> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const std::size_t eq = item.rfind('='), at = item.rfind('@');
+    Reference r;
+    char* end = nullptr;
+    if (eq == std::string::npos || at == std::string::npos || at < eq || eq == 0)
+      throw UsageError("--reference: expected NAME=BYTES@CM, got '" + item + "'");
+    r.name = item.substr(0, eq);
+    const std::string bytes = item.substr(eq + 1, at - eq - 1), error = item.substr(at + 1);
+    r.bytes = std::strtod(bytes.c_str(), &end);
+    if (end == bytes.c_str() || *end != '\0' || !(r.bytes > 0)) throw UsageError("--reference: bad byte count in '" + item + "'");
+    r.error_cm = std::strtod(error.c_str(), &end);
+    if (end == error.c_str() || *end != '\0' || !(r.error_cm > 0)) throw UsageError("--reference: bad error in '" + item + "'");
+    out.push_back(r);
+  }
+  return out;
+}
+
 constexpr int kPaperLevels = 7;  // the paper decomposes as far as the clip allows (up to the format's 7)
 
 const char* kMethods[] = {"pca", "paper", "standard", "optimized", "optimized+foot-ik", "paper-optimized"};
@@ -66,10 +94,11 @@ std::size_t FewestMeeting(std::size_t most, double target, ErrorOf error_of) {
 
 int Rd(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "targets", "metric", "threads"}) valued.insert(v);
+  for (const char* v : {"output", "targets", "metric", "threads", "reference"}) valued.insert(v);
   const Arguments args(argv, valued, {"quiet", "paper-optimized"});
   if (args.help()) {
-    std::printf("usage: wavanim rd IN... -o OUTDIR [--metric vv|ep] [--targets E1,E2,...] [--threads N] [--paper-optimized] [import options]\n\n"
+    std::printf("usage: wavanim rd IN... -o OUTDIR [--metric vv|ep] [--targets E1,E2,...] [--threads N] [--paper-optimized]\n"
+                "                  [--reference NAME=BYTES@CM,...] [import options]\n\n"
                 "Rate-distortion sweep: every clip (files, or clips under folders) compressed by PCA (paper 002 §3.2),\n"
                 "the paper's wavelet codec (kn/r largest coefficients, 16-bit + run-length coding, §4), our standard\n"
                 "and optimized wavelet selection, and optimized + foot IK, at each target error\n"
@@ -78,7 +107,9 @@ int Rd(const std::vector<std::string>& argv) {
                 "ratio, e_p, max vv error), OUTDIR/rd_ratio.svg (total ratio vs target) and OUTDIR/rd_ep.svg\n"
                 "(total ratio vs mean e_p). PCA and the paper's codec take the fewest components / coefficients that\n"
                 "meet the target. --paper-optimized adds the paper's Algorithm 1 (coefficients moved between\n"
-                "signals to lower e_p) on the paper codec's coefficient count: slow, seconds per clip and target.\n\n%s",
+                "signals to lower e_p) on the paper codec's coefficient count: slow, seconds per clip and target.\n"
+                "--reference draws another codec's total (BYTES over all inputs at error CM, e.g. ACL's\n"
+                "\"ACL 2.1=143269@0.0495\") as a point beside the curves of rd_ratio.svg and prints its ratio.\n\n%s",
                 kImportOptionsHelp);
     return 0;
   }
@@ -88,6 +119,7 @@ int Rd(const std::vector<std::string>& argv) {
   const std::string metric = args.value("metric").value_or("vv");
   if (metric != "vv" && metric != "ep") throw UsageError("--metric must be vv or ep");
   const std::vector<double> targets = ParseList(args.value("targets").value_or("0.01,0.02,0.05,0.1,0.2,0.5,1"));
+  const std::vector<Reference> references = args.value("reference") ? ParseReferences(*args.value("reference")) : std::vector<Reference>{};
   std::vector<std::string> inputs;
   for (const std::string& p : args.positional()) {
     if (std::filesystem::is_directory(p)) {
@@ -175,6 +207,14 @@ int Rd(const std::vector<std::string>& argv) {
       std::printf("%-20s %10.4g %12.0f %10.2f %10.4f %10.4f\n", method, target, bytes, raw / bytes, ep / count, vv);
     }
     if (!st.points.empty()) by_target.push_back(st), by_ep.push_back(se);
+  }
+  double total_raw = 0;
+  for (const auto& points : per_clip)
+    for (const Point& p : points)
+      if (p.method == kMethods[0] && p.target == targets[0]) total_raw += p.raw;
+  for (const Reference& r : references) {
+    by_target.push_back({r.name, {{r.error_cm, total_raw / r.bytes}}});
+    std::printf("%-20s %10.4g %12.0f %10.2f %10s %10.4g\n", r.name.c_str(), r.error_cm, r.bytes, total_raw / r.bytes, "-", r.error_cm);
   }
   for (const auto& points : per_clip)
     for (const Point& p : points) {
