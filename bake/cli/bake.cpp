@@ -40,8 +40,8 @@ const char* kBakeHelp =
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
     "  --coding range|packed  range-coded payload (default; expanded on load) or the packed form, used in place\n"
-    "  --rotations source|vector|auto  Euler joints as Euler angles (default), as rotation vectors, or\n"
-    "                    both, keeping the smaller asset (auto: twice the bake time)\n"
+    "  --rotations vector|source|auto  joints with three Euler channels as rotation vectors (default),\n"
+    "                    as their Euler angles, or both, keeping the smaller asset (auto: twice the bake time)\n"
     "  --foot-ik         store foot-correction signals, applied by two-bone IK at decode\n"
     "  --foot NAME[,NAME...]  the feet to correct (default: detected by name)\n"
     "  --foot-error CM   max error of the correction signals (default: the global tolerance)\n"
@@ -89,7 +89,7 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   const std::string coding = args.value("coding").value_or("range");
   if (coding == "packed") s.entropy_coded = false;
   else if (coding != "range") throw UsageError("--coding must be range or packed");
-  const std::string rotations = args.value("rotations").value_or("source");
+  const std::string rotations = args.value("rotations").value_or("vector");
   if (rotations == "source") s.rotation_signals = RotationSignals::kSource;
   else if (rotations == "vector") s.rotation_signals = RotationSignals::kRotationVector;
   else if (rotations == "auto") s.rotation_signals = RotationSignals::kAuto;

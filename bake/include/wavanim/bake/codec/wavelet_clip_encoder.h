@@ -73,7 +73,9 @@ struct BakeSettings {
   // Range-coded payload (the default; expanded to the packed form on load)
   // or the packed form itself, usable in place with no expansion.
   bool entropy_coded = true;
-  RotationSignals rotation_signals = RotationSignals::kSource;
+  // Rotation vectors by default: smaller than Euler angles on most CMU clips
+  // at every target measured (docs/compression.md#signals).
+  RotationSignals rotation_signals = RotationSignals::kRotationVector;
   double source_unit_in_metres = 1.0;  // recorded for exports (BVH in the source's unit)
   // Foot correction (foot_correction.h): joints to correct; empty = none.
   std::vector<int> foot_joints;
