@@ -383,6 +383,30 @@ std::string WithFlatSignal(const WaveletClip& wc, int flat) {
   return bytes;
 }
 
+// The reference decoder's cache (kept by the bake's search) never changes a
+// decode: clips decoded one after another with it equal their decodes without.
+TEST(ReferenceDecoder, TheCacheGivesTheSameClip) {
+  const ImportedClip walk = Walk(120);
+  std::vector<std::string> assets;
+  for (const double tolerance : {0.01, 0.2, 0.2, 0.05}) {
+    BakeSettings s;
+    s.fixed_tolerance_cm = tolerance;
+    s.rotation_signals = RotationSignals::kRotationVector;
+    assets.push_back(BakeWaveletClip(walk.clip, s).bytes);
+  }
+  DecodeCache cache;
+  for (const std::string& bytes : assets) {
+    WaveletClipFile file = LoadBaked(bytes);
+    const Clip cached = DecodeWaveletClip(file.clip(), walk.clip.skeleton, &cache);
+    const Clip fresh = DecodeWaveletClip(file.clip(), walk.clip.skeleton);
+    ASSERT_EQ(cached.frame_count, fresh.frame_count);
+    for (int c = 0; c < walk.clip.skeleton->channel_count(); ++c) {
+      const auto a = cached.channel(c), b = fresh.channel(c);
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << "channel " << c;
+    }
+  }
+}
+
 TEST(Sampler, PlaysASignalThatStoresNoLanes) {
   const ImportedClip walk = Walk(150);
   BakeSettings fixed;

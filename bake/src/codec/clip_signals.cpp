@@ -132,9 +132,18 @@ double DefaultSignalValue(const Skeleton& skeleton, int joint, SignalKind kind) 
   return j.rest.scale[k - static_cast<int>(SignalKind::kScaleX)];
 }
 
-void SignalsToClip(const ClipSignals& signals, Clip* clip) {
+void SignalsToClip(const ClipSignals& signals, Clip* clip, const ClipSignals* previous_signals, const Clip* previous_clip) {
   const Skeleton& skeleton = *clip->skeleton;
   const int n = clip->frame_count;
+  // Signals i .. i + count - 1 are those of `previous_signals`: the same (joint, kind), the same values.
+  auto unchanged = [&](std::size_t i, int count) {
+    if (!previous_signals || previous_signals->signals.size() != signals.signals.size()) return false;
+    for (std::size_t a = i; a < i + static_cast<std::size_t>(count); ++a) {
+      const ClipSignal &s = signals.signals[a], &p = previous_signals->signals[a];
+      if (s.joint != p.joint || s.kind != p.kind || s.values != p.values) return false;
+    }
+    return true;
+  };
   for (std::size_t i = 0; i < signals.signals.size(); ++i) {
     const ClipSignal& s = signals.signals[i];
     const JointChannelIndices& idx = skeleton.joint_channels(s.joint);
@@ -142,6 +151,14 @@ void SignalsToClip(const ClipSignals& signals, Clip* clip) {
     if (k >= static_cast<int>(SignalKind::kRotationVectorX) && k <= static_cast<int>(SignalKind::kRotationVectorZ)) {
       if (k != static_cast<int>(SignalKind::kRotationVectorX)) continue;  // written with x
       if (!skeleton.HasQuaternionRotation(s.joint)) {  // back to the Euler channels, nearest the previous frame's angles
+        if (unchanged(i, 3)) {
+          for (int a = 0; a < 3; ++a) {
+            const int c = idx[static_cast<int>(ChannelType::kEulerX) + a];
+            const auto from = previous_clip->channel(c);
+            std::copy(from.begin(), from.end(), clip->channel(c).begin());
+          }
+          continue;
+        }
         const Joint& joint = skeleton.joints[s.joint];
         const glm::dquat pre_inverse = glm::inverse(glm::dquat(joint.pre_rotation)), post_inverse = glm::inverse(glm::dquat(joint.post_rotation));
         glm::dvec3 previous(0.0);

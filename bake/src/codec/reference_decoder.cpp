@@ -50,13 +50,15 @@ ClipSignals DecodeSignals(const WaveletClip& clip, const Skeleton& skeleton) {
   return out;
 }
 
-Clip DecodeWaveletClip(const WaveletClip& clip, std::shared_ptr<const Skeleton> skeleton) {
-  const ClipSignals signals = DecodeSignals(clip, *skeleton);
+Clip DecodeWaveletClip(const WaveletClip& clip, std::shared_ptr<const Skeleton> skeleton, DecodeCache* cache) {
+  ClipSignals signals = DecodeSignals(clip, *skeleton);
   Clip out;
   out.skeleton = std::move(skeleton);
   out.sample_rate = clip.sample_rate();
   out.Allocate(clip.frame_count());
-  SignalsToClip(signals, &out);
+  const bool reuse = cache && cache->clip.skeleton == out.skeleton && cache->clip.frame_count == out.frame_count;
+  SignalsToClip(signals, &out, reuse ? &cache->signals : nullptr, reuse ? &cache->clip : nullptr);
+  if (cache) cache->signals = std::move(signals), cache->clip = out;
   return out;
 }
 

@@ -334,11 +334,12 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   }
   // The original's joint positions, once (the correction signals of every candidate need them).
   const std::vector<glm::dvec3> original_positions = feet.empty() ? std::vector<glm::dvec3>() : ComputeClipJointPositions(clip);
+  DecodeCache decode_cache;  // the search decodes one similar clip after another
   auto decode = [&](const std::string& bytes) {
     WaveletClipFile file;
     if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
       throw Error("internal: the baked clip does not load: " + why);
-    Clip decoded = DecodeWaveletClip(file.clip(), clip.skeleton);
+    Clip decoded = DecodeWaveletClip(file.clip(), clip.skeleton, &decode_cache);
     ApplyFootCorrection(file.clip(), &decoded);
     return decoded;
   };

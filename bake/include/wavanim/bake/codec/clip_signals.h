@@ -56,6 +56,9 @@ double DefaultSignalValue(const Skeleton& skeleton, int joint, wclip::SignalKind
 // Writes signals back as the clip's channels: Euler angles wrapped into
 // [-pi, pi] (the source's range), rotation vectors as unit quaternions.
 // `signals` holds every signal of SignalLayout(*clip->skeleton), with values.
-void SignalsToClip(const ClipSignals& signals, Clip* clip);
+// With `previous_signals` (of the same skeleton and frame count) and the
+// clip they gave, a rotation-vector joint whose three signals equal those is
+// copied from previous_clip instead of converted again (same result).
+void SignalsToClip(const ClipSignals& signals, Clip* clip, const ClipSignals* previous_signals = nullptr, const Clip* previous_clip = nullptr);
 
 }  // namespace wavanim
