@@ -36,8 +36,8 @@ void PredictionChooser::Update(const std::vector<const std::int32_t*>& signals, 
   }
   for (std::size_t a = 0; a < signals.size(); ++a) {
     Signal& g = signals_[a];
-    g.changed = !same_layout || std::memcmp(g.q.data(), signals[a], sizeof(std::int32_t) * n) != 0;
-    if (!g.changed) continue;
+    if (g.version != 0 && std::memcmp(g.q.data(), signals[a], sizeof(std::int32_t) * n) == 0) continue;
+    ++g.version;
     g.q.assign(signals[a], signals[a] + n);
     for (int s = 0; s < segments; ++s) {
       // The approximation's first value is not predicted (PredictedValue).
@@ -49,8 +49,7 @@ void PredictionChooser::Update(const std::vector<const std::int32_t*>& signals, 
       g.norm[s] = norm;
       g.plain[s] = ResidualBits(g.q.data(), nullptr, begin, s, 0);
     }
-    g.pairs.assign(static_cast<std::size_t>(kMaxDistance) * segments, Pair{});
-    g.valid.assign(static_cast<std::size_t>(kMaxDistance) * segments, 0);
+    g.pairs.assign(static_cast<std::size_t>(kMaxDistance) * segments, Pair{});  // all measured on the old q
     g.choice_valid = false;
   }
 }
@@ -77,10 +76,10 @@ void PredictionChooser::Choose(int a, int first, SegmentPrediction* out) {
   for (int d = 1; d <= a - first; ++d) {
     const int reference = a - d;
     for (int s = 0; s < segments_; ++s) {
-      const std::size_t e = static_cast<std::size_t>(d - 1) * segments_ + s;
-      if (g.valid[e] && !signals_[reference].changed) continue;
-      g.pairs[e] = Measure(a, reference, s);
-      g.valid[e] = 1;
+      Pair& pair = g.pairs[static_cast<std::size_t>(d - 1) * segments_ + s];
+      if (pair.reference_version == signals_[reference].version) continue;
+      pair = Measure(a, reference, s);
+      pair.reference_version = signals_[reference].version;
       row_changed = true;
     }
   }

@@ -35,6 +35,7 @@
 // (simulated). A second reference saved 0.7 % in a simulation: not done.)
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -181,8 +182,8 @@ bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const
   for (int s = 0; s < segments; ++s) {
     SegmentPrediction& p = prediction[s];
     const std::int32_t* ref = nullptr;
-    // With no signal before it (the first of a clip) a segment is not
-    // predicted and the flag is not coded.
+    // With no signal before it in its block a segment is not predicted and
+    // the flag is not coded.
     if (available > 0 && coder.Bit(m.predicted[s], p.distance != 0)) {
       std::int64_t distance, weight;
       if (!CodeSigned(coder, m.distance, p.distance - 1, &distance) || !CodeSigned(coder, m.weight, p.weight, &weight)) return false;
@@ -198,8 +199,9 @@ bool CodeCoefficients(Coder& coder, CoefficientModels& m, std::int32_t* q, const
     for (int i = begin[s]; i < begin[s + 1]; ++i) {
       const std::int64_t predicted = ref ? PredictedValue(ref, begin, s, i, p.weight) : 0;
       const std::int64_t actual = SeriesValue(q, begin, s, i) - predicted;
-      const std::uint32_t magnitude_in = actual < 0 ? (actual < -(1 << 30) ? 1u << 30 : static_cast<std::uint32_t>(-actual))
-                                                    : (actual > (1 << 30) ? 1u << 30 : static_cast<std::uint32_t>(actual));
+      // An encoder's residual beyond the coder's 2^30 makes CodeMagnitude fail.
+      const std::uint64_t absolute = static_cast<std::uint64_t>(actual < 0 ? -actual : actual);
+      const std::uint32_t magnitude_in = static_cast<std::uint32_t>(std::min<std::uint64_t>(absolute, std::uint64_t{1} << 30));
       const int count = seen < 3 ? seen : 3;
       const std::uint32_t sum = recent[0] + recent[1] + recent[2];  // |v| < 2^30 each: no overflow
       const std::uint32_t mean = count == 3 ? sum / 3 : count == 2 ? sum / 2 : sum;  // constant divisors: no division instruction

@@ -37,15 +37,15 @@ class PredictionChooser {
   struct Pair {  // a reference's measure for one segment
     std::int64_t bits = -1;  // of the residuals, -1: not usable
     int weight = 0;
+    std::uint64_t reference_version = 0;  // the reference's version it was measured on (0: never)
   };
   struct Signal {
     std::vector<std::int32_t> q;  // the values last seen
-    bool changed = true;
+    std::uint64_t version = 0;    // counts the changes of q; pairs of older versions are stale
     // Per segment: the series' squared norm, the bits of the plain series.
     double norm[wclip::kMaxSegments] = {};
     std::int64_t plain[wclip::kMaxSegments] = {};
-    std::vector<Pair> pairs;  // [reference a - d, d = 1 .. kBlockSignals - 1][segment], measured when valid
-    std::vector<std::uint8_t> valid;
+    std::vector<Pair> pairs;  // [reference a - d, d = 1 .. kBlockSignals - 1][segment]
     bool choice_valid = false;
     int choice_first = 0;  // the block start the choice was made for
     SegmentPrediction choice[wclip::kMaxSegments];
