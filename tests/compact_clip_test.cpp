@@ -13,6 +13,7 @@
 #include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/range_encoder.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet.h"
@@ -75,6 +76,94 @@ TEST(RangeCoding, FloatsRoundTripExactlyAndCoarseOnesAreCheap) {
   float out = 1.0f;
   CodeFloat(z, zm, -0.0f, &out);
   EXPECT_EQ(std::bit_cast<std::uint32_t>(out), 0u);
+}
+
+// Codes `values` (with grid hints) as a list of repeatable grid floats, as the
+// table stream codes a kind's constants; checks they decode bit for bit and
+// returns the stream size.
+std::size_t ExpectGridListRoundTrips(const std::vector<float>& values, const std::vector<int>& hints) {
+  rc::RangeEncoder encoder;
+  GridFloatModels m;
+  RepeatModels r;
+  std::vector<float> earlier;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    float out;
+    EXPECT_TRUE(CodeRepeatable(encoder, r, earlier.data(), static_cast<int>(i), values[i], &out,
+                               [&](float in, float* o) { return CodeGridFloat(encoder, m, in, hints[i], o); }));
+    earlier.push_back(out);
+  }
+  const std::string bytes = encoder.Finish();
+  rc::RangeDecoder decoder(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  GridFloatModels dm;
+  RepeatModels dr;
+  std::vector<float> decoded;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    float out = 12345.0f;
+    EXPECT_TRUE(CodeRepeatable(decoder, dr, decoded.data(), static_cast<int>(i), 0.0f, &out,
+                               [&](float in, float* o) { return CodeGridFloat(decoder, dm, in, 7, o); }));
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(out), std::bit_cast<std::uint32_t>(values[i] == 0.0f ? 0.0f : values[i])) << i << ": " << values[i];
+    decoded.push_back(out);
+  }
+  EXPECT_FALSE(decoder.overrun());
+  return bytes.size();
+}
+
+TEST(RangeCoding, GridFloatsAndRepeatsRoundTripExactly) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
+  // Values on their hinted grid, values off it (any float: the hint is not
+  // trusted), zeros, extremes, and repeats of earlier magnitudes with either sign.
+  std::vector<float> values;
+  std::vector<int> hints;
+  for (int i = 0; i < 600; ++i) {
+    const int grid = -20 + static_cast<int>(rng() % 12);
+    float v;
+    switch (rng() % 6) {
+      case 0: v = 0.0f; break;
+      case 1: v = std::bit_cast<float>(static_cast<std::uint32_t>(rng())); if (!std::isfinite(v)) v = 1.5f; break;
+      case 2: v = values.empty() ? 1.0f : ((rng() & 1) ? -1.0f : 1.0f) * values[rng() % values.size()]; break;
+      default: v = static_cast<float>(std::ldexp(std::round(std::ldexp(unit(rng), -grid)), grid)); break;
+    }
+    values.push_back(v);
+    hints.push_back(rng() % 5 == 0 ? WaveletClipContents::Signal::kNoGrid : grid);
+  }
+  for (float v : {3.0e38f, -1.0e-45f, 1.17549435e-38f, 16777215.0f, -0.0f}) values.push_back(v), hints.push_back(-3);
+  ExpectGridListRoundTrips(values, hints);
+
+  // A mirrored list (the second half repeats the first with some signs
+  // flipped, as the constants of a left and a right limb) costs little more
+  // than its first half; values on one grid cost their bits, not the odd
+  // mantissa's varying exponent.
+  std::vector<float> half, mirrored;
+  for (int i = 0; i < 100; ++i) half.push_back(static_cast<float>(std::ldexp(std::round(std::ldexp(unit(rng), 14)), -14)));
+  mirrored = half;
+  for (int i = 0; i < 100; ++i) mirrored.push_back(i % 3 == 0 ? -half[i] : half[i]);
+  const std::size_t first = ExpectGridListRoundTrips(half, std::vector<int>(half.size(), -14));
+  const std::size_t both = ExpectGridListRoundTrips(mirrored, std::vector<int>(mirrored.size(), -14));
+  EXPECT_LT(both, first + 30) << first;
+  std::vector<float> grid;
+  for (int i = 0; i < 400; ++i) grid.push_back(static_cast<float>(std::ldexp(std::round(std::ldexp(unit(rng), 14)), -14)));
+  rc::RangeEncoder plain;
+  FloatModels fm;
+  for (float x : grid) {
+    float out;
+    CodeFloat(plain, fm, x, &out);
+  }
+  EXPECT_LT(ExpectGridListRoundTrips(grid, std::vector<int>(grid.size(), -14)), 0.95 * plain.Finish().size());
+
+  // A decoder refuses a repeat of a distance beyond the list.
+  rc::RangeEncoder bad;
+  RepeatModels br;
+  const float list[1] = {2.0f};
+  float out;
+  bad.Bit(br.repeat, 1);  // "repeat" ...
+  std::int64_t ignored;
+  CodeSigned(bad, br.distance, 5, &ignored);  // ... of the 6th value back, in a list of one
+  const std::string bytes = bad.Finish();
+  rc::RangeDecoder d(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  RepeatModels dr;
+  GridFloatModels gm;
+  EXPECT_FALSE(CodeRepeatable(d, dr, list, 1, 0.0f, &out, [&](float in, float* o) { return CodeGridFloat(d, gm, in, 0, o); }));
 }
 
 // Codes `signals` as one block with the predictions ChoosePredictions picks

@@ -130,9 +130,14 @@ double RoundToSignificantBits(double x, int bits) {
 // its tolerance (it moves by at most 1/16 of the tolerance), for the same
 // reason: 0.0123456789 at a 0.1 mm tolerance lands on the grid 2^-17 and
 // keeps at most 11 significant bits, not 24.
-double RoundToGrid(double x, double tolerance) {
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return x;
-  const double grid = std::exp2(std::floor(std::log2(tolerance / 8.0)));
+// The grid's exponent: floor(log2(tolerance / 8)), or kNoGrid.
+int GridExponentOf(double tolerance) {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return WaveletClipContents::Signal::kNoGrid;
+  return static_cast<int>(std::floor(std::log2(tolerance / 8.0)));
+}
+double RoundToGrid(double x, int grid_exponent) {
+  if (grid_exponent == WaveletClipContents::Signal::kNoGrid) return x;
+  const double grid = std::ldexp(1.0, grid_exponent);
   return std::round(x / grid) * grid + 0.0;  // + 0.0: no negative zero
 }
 
@@ -203,14 +208,15 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
   for (int seg = 0; seg < wclip::kMaxSegments; ++seg) c.segment_gain[seg] = plan.gain[seg];
 
   // First decide constant / dropped per signal.
-  struct Choice { bool animated; bool dropped; float constant; };
+  struct Choice { bool animated; bool dropped; float constant; int grid; };
   std::vector<Choice> choice(p.signals.size());
   for (std::size_t i = 0; i < p.signals.size(); ++i) {
     const PreparedSignal& s = p.signals[i];
     const double half = 0.5 * tau * factor[i] / s.weight;
     const double mid = 0.5 * (s.lo + s.hi);
     choice[i].animated = 0.5 * (s.hi - s.lo) > half;
-    choice[i].constant = static_cast<float>(RoundToGrid(mid, half));
+    choice[i].grid = GridExponentOf(half);
+    choice[i].constant = static_cast<float>(RoundToGrid(mid, choice[i].grid));
     choice[i].dropped = !choice[i].animated && std::abs(mid - s.fallback) <= half;
   }
   // Rotation vectors go all three or none (a joint either uses them or its rest rotation).
@@ -229,6 +235,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
     out.kind = s.kind;
     out.animated = choice[i].animated;
     out.constant = choice[i].constant;
+    out.constant_grid = choice[i].grid;
     if (out.animated) {
       QuantisedSignal q = QuantiseCoefficients(s.coefficients, s.samples, p.basis, tau * factor[i] / s.weight, plan.gain, L, plan.dead_zone);
       out.animated_index = static_cast<int>(c.animated.size());

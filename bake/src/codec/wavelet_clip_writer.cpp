@@ -157,6 +157,9 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
       }
     }
   }
+  // The signals are in the same order (joint, then kind), so the constants' grids follow them.
+  for (const WaveletClipContents::Signal& s : c.signals)
+    if (!s.animated) t.constant_grid.push_back(s.constant_grid);
   for (std::size_t f = 0; f < packed.feet.size(); ++f) {
     if (packed.feet[f].first_animated != animated + 3 * f) throw Error("wavelet clip writer: foot corrections do not follow the signals");
     t.foot_joints.push_back(packed.feet[f].joint);

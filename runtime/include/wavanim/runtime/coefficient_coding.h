@@ -123,6 +123,93 @@ bool CodeFloat(Coder& coder, FloatModels& m, float in, float* out) {
   return true;
 }
 
+// A finite float on a power-of-two grid: x = ±m · 2^g, m >= 1 (x = 0: the
+// zero flag alone), g coded as a difference from the previous g of the same
+// context. The encoder picks g from `grid_hint` (the grid the baker rounded
+// the value to) when x lies on it, else the finest exponent of x: unlike
+// CodeFloat's odd mantissa, values on one grid then share g, and the
+// exponent costs almost nothing (docs/format.md#table-stream).
+struct GridFloatModels {
+  rc::AdaptiveBit zero, sign;
+  IntegerModels exponent;
+  rc::AdaptiveBit length[kMagnitudeLengths], mantissa[kMagnitudeLengths];
+  std::int64_t previous_exponent = 0;
+};
+
+// The exponent an encoder codes x with: the hint when x is a multiple of
+// 2^hint with |x| / 2^hint < 2^24, else the exponent of x's lowest set bit.
+inline int GridExponent(float x, int grid_hint) {
+  if (x == 0.0f || !std::isfinite(x)) return 0;
+  int exponent;
+  const float fraction = std::frexp(std::abs(x), &exponent);
+  std::int64_t q = static_cast<std::int64_t>(std::ldexp(fraction, 24));  // |x| = q · 2^(exponent - 24)
+  int e = exponent - 24;
+  while ((q & 1) == 0) q >>= 1, ++e;
+  const int top = exponent;  // |x| < 2^top
+  return grid_hint <= e && top - grid_hint <= 24 ? grid_hint : e;
+}
+
+template <typename Coder>
+bool CodeGridFloat(Coder& coder, GridFloatModels& m, float in, int grid_hint, float* out) {
+  const int g_in = GridExponent(in, grid_hint);
+  const std::uint32_t m_in = in == 0.0f || !std::isfinite(in) ? 0u : static_cast<std::uint32_t>(std::ldexp(std::abs(in), -g_in));
+  *out = 0.0f;
+  if (!coder.Bit(m.zero, m_in != 0)) return true;
+  const int negative = coder.Bit(m.sign, in < 0);
+  std::int64_t delta;
+  if (!CodeSigned(coder, m.exponent, g_in - m.previous_exponent, &delta)) return false;
+  const std::int64_t g = m.previous_exponent + delta;
+  if (g < -200 || g > 200) return false;
+  m.previous_exponent = g;
+  std::uint32_t magnitude;
+  if (!CodeMagnitude(coder, m.length, m.mantissa, m_in, &magnitude) || magnitude >= (1u << 24)) return false;
+  const float x = std::ldexp(static_cast<float>(magnitude), static_cast<int>(g));
+  if (!std::isfinite(x) || x == 0.0f) return false;
+  *out = negative ? -x : x;
+  return true;
+}
+
+// A value of a list that may repeat the magnitude of an earlier one: the
+// constants of a mirrored limb (the same offsets, some components negated),
+// the equal steps of a joint's three signals. Bit "repeat" (nonzero values
+// only, with an earlier one to repeat); if set, bit "the distance of the last
+// repeat" or else the distance d - 1 (the value repeated is earlier[count - d]),
+// then bit "negated"; otherwise the value itself, by `code_new`. The encoder
+// repeats the last distance when it matches, else the nearest match.
+struct RepeatModels {
+  rc::AdaptiveBit repeat, same_distance, negated;
+  IntegerModels distance;
+  int last_distance = 0;
+};
+
+// earlier[0 .. count): the list so far (the caller appends each value).
+// code_new(in, out) codes a value that is not a repeat.
+template <typename Coder, typename CodeNew>
+bool CodeRepeatable(Coder& coder, RepeatModels& m, const float* earlier, int count, float in, float* out, CodeNew code_new) {
+  int match = 0;  // encoder: the distance of an earlier value of the same magnitude
+  if (in != 0.0f && std::isfinite(in)) {
+    const float magnitude = std::abs(in);
+    if (m.last_distance >= 1 && m.last_distance <= count && std::abs(earlier[count - m.last_distance]) == magnitude) {
+      match = m.last_distance;
+    } else {
+      for (int d = 1; d <= count && !match; ++d)
+        if (std::abs(earlier[count - d]) == magnitude) match = d;
+    }
+  }
+  if (count == 0 || !coder.Bit(m.repeat, match != 0)) return code_new(in, out);
+  int d = m.last_distance;
+  if (m.last_distance < 1 || m.last_distance > count || !coder.Bit(m.same_distance, match == m.last_distance)) {
+    std::int64_t coded;
+    if (!CodeSigned(coder, m.distance, match - 1, &coded) || coded < 0 || coded >= count) return false;
+    d = static_cast<int>(coded) + 1;
+  }
+  const float magnitude = std::abs(earlier[count - d]);
+  if (magnitude == 0.0f) return false;  // only nonzero values repeat
+  m.last_distance = d;
+  *out = coder.Bit(m.negated, in < 0) ? -magnitude : magnitude;
+  return true;
+}
+
 // Prediction of a segment from an earlier signal's (docs/format.md#prediction).
 // Signals of one skeleton move together — the x, y, z of a joint's rotation,
 // a spine's joints — so a segment's series (approximation differences, or the

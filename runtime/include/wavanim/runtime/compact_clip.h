@@ -28,6 +28,9 @@ struct CompactTables {
   std::vector<std::uint16_t> kinds;           // per joint: bit k = it has a signal of kind k
   std::vector<std::uint16_t> animated_kinds;  // per joint: bit k = that signal is animated
   std::vector<float> constants;               // the non-animated signals, in signal order
+  // Encoder input: the power-of-two grid each constant was rounded to (its
+  // exponent; GridExponent), or none (empty). Not stored; a decoder leaves it.
+  std::vector<int> constant_grid;
   std::vector<std::uint16_t> foot_joints;
   std::vector<float> steps;                   // the animated signals in signal order, then 3 per foot
   std::vector<std::uint32_t> block_sizes;     // bytes of each block's coefficient stream
@@ -46,9 +49,11 @@ bool CodeCompactTables(Coder& coder, CompactTables& t, int joint_count, int leve
     FloatModels gain;
     rc::AdaptiveBit not_rest, rotation_vector;
     rc::AdaptiveBit present[3][wclip::kSignalKindCount], animated[wclip::kSignalKindCount];
-    FloatModels constant[4];  // by kind group: translation, Euler, rotation vector, scale
+    GridFloatModels constant[4];  // by kind group: translation, Euler, rotation vector, scale
+    RepeatModels constant_repeat[4];
     IntegerModels count, foot, block;
     FloatModels step;
+    RepeatModels step_repeat;
   } m;
   for (int s = 0; s <= levels; ++s)
     if (!CodeFloat(coder, m.gain, t.segment_gain[s], &t.segment_gain[s])) return false;
@@ -66,13 +71,21 @@ bool CodeCompactTables(Coder& coder, CompactTables& t, int joint_count, int leve
     }
     t.kinds[j] = kinds, t.animated_kinds[j] = animated;
   }
-  // Constants in signal order (joint, then kind).
+  // Constants in signal order (joint, then kind), each a repeat of an
+  // earlier constant of its kind or a grid float.
   int constant = 0;
   t.constants.resize(t.SignalCount() - t.AnimatedSignalCount());
+  std::vector<float> of_kind[wclip::kSignalKindCount];
   for (int j = 0; j < joint_count; ++j)
     for (int k = 0; k < wclip::kSignalKindCount; ++k)
       if (((t.kinds[j] & ~t.animated_kinds[j]) >> k) & 1) {
-        if (!CodeFloat(coder, m.constant[k / 3], t.constants[constant], &t.constants[constant])) return false;
+        const int hint = constant < static_cast<int>(t.constant_grid.size()) ? t.constant_grid[constant] : 1000;
+        std::vector<float>& earlier = of_kind[k];
+        float& value = t.constants[constant];
+        if (!CodeRepeatable(coder, m.constant_repeat[k / 3], earlier.data(), static_cast<int>(earlier.size()), value, &value,
+                            [&](float in, float* out) { return CodeGridFloat(coder, m.constant[k / 3], in, hint, out); }))
+          return false;
+        earlier.push_back(value);
         ++constant;
       }
   std::int64_t value;
@@ -89,8 +102,13 @@ bool CodeCompactTables(Coder& coder, CompactTables& t, int joint_count, int leve
   const std::size_t animated = static_cast<std::size_t>(t.AnimatedSignalCount()) + 3 * t.foot_joints.size();
   if (animated > 0xFFFF) return false;
   t.steps.resize(animated);
-  for (float& step : t.steps)
-    if (!CodeFloat(coder, m.step, step, &step) || !(step > 0.0f)) return false;
+  for (std::size_t a = 0; a < animated; ++a) {
+    float& step = t.steps[a];
+    if (!CodeRepeatable(coder, m.step_repeat, t.steps.data(), static_cast<int>(a), step, &step,
+                        [&](float in, float* out) { return CodeFloat(coder, m.step, in, out); }) ||
+        !(step > 0.0f))
+      return false;
+  }
   t.block_sizes.resize((animated + wclip::kBlockSignals - 1) / wclip::kBlockSignals);
   for (std::uint32_t& size : t.block_sizes) {
     if (!CodeSigned(coder, m.block, size, &value) || value < 0) return false;

@@ -111,7 +111,7 @@ static_assert(sizeof(FootEntry) == 8);
 // coefficient streams (one per block of kBlockSignals animated signals) and
 // the skeleton section, byte after byte.
 inline constexpr char kCompactMagic[4] = {'W', 'C', 'L', 'Z'};
-inline constexpr std::uint16_t kCompactVersion = 2;
+inline constexpr std::uint16_t kCompactVersion = 3;
 inline constexpr int kBlockSignals = 48;
 
 struct CompactHeader {     // 48 bytes

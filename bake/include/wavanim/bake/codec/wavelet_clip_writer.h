@@ -36,6 +36,10 @@ struct WaveletClipContents {
     wclip::SignalKind kind = wclip::SignalKind::kTranslationX;
     bool animated = false;
     float constant = 0.0f;
+    // The power-of-two grid the constant was rounded to (its exponent), so
+    // that the compact form codes it as a multiple of that; kNoGrid: any float.
+    static constexpr int kNoGrid = 1000;
+    int constant_grid = kNoGrid;
     int animated_index = 0;
   };
   std::vector<Signal> signals;         // sorted by joint, then kind
