@@ -114,14 +114,14 @@ TEST(Codec, EulerJointsAsRotationVectorsMeetTheTargetAndAutoKeepsTheSmaller) {
   }
 }
 
-TEST(Codec, AutoLevelsKeepTheSmallestOfOneToFour) {
+TEST(Codec, AutoLevelsKeepTheSmallestOfZeroToFour) {
   const ImportedClip walk = Walk(100);
   BakeSettings s;
   s.value = 0.1;
   s.selection = Selection::kStandard;
   std::size_t smallest = SIZE_MAX;
   int best_levels = 0;
-  for (int levels = 1; levels <= 4; ++levels) {
+  for (int levels = 0; levels <= 4; ++levels) {
     s.levels = levels;
     const BakeResult r = BakeWaveletClip(walk.clip, s);
     ASSERT_TRUE(r.target_met);
@@ -134,22 +134,39 @@ TEST(Codec, AutoLevelsKeepTheSmallestOfOneToFour) {
   EXPECT_EQ(chosen.levels, best_levels);
 }
 
-TEST(Codec, DefaultLevelsFollowTheRateForMaxErrorTargetsAndStayThreeOtherwise) {
-  EXPECT_EQ(DefaultLevels(24.0, BakeTarget::kMaxVirtualVertexError), 1);
-  EXPECT_EQ(DefaultLevels(60.0, BakeTarget::kMaxVirtualVertexError), 1);
-  EXPECT_EQ(DefaultLevels(100.0, BakeTarget::kMaxVirtualVertexError), 2);
-  EXPECT_EQ(DefaultLevels(119.88, BakeTarget::kMaxVirtualVertexError), 2);
-  EXPECT_EQ(DefaultLevels(120.0, BakeTarget::kMaxVirtualVertexError), 2);
-  EXPECT_EQ(DefaultLevels(240.0, BakeTarget::kMaxVirtualVertexError), 3);
-  EXPECT_EQ(DefaultLevels(1.0e6, BakeTarget::kMaxVirtualVertexError), 7);
-  EXPECT_EQ(DefaultLevels(120.0, BakeTarget::kPositionalDistortion), 3);
-  EXPECT_EQ(DefaultLevels(24.0, BakeTarget::kRatio), 3);
-  // A bake given no level count uses the rule: the walk is 120 Hz.
+// The level race runs one independent search per level count, so its asset
+// is the very asset a bake at the level it chose writes; with the standard
+// selection (no coarsening passes to race through) it is the smallest of the
+// level counts 0 .. kRaceLevels.
+TEST(Codec, TheLevelRaceKeepsTheAssetOfTheLevelItChose) {
+  EXPECT_EQ(DefaultLevels(BakeTarget::kMaxVirtualVertexError), kLevelsRace);
+  EXPECT_EQ(DefaultLevels(BakeTarget::kPositionalDistortion), 3);
+  EXPECT_EQ(DefaultLevels(BakeTarget::kRatio), 3);
   const ImportedClip walk = Walk(100);
   BakeSettings s;
-  s.value = 0.1;
+  s.value = 0.05;
+  const BakeResult race = BakeWaveletClip(walk.clip, s);  // the default: the race, optimised selection
+  ASSERT_TRUE(race.target_met);
+  ASSERT_GE(race.levels, 0);
+  ASSERT_LE(race.levels, kRaceLevels);
+  BakeSettings fixed = s;
+  fixed.levels = race.levels;
+  const BakeResult at_level = BakeWaveletClip(walk.clip, fixed);
+  EXPECT_EQ(race.bytes, at_level.bytes);
+  EXPECT_GT(race.evaluations, at_level.evaluations);  // the other level counts were searched too
+
   s.selection = Selection::kStandard;
-  EXPECT_EQ(BakeWaveletClip(walk.clip, s).levels, 2);
+  std::size_t smallest = SIZE_MAX;
+  int best_levels = -1;
+  for (int levels = 0; levels <= kRaceLevels; ++levels) {
+    fixed = s;
+    fixed.levels = levels;
+    const std::size_t size = BakeWaveletClip(walk.clip, fixed).bytes.size();
+    if (size < smallest) smallest = size, best_levels = levels;
+  }
+  const BakeResult standard = BakeWaveletClip(walk.clip, s);
+  EXPECT_EQ(standard.bytes.size(), smallest);
+  EXPECT_EQ(standard.levels, best_levels);
   s.target = BakeTarget::kPositionalDistortion;
   EXPECT_EQ(BakeWaveletClip(walk.clip, s).levels, 3);
 }

@@ -53,6 +53,25 @@ void RefreshChecksum(std::string& bytes) {
 
 TEST(Crc32, CheckValue) { EXPECT_EQ(Crc32("123456789", 9), 0xCBF43926u); }
 
+// The sliced implementation against the definition (bit by bit), for every
+// length up to 100 at every offset up to 7, and chained in pieces.
+TEST(Crc32, AgreesWithTheBitwiseDefinition) {
+  auto bitwise = [](const unsigned char* p, std::size_t n) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (std::size_t i = 0; i < n; ++i) {
+      c ^= p[i];
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  std::vector<unsigned char> data(120);
+  std::uint32_t x = 12345;
+  for (unsigned char& b : data) b = static_cast<unsigned char>((x = x * 1103515245u + 12345u) >> 24);
+  for (std::size_t offset = 0; offset < 8; ++offset)
+    for (std::size_t n = 0; n + offset <= 108; ++n) ASSERT_EQ(Crc32(data.data() + offset, n), bitwise(data.data() + offset, n)) << offset << " " << n;
+  EXPECT_EQ(Crc32(data.data() + 37, 83, Crc32(data.data(), 37)), bitwise(data.data(), 120));
+}
+
 TEST(PriorAsset, RoundTripIsBitExact) {
   for (const bool gaussian : {true, false}) {
     const PriorAsset asset = SmallAsset(gaussian);

@@ -35,8 +35,9 @@ const char* kBakeHelp =
     "Options:\n"
     "  --selection standard|optimized   one global tolerance, or then per-signal coarsening (default)\n"
     "  --shell CM        shell distance of the virtual vertices (default 3; ACL clips: their vertex_distance)\n"
-    "  --levels N|auto   wavelet levels, at most 7 (default: --max-error 1 up to 60 Hz, 2 at 120 Hz;\n"
-    "                    --ep / --ratio 3); auto: 1 to 4, keeping the smallest asset\n"
+    "  --levels N|race|auto  wavelet levels, at most 7; race: 0 to 3 searched side by side, the smallest\n"
+    "                    after two coarsening passes finishing (default for --max-error; --ep / --ratio: 3);\n"
+    "                    auto: full bakes at 0 to 4, keeping the smallest asset\n"
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
     "  --coding range|packed  range-coded payload (default; expanded on load) or the packed form, used in place\n"
@@ -80,9 +81,11 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   if (!args.value("shell") && !clip.source.acl_vertex_distance_cm.empty()) s.per_joint_shell_cm = clip.source.acl_vertex_distance_cm;
   if (args.value("levels") == std::optional<std::string>("auto")) {
     s.levels = kLevelsAuto;
+  } else if (args.value("levels") == std::optional<std::string>("race")) {
+    s.levels = kLevelsRace;
   } else if (args.value("levels")) {
     s.levels = static_cast<int>(args.number("levels", 0));
-    if (s.levels < 0 || s.levels > 7) throw UsageError("--levels must be auto or in [0, 7]");
+    if (s.levels < 0 || s.levels > 7) throw UsageError("--levels must be race, auto or in [0, 7]");
   }
   if (auto j = args.value("joint-error")) s.joint_error_scale = ParseJointErrors(*j);
   s.embed_skeleton = !args.flag("strip-skeleton");

@@ -37,7 +37,7 @@ void PredictionChooser::Update(const std::vector<const std::int32_t*>& signals, 
   for (std::size_t a = 0; a < signals.size(); ++a) {
     Signal& g = signals_[a];
     if (g.version != 0 && std::memcmp(g.q.data(), signals[a], sizeof(std::int32_t) * n) == 0) continue;
-    ++g.version;
+    g.version = next_version_++;
     g.q.assign(signals[a], signals[a] + n);
     for (int s = 0; s < segments; ++s) {
       // The approximation's first value is not predicted (PredictedValue).

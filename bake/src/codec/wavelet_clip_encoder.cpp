@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <numeric>
 
 #include "wavanim/bake/codec/clip_signals.h"
@@ -190,8 +191,22 @@ struct Plan {
   double dead_zone = 0.0;  // of detail rounding (DeadZone)
 };
 
+// The last quantisation of each signal, with what it was made from: the
+// search changes one signal's step per candidate, and a signal whose step,
+// gains and dead zone did not change quantises to the same values (the
+// closed-loop rounding is the bake's most expensive part).
+struct QuantisationCache {
+  struct Entry {
+    bool valid = false;
+    double step = 0, dead_zone = 0;
+    float gain[wclip::kMaxSegments] = {};
+    QuantisedSignal q;
+  };
+  std::vector<Entry> entries;  // per prepared signal
+};
+
 // The asset contents of a plan.
-WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_skeleton) {
+WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_skeleton, QuantisationCache* cache) {
   const double tau = plan.tau;
   const std::vector<double>& factor = plan.factor;
   const Clip& clip = *p.clip;
@@ -237,9 +252,20 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
     out.constant = choice[i].constant;
     out.constant_grid = choice[i].grid;
     if (out.animated) {
-      QuantisedSignal q = QuantiseCoefficients(s.coefficients, s.samples, p.basis, tau * factor[i] / s.weight, plan.gain, L, plan.dead_zone);
+      const double step = tau * factor[i] / s.weight;
       out.animated_index = static_cast<int>(c.animated.size());
-      c.animated.push_back(std::move(q));
+      if (cache) {
+        cache->entries.resize(p.signals.size());
+        QuantisationCache::Entry& e = cache->entries[i];
+        if (!e.valid || e.step != step || e.dead_zone != plan.dead_zone || std::memcmp(e.gain, plan.gain, sizeof e.gain) != 0) {
+          e.q = QuantiseCoefficients(s.coefficients, s.samples, p.basis, step, plan.gain, L, plan.dead_zone);
+          e.valid = true, e.step = step, e.dead_zone = plan.dead_zone;
+          std::memcpy(e.gain, plan.gain, sizeof e.gain);
+        }
+        c.animated.push_back(e.q);
+      } else {
+        c.animated.push_back(QuantiseCoefficients(s.coefficients, s.samples, p.basis, step, plan.gain, L, plan.dead_zone));
+      }
     }
     c.signals.push_back(out);
   }
@@ -267,21 +293,269 @@ bool HasFullEulerJoint(const Skeleton& skeleton) {
   return false;
 }
 
+// What the searches of one bake share, whatever their level count.
+struct SearchInputs {
+  const Clip* clip = nullptr;
+  const BakeSettings* settings = nullptr;
+  const ErrorMeasurer* measurer = nullptr;
+  double raw = 0;  // RawClipBytes
+  // The original's joint positions (the correction signals of every candidate need them).
+  std::vector<glm::dvec3> original_positions;
+};
+
+// The search for the smallest asset that meets the target at one level
+// count (docs/compression.md#search), in steps the caller runs in order:
+// FindTolerance (1: the global tolerance), TuneGains (2: per-segment gains),
+// then CoarsenSignals passes (3: per-signal step factors, one multiplier per
+// pass). Best() is the smallest asset that met the target so far.
+class TargetSearch {
+ public:
+  TargetSearch(const SearchInputs& in, int levels) : in_(in), settings_(*in.settings) {
+    BakeSettings at = settings_;
+    at.levels = levels;
+    p_ = Prepare(*in.clip, at);
+    plan_.factor.assign(p_.signals.size(), 1.0);
+    plan_.dead_zone = DeadZone(settings_.target);
+  }
+
+  int levels() const { return p_.levels; }
+  // Steps 2 and 3 apply (a target met, an optimised selection, an error target).
+  bool optimising() const {
+    return have_best_ && settings_.selection == Selection::kOptimized && settings_.target != BakeTarget::kRatio;
+  }
+  bool met() const { return have_best_; }
+  std::size_t size() const { return best_.bytes.size(); }
+  int evaluations() const { return result_.evaluations; }
+
+  // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
+  void FindTolerance() {
+    double good = 0, bad = 0;
+    double tau = settings_.target == BakeTarget::kRatio ? 0.001 : settings_.value / 100.0;
+    if (settings_.fixed_tolerance_cm > 0) {
+      plan_.tau = settings_.fixed_tolerance_cm / 100.0;
+      best_ = Evaluate(plan_);
+      have_best_ = false;  // no search, no optimisation; report what the tolerance gives
+      result_.tolerance_cm = settings_.fixed_tolerance_cm;
+      return;
+    }
+    // Error targets are met for small tau (the largest such tau is smallest);
+    // ratio targets for large tau (the smallest such tau is the most precise).
+    const bool ratio = settings_.target == BakeTarget::kRatio;
+    const double away = ratio ? 0.5 : 2.0;  // the step from a met tau towards the unmet side
+    if (Consider(WithTau(tau))) {
+      good = tau;
+      for (int k = 0; k < 40; ++k) {
+        tau *= away;
+        if (!Consider(WithTau(tau))) { bad = tau; break; }
+        good = tau;
+      }
+    } else {
+      bad = tau;
+      for (int k = 0; k < 40; ++k) {
+        tau /= away;
+        if (Consider(WithTau(tau))) { good = tau; break; }
+        bad = tau;
+      }
+    }
+    if (good > 0 && bad > 0) {
+      for (int k = 0; k < 10; ++k) {
+        const double mid = std::sqrt(good * bad);
+        if (Consider(WithTau(mid))) good = mid;
+        else bad = mid;
+      }
+    }
+    plan_.tau = good > 0 ? good : tau;
+    if (!have_best_) {  // the target cannot be met (e.g. a ratio beyond reach): the finest result, flagged
+      best_ = Evaluate(plan_);
+      result_.tolerance_cm = plan_.tau * 100.0;
+    }
+  }
+
+  // 2. Per-segment gains: coarser or finer steps per level, kept when the
+  //    target holds with fewer bytes (one pass, coarsest segment first).
+  void TuneGains() {
+    if (!optimising()) return;
+    for (int seg = 0; seg <= p_.levels; ++seg) {
+      for (const float g : {2.0f, 1.41421356f, 0.70710678f}) {
+        Plan trial = plan_;
+        trial.gain[seg] *= g;
+        if (Consider(trial)) {
+          plan_ = trial;
+          break;
+        }
+      }
+    }
+  }
+
+  // 3. One pass of per-signal coarsening by `multiplier`, largest
+  //    contribution first, each kept while the target holds with fewer bytes.
+  void CoarsenSignals(double multiplier) {
+    if (!optimising()) return;
+    if (order_.empty()) {
+      for (std::size_t i = 0; i < p_.signals.size(); ++i)
+        if (0.5 * (p_.signals[i].hi - p_.signals[i].lo) > 0.5 * plan_.tau / p_.signals[i].weight) order_.push_back(static_cast<int>(i));
+      // Ties keep the index order, so the result is deterministic.
+      std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) {
+        return (p_.signals[a].hi - p_.signals[a].lo) * p_.signals[a].weight > (p_.signals[b].hi - p_.signals[b].lo) * p_.signals[b].weight;
+      });
+      // From here candidates differ from the plan in one signal: they are
+      // measured against the plan's decode (only the joints whose channels
+      // changed, and below them, are recomputed; the same report).
+      kept_ = &plan_decode_;
+      (void)Evaluate(plan_);  // keeps the plan's decode
+    }
+    for (const int i : order_) {
+      Plan trial = plan_;
+      trial.factor[i] *= multiplier;
+      if (Consider(trial)) {
+        plan_ = std::move(trial);
+        plan_decode_.Accept();
+      }
+    }
+  }
+
+  // The result: the kept asset, checked to load and to expand to what its
+  // error was measured on, with its report.
+  BakeResult Finish() {
+    const Clip& clip = *in_.clip;
+    const std::vector<int> measured_feet = settings_.foot_joints.empty() ? DetectFeet(*clip.skeleton) : settings_.foot_joints;
+    result_.foot_contact = MeasureFootContact(clip, Decode(best_.bytes), measured_feet);
+    result_.bytes = std::move(best_.bytes);
+    result_.error = std::move(best_.error);
+    result_.target_met = best_.met;
+    WaveletClipFile file;
+    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(result_.bytes.data()), result_.bytes.size()}, "baked clip"); !why.empty())
+      throw Error("internal: the baked clip does not load: " + why);
+    if (!best_.packed.empty() &&
+        (file.clip().size_bytes() != best_.packed.size() || std::memcmp(&file.clip().header(), best_.packed.data(), best_.packed.size()) != 0))
+      throw Error("internal: the compact clip does not expand to the packed form its error was measured on");
+    result_.runtime_bytes = file.clip().size_bytes();
+    for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result_.animated_signals : result_.constant_signals);
+    result_.levels = file.clip().levels();
+    for (int j = 0; j < file.clip().joint_count(); ++j)
+      result_.rotation_vector_joints += HasFullEulerRotation(*clip.skeleton, j) &&
+                                        file.clip().joints()[j].rotation_source == static_cast<std::uint8_t>(wclip::RotationSource::kRotationVector);
+    result_.dropped_signals = static_cast<int>(p_.signals.size()) - result_.animated_signals - result_.constant_signals;
+    return std::move(result_);
+  }
+
+ private:
+  Plan WithTau(double tau) const {
+    Plan q = plan_;
+    q.tau = tau;
+    return q;
+  }
+
+  Clip Decode(const std::string& bytes) {
+    WaveletClipFile file;
+    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
+      throw Error("internal: the baked clip does not load: " + why);
+    Clip decoded = DecodeWaveletClip(file.clip(), in_.clip->skeleton, &decode_cache_);
+    ApplyFootCorrection(file.clip(), &decoded);
+    return decoded;
+  }
+
+  // Encodes, decodes and measures a plan. The foot-correction signals of a
+  // plan are computed from its own decoded clip (closed loop), then quantised
+  // with their own tolerance.
+  Evaluation Evaluate(const Plan& plan) {
+    const Clip& clip = *in_.clip;
+    const std::vector<int>& feet = settings_.foot_joints;
+    ++result_.evaluations;
+    Evaluation e;
+    WaveletClipContents contents = Quantise(p_, plan, settings_.embed_skeleton, &quantised_);
+    if (!feet.empty()) {
+      // The decode is the same from either form; the packed one is quicker
+      // to write and leaves the chooser to the asset's own signals.
+      contents.entropy_coded = false;
+      const Clip uncorrected = Decode(WriteWaveletClip(contents));
+      contents.entropy_coded = p_.entropy_coded;
+      const std::vector<std::vector<double>> d = FootCorrectionSignals(in_.original_positions, uncorrected, feet);
+      const double foot_tau = settings_.foot_error_cm > 0 ? settings_.foot_error_cm / 100.0 : plan.tau;
+      std::vector<double> scratch(clip.frame_count);
+      for (std::size_t f = 0; f < feet.size(); ++f) {
+        contents.feet.push_back({feet[f], static_cast<int>(contents.animated.size())});
+        for (int a = 0; a < 3; ++a) {
+          std::vector<double> coefficients = d[3 * f + a];
+          wavelet::Forward<double>(coefficients, scratch, p_.levels);
+          contents.animated.push_back(QuantiseCoefficients(coefficients, d[3 * f + a], p_.basis, foot_tau, plan.gain, p_.levels, plan.dead_zone));
+        }
+      }
+    }
+    e.bytes = WriteWaveletClip(contents, &writer_cache_);
+    // The error is measured on the packed form, to which the compact file
+    // expands byte for byte (checked for the kept asset at the end): the same
+    // decode without the range decoding.
+    if (contents.entropy_coded) {
+      contents.entropy_coded = false;
+      e.packed = WriteWaveletClip(contents);
+    }
+    const Clip decoded = Decode(e.packed.empty() ? e.bytes : e.packed);
+    e.error = kept_ ? in_.measurer->Measure(decoded, kept_) : in_.measurer->Measure(decoded);
+    switch (settings_.target) {
+      case BakeTarget::kMaxVirtualVertexError: {
+        double worst = 0;
+        for (std::size_t j = 0; j < e.error.per_joint_max_virtual_vertex_error_cm.size(); ++j)
+          worst = std::max(worst, e.error.per_joint_max_virtual_vertex_error_cm[j] / p_.joint_scale[j]);
+        e.score = worst;
+        e.met = worst <= settings_.value;
+        break;
+      }
+      case BakeTarget::kPositionalDistortion:
+        e.score = e.error.positional_distortion_cm;
+        e.met = e.score <= settings_.value;
+        break;
+      case BakeTarget::kRatio:
+        e.score = in_.raw / static_cast<double>(e.bytes.size());
+        e.met = e.score >= settings_.value;
+        break;
+    }
+    return e;
+  }
+
+  // Keeps the smallest asset that meets the target; true when `candidate` meets it.
+  bool Consider(const Plan& candidate) {
+    Evaluation e = Evaluate(candidate);
+    const bool met = e.met;
+    // Error targets: the smallest asset that meets them; ratio targets: the most precise one that does.
+    const bool better = !have_best_ || (settings_.target == BakeTarget::kRatio ? candidate.tau < result_.tolerance_cm / 100.0
+                                                                                : e.bytes.size() < best_.bytes.size());
+    if (met && better) {
+      best_ = std::move(e);
+      have_best_ = true;
+      result_.tolerance_cm = candidate.tau * 100.0;
+    }
+    return met;
+  }
+
+  const SearchInputs& in_;
+  const BakeSettings& settings_;
+  Prepared p_;
+  Plan plan_;
+  Evaluation best_;
+  bool have_best_ = false;
+  BakeResult result_;
+  std::vector<int> order_;             // step 3's signal order, once step 3 starts
+  ErrorMeasurer::Kept plan_decode_;    // the plan's decode, during step 3
+  ErrorMeasurer::Kept* kept_ = nullptr;
+  DecodeCache decode_cache_;           // the search decodes one similar clip after another
+  CompactWriterCache writer_cache_;    // kept across the search's candidate assets
+  QuantisationCache quantised_;
+};
+
+// Step 3's multipliers, one pass each.
+constexpr double kCoarsening[] = {4.0, 2.0, 1.41421356, 1.18920712};
+
 }  // namespace
 
-int DefaultLevels(double sample_rate, BakeTarget target) {
-  if (target != BakeTarget::kMaxVirtualVertexError) return 3;
-  // The most levels, at least 1, that keep the approximation at >= 25 Hz
-  // (120 and 119.88 Hz: 2; 60 Hz: 1; a 24 Hz clip: 1, at 12 Hz).
-  int levels = 1;
-  while (levels < wclip::kMaxSegments - 1 && sample_rate >= 25.0 * std::ldexp(1.0, levels + 1)) ++levels;
-  return levels;
+int DefaultLevels(BakeTarget target) {
+  return target == BakeTarget::kMaxVirtualVertexError ? kLevelsRace : 3;
 }
 
 BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   if (settings.levels == kLevelsDefault) {
     BakeSettings resolved = settings;
-    resolved.levels = DefaultLevels(clip.sample_rate, settings.target);
+    resolved.levels = DefaultLevels(settings.target);
     return BakeWaveletClip(clip, resolved);
   }
   const auto start = std::chrono::steady_clock::now();
@@ -304,11 +578,10 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   };
   if (settings.levels == kLevelsAuto && clip.frame_count > 0) {
     std::vector<BakeSettings> alternatives;
-    for (int levels = 1; levels <= std::min(4, wavelet::LevelCount(clip.frame_count)); ++levels) {
+    for (int levels = 0; levels <= std::min(4, wavelet::LevelCount(clip.frame_count)); ++levels) {
       alternatives.push_back(settings);
       alternatives.back().levels = levels;
     }
-    if (alternatives.empty()) alternatives.push_back(settings), alternatives.back().levels = 0;
     return smallest(alternatives);
   }
   if (settings.rotation_signals == RotationSignals::kAuto && clip.skeleton && HasFullEulerJoint(*clip.skeleton) && clip.frame_count > 0) {
@@ -323,215 +596,63 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   if (!(settings.value > 0) || !std::isfinite(settings.value)) throw Error("cannot bake: the target must be a positive number");
   if (!settings.per_joint_shell_cm.empty() && settings.per_joint_shell_cm.size() != static_cast<std::size_t>(clip.skeleton->joint_count()))
     throw Error("cannot bake: per-joint shell distances do not match the joint count");
-  const Prepared p = Prepare(clip, settings);
+  for (const int f : settings.foot_joints) {
+    if (f < 0 || f >= clip.skeleton->joint_count()) throw Error("cannot bake: foot joint index out of range");
+    if (std::string why = CheckFootChain(*clip.skeleton, f); !why.empty()) throw Error("cannot bake: " + why);
+  }
 
   ErrorMetricsOptions metric_options;
   metric_options.shell_distance_cm = settings.shell_cm;
   metric_options.per_joint_shell_cm = settings.per_joint_shell_cm;
-  const double raw = RawClipBytes(clip);
   const ErrorMeasurer measurer(clip, metric_options);
+  SearchInputs in;
+  in.clip = &clip;
+  in.settings = &settings;
+  in.measurer = &measurer;
+  in.raw = RawClipBytes(clip);
+  if (!settings.foot_joints.empty()) in.original_positions = ComputeClipJointPositions(clip);
 
-  BakeResult result;
-  // The foot-correction signals of a plan are computed from its own decoded
-  // clip (closed loop), then quantised with their own tolerance.
-  const std::vector<int>& feet = settings.foot_joints;
-  for (const int f : feet) {
-    if (f < 0 || f >= clip.skeleton->joint_count()) throw Error("cannot bake: foot joint index out of range");
-    if (std::string why = CheckFootChain(*clip.skeleton, f); !why.empty()) throw Error("cannot bake: " + why);
-  }
-  // The original's joint positions, once (the correction signals of every candidate need them).
-  const std::vector<glm::dvec3> original_positions = feet.empty() ? std::vector<glm::dvec3>() : ComputeClipJointPositions(clip);
-  DecodeCache decode_cache;  // the search decodes one similar clip after another
-  auto decode = [&](const std::string& bytes) {
-    WaveletClipFile file;
-    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
-      throw Error("internal: the baked clip does not load: " + why);
-    Clip decoded = DecodeWaveletClip(file.clip(), clip.skeleton, &decode_cache);
-    ApplyFootCorrection(file.clip(), &decoded);
-    return decoded;
-  };
-  // Set while the search changes one signal at a time: candidates are then
-  // measured against the current plan's decode (only the joints whose
-  // channels changed, and below them, are recomputed; the same report).
-  ErrorMeasurer::Kept* kept = nullptr;
-  PredictionChooser predictions;  // kept across the search's candidate assets
-  auto evaluate = [&](const Plan& plan) {
-    ++result.evaluations;
-    Evaluation e;
-    WaveletClipContents contents = Quantise(p, plan, settings.embed_skeleton);
-    if (!feet.empty()) {
-      // The decode is the same from either form; the packed one is quicker
-      // to write and leaves the chooser to the asset's own signals.
-      contents.entropy_coded = false;
-      const Clip uncorrected = decode(WriteWaveletClip(contents));
-      contents.entropy_coded = p.entropy_coded;
-      const std::vector<std::vector<double>> d = FootCorrectionSignals(original_positions, uncorrected, feet);
-      const double foot_tau = settings.foot_error_cm > 0 ? settings.foot_error_cm / 100.0 : plan.tau;
-      std::vector<double> scratch(clip.frame_count);
-      for (std::size_t f = 0; f < feet.size(); ++f) {
-        contents.feet.push_back({feet[f], static_cast<int>(contents.animated.size())});
-        for (int a = 0; a < 3; ++a) {
-          std::vector<double> coefficients = d[3 * f + a];
-          wavelet::Forward<double>(coefficients, scratch, p.levels);
-          contents.animated.push_back(QuantiseCoefficients(coefficients, d[3 * f + a], p.basis, foot_tau, plan.gain, p.levels, plan.dead_zone));
-        }
-      }
-    }
-    e.bytes = WriteWaveletClip(contents, &predictions);
-    // The error is measured on the packed form, to which the compact file
-    // expands byte for byte (checked for the kept asset at the end): the same
-    // decode without the range decoding.
-    if (contents.entropy_coded) {
-      contents.entropy_coded = false;
-      e.packed = WriteWaveletClip(contents);
-    }
-    const Clip decoded = decode(e.packed.empty() ? e.bytes : e.packed);
-    e.error = kept ? measurer.Measure(decoded, kept) : measurer.Measure(decoded);
-    switch (settings.target) {
-      case BakeTarget::kMaxVirtualVertexError: {
-        double worst = 0;
-        for (std::size_t j = 0; j < e.error.per_joint_max_virtual_vertex_error_cm.size(); ++j)
-          worst = std::max(worst, e.error.per_joint_max_virtual_vertex_error_cm[j] / p.joint_scale[j]);
-        e.score = worst;
-        e.met = worst <= settings.value;
-        break;
-      }
-      case BakeTarget::kPositionalDistortion:
-        e.score = e.error.positional_distortion_cm;
-        e.met = e.score <= settings.value;
-        break;
-      case BakeTarget::kRatio:
-        e.score = raw / static_cast<double>(e.bytes.size());
-        e.met = e.score >= settings.value;
-        break;
-    }
-    return e;
-  };
-
-  // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
-  Plan plan;
-  plan.factor.assign(p.signals.size(), 1.0);
-  plan.dead_zone = DeadZone(settings.target);
-  Evaluation best;
-  bool have_best = false;
-  // Keeps the smallest asset that meets the target.
-  auto consider = [&](const Plan& candidate) {
-    Evaluation e = evaluate(candidate);
-    const bool met = e.met;
-    // Error targets: the smallest asset that meets them; ratio targets: the most precise one that does.
-    const bool better = !have_best || (settings.target == BakeTarget::kRatio ? candidate.tau < result.tolerance_cm / 100.0
-                                                                               : e.bytes.size() < best.bytes.size());
-    if (met && better) {
-      best = std::move(e);
-      have_best = true;
-      result.tolerance_cm = candidate.tau * 100.0;
-      return true;
-    }
-    return met;
-  };
-  auto with_tau = [&](double tau) {
-    Plan q = plan;
-    q.tau = tau;
-    return q;
-  };
-  double good = 0, bad = 0;
-  double tau = settings.target == BakeTarget::kRatio ? 0.001 : settings.value / 100.0;
-  if (settings.fixed_tolerance_cm > 0) {
-    plan.tau = settings.fixed_tolerance_cm / 100.0;
-    best = evaluate(plan);
-    have_best = false;  // no search, no optimisation; report what the tolerance gives
-    result.tolerance_cm = settings.fixed_tolerance_cm;
+  // The level race (docs/compression.md#levels): every level count from 0 to
+  // kRaceLevels runs steps 1-2 and the first coarsening pass; those within
+  // kRaceMargin of the smallest run the second pass; the smallest then
+  // finishes alone.
+  std::vector<int> levels;
+  if (settings.levels == kLevelsRace) {
+    for (int l = 0; l <= std::min({kRaceLevels, wavelet::LevelCount(clip.frame_count), wclip::kMaxSegments - 1}); ++l) levels.push_back(l);
   } else {
-    // Error targets are met for small tau (the largest such tau is smallest);
-    // ratio targets for large tau (the smallest such tau is the most precise).
-    const bool ratio = settings.target == BakeTarget::kRatio;
-    const double away = ratio ? 0.5 : 2.0;  // the step from a met tau towards the unmet side
-    if (consider(with_tau(tau))) {
-      good = tau;
-      for (int k = 0; k < 40; ++k) {
-        tau *= away;
-        if (!consider(with_tau(tau))) { bad = tau; break; }
-        good = tau;
-      }
-    } else {
-      bad = tau;
-      for (int k = 0; k < 40; ++k) {
-        tau /= away;
-        if (consider(with_tau(tau))) { good = tau; break; }
-        bad = tau;
-      }
-    }
-    if (good > 0 && bad > 0) {
-      for (int k = 0; k < 10; ++k) {
-        const double mid = std::sqrt(good * bad);
-        if (consider(with_tau(mid))) good = mid;
-        else bad = mid;
-      }
-    }
+    levels.push_back(settings.levels);
   }
-  if (settings.fixed_tolerance_cm <= 0) plan.tau = good > 0 ? good : tau;
-  if (!have_best && settings.fixed_tolerance_cm <= 0) {  // the target cannot be met (e.g. a ratio beyond reach): the finest result, flagged
-    best = evaluate(plan);
-    result.tolerance_cm = plan.tau * 100.0;
+  std::vector<std::unique_ptr<TargetSearch>> searches;
+  for (const int l : levels) {
+    searches.push_back(std::make_unique<TargetSearch>(in, l));
+    searches.back()->FindTolerance();
+    searches.back()->TuneGains();
   }
-
-  if (have_best && settings.selection == Selection::kOptimized && settings.target != BakeTarget::kRatio) {
-    // 2. Per-segment gains: coarser or finer steps per level, kept when the
-    //    target holds with fewer bytes (one pass, coarsest segment first).
-    for (int seg = 0; seg <= p.levels; ++seg) {
-      for (const float g : {2.0f, 1.41421356f, 0.70710678f}) {
-        Plan trial = plan;
-        trial.gain[seg] *= g;
-        if (consider(trial)) {
-          plan = trial;
-          break;
-        }
-      }
+  // The smallest of the searches that met the target (the first of equals;
+  // the first search when none did).
+  auto smallest_search = [&] {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < searches.size(); ++i)
+      if (searches[i]->met() && (!searches[best]->met() || searches[i]->size() < searches[best]->size())) best = i;
+    return best;
+  };
+  int dropped_evaluations = 0;
+  std::size_t pass = 0;
+  for (; pass < 2 && searches.size() > 1; ++pass) {
+    for (auto& s : searches) s->CoarsenSignals(kCoarsening[pass]);
+    const std::size_t best = smallest_search();
+    const double limit = pass == 0 ? kRaceMargin * static_cast<double>(searches[best]->size()) : 0.0;
+    std::vector<std::unique_ptr<TargetSearch>> kept;
+    for (std::size_t i = 0; i < searches.size(); ++i) {
+      if (i == best || (searches[i]->met() && static_cast<double>(searches[i]->size()) <= limit)) kept.push_back(std::move(searches[i]));
+      else dropped_evaluations += searches[i]->evaluations();
     }
-    // 3. Per-signal coarsening, largest contribution first, while the target holds.
-    std::vector<int> order;
-    for (std::size_t i = 0; i < p.signals.size(); ++i)
-      if (0.5 * (p.signals[i].hi - p.signals[i].lo) > 0.5 * plan.tau / p.signals[i].weight) order.push_back(static_cast<int>(i));
-    // Ties keep the index order, so the result is deterministic.
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return (p.signals[a].hi - p.signals[a].lo) * p.signals[a].weight > (p.signals[b].hi - p.signals[b].lo) * p.signals[b].weight;
-    });
-    ErrorMeasurer::Kept plan_decode;
-    kept = &plan_decode;
-    (void)evaluate(plan);  // keeps the plan's decode
-    for (const double multiplier : {4.0, 2.0, 1.41421356, 1.18920712}) {
-      for (const int i : order) {
-        Plan trial = plan;
-        trial.factor[i] *= multiplier;
-        if (consider(trial)) {
-          plan = std::move(trial);
-          plan_decode.Accept();
-        }
-      }
-    }
-    kept = nullptr;
+    searches = std::move(kept);
   }
-
-  {
-    const std::vector<int> measured_feet = feet.empty() ? DetectFeet(*clip.skeleton) : feet;
-    result.foot_contact = MeasureFootContact(clip, decode(best.bytes), measured_feet);
-  }
-  result.bytes = std::move(best.bytes);
-  result.error = std::move(best.error);
-  result.target_met = best.met;
-  WaveletClipFile file;
-  if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, "baked clip"); !why.empty())
-    throw Error("internal: the baked clip does not load: " + why);
-  if (!best.packed.empty() &&
-      (file.clip().size_bytes() != best.packed.size() || std::memcmp(&file.clip().header(), best.packed.data(), best.packed.size()) != 0))
-    throw Error("internal: the compact clip does not expand to the packed form its error was measured on");
-  result.runtime_bytes = file.clip().size_bytes();
-  for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result.animated_signals : result.constant_signals);
-  result.levels = file.clip().levels();
-  for (int j = 0; j < file.clip().joint_count(); ++j)
-    result.rotation_vector_joints += HasFullEulerRotation(*clip.skeleton, j) &&
-                                     file.clip().joints()[j].rotation_source == static_cast<std::uint8_t>(wclip::RotationSource::kRotationVector);
-  result.dropped_signals = static_cast<int>(p.signals.size()) - result.animated_signals - result.constant_signals;
+  TargetSearch& winner = *searches[smallest_search()];
+  for (; pass < std::size(kCoarsening); ++pass) winner.CoarsenSignals(kCoarsening[pass]);
+  BakeResult result = winner.Finish();
+  result.evaluations += dropped_evaluations;
   result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "wavanim/bake/binary_io.h"
-#include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/bake/codec/range_encoder.h"
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/packed_clip_builder.h"
@@ -130,7 +129,7 @@ std::string WritePackedClip(const WaveletClipContents& c, const wclip::PackedCli
 // -0 and +0 are the same value everywhere in a clip; the compact form codes +0.
 float Canonical(float v) { return v == 0.0f ? 0.0f : v; }
 
-std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedClipTables& packed, PredictionChooser* chooser) {
+std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedClipTables& packed, CompactWriterCache* cache) {
   using namespace wclip;
   const int joints = static_cast<int>(packed.joints.size());
   // The compact form derives the signal order (joint, then kind), the
@@ -172,13 +171,27 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
   std::string blocks;
   std::vector<const std::int32_t*> signals;
   for (const auto& e : c.animated) signals.push_back(e.q.data());
-  PredictionChooser local;
-  PredictionChooser& predictions = chooser ? *chooser : local;
+  CompactWriterCache local;
+  CompactWriterCache& kept = cache ? *cache : local;
+  PredictionChooser& predictions = kept.predictions;
   predictions.Update(signals, c.frame_count, begin, c.levels + 1);
+  const std::size_t block_count = (c.animated.size() + kBlockSignals - 1) / kBlockSignals;
+  kept.blocks.resize(block_count);
   for (std::size_t first = 0; first < c.animated.size(); first += kBlockSignals) {
+    const std::size_t end = std::min(c.animated.size(), first + kBlockSignals);
+    // A block's stream follows from its signals alone (predictions reference
+    // only signals of the block): unchanged signals, the same stream.
+    CompactWriterCache::Block& block = kept.blocks[first / kBlockSignals];
+    std::vector<std::uint64_t> versions;
+    for (std::size_t a = first; a < end; ++a) versions.push_back(predictions.version(static_cast<int>(a)));
+    if (versions == block.versions) {
+      t.block_sizes.push_back(static_cast<std::uint32_t>(block.stream.size()));
+      blocks += block.stream;
+      continue;
+    }
     rc::RangeEncoder encoder;
     CoefficientModels models;
-    for (std::size_t a = first; a < std::min(c.animated.size(), first + kBlockSignals); ++a) {
+    for (std::size_t a = first; a < end; ++a) {
       SegmentPrediction prediction[kMaxSegments];
       predictions.Choose(static_cast<int>(a), static_cast<int>(first), prediction);  // references stay in the block
       std::vector<std::int32_t> q = c.animated[a].q;
@@ -186,9 +199,10 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
                             [&](int d) { return signals[a - static_cast<std::size_t>(d)]; }))
         throw Error("wavelet clip writer: animated signal " + std::to_string(a) + " has a coefficient beyond the coder's 2^30");
     }
-    const std::string stream = encoder.Finish();
-    t.block_sizes.push_back(static_cast<std::uint32_t>(stream.size()));
-    blocks += stream;
+    block.stream = encoder.Finish();
+    block.versions = std::move(versions);
+    t.block_sizes.push_back(static_cast<std::uint32_t>(block.stream.size()));
+    blocks += block.stream;
   }
   rc::RangeEncoder table_encoder;
   CompactTables coded = t;
@@ -221,10 +235,10 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
 
 }  // namespace
 
-std::string WriteWaveletClip(const WaveletClipContents& c, PredictionChooser* chooser) {
+std::string WriteWaveletClip(const WaveletClipContents& c, CompactWriterCache* cache) {
   const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(*c.skeleton, c.source_unit_in_metres) : std::string();
   const wclip::PackedClipTables tables = PackedTables(c, skeleton_section);
-  return c.entropy_coded ? WriteCompactClip(c, tables, chooser) : WritePackedClip(c, tables);
+  return c.entropy_coded ? WriteCompactClip(c, tables, cache) : WritePackedClip(c, tables);
 }
 
 }  // namespace wavanim

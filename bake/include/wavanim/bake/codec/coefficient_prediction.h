@@ -32,6 +32,9 @@ class PredictionChooser {
   void Update(const std::vector<const std::int32_t*>& signals, int n, const int* begin, int segments);
   // The predictions of signal a, its block starting at signal `first` <= a.
   void Choose(int a, int first, SegmentPrediction* out);
+  // Signal a's version: a number that changes whenever its values change,
+  // never given to other values by this chooser (a cache key).
+  std::uint64_t version(int a) const { return signals_[a].version; }
 
  private:
   struct Pair {  // a reference's measure for one segment
@@ -41,7 +44,7 @@ class PredictionChooser {
   };
   struct Signal {
     std::vector<std::int32_t> q;  // the values last seen
-    std::uint64_t version = 0;    // counts the changes of q; pairs of older versions are stale
+    std::uint64_t version = 0;    // changes with q (0: never seen); pairs of older versions are stale
     // Per segment: the series' squared norm, the bits of the plain series.
     double norm[wclip::kMaxSegments] = {};
     std::int64_t plain[wclip::kMaxSegments] = {};
@@ -53,6 +56,7 @@ class PredictionChooser {
   Pair Measure(int a, int reference, int s) const;
   std::int64_t Bits(int a, int reference, int s, int weight) const;
 
+  std::uint64_t next_version_ = 1;
   int n_ = -1, segments_ = 0;
   int begin_[wclip::kMaxSegments + 1] = {};
   std::vector<Signal> signals_;

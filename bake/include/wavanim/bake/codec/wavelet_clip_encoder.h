@@ -43,18 +43,27 @@ enum class RotationSignals {
 };
 
 // BakeSettings::levels: a level count in [0, 7], or one of these.
-inline constexpr int kLevelsAuto = -1;     // bake at 1..4 levels and keep the smallest asset
-inline constexpr int kLevelsDefault = -2;  // DefaultLevels(sample rate, target)
+inline constexpr int kLevelsAuto = -1;     // bake fully at 0..4 levels and keep the smallest asset
+inline constexpr int kLevelsDefault = -2;  // DefaultLevels(target)
+inline constexpr int kLevelsRace = -3;     // the level race below
 
-// The level count a bake uses when none is given (docs/compression.md#levels).
-// Max-error targets (game precision, where almost every coefficient is kept):
-// the most levels (at least 1) that keep the coarsest approximation at 25 Hz
-// or above — 1 level up to 60 Hz, 2 at 120 Hz. It was the smallest or within 2 % of it on the ACL and CMU clips
-// measured, and each level fewer saves ~6 synthesis terms per sampled frame
-// (1 level against 3: a third less decode time). Mean-error and ratio targets
-// (coarse, most details dropped) keep 3 levels: their assets shrink with depth
-// (e_p 0.5 cm: 1 level is 58 % larger than 3).
-int DefaultLevels(double sample_rate, BakeTarget target);
+// The level race: searches at 0 .. kRaceLevels levels run side by side through
+// the global tolerance, the segment gains and the first coarsening pass; those
+// within kRaceMargin of the smallest run the second pass; the smallest of
+// those finishes alone (docs/compression.md#levels). The best level count
+// depends on the clip, not only on its rate (at the ACL clips' 0.01-0.05 cm,
+// 24 Hz: 0 levels on all 17; CMU at 120 Hz: 1 or 2, up to 15 % apart), and
+// the ranking after two passes was the final one on every clip measured,
+// where the ranking of the global tolerance alone was not (it favours 0).
+inline constexpr int kRaceLevels = 3;
+inline constexpr double kRaceMargin = 1.03;
+
+// The level count a bake uses when none is given: the race for max-error
+// targets (game precision, where almost every coefficient is kept and the
+// best depth varies); 3 levels for mean-error and ratio targets (coarse, most
+// details dropped: their assets shrink with depth — e_p 0.5 cm: 1 level is
+// 58 % larger than 3 — and one search keeps the bake within 1 ms per frame).
+int DefaultLevels(BakeTarget target);
 
 struct BakeSettings {
   BakeTarget target = BakeTarget::kMaxVirtualVertexError;
@@ -68,7 +77,7 @@ struct BakeSettings {
   // > 0: skip the search and quantise at this tolerance (cm) — for tests and
   // tools that need one fixed quantisation, not a target.
   double fixed_tolerance_cm = 0.0;
-  int levels = kLevelsDefault;  // clamped to [0, min(LevelCount(n), 7)], or kLevelsAuto / kLevelsDefault
+  int levels = kLevelsDefault;  // clamped to [0, min(LevelCount(n), 7)], or kLevelsAuto / kLevelsDefault / kLevelsRace
   bool embed_skeleton = true;
   // Range-coded payload (the default; expanded to the packed form on load)
   // or the packed form itself, usable in place with no expansion.

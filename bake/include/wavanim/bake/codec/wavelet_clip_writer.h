@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/wavelet_clip_format.h"
 
@@ -51,13 +52,22 @@ struct WaveletClipContents {
   std::vector<Foot> feet;
 };
 
-class PredictionChooser;
+// What a search that writes many similar compact assets keeps from one to
+// the next, so that only what changed is measured and coded again (the bytes
+// are the same either way): the prediction chooser, and each coefficient
+// block's stream with the versions of the signals it was coded from.
+struct CompactWriterCache {
+  PredictionChooser predictions;
+  struct Block {
+    std::vector<std::uint64_t> versions;
+    std::string stream;
+  };
+  std::vector<Block> blocks;
+};
 
 // The asset bytes. Throws wavanim::Error when a width exceeds the format's
-// limit. A compact file's predictions come from `chooser` when given (a
-// search that writes many similar assets keeps one, so that only what
-// changed is measured again; the bytes are the same either way).
-std::string WriteWaveletClip(const WaveletClipContents& contents, PredictionChooser* chooser = nullptr);
+// limit.
+std::string WriteWaveletClip(const WaveletClipContents& contents, CompactWriterCache* cache = nullptr);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
 std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres);
