@@ -1,5 +1,7 @@
 #include "wavanim/runtime/clip_base_pose.h"
 
+#include <algorithm>
+
 #include "wavanim/runtime/signal_pose.h"
 
 namespace wavanim {
@@ -8,11 +10,10 @@ std::string ClipBasePose::Build(const WaveletClip& clip, const Skeleton& skeleto
   *this = ClipBasePose();
   if (clip.empty()) return "the clip is empty";
   if (std::string problem = clip.CheckSkeleton(skeleton); !problem.empty()) return problem;
-  // Every joint converted with the animated signals at 0: the entries of the
-  // joints with animated signals are converted again per sample anyway.
+  // Every joint converted with the animated signals at 0; the static joints' are kept.
   const std::vector<float> zeros(clip.animated().size(), 0.0f);
-  transforms_.resize(static_cast<std::size_t>(clip.joint_count()));
-  SignalsToLocalPose(clip, skeleton, nullptr, zeros.data(), nullptr, 0.0f, {}, transforms_);
+  std::vector<Transform> transforms(static_cast<std::size_t>(clip.joint_count()));
+  SignalsToLocalPose(clip, skeleton, nullptr, zeros.data(), nullptr, 0.0f, {}, transforms);
   // The animated joints' slots with the constants in place (the animated
   // slots are overwritten per sample), and which animated signal fills which slot.
   const auto joints = clip.joints();
@@ -23,11 +24,28 @@ std::string ClipBasePose::Build(const WaveletClip& clip, const Skeleton& skeleto
     for (int i = joints[j].first_signal; i < joints[j].first_signal + joints[j].signal_count; ++i)
       if (signals[i].flags & wclip::kAnimated)
         signal_slots_.push_back({clip.value_positions()[signals[i].index], static_cast<std::uint8_t>(SlotOfSignalKind(signals[i].kind))});
-    if (signal_slots_.size() == first) continue;
+    if (signal_slots_.size() == first) {
+      static_joints_.push_back(static_cast<std::uint16_t>(j));
+      static_transforms_.push_back(transforms[j]);
+      continue;
+    }
     animated_joints_.push_back(static_cast<std::uint16_t>(j));
     slot_begin_.push_back(static_cast<std::uint32_t>(signal_slots_.size()));
     slots_.resize(slots_.size() + 9);
     GatherJointSlots(clip, skeleton, j, zeros.data(), zeros.data(), 0.0f, slots_.data() + slots_.size() - 9);
+  }
+  // Unit scales that no constant changes need not be stored.
+  bool unit_scale = true;
+  for (std::size_t k = 0; k < animated_joints_.size(); ++k)
+    for (int slot = 6; slot < 9; ++slot) {
+      bool animated = false;
+      for (std::uint32_t i = slot_begin_[k]; i < slot_begin_[k + 1]; ++i) animated = animated || signal_slots_[i].slot == slot;
+      unit_scale = unit_scale && (animated || slots_[9 * k + slot] == 1.0f);
+    }
+  if (unit_scale) {
+    for (std::size_t k = 0; k < animated_joints_.size(); ++k) std::copy(slots_.begin() + 9 * k, slots_.begin() + 9 * k + 6, slots_.begin() + 6 * k);
+    slots_.resize(6 * animated_joints_.size());
+    slots_per_joint_ = 6;
   }
   content_id_ = clip.content_id();
   return {};

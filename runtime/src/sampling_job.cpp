@@ -383,7 +383,31 @@ bool SamplingJob::Validate() const {
   return context->Fits(*clip);
 }
 
+// The tables the conversion reads after the decode: fetched while the rows
+// are decoded (with the clip cold, 15-20 % faster; docs/benchmarks.md#runtime).
+// With a base pose the conversion reads its arrays and the joint table only
+// (not the signal and constant tables: fetching those too made the
+// clip-flushed sample 3-5 % slower at 0 levels, bandwidth the rows and the
+// base pose need).
+void SamplingJob::PrefetchConversion() const {
+  PrefetchRange(clip->joints().data(), clip->joints().size_bytes());
+  if (base_pose == nullptr) {
+    PrefetchRange(clip->signals().data(), clip->signals().size_bytes());
+    PrefetchRange(clip->constants().data(), clip->constants().size_bytes());
+    return;
+  }
+  PrefetchRange(base_pose->static_joints().data(), base_pose->static_joints().size_bytes());
+  PrefetchRange(base_pose->static_transforms().data(), base_pose->static_transforms().size_bytes());
+  PrefetchRange(base_pose->animated_joints().data(), base_pose->animated_joints().size_bytes());
+  PrefetchRange(base_pose->slots().data(), base_pose->slots().size_bytes());
+  PrefetchRange(base_pose->signal_slots().data(), base_pose->signal_slots().size_bytes());
+  PrefetchRange(base_pose->slot_begin().data(), base_pose->slot_begin().size_bytes());
+}
+
 bool SamplingJob::Run() const {
+  // First, before anything waits on the clip's header: the base pose's
+  // arrays do not depend on it.
+  if (clip != nullptr && !clip->empty()) PrefetchConversion();
   if (!Validate()) return false;
   SamplingContext& ctx = *context;
   int frame;
@@ -391,22 +415,6 @@ bool SamplingJob::Run() const {
   ClipFrameAt(*clip, time, loop, &frame, &alpha);
   const bool need_next = alpha > 0.0f;
   const std::size_t joints = static_cast<std::size_t>(clip->joint_count());
-  // The tables the conversion reads after the decode: fetch them meanwhile
-  // (with the clip cold, 15-20 % faster; docs/benchmarks.md#runtime). With a
-  // base pose the conversion reads its arrays instead of the signal and
-  // constant tables, yet leaving those two out made the clip-flushed sample
-  // slower about every other run (conversion +550 cycles, 27_06) for 10 %
-  // off the warm forward sample: kept, as the cold case is the tighter one.
-  PrefetchRange(clip->joints().data(), clip->joints().size_bytes());
-  PrefetchRange(clip->signals().data(), clip->signals().size_bytes());
-  PrefetchRange(clip->constants().data(), clip->constants().size_bytes());
-  if (base_pose != nullptr) {
-    PrefetchRange(base_pose->transforms().data(), base_pose->transforms().size_bytes());
-    PrefetchRange(base_pose->animated_joints().data(), base_pose->animated_joints().size_bytes());
-    PrefetchRange(base_pose->slots().data(), base_pose->slots().size_bytes());
-    PrefetchRange(base_pose->signal_slots().data(), base_pose->signal_slots().size_bytes());
-    PrefetchRange(base_pose->slot_begin().data(), base_pose->slot_begin().size_bytes());
-  }
   const bool same_mask = joint_mask.empty() ? ctx.mask_empty_ : !ctx.mask_empty_ && std::memcmp(joint_mask.data(), ctx.mask_.data(), joints) == 0;
   if (ctx.clip_id_ != clip->content_id() || !ctx.have_selection_ || !same_mask) {
     ctx.Invalidate();

@@ -31,7 +31,8 @@ inline void FlushClip(const WaveletClip& clip, const ClipBasePose& base) {
     for (std::size_t k = 0; k < size; k += 64) _mm_clflush(static_cast<const char*>(p) + k);
   };
   flush(&clip.header(), clip.size_bytes());
-  flush(base.transforms().data(), base.transforms().size_bytes());
+  flush(base.static_joints().data(), base.static_joints().size_bytes());
+  flush(base.static_transforms().data(), base.static_transforms().size_bytes());
   flush(base.animated_joints().data(), base.animated_joints().size_bytes());
   flush(base.slots().data(), base.slots().size_bytes());
   flush(base.signal_slots().data(), base.signal_slots().size_bytes());

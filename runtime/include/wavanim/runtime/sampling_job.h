@@ -99,6 +99,7 @@ struct SamplingJob {
 
  private:
   void SelectLanes() const;
+  void PrefetchConversion() const;
   void DecodeFrames(int frame, int frames, int first, float blend = -1.0f) const;
 };
 
