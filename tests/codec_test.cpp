@@ -626,8 +626,17 @@ TEST(Sampler, TheBasePoseGivesTheSameBits) {
   vectors.rotation_signals = RotationSignals::kRotationVector;
   BakeSettings coarse;  // loose enough that some joints are constant or dropped
   coarse.fixed_tolerance_cm = 2.0;
-  const std::pair<ImportedClip, BakeSettings> cases[] = {{Walk(90), euler}, {Walk(90), vectors}, {testing::QuaternionWalk(90), coarse}};
-  bool saw_static_joint = false, saw_constant = false;
+  // A skeleton whose rest scales are not all 1: the base pose keeps nine
+  // slots per animated joint instead of six.
+  ImportedClip scaled = Walk(90);
+  {
+    Skeleton skeleton = *scaled.clip.skeleton;
+    for (Joint& joint : skeleton.joints) joint.rest.scale = glm::vec3(1.0f, 1.25f, 0.8f);
+    scaled.clip.skeleton = std::make_shared<const Skeleton>(std::move(skeleton));
+  }
+  const std::pair<ImportedClip, BakeSettings> cases[] = {
+      {Walk(90), euler}, {Walk(90), vectors}, {testing::QuaternionWalk(90), coarse}, {scaled, vectors}};
+  bool saw_static_joint = false, saw_constant = false, saw_six = false, saw_nine = false;
   for (const auto& [clip, settings] : cases) {
     WaveletClipFile file = LoadBaked(BakeWaveletClip(clip.clip, settings).bytes);
     const WaveletClip& wc = file.clip();
@@ -637,6 +646,8 @@ TEST(Sampler, TheBasePoseGivesTheSameBits) {
     ASSERT_TRUE(base.Fits(wc));
     saw_static_joint = saw_static_joint || base.animated_joints().size() < static_cast<std::size_t>(wc.joint_count());
     saw_constant = saw_constant || !wc.constants().empty();
+    saw_six = saw_six || base.slots_per_joint() == 6;
+    saw_nine = saw_nine || base.slots_per_joint() == 9;
     std::vector<std::uint8_t> upper(skeleton.joint_count(), 1);
     for (int j = 0; j < skeleton.joint_count(); ++j) upper[j] = j % 3 != 1;
     const std::span<const std::uint8_t> masks[] = {{}, upper};
@@ -665,6 +676,8 @@ TEST(Sampler, TheBasePoseGivesTheSameBits) {
   }
   EXPECT_TRUE(saw_static_joint);
   EXPECT_TRUE(saw_constant);
+  EXPECT_TRUE(saw_six);
+  EXPECT_TRUE(saw_nine);
 
   // A base pose is refused for another clip and built only for the clip's skeleton.
   const ImportedClip walk = Walk(60), other = Walk(61);
