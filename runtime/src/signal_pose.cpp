@@ -130,17 +130,15 @@ void ConvertAllJoints(const WaveletClip& clip, const Skeleton& skeleton, const f
   if (n > 0) SlotsToTransforms(clip, skeleton, list, n, slots, output);
 }
 
-// The base pose's static joints, then the animated joints, those not masked
-// out: their slots copied from the base and only their animated signals gathered.
-void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
-                           const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
-  const auto static_joints = base.static_joints();
-  const Transform* b = base.static_transforms().data();
-  for (std::size_t k = 0; k < static_joints.size(); ++k)
-    if (mask.empty() || mask[static_joints[k]] != 0) output[static_joints[k]] = b[k];
+// The animated joints not masked out, with kSlots base slots per joint (6:
+// the scale slots are 1): their slots copied from the base pose and only
+// their animated signals gathered. kSlots is a template parameter so that the
+// copy is a fixed-size one.
+template <int kSlots>
+void ConvertAnimatedJointSlots(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
+                               const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
   const auto animated = base.animated_joints();
   const float* base_slots = base.slots().data();
-  const int per_joint = base.slots_per_joint();  // 6: the scale slots are 1
   const ClipBasePose::SignalSlot* signal_slots = base.signal_slots().data();
   const std::uint32_t* slot_begin = base.slot_begin().data();
   std::uint16_t list[kChunk];
@@ -150,8 +148,8 @@ void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, co
     const int j = animated[k];
     if (!mask.empty() && mask[j] == 0) continue;
     float* slot = slots[n];
-    std::copy(base_slots + per_joint * k, base_slots + per_joint * k + per_joint, slot);
-    if (per_joint == 6) slot[6] = slot[7] = slot[8] = 1.0f;
+    std::copy(base_slots + kSlots * k, base_slots + kSlots * k + kSlots, slot);
+    if constexpr (kSlots == 6) slot[6] = slot[7] = slot[8] = 1.0f;
     for (std::uint32_t i = slot_begin[k]; i < slot_begin[k + 1]; ++i) {
       const float va = values0[signal_slots[i].value];
       slot[signal_slots[i].slot] = va + alpha * (values1[signal_slots[i].value] - va);
@@ -160,6 +158,17 @@ void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, co
     if (n == kChunk) SlotsToTransforms(clip, skeleton, list, n, slots, output), n = 0;
   }
   if (n > 0) SlotsToTransforms(clip, skeleton, list, n, slots, output);
+}
+
+// The base pose's static joints, then its animated joints, those not masked out.
+void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
+                           const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
+  const auto static_joints = base.static_joints();
+  const Transform* b = base.static_transforms().data();
+  for (std::size_t k = 0; k < static_joints.size(); ++k)
+    if (mask.empty() || mask[static_joints[k]] != 0) output[static_joints[k]] = b[k];
+  if (base.slots_per_joint() == 6) ConvertAnimatedJointSlots<6>(clip, skeleton, base, values0, values1, alpha, mask, output);
+  else ConvertAnimatedJointSlots<9>(clip, skeleton, base, values0, values1, alpha, mask, output);
 }
 
 }  // namespace
