@@ -292,7 +292,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   // in the weights, so that one accumulator serves every segment and the
   // lane scale is the step alone.
   for (int s = 0, k = 0; s < segments; ++s)
-    for (const float gain = clip->header().segment_gain[s]; k < row.segment_end[s]; ++k) {
+    for (const float gain = clip->segment_gain(s); k < row.segment_end[s]; ++k) {
       row.weight[0][k] *= gain;
       if (frames == 2) row.weight[1][k] *= gain;
     }

@@ -38,6 +38,23 @@ constexpr double kMaxMagnitude = 1.0e6;
 
 }  // namespace
 
+void WaveletClip::CacheHeader() {
+  const Header& h = *header_;
+  hot_.frame_count = static_cast<int>(h.frame_count);
+  hot_.levels = h.levels;
+  hot_.sample_rate = h.sample_rate;
+  hot_.joint_count = h.joint_count, hot_.signal_count = h.signal_count, hot_.animated_count = h.animated_count;
+  hot_.foot_count = h.foot_count, hot_.constant_count = h.constant_count;
+  hot_.skeleton_hash = h.skeleton_hash, hot_.content_id = h.content_id, hot_.total_size = h.total_size;
+  std::memcpy(hot_.segment_gain, h.segment_gain, sizeof hot_.segment_gain);
+  hot_.joints = At<JointEntry>(h.joint_table_offset);
+  hot_.signals = At<SignalEntry>(h.signal_table_offset);
+  hot_.animated = At<AnimatedEntry>(h.animated_table_offset);
+  hot_.feet = At<FootEntry>(h.foot_table_offset);
+  hot_.constants = At<float>(h.constant_table_offset);
+  hot_.payload = base_ + h.payload_offset;
+}
+
 std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out) {
   *out = WaveletClip();
   const auto* base = reinterpret_cast<const std::uint8_t*>(bytes.data());
@@ -80,6 +97,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   WaveletClip clip;
   clip.base_ = base;
   clip.header_ = &h;
+  clip.CacheHeader();
   const int L = h.levels;
   SegmentBegins(n, L, clip.segment_begin_);
 

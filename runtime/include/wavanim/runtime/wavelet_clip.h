@@ -28,21 +28,27 @@ class WaveletClip {
 
   bool empty() const { return header_ == nullptr; }
   const wclip::Header& header() const { return *header_; }
-  int frame_count() const { return static_cast<int>(header_->frame_count); }
-  float sample_rate() const { return header_->sample_rate; }
+  // The header's fields and the tables' places, as the view keeps them: a
+  // sample reads them from the view, not from the (possibly cold) clip, so
+  // that it can compute the rows and tables it needs and fetch them all
+  // before the header arrives (as ACL's decompression context caches its
+  // clip's metadata).
+  int frame_count() const { return hot_.frame_count; }
+  float sample_rate() const { return hot_.sample_rate; }
   float duration() const { return frame_count() > 1 ? static_cast<float>(frame_count() - 1) / sample_rate() : 0.0f; }
-  int levels() const { return header_->levels; }
-  int joint_count() const { return header_->joint_count; }
-  std::uint64_t skeleton_hash() const { return header_->skeleton_hash; }
-  std::uint64_t content_id() const { return header_->content_id; }
-  std::size_t size_bytes() const { return header_->total_size; }
+  int levels() const { return hot_.levels; }
+  int joint_count() const { return hot_.joint_count; }
+  std::uint64_t skeleton_hash() const { return hot_.skeleton_hash; }
+  std::uint64_t content_id() const { return hot_.content_id; }
+  std::size_t size_bytes() const { return hot_.total_size; }
+  float segment_gain(int s) const { return hot_.segment_gain[s]; }
 
-  std::span<const wclip::JointEntry> joints() const { return {At<wclip::JointEntry>(header_->joint_table_offset), header_->joint_count}; }
-  std::span<const wclip::SignalEntry> signals() const { return {At<wclip::SignalEntry>(header_->signal_table_offset), header_->signal_count}; }
-  std::span<const wclip::AnimatedEntry> animated() const { return {At<wclip::AnimatedEntry>(header_->animated_table_offset), header_->animated_count}; }
-  std::span<const wclip::FootEntry> feet() const { return {At<wclip::FootEntry>(header_->foot_table_offset), header_->foot_count}; }
-  std::span<const float> constants() const { return {At<float>(header_->constant_table_offset), header_->constant_count}; }
-  const std::uint8_t* payload() const { return base_ + header_->payload_offset; }
+  std::span<const wclip::JointEntry> joints() const { return {hot_.joints, hot_.joint_count}; }
+  std::span<const wclip::SignalEntry> signals() const { return {hot_.signals, hot_.signal_count}; }
+  std::span<const wclip::AnimatedEntry> animated() const { return {hot_.animated, hot_.animated_count}; }
+  std::span<const wclip::FootEntry> feet() const { return {hot_.feet, hot_.foot_count}; }
+  std::span<const float> constants() const { return {hot_.constants, hot_.constant_count}; }
+  const std::uint8_t* payload() const { return hot_.payload; }
   std::span<const std::byte> skeleton_section() const {
     return {reinterpret_cast<const std::byte*>(base_) + header_->skeleton_offset, header_->skeleton_size};
   }
@@ -69,7 +75,7 @@ class WaveletClip {
   // The quantised coefficients q[0..frame_count) of animated signal a of a
   // packed clip, segments in order (for tools and the reference decoder).
   void ReadQuantised(int a, std::int32_t* q) const { wclip::ReadSignalLanes(planes_, animated(), a, segment_begin_, payload(), q); }
-  float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * header_->segment_gain[segment]; }
+  float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * hot_.segment_gain[segment]; }
 
   float ConstantValue(const wclip::SignalEntry& s) const { return constants()[s.index]; }
 
@@ -77,8 +83,24 @@ class WaveletClip {
   template <typename T>
   const T* At(std::uint32_t offset) const { return reinterpret_cast<const T*>(base_ + offset); }
 
+  // Copies the header's fields into hot_ (after the header is checked).
+  void CacheHeader();
+
   const std::uint8_t* base_ = nullptr;
   const wclip::Header* header_ = nullptr;
+  struct Hot {
+    int frame_count = 0, levels = 0;
+    float sample_rate = 0;
+    std::size_t joint_count = 0, signal_count = 0, animated_count = 0, foot_count = 0, constant_count = 0;
+    std::uint64_t skeleton_hash = 0, content_id = 0, total_size = 0;
+    float segment_gain[wclip::kMaxSegments] = {};
+    const wclip::JointEntry* joints = nullptr;
+    const wclip::SignalEntry* signals = nullptr;
+    const wclip::AnimatedEntry* animated = nullptr;
+    const wclip::FootEntry* feet = nullptr;
+    const float* constants = nullptr;
+    const std::uint8_t* payload = nullptr;
+  } hot_;
   int segment_begin_[wclip::kMaxSegments + 1] = {};
   wclip::PlaneLayout planes_;
 };
