@@ -30,6 +30,7 @@ std::string ClipBasePose::Build(const WaveletClip& clip, const Skeleton& skeleto
       continue;
     }
     animated_joints_.push_back(static_cast<std::uint16_t>(j));
+    animated_rotation_sources_.push_back(joints[j].rotation_source);
     slot_begin_.push_back(static_cast<std::uint32_t>(signal_slots_.size()));
     slots_.resize(slots_.size() + 9);
     GatherJointSlots(clip, skeleton, j, zeros.data(), zeros.data(), 0.0f, slots_.data() + slots_.size() - 9);

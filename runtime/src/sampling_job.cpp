@@ -385,13 +385,13 @@ bool SamplingJob::Validate() const {
 
 // The tables the conversion reads after the decode: fetched while the rows
 // are decoded (with the clip cold, 15-20 % faster; docs/benchmarks.md#runtime).
-// With a base pose the conversion reads its arrays and the joint table only
-// (not the signal and constant tables: fetching those too made the
+// With a base pose the conversion reads its arrays only (not the joint,
+// signal and constant tables: fetching those too made the
 // clip-flushed sample 3-5 % slower at 0 levels, bandwidth the rows and the
 // base pose need).
 void SamplingJob::PrefetchConversion() const {
-  PrefetchRange(clip->joints().data(), clip->joints().size_bytes());
   if (base_pose == nullptr) {
+    PrefetchRange(clip->joints().data(), clip->joints().size_bytes());
     PrefetchRange(clip->signals().data(), clip->signals().size_bytes());
     PrefetchRange(clip->constants().data(), clip->constants().size_bytes());
     return;
@@ -399,6 +399,7 @@ void SamplingJob::PrefetchConversion() const {
   PrefetchRange(base_pose->static_joints().data(), base_pose->static_joints().size_bytes());
   PrefetchRange(base_pose->static_transforms().data(), base_pose->static_transforms().size_bytes());
   PrefetchRange(base_pose->animated_joints().data(), base_pose->animated_joints().size_bytes());
+  PrefetchRange(base_pose->animated_rotation_sources().data(), base_pose->animated_rotation_sources().size_bytes());
   PrefetchRange(base_pose->slots().data(), base_pose->slots().size_bytes());
   PrefetchRange(base_pose->signal_slots().data(), base_pose->signal_slots().size_bytes());
   PrefetchRange(base_pose->slot_begin().data(), base_pose->slot_begin().size_bytes());

@@ -56,25 +56,24 @@ namespace {
 
 constexpr int kChunk = 16;
 
-// Converts the gathered slots of the joints list[0..count) (count <= kChunk)
-// into their transforms:
+// Converts the gathered slots of the joints list[0..count) (count <= kChunk),
+// whose rotation sources are rotation_source[0..count), into their transforms:
 // - the half angles the chunk needs (three per Euler joint, one per
 //   rotation-vector joint, none for rest rotations), read from the slots only
 //   once every joint is gathered: the slots are written one float at a time,
 //   and reading them back wider right away stalls on store forwarding;
 // - one vectorised sincos over those half angles;
 // - the output transforms.
-void SlotsToTransforms(const WaveletClip& clip, const Skeleton& skeleton, const std::uint16_t* list, int count, const float (*slots)[9],
-                       std::span<Transform> output) {
+void SlotsToTransforms(const Skeleton& skeleton, const std::uint16_t* list, const std::uint8_t* rotation_source, int count,
+                       const float (*slots)[9], std::span<Transform> output) {
   const glm::quat kIdentity(1.0f, 0.0f, 0.0f, 0.0f);
-  const auto joints = clip.joints();
   float half[3 * kChunk], half_sin[3 * kChunk], half_cos[3 * kChunk];
   std::uint8_t half_at[kChunk];  // the joint's first entry in half[]
   int halves = 0;
   for (int c = 0; c < count; ++c) {
     const float* slot = slots[c];
     half_at[c] = static_cast<std::uint8_t>(halves);
-    switch (static_cast<wclip::RotationSource>(joints[list[c]].rotation_source)) {
+    switch (static_cast<wclip::RotationSource>(rotation_source[c])) {
       case wclip::RotationSource::kRest: break;
       case wclip::RotationSource::kEuler:
         for (int k = 0; k < 3; ++k) half[halves++] = 0.5f * slot[3 + k];
@@ -93,7 +92,7 @@ void SlotsToTransforms(const WaveletClip& clip, const Skeleton& skeleton, const 
     Transform& x = output[j];
     x.translation = glm::vec3(slot[0], slot[1], slot[2]);
     x.scale = glm::vec3(slot[6], slot[7], slot[8]);
-    switch (static_cast<wclip::RotationSource>(joints[j].rotation_source)) {
+    switch (static_cast<wclip::RotationSource>(rotation_source[c])) {
       case wclip::RotationSource::kRest: x.rotation = joint.rest.rotation; break;
       case wclip::RotationSource::kEuler: {
         glm::quat q = EulerHalfAnglesToQuat(joint.rotation_order, half_sin + h, half_cos + h);
@@ -118,16 +117,19 @@ void SlotsToTransforms(const WaveletClip& clip, const Skeleton& skeleton, const 
 void ConvertAllJoints(const WaveletClip& clip, const Skeleton& skeleton, const float* values0, const float* values1, float alpha,
                       std::span<const std::uint8_t> mask, std::span<Transform> output) {
   std::uint16_t list[kChunk];
+  std::uint8_t source[kChunk];
   float slots[kChunk][9];
   int n = 0;
   const int joint_count = clip.joint_count();
+  const auto joints = clip.joints();
   for (int j = 0; j < joint_count; ++j) {
     if (!mask.empty() && mask[j] == 0) continue;
     GatherJointSlots(clip, skeleton, j, values0, values1, alpha, slots[n]);
+    source[n] = joints[j].rotation_source;
     list[n++] = static_cast<std::uint16_t>(j);
-    if (n == kChunk) SlotsToTransforms(clip, skeleton, list, n, slots, output), n = 0;
+    if (n == kChunk) SlotsToTransforms(skeleton, list, source, n, slots, output), n = 0;
   }
-  if (n > 0) SlotsToTransforms(clip, skeleton, list, n, slots, output);
+  if (n > 0) SlotsToTransforms(skeleton, list, source, n, slots, output);
 }
 
 // The animated joints not masked out, with kSlots base slots per joint (6:
@@ -135,13 +137,15 @@ void ConvertAllJoints(const WaveletClip& clip, const Skeleton& skeleton, const f
 // their animated signals gathered. kSlots is a template parameter so that the
 // copy is a fixed-size one.
 template <int kSlots>
-void ConvertAnimatedJointSlots(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
+void ConvertAnimatedJointSlots(const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
                                const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
   const auto animated = base.animated_joints();
+  const std::uint8_t* sources = base.animated_rotation_sources().data();
   const float* base_slots = base.slots().data();
   const ClipBasePose::SignalSlot* signal_slots = base.signal_slots().data();
   const std::uint32_t* slot_begin = base.slot_begin().data();
   std::uint16_t list[kChunk];
+  std::uint8_t source[kChunk];
   float slots[kChunk][9];
   int n = 0;
   for (std::size_t k = 0; k < animated.size(); ++k) {
@@ -154,21 +158,22 @@ void ConvertAnimatedJointSlots(const WaveletClip& clip, const Skeleton& skeleton
       const float va = values0[signal_slots[i].value];
       slot[signal_slots[i].slot] = va + alpha * (values1[signal_slots[i].value] - va);
     }
+    source[n] = sources[k];
     list[n++] = static_cast<std::uint16_t>(j);
-    if (n == kChunk) SlotsToTransforms(clip, skeleton, list, n, slots, output), n = 0;
+    if (n == kChunk) SlotsToTransforms(skeleton, list, source, n, slots, output), n = 0;
   }
-  if (n > 0) SlotsToTransforms(clip, skeleton, list, n, slots, output);
+  if (n > 0) SlotsToTransforms(skeleton, list, source, n, slots, output);
 }
 
 // The base pose's static joints, then its animated joints, those not masked out.
-void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
+void ConvertAnimatedJoints(const Skeleton& skeleton, const ClipBasePose& base, const float* values0,
                            const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
   const auto static_joints = base.static_joints();
   const Transform* b = base.static_transforms().data();
   for (std::size_t k = 0; k < static_joints.size(); ++k)
     if (mask.empty() || mask[static_joints[k]] != 0) output[static_joints[k]] = b[k];
-  if (base.slots_per_joint() == 6) ConvertAnimatedJointSlots<6>(clip, skeleton, base, values0, values1, alpha, mask, output);
-  else ConvertAnimatedJointSlots<9>(clip, skeleton, base, values0, values1, alpha, mask, output);
+  if (base.slots_per_joint() == 6) ConvertAnimatedJointSlots<6>(skeleton, base, values0, values1, alpha, mask, output);
+  else ConvertAnimatedJointSlots<9>(skeleton, base, values0, values1, alpha, mask, output);
 }
 
 }  // namespace
@@ -176,7 +181,7 @@ void ConvertAnimatedJoints(const WaveletClip& clip, const Skeleton& skeleton, co
 void SignalsToLocalPose(const WaveletClip& clip, const Skeleton& skeleton, const ClipBasePose* base, const float* values0,
                         const float* values1, float alpha, std::span<const std::uint8_t> mask, std::span<Transform> output) {
   if (values1 == nullptr) values1 = values0, alpha = 0.0f;
-  if (base) ConvertAnimatedJoints(clip, skeleton, *base, values0, values1, alpha, mask, output);
+  if (base) ConvertAnimatedJoints(skeleton, *base, values0, values1, alpha, mask, output);
   else ConvertAllJoints(clip, skeleton, values0, values1, alpha, mask, output);
 }
 

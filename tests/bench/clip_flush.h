@@ -34,6 +34,7 @@ inline void FlushClip(const WaveletClip& clip, const ClipBasePose& base) {
   flush(base.static_joints().data(), base.static_joints().size_bytes());
   flush(base.static_transforms().data(), base.static_transforms().size_bytes());
   flush(base.animated_joints().data(), base.animated_joints().size_bytes());
+  flush(base.animated_rotation_sources().data(), base.animated_rotation_sources().size_bytes());
   flush(base.slots().data(), base.slots().size_bytes());
   flush(base.signal_slots().data(), base.signal_slots().size_bytes());
   flush(base.slot_begin().data(), base.slot_begin().size_bytes());

@@ -41,8 +41,11 @@ class ClipBasePose {
   // joints, 560 bytes instead of 1 760).
   std::span<const std::uint16_t> static_joints() const { return static_joints_; }
   std::span<const Transform> static_transforms() const { return static_transforms_; }
-  // The joints with at least one animated signal, in increasing order.
+  // The joints with at least one animated signal, in increasing order, and
+  // their rotation sources (the clip's joint table, which a sample then need
+  // not read).
   std::span<const std::uint16_t> animated_joints() const { return animated_joints_; }
+  std::span<const std::uint8_t> animated_rotation_sources() const { return animated_rotation_sources_; }
 
   // For animated joint k (animated_joints()[k]): its conversion slots
   // (translation, rotation signals, scale: signal_pose.h) with the rest values
@@ -66,6 +69,7 @@ class ClipBasePose {
   std::vector<std::uint16_t> static_joints_;
   std::vector<Transform> static_transforms_;
   std::vector<std::uint16_t> animated_joints_;
+  std::vector<std::uint8_t> animated_rotation_sources_;
   std::vector<float> slots_;
   int slots_per_joint_ = 9;
   std::vector<SignalSlot> signal_slots_;
