@@ -169,6 +169,10 @@ TEST(Codec, TheLevelRaceKeepsTheAssetOfTheLevelItChose) {
   EXPECT_EQ(standard.levels, best_levels);
   s.target = BakeTarget::kPositionalDistortion;
   EXPECT_EQ(BakeWaveletClip(walk.clip, s).levels, 3);
+  s.target = BakeTarget::kRatio;  // sizes do not rank a ratio target's assets: no race
+  s.value = 20;
+  s.levels = kLevelsRace;
+  EXPECT_EQ(BakeWaveletClip(walk.clip, s).levels, 3);
 }
 
 TEST(Codec, LooserTargetsGiveSmallerFilesAndRatioTargetsAreReached) {

@@ -617,7 +617,11 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
   // kRaceMargin of the smallest run the second pass; the smallest then
   // finishes alone.
   std::vector<int> levels;
-  if (settings.levels == kLevelsRace) {
+  // (A ratio target is met by every level count; its best asset is the most
+  // precise, which sizes do not rank: it keeps 3 levels.)
+  if (settings.levels == kLevelsRace && settings.target == BakeTarget::kRatio) {
+    levels.push_back(3);
+  } else if (settings.levels == kLevelsRace) {
     for (int l = 0; l <= std::min({kRaceLevels, wavelet::LevelCount(clip.frame_count), wclip::kMaxSegments - 1}); ++l) levels.push_back(l);
   } else {
     levels.push_back(settings.levels);

@@ -55,6 +55,7 @@ inline constexpr int kLevelsRace = -3;     // the level race below
 // 24 Hz: 0 levels on all 17; CMU at 120 Hz: 1 or 2, up to 15 % apart), and
 // the ranking after two passes was the final one on every clip measured,
 // where the ranking of the global tolerance alone was not (it favours 0).
+// Error targets only: with a ratio target the race is 3 levels.
 inline constexpr int kRaceLevels = 3;
 inline constexpr double kRaceMargin = 1.03;
 
