@@ -128,7 +128,7 @@ bool CodeFloat(Coder& coder, FloatModels& m, float in, float* out) {
 // context. The encoder picks g from `grid_hint` (the grid the baker rounded
 // the value to) when x lies on it, else the finest exponent of x: unlike
 // CodeFloat's odd mantissa, values on one grid then share g, and the
-// exponent costs almost nothing (docs/format.md#table-stream).
+// exponent costs almost nothing (docs/format.md#entropy-coding).
 struct GridFloatModels {
   rc::AdaptiveBit zero, sign;
   IntegerModels exponent;
