@@ -136,6 +136,9 @@ struct GridFloatModels {
   std::int64_t previous_exponent = 0;
 };
 
+// A grid hint that no float lies on: code the value as any float.
+inline constexpr int kNoGridHint = 1000;
+
 // The exponent an encoder codes x with: the hint when x is a multiple of
 // 2^hint with |x| / 2^hint < 2^24, else the exponent of x's lowest set bit.
 inline int GridExponent(float x, int grid_hint) {

@@ -79,7 +79,7 @@ bool CodeCompactTables(Coder& coder, CompactTables& t, int joint_count, int leve
   for (int j = 0; j < joint_count; ++j)
     for (int k = 0; k < wclip::kSignalKindCount; ++k)
       if (((t.kinds[j] & ~t.animated_kinds[j]) >> k) & 1) {
-        const int hint = constant < static_cast<int>(t.constant_grid.size()) ? t.constant_grid[constant] : 1000;
+        const int hint = constant < static_cast<int>(t.constant_grid.size()) ? t.constant_grid[constant] : kNoGridHint;
         std::vector<float>& earlier = of_kind[k];
         float& value = t.constants[constant];
         if (!CodeRepeatable(coder, m.constant_repeat[k / 3], earlier.data(), static_cast<int>(earlier.size()), value, &value,

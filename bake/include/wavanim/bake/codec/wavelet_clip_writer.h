@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wavanim/bake/codec/coefficient_prediction.h"
+#include "wavanim/runtime/coefficient_coding.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/wavelet_clip_format.h"
 
@@ -39,7 +40,7 @@ struct WaveletClipContents {
     float constant = 0.0f;
     // The power-of-two grid the constant was rounded to (its exponent), so
     // that the compact form codes it as a multiple of that; kNoGrid: any float.
-    static constexpr int kNoGrid = 1000;
+    static constexpr int kNoGrid = kNoGridHint;
     int constant_grid = kNoGrid;
     int animated_index = 0;
   };
