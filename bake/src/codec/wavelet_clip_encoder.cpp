@@ -127,11 +127,12 @@ double RoundToSignificantBits(double x, int bits) {
   return std::ldexp(std::round(std::ldexp(fraction, bits)), exponent - bits);
 }
 
-// A constant rounded to the power-of-two grid just finer than an eighth of
-// its tolerance (it moves by at most 1/16 of the tolerance), for the same
+// A constant is rounded to the power-of-two grid just finer than an eighth
+// of its tolerance (it moves by at most 1/16 of the tolerance), for the same
 // reason: 0.0123456789 at a 0.1 mm tolerance lands on the grid 2^-17 and
-// keeps at most 11 significant bits, not 24.
-// The grid's exponent: floor(log2(tolerance / 8)), or kNoGrid.
+// keeps at most 11 significant bits, not 24; the compact form codes it as a
+// multiple of that grid (CodeGridFloat), told the grid's exponent.
+// GridExponentOf: floor(log2(tolerance / 8)), or kNoGrid.
 int GridExponentOf(double tolerance) {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return WaveletClipContents::Signal::kNoGrid;
   return static_cast<int>(std::floor(std::log2(tolerance / 8.0)));
