@@ -78,6 +78,42 @@ TEST(RangeCoding, FloatsRoundTripExactlyAndCoarseOnesAreCheap) {
   EXPECT_EQ(std::bit_cast<std::uint32_t>(out), 0u);
 }
 
+// An encoder restored from a saved state and the finished stream of the
+// coding that passed through it codes on to the same bytes, wherever the
+// state was saved (mid-carry included: runs of 0xFF held back).
+TEST(RangeCoding, AnEncoderResumesFromASavedState) {
+  std::mt19937 rng(5);
+  std::vector<int> bits(20000);
+  for (int& b : bits) b = (rng() % 100) < 97 ? 1 : static_cast<int>(rng() & 1);  // long skewed runs make carries
+  auto code = [&](rc::RangeEncoder& e, rc::AdaptiveBit* models, std::size_t from) {
+    for (std::size_t i = from; i < bits.size(); ++i) {
+      if (i % 7 == 0) e.Direct(bits[i]);
+      else e.Bit(models[i % 5], bits[i]);
+    }
+  };
+  rc::AdaptiveBit models[5];
+  rc::RangeEncoder whole;
+  std::vector<rc::RangeEncoder::State> states;
+  std::vector<std::array<rc::AdaptiveBit, 5>> saved_models;
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    if (i % 997 == 0) {
+      states.push_back(whole.Save());
+      saved_models.push_back({models[0], models[1], models[2], models[3], models[4]});
+    }
+    if (i % 7 == 0) whole.Direct(bits[i]);
+    else whole.Bit(models[i % 5], bits[i]);
+  }
+  const std::string stream = whole.Finish();
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    rc::RangeEncoder resumed;
+    resumed.Restore(states[k], stream);
+    rc::AdaptiveBit m[5];
+    for (int j = 0; j < 5; ++j) m[j] = saved_models[k][j];
+    code(resumed, m, 997 * k);
+    EXPECT_EQ(resumed.Finish(), stream) << "resumed at decision " << 997 * k;
+  }
+}
+
 // Codes `values` (with grid hints) as a list of repeatable grid floats, as the
 // table stream codes a kind's constants; checks they decode bit for bit and
 // returns the stream size.

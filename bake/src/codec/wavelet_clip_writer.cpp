@@ -189,9 +189,21 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
       blocks += block.stream;
       continue;
     }
+    // The signals before the first changed one coded as before: resume there.
+    std::size_t same = 0;
+    if (block.versions.size() == versions.size())
+      while (same < versions.size() && versions[same] == block.versions[same]) ++same;
     rc::RangeEncoder encoder;
     CoefficientModels models;
-    for (std::size_t a = first; a < end; ++a) {
+    if (same > 0) {
+      encoder.Restore(block.state_before[same], block.stream);
+      models = block.models_before[same];
+    }
+    block.state_before.resize(versions.size());
+    block.models_before.resize(versions.size());
+    for (std::size_t a = first + same; a < end; ++a) {
+      block.state_before[a - first] = encoder.Save();
+      block.models_before[a - first] = models;
       SegmentPrediction prediction[kMaxSegments];
       predictions.Choose(static_cast<int>(a), static_cast<int>(first), prediction);  // references stay in the block
       std::vector<std::int32_t> q = c.animated[a].q;

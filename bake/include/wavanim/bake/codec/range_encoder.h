@@ -1,6 +1,7 @@
 // The range encoder matching rc::RangeDecoder (runtime/range_coder.h).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -27,6 +28,23 @@ class RangeEncoder {
     if (bit) low_ += range_;
     Normalise();
     return bit;
+  }
+  // The coder's state between two decisions, and how many bytes it had
+  // written. The bytes written are final (a carry reaches only the bytes it
+  // still holds back), so the state and that prefix of the finished stream
+  // resume the coding from that point (Restore).
+  struct State {
+    std::uint64_t low, cache_size;
+    std::uint32_t range;
+    std::uint8_t cache;
+    bool first;
+    std::size_t written;
+  };
+  State Save() const { return {low_, cache_size_, range_, cache_, first_, out_.size()}; }
+  // `stream`: the finished stream of a coding that passed through `s`.
+  void Restore(const State& s, const std::string& stream) {
+    low_ = s.low, cache_size_ = s.cache_size, range_ = s.range, cache_ = s.cache, first_ = s.first;
+    out_.assign(stream, 0, s.written);
   }
   // Flushes and returns the coded bytes; the encoder is spent.
   std::string Finish() {

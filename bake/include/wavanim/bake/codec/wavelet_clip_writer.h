@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wavanim/bake/codec/coefficient_prediction.h"
+#include "wavanim/bake/codec/range_encoder.h"
 #include "wavanim/runtime/coefficient_coding.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/wavelet_clip_format.h"
@@ -56,12 +57,16 @@ struct WaveletClipContents {
 // What a search that writes many similar compact assets keeps from one to
 // the next, so that only what changed is measured and coded again (the bytes
 // are the same either way): the prediction chooser, and each coefficient
-// block's stream with the versions of the signals it was coded from.
+// block's stream with the versions of the signals it was coded from and the
+// coder's state and models before each of them — a block whose first changed
+// signal is i is coded again from i on.
 struct CompactWriterCache {
   PredictionChooser predictions;
   struct Block {
     std::vector<std::uint64_t> versions;
     std::string stream;
+    std::vector<rc::RangeEncoder::State> state_before;
+    std::vector<CoefficientModels> models_before;
   };
   std::vector<Block> blocks;
 };
