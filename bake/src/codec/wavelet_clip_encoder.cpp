@@ -207,7 +207,7 @@ struct QuantisationCache {
 };
 
 // The asset contents of a plan.
-WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_skeleton, QuantisationCache* cache) {
+WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_skeleton, QuantisationCache& cache) {
   const double tau = plan.tau;
   const std::vector<double>& factor = plan.factor;
   const Clip& clip = *p.clip;
@@ -255,18 +255,14 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
     if (out.animated) {
       const double step = tau * factor[i] / s.weight;
       out.animated_index = static_cast<int>(c.animated.size());
-      if (cache) {
-        cache->entries.resize(p.signals.size());
-        QuantisationCache::Entry& e = cache->entries[i];
-        if (!e.valid || e.step != step || e.dead_zone != plan.dead_zone || std::memcmp(e.gain, plan.gain, sizeof e.gain) != 0) {
-          e.q = QuantiseCoefficients(s.coefficients, s.samples, p.basis, step, plan.gain, L, plan.dead_zone);
-          e.valid = true, e.step = step, e.dead_zone = plan.dead_zone;
-          std::memcpy(e.gain, plan.gain, sizeof e.gain);
-        }
-        c.animated.push_back(e.q);
-      } else {
-        c.animated.push_back(QuantiseCoefficients(s.coefficients, s.samples, p.basis, step, plan.gain, L, plan.dead_zone));
+      cache.entries.resize(p.signals.size());
+      QuantisationCache::Entry& e = cache.entries[i];
+      if (!e.valid || e.step != step || e.dead_zone != plan.dead_zone || std::memcmp(e.gain, plan.gain, sizeof e.gain) != 0) {
+        e.q = QuantiseCoefficients(s.coefficients, s.samples, p.basis, step, plan.gain, L, plan.dead_zone);
+        e.valid = true, e.step = step, e.dead_zone = plan.dead_zone;
+        std::memcpy(e.gain, plan.gain, sizeof e.gain);
       }
+      c.animated.push_back(e.q);
     }
     c.signals.push_back(out);
   }
@@ -308,7 +304,8 @@ struct SearchInputs {
 // count (docs/compression.md#search), in steps the caller runs in order:
 // FindTolerance (1: the global tolerance), TuneGains (2: per-segment gains),
 // then CoarsenSignals passes (3: per-signal step factors, one multiplier per
-// pass). Best() is the smallest asset that met the target so far.
+// pass). size() is the smallest asset that met the target so far (met()),
+// Finish() returns it.
 class TargetSearch {
  public:
   TargetSearch(const SearchInputs& in, int levels) : in_(in), settings_(*in.settings) {
@@ -319,7 +316,6 @@ class TargetSearch {
     plan_.dead_zone = DeadZone(settings_.target);
   }
 
-  int levels() const { return p_.levels; }
   // Steps 2 and 3 apply (a target met, an optimised selection, an error target).
   bool optimising() const {
     return have_best_ && settings_.selection == Selection::kOptimized && settings_.target != BakeTarget::kRatio;
@@ -464,7 +460,7 @@ class TargetSearch {
     const std::vector<int>& feet = settings_.foot_joints;
     ++result_.evaluations;
     Evaluation e;
-    WaveletClipContents contents = Quantise(p_, plan, settings_.embed_skeleton, &quantised_);
+    WaveletClipContents contents = Quantise(p_, plan, settings_.embed_skeleton, quantised_);
     if (!feet.empty()) {
       // The decode is the same from either form; the packed one is quicker
       // to write and leaves the chooser to the asset's own signals.
