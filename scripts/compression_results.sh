@@ -42,7 +42,7 @@ for row in 104_30:0.0225 13_07:0.0120 27_06:0.0399 49_09:0.0122 49_15:0.0118 81_
   "$tool" bake "$data/acl-cmu/$clip.acl.sjson" -o "$out/acl/$clip-auto.wclip" --max-error "$err" --strip-skeleton --levels auto --quiet --report "$out/acl/$clip-auto.json"
   auto_total=$((auto_total + $(python3 -c "import json;print(json.load(open('$out/acl/$clip-auto.json'))['compressed_bytes'])")))
 done
-printf "With \`--levels auto\` (levels 1–4 baked, the smallest kept): %s bytes, %.3f× ACL's.\n\n" "$auto_total" "$(echo "$auto_total / $acl_total" | bc -l)"
+printf "With \`--levels auto\` (levels 0–4 baked, the smallest kept): %s bytes, %.3f× ACL's.\n\n" "$auto_total" "$(echo "$auto_total / $acl_total" | bc -l)"
 
 echo "### CMU AMC clips at e_p ≤ 0.5 cm"
 echo
