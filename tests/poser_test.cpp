@@ -307,6 +307,53 @@ TEST_F(PoserWithPrior, BestComponentMeanStartLowersTheConstraintEnergy) {
   EXPECT_NE(start, zero);
 }
 
+// The starts come sorted by constraint energy, the first is
+// BestComponentMeanStart's, and a multi-start solve keeps the lowest-energy
+// solution of the single-start solves (so it is never worse than the first).
+TEST_F(PoserWithPrior, MultiStartKeepsTheLowestEnergySolution) {
+  const Skeleton& s = *walk_.clip.skeleton;
+  Poser poser(walk_.clip.skeleton, prior_);
+  FkJacobian fk(s);
+  fk.SetPose(walk_.clip.FrameValues(333));
+  std::vector<Constraint> cs;
+  for (const char* name : {"LeftArm", "RightArm", "LeftHand", "RightHand", "LeftFoot", "RightFoot"}) {
+    const int j = s.FindJoint(name);
+    cs.push_back(MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {j}, {}, fk.PointPosition(j) + glm::dvec3(0.0, 0.03, 0.0)));
+  }
+  poser.SetConstraints(cs);
+  PoserOptions options;
+  options.weights.prior = 1.0;
+  const std::vector<float> zero(s.channels.size(), 0.0f);
+  const std::vector<std::vector<float>> starts = poser.ComponentMeanStarts(zero, options, 3);
+  ASSERT_EQ(starts.size(), 3u);  // the prior has three components
+  EXPECT_EQ(starts.front(), poser.BestComponentMeanStart(zero, options));
+  PoserOptions constraints_only = options;
+  constraints_only.weights.prior = 0.0;
+  constraints_only.lm.max_iterations = 0;
+  std::vector<double> start_energy, solved_energy;
+  for (const auto& start : starts) {
+    start_energy.push_back(poser.Solve(start, constraints_only).energy);
+    solved_energy.push_back(poser.Solve(start, options).energy);
+  }
+  EXPECT_LE(start_energy[0], start_energy[1]);
+  EXPECT_LE(start_energy[1], start_energy[2]);
+  const PoseSolution best = poser.SolveFromStarts(starts, options);
+  const auto lowest = std::min_element(solved_energy.begin(), solved_energy.end());
+  EXPECT_EQ(best.start, lowest - solved_energy.begin());
+  EXPECT_EQ(best.energy, *lowest);
+  // In either order: the starts end in different minima here, so keeping the
+  // first (or the last) solution would fail one of the two.
+  ASSERT_GT(*std::max_element(solved_energy.begin(), solved_energy.end()) - *lowest, 1e-6);
+  const std::vector<std::vector<float>> reversed(starts.rbegin(), starts.rend());
+  const PoseSolution best_reversed = poser.SolveFromStarts(reversed, options);
+  EXPECT_EQ(best_reversed.energy, *lowest);
+  EXPECT_EQ(best_reversed.start, 2 - best.start);
+  const PoseSolution cold = poser.SolveCold(zero, options, 3);
+  EXPECT_EQ(cold.values, best.values);
+  EXPECT_THROW(poser.SolveFromStarts({}, options), Error);
+  EXPECT_THROW(poser.ComponentMeanStarts(zero, options, 0), Error);
+}
+
 TEST_F(PoserWithPrior, BadInputIsRejected) {
   Poser poser(walk_.clip.skeleton, prior_);
   EXPECT_THROW(poser.SetConstraints({MakeConstraint(ConstraintType::kPoint, ConstraintSpace::kWorld, {99})}), Error);

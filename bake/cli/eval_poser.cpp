@@ -1,6 +1,6 @@
 // wavanim eval-poser: cross-validation of the poser against baselines
 // (docs/poser.md#evaluation). For every test pose, constraints are taken from
-// the true pose, each method solves from the same start with the same LM, and
+// the true pose, each method solves from the same starts with the same LM, and
 // the solved joints are compared with the true ones on the test subject's own
 // skeleton.
 #include <algorithm>
@@ -83,6 +83,7 @@ struct EvalSettings {
   std::vector<std::vector<std::string>> joint_names;
   double noise_cm = 0.0;
   int max_poses = 1000;  // per split
+  int starts = kDefaultColdStarts;  // component-mean starts every method solves from
   int subspace_dims = 10;
   int neighbours = 64;
   double test_fps = 4.0;
@@ -191,15 +192,17 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
     std::vector<glm::dvec3> true_positions(s.joints.size());
     for (int j = 0; j < s.joint_count(); ++j) true_positions[j] = fk.PointPosition(j);
 
-    // The shared start: the MFA component mean of lowest constraint energy,
-    // each mean's root aligned to the 3D targets (for six2d, to the pixels
-    // back-projected onto the true root's plane, before and after the choice).
+    // The shared starts: the MFA component means of lowest constraint
+    // energy, each mean's root aligned to the 3D targets (for six2d, to the
+    // pixels back-projected onto the true root's plane, before and after the
+    // choice).
     Poser mfa_poser(clip.skeleton, mfa);
     mfa_poser.SetConstraints(constraints);
     std::vector<float> zero(s.channels.size(), 0.0f);
     AlignRootToPoints(s, zero, points, targets);
-    std::vector<float> start = mfa_poser.BestComponentMeanStart(zero, pose_options);
-    AlignRootToPoints(s, start, points, targets);
+    std::vector<std::vector<float>> starts = mfa_poser.ComponentMeanStarts(zero, pose_options, settings.starts);
+    for (std::vector<float>& st : starts) AlignRootToPoints(s, st, points, targets);
+    const std::vector<float>& start = starts.front();  // LPCA's neighbourhood
 
     // LPCA: the nearest training poses to the start's pose DOFs.
     const std::vector<int>& pc = mfa_poser.pose_channels();
@@ -222,7 +225,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       if (m.name == "ik" || m.name == "pca") o.weights.prior = 0.0;
       if (m.name == "pca") poser.SetSubspace(pca);
       const auto t0 = std::chrono::steady_clock::now();
-      const PoseSolution sol = poser.Solve(start, o);
+      const PoseSolution sol = poser.SolveFromStarts(starts, o);
       m.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       m.iterations.push_back(sol.lm.iterations);
       FkJacobian solved(s);
@@ -269,7 +272,7 @@ std::vector<std::string> SplitList(const std::string& list) {
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"train", "test", "folds", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
-                 "neighbours", "test-fps", "prior-weight", "psi-floor"});
+                 "neighbours", "test-fps", "prior-weight", "psi-floor", "starts"});
   const Arguments args(argv, valued, {"json", "free-depth"});
   if (args.help()) {
     std::printf(
@@ -282,8 +285,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "pixels through a camera 4 m in front of the true root, 1920 x 1080, 40 degrees, and a depth constraint\n"
         "holding the root at the start's depth, the true root's, unless --free-depth; --noise adds Gaussian\n"
         "noise of that many cm to each target point, before projection), and solves with every method from the\n"
-        "same start (the prior component mean of lowest constraint energy, root aligned to the targets) with the\n"
-        "same LM:\n"
+        "same --starts (default 3: the MFA component means of lowest constraint energy, root aligned to the\n"
+        "targets) with the same LM, keeping its lowest-energy solution:\n"
         "  ik    no prior              pca   optimisation in a --subspace (default 10) PCA subspace\n"
         "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
         "  mfa   the MFA prior (default K = 10, q = 10, --background 0.2: the global factor analyzer's weight)\n"
@@ -309,6 +312,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.subspace_dims = static_cast<int>(args.number("subspace", 10));
   settings.neighbours = static_cast<int>(args.number("neighbours", 64));
   settings.test_fps = args.number("test-fps", 4.0);
+  settings.starts = static_cast<int>(args.number("starts", kDefaultColdStarts));
+  if (settings.starts < 1) throw UsageError("--starts must be at least 1");
   settings.import_options = ImportOptionsFrom(args);
   settings.em.components = static_cast<int>(args.number("components", 10));
   settings.em.factors = static_cast<int>(args.number("factors", 10));

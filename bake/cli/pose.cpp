@@ -148,16 +148,17 @@ class ConstraintFile {
 
 int Pose(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"prior", "skeleton", "constraints", "output", "frame", "prior-weight", "iterations"});
+  valued.insert({"prior", "skeleton", "constraints", "output", "frame", "prior-weight", "iterations", "starts"});
   const Arguments args(argv, valued, {"no-prior-start"});
   if (args.help()) {
     std::printf(
         "usage: wavanim pose --skeleton CLIP --constraints C.json [--prior P.wprior] [--frame F] [-o OUT]\n"
-        "                    [--prior-weight W] [--iterations N] [--no-prior-start]\n\n"
+        "                    [--prior-weight W] [--iterations N] [--starts N] [--no-prior-start]\n\n"
         "One MAP solve (docs/poser.md). CLIP gives the skeleton and, at --frame (default 0), the current pose;\n"
-        "C.json the constraints (format in docs/poser.md#constraint-files). The solve starts from the prior\n"
-        "component mean of lowest constraint energy (each mean's root first moved onto the 3D point\n"
-        "targets), or from the current pose with --no-prior-start.\n"
+        "C.json the constraints (format in docs/poser.md#constraint-files). The solve starts from each of the\n"
+        "--starts (default 3) prior component means of lowest constraint energy (each mean's root first moved\n"
+        "onto the 3D point targets) and keeps the solution of lowest energy; or it starts from the current pose\n"
+        "with --no-prior-start.\n"
         "OUT: .bvh or .glb (a one-frame clip) or .json (channel values and solver status; default: stdout).\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -177,8 +178,9 @@ int Pose(const std::vector<std::string>& argv) {
   ConstraintFile(*constraints_path, *clip.clip.skeleton, current).ReadInto(options, constraints);
   options.weights.prior = args.number("prior-weight", options.weights.prior);
   poser.SetConstraints(constraints);
-  const std::vector<float> start = args.flag("no-prior-start") ? current : poser.BestComponentMeanStart(current, options);
-  const PoseSolution sol = poser.Solve(start, options);
+  const int starts = static_cast<int>(args.number("starts", kDefaultColdStarts));
+  if (starts < 1) throw UsageError("--starts must be at least 1");
+  const PoseSolution sol = args.flag("no-prior-start") ? poser.Solve(current, options) : poser.SolveCold(current, options, starts);
 
   nlohmann::ordered_json report;
   report["status"] = LmStatusName(sol.lm.status);

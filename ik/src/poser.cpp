@@ -212,8 +212,12 @@ PoseSolution Poser::Solve(std::span<const float> initial, const PoserOptions& op
 }
 
 std::vector<float> Poser::BestComponentMeanStart(std::span<const float> current, const PoserOptions& options) {
-  std::vector<float> best(current.begin(), current.end());
-  if (!prior_) return best;
+  return ComponentMeanStarts(current, options, 1).front();
+}
+
+std::vector<std::vector<float>> Poser::ComponentMeanStarts(std::span<const float> current, const PoserOptions& options, int count) {
+  if (count < 1) throw Error("ComponentMeanStarts: at least one start");
+  if (!prior_) return {std::vector<float>(current.begin(), current.end())};
   PoserOptions constraints_only = options;
   constraints_only.weights.prior = 0.0;
   PoserProblem problem(*this, constraints_only);
@@ -222,7 +226,7 @@ std::vector<float> Poser::BestComponentMeanStart(std::span<const float> current,
   std::vector<BodyPoint> points;
   std::vector<glm::dvec3> targets;
   PointTargets(constraints_, points, targets);
-  double best_energy = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, std::vector<float>>> scored;
   std::vector<float> candidate(current.size());
   Eigen::VectorXd x(current.size());
   for (const MfaComponent& c : prior_->mfa.components()) {
@@ -235,12 +239,31 @@ std::vector<float> Poser::BestComponentMeanStart(std::span<const float> current,
     for (std::size_t i = 0; i < current.size(); ++i) x[static_cast<Eigen::Index>(i)] = candidate[i];
     x = x.cwiseMax(lower_).cwiseMin(upper_);
     const double e = problem.Evaluate(x, nullptr, nullptr);
-    if (e < best_energy) {
-      best_energy = e;
-      for (std::size_t i = 0; i < current.size(); ++i) best[i] = static_cast<float>(x[static_cast<Eigen::Index>(i)]);
+    for (std::size_t i = 0; i < current.size(); ++i) candidate[i] = static_cast<float>(x[static_cast<Eigen::Index>(i)]);
+    scored.emplace_back(e, candidate);
+  }
+  // Stable: equal energies keep the components' order.
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::vector<float>> starts;
+  for (int i = 0; i < std::min<int>(count, static_cast<int>(scored.size())); ++i) starts.push_back(std::move(scored[static_cast<std::size_t>(i)].second));
+  return starts;
+}
+
+PoseSolution Poser::SolveFromStarts(std::span<const std::vector<float>> starts, const PoserOptions& options) {
+  if (starts.empty()) throw Error("SolveFromStarts: no start");
+  PoseSolution best = Solve(starts[0], options);
+  for (std::size_t i = 1; i < starts.size(); ++i) {
+    PoseSolution other = Solve(starts[i], options);
+    if (other.energy < best.energy) {
+      best = std::move(other);
+      best.start = static_cast<int>(i);
     }
   }
   return best;
+}
+
+PoseSolution Poser::SolveCold(std::span<const float> current, const PoserOptions& options, int starts) {
+  return SolveFromStarts(ComponentMeanStarts(current, options, starts), options);
 }
 
 }  // namespace wavanim

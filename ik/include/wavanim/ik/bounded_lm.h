@@ -43,8 +43,11 @@ struct LmOptions {
   // Converged when an accepted step gains less than this, relative to E. On
   // held-out CMU poses (eval-poser --folds, 200 poses per fold) 1e-5 gave the
   // joint errors of 1e-10 (six points, mfa 4.089 against 4.089 cm; six2d
-  // 15.31 against 15.37) in a third of the iterations (median 9 against 29).
-  double energy_tolerance = 1e-5;
+  // 15.31 against 15.37) in a third of the iterations (median 9 against 29);
+  // with three starts per solve (150 poses per fold, six points) 1e-3 gave
+  // those of 1e-5 (mfa 3.54 against 3.55 cm, ppca 3.79 against 3.86, ik
+  // 5.16 against 5.15) in 0.83 against 1.07 ms per cold solve (median).
+  double energy_tolerance = 1e-3;
   // mu0 as a fraction of max diag(H). Small: the poser's Gauss-Newton model is
   // good near the start (warm drags, component-mean starts), and on held-out
   // CMU poses 1e-7 gave both lower joint errors and fewer iterations than 1e-3

@@ -39,9 +39,17 @@ struct PoserOptions {
   ScreenCamera camera;
 };
 
+// Component-mean starts a cold solve tries (Poser::SolveCold). On held-out CMU
+// subjects a single start ended in a worse local minimum than the solve from
+// the true pose in a quarter of the six-point cases; the best of three
+// starts took the MFA's mean joint error from 4.21 to 3.55 cm (eval-poser
+// --folds, 150 poses per fold), ten starts gave no more (3.56).
+inline constexpr int kDefaultColdStarts = 3;
+
 struct PoseSolution {
   std::vector<float> values;  // one per skeleton channel
-  LmResult lm;
+  int start = 0;              // which start it came from (SolveFromStarts)
+  LmResult lm;  // of that start's solve
   double energy = 0.0;
   double prior_energy = 0.0;          // -ln p of the solution (0 without a prior)
   double max_point_residual_mm = 0.0; // largest 3D point / fixed constraint miss
@@ -66,6 +74,18 @@ class Poser {
   // each mean first placed on the 3D point and fixed targets by a rigid move
   // of the root (AlignRootToPoints; the root of `current` when there are none).
   std::vector<float> BestComponentMeanStart(std::span<const float> current, const PoserOptions& options);
+  // The `count` best of those starts, lowest constraint energy first (the
+  // first is BestComponentMeanStart's).
+  std::vector<std::vector<float>> ComponentMeanStarts(std::span<const float> current, const PoserOptions& options, int count);
+
+  // Solves from each start and keeps the solution of lowest energy (the
+  // earlier start on a tie). The energy is multimodal (a mixture prior, and
+  // poses that meet the constraints in several ways), so a few starts find
+  // lower minima than one. Throws as Solve does; `starts` must not be empty.
+  PoseSolution SolveFromStarts(std::span<const std::vector<float>> starts, const PoserOptions& options);
+
+  // The cold solve: SolveFromStarts over ComponentMeanStarts(current, options, starts).
+  PoseSolution SolveCold(std::span<const float> current, const PoserOptions& options, int starts = kDefaultColdStarts);
 
   // Optimisation in a PCA subspace (a baseline): the pose DOFs are held to
   // mean + basis c by the penalty stiffness/2 |(I - basis basis^T)(x_pose - mean)|^2
