@@ -1,5 +1,5 @@
 # wavanim::pose_prior — pose vectors and (issue 5) the MFA prior. Eigen.
-add_library(wavanim_pose_prior src/baselines.cpp src/mfa.cpp src/mfa_em.cpp src/pose_set.cpp src/prior_asset.cpp)
+add_library(wavanim_pose_prior src/baselines.cpp src/mfa.cpp src/mfa_em.cpp src/mirror.cpp src/pose_set.cpp src/prior_asset.cpp)
 add_library(wavanim::pose_prior ALIAS wavanim_pose_prior)
 target_include_directories(wavanim_pose_prior PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

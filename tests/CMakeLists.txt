@@ -19,6 +19,7 @@ add_executable(wavanim_tests
   gltf_test.cpp
   metrics_test.cpp
   mfa_test.cpp
+  mirror_test.cpp
   pose_set_test.cpp
   poser_test.cpp
   prior_asset_test.cpp

@@ -92,6 +92,7 @@ struct EvalSettings {
   PoserOptions poser;
   std::optional<std::string> prior_path;
   bool free_depth = false;  // six2d without the root depth constraint
+  bool mirror = false;      // train on the clips and their mirror images
 };
 
 // Poses per second, ≥ 1 frame apart, at most max_poses (evenly thinned).
@@ -118,7 +119,10 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   const PoseInputs train = LoadPoseInputs(train_files, settings.import_options, nullptr);
   std::vector<int> all(train.clips.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  const PoseSet train_set = ExtractPoses(ClipPointers(train.clips, all));
+  std::vector<const Clip*> train_clips = ClipPointers(train.clips, all);
+  std::deque<Clip> mirrored;
+  if (settings.mirror) AddMirrorImages(train_clips, mirrored);
+  const PoseSet train_set = ExtractPoses(train_clips);
   const Eigen::VectorXd floor = VarianceFloor(train_set.poses, settings.em);
   auto make_asset = [&](MfaModel model) {
     return std::shared_ptr<const PriorAsset>(std::make_shared<PriorAsset>(MakePriorAsset(train_set, std::move(model))));
@@ -273,7 +277,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"train", "test", "folds", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
                  "neighbours", "test-fps", "prior-weight", "psi-floor", "starts"});
-  const Arguments args(argv, valued, {"json", "free-depth"});
+  const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
   if (args.help()) {
     std::printf(
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
@@ -325,6 +329,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.poser.weights.prior = args.number("prior-weight", 0.5);
   settings.prior_path = args.value("prior");
   settings.free_depth = args.flag("free-depth");
+  settings.mirror = args.flag("mirror");
 
   std::vector<MethodStats> stats;
   for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {

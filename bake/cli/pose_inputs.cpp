@@ -1,11 +1,13 @@
 #include "pose_inputs.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/import/import.h"
+#include "wavanim/pose_prior/mirror.h"
 
 namespace wavanim::cli {
 
@@ -60,6 +62,18 @@ std::vector<const Clip*> ClipPointers(const std::vector<ImportedClip>& clips, co
   std::vector<const Clip*> out;
   for (const int i : which) out.push_back(&clips[static_cast<std::size_t>(i)].clip);
   return out;
+}
+
+void AddMirrorImages(std::vector<const Clip*>& clips, std::deque<Clip>& mirrored) {
+  const std::size_t n = clips.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    try {
+      mirrored.push_back(MirrorClip(*clips[i], FindSkeletonMirror(*clips[i]->skeleton)));
+      clips.push_back(&mirrored.back());
+    } catch (const Error& e) {
+      std::fprintf(stderr, "warning: clip %zu not mirrored: %s\n", i, e.what());
+    }
+  }
 }
 
 }  // namespace wavanim::cli

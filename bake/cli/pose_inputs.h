@@ -2,6 +2,7 @@
 // one pose layout -> pose sets.
 #pragma once
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,10 @@ struct PoseInputs {
 PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOptions& options, const PoseLayout* layout);
 
 std::vector<const Clip*> ClipPointers(const std::vector<ImportedClip>& clips, const std::vector<int>& which);
+
+// --mirror: the mirror image of each clip (docs/pose_prior.md#mirror), into
+// `mirrored` (kept alive by the caller), appended to `clips`. A clip whose
+// skeleton is not left/right symmetric is left out with a warning.
+void AddMirrorImages(std::vector<const Clip*>& clips, std::deque<Clip>& mirrored);
 
 }  // namespace wavanim::cli
