@@ -276,7 +276,7 @@ std::vector<std::string> SplitList(const std::string& list) {
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"train", "test", "folds", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
-                 "neighbours", "test-fps", "prior-weight", "psi-floor", "starts"});
+                 "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations"});
   const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
   if (args.help()) {
     std::printf(
@@ -290,10 +290,12 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "holding the root at the start's depth, the true root's, unless --free-depth; --noise adds Gaussian\n"
         "noise of that many cm to each target point, before projection), and solves with every method from the\n"
         "same --starts (default 3: the MFA component means of lowest constraint energy, root aligned to the\n"
-        "targets) with the same LM, keeping its lowest-energy solution:\n"
+        "targets; all share --start-iterations LM iterations, default 30, 0: no limit) with the same LM,\n"
+        "keeping its lowest-energy solution:\n"
         "  ik    no prior              pca   optimisation in a --subspace (default 10) PCA subspace\n"
         "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
         "  mfa   the MFA prior (default K = 10, q = 10, --background 0.2: the global factor analyzer's weight)\n"
+        "--mirror: train on the training clips and their left/right mirror images (docs/pose_prior.md#mirror).\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
         "others train; the table pools every fold's test poses (--max-poses per fold).\n"
         "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
@@ -318,6 +320,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.test_fps = args.number("test-fps", 4.0);
   settings.starts = static_cast<int>(args.number("starts", kDefaultColdStarts));
   if (settings.starts < 1) throw UsageError("--starts must be at least 1");
+  settings.poser.start_iteration_budget = static_cast<int>(args.number("start-iterations", settings.poser.start_iteration_budget));
+  if (settings.poser.start_iteration_budget < 0) throw UsageError("--start-iterations must be 0 (no limit) or positive");
   settings.import_options = ImportOptionsFrom(args);
   settings.em.components = static_cast<int>(args.number("components", 10));
   settings.em.factors = static_cast<int>(args.number("factors", 10));

@@ -24,12 +24,12 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background"});
-  const Arguments args(argv, valued, {"cv", "quiet"});
+  const Arguments args(argv, valued, {"cv", "quiet", "mirror"});
   if (args.help()) {
     std::printf(
         "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--fps F]\n"
         "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--background W]\n"
-        "                           [--cv] [--report FILE.json]\n\n"
+        "                           [--mirror] [--cv] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
         "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
@@ -39,7 +39,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
         "F times the data's variance of DOF i (default 0.001, docs/pose_prior.md). --background W: add one\n"
         "factor analyzer of all poses as a component of weight W (the others scaled by 1 - W), so that poses\n"
         "unlike every cluster keep the global density (docs/pose_prior.md#background; default 0, the paper's\n"
-        "MFA; eval-poser found 0.2 better on held-out subjects).\n"
+        "MFA; eval-poser found 0.2 better on held-out subjects). --mirror: train on the training clips and their\n"
+        "left/right mirror images (docs/pose_prior.md#mirror; held-out clips are not mirrored).\n"
         "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -70,7 +71,10 @@ int TrainPrior(const std::vector<std::string>& argv) {
   std::vector<int> train_clips, held_clips;
   for (int i = 0; i < static_cast<int>(inputs.clips.size()); ++i)
     (inputs.clips.size() >= 5 && i % 5 == 4 ? held_clips : train_clips).push_back(i);
-  const PoseSet train = ExtractPoses(ClipPointers(inputs.clips, train_clips), pose_options);
+  std::vector<const Clip*> train_pointers = ClipPointers(inputs.clips, train_clips);
+  std::deque<Clip> mirrored;
+  if (args.flag("mirror")) AddMirrorImages(train_pointers, mirrored);
+  const PoseSet train = ExtractPoses(train_pointers, pose_options);
   std::optional<PoseSet> held;
   if (!held_clips.empty()) held = ExtractPoses(ClipPointers(inputs.clips, held_clips), pose_options);
   std::fprintf(stderr, "%zu clips (%zu held out), %lld training poses of %d DOFs, %lld held-out poses; loaded in %.1f s\n",

@@ -252,8 +252,16 @@ std::vector<std::vector<float>> Poser::ComponentMeanStarts(std::span<const float
 PoseSolution Poser::SolveFromStarts(std::span<const std::vector<float>> starts, const PoserOptions& options) {
   if (starts.empty()) throw Error("SolveFromStarts: no start");
   PoseSolution best = Solve(starts[0], options);
-  for (std::size_t i = 1; i < starts.size(); ++i) {
-    PoseSolution other = Solve(starts[i], options);
+  // What the starts so far left of the iteration budget goes to the next
+  // ones, each capped as one solve is; a start is not begun on fewer than
+  // kMinimumStartIterations.
+  constexpr int kMinimumStartIterations = 5;
+  int left = options.start_iteration_budget > 0 ? options.start_iteration_budget - best.lm.iterations : std::numeric_limits<int>::max();
+  for (std::size_t i = 1; i < starts.size() && left >= kMinimumStartIterations; ++i) {
+    PoserOptions capped = options;
+    capped.lm.max_iterations = std::min(options.lm.max_iterations, left);
+    PoseSolution other = Solve(starts[i], capped);
+    left -= other.lm.iterations;
     if (other.energy < best.energy) {
       best = std::move(other);
       best.start = static_cast<int>(i);

@@ -60,9 +60,9 @@ std::vector<Constraint> PointConstraints(const FkJacobian& fk, const std::vector
 }
 
 // The next cold case (frames 7 apart, `frame` advances): six 3D points of that
-// frame as constraints, and the start: the best component mean with the root
-// placed as in the truth.
-std::vector<float> NextColdCase(const PoserFixture& f, Poser& poser, const PoserOptions& options, int* frame) {
+// frame as constraints, and the current pose: zero with the root placed as in
+// the truth.
+std::vector<float> NextColdCase(const PoserFixture& f, Poser& poser, int* frame) {
   const Clip& clip = f.clip.clip;
   *frame = (*frame + 7) % clip.frame_count;
   FkJacobian fk(*clip.skeleton);
@@ -71,7 +71,7 @@ std::vector<float> NextColdCase(const PoserFixture& f, Poser& poser, const Poser
   poser.SetConstraints(PointConstraints(fk, f.six));
   std::vector<float> current(truth.size(), 0.0f);
   for (int c = 0; c < 6; ++c) current[c] = truth[c];  // the root's channels come first in the walk
-  return poser.BestComponentMeanStart(current, options);
+  return current;
 }
 
 // Six 3D points taken from frames 7 apart, solved from the best component
@@ -88,7 +88,7 @@ void BM_PoserColdSolve(benchmark::State& state) {
   double energy = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    const std::vector<float> start = NextColdCase(f, poser, options, &frame);
+    const std::vector<float> start = poser.BestComponentMeanStart(NextColdCase(f, poser, &frame), options);
     state.ResumeTiming();
     const PoseSolution solution = poser.Solve(start, options);
     energy += solution.energy;
@@ -97,6 +97,29 @@ void BM_PoserColdSolve(benchmark::State& state) {
   state.counters["energy"] = energy / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PoserColdSolve)->Arg(100)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+// The cold solve as an editor calls it (Poser::SolveCold): the Arg best
+// component means as starts, root aligned on the targets, a solve from each,
+// the lowest energy kept; choosing the starts is timed too. lambda_prior = 1,
+// the library's LM defaults. Arg 1 is the single-start baseline.
+void BM_PoserSolveCold(benchmark::State& state) {
+  const PoserFixture& f = Fixture();
+  Poser poser(f.clip.clip.skeleton, f.prior);
+  PoserOptions options;
+  options.weights.prior = 1.0;
+  const int starts = static_cast<int>(state.range(0));
+  int frame = 0;
+  double energy = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const std::vector<float> current = NextColdCase(f, poser, &frame);
+    state.ResumeTiming();
+    energy += poser.SolveCold(current, options, starts).energy;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["energy"] = energy / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_PoserSolveCold)->Arg(1)->Arg(kDefaultColdStarts)->Unit(benchmark::kMicrosecond);
 
 
 #ifdef WAVANIM_HAVE_CERES
@@ -204,7 +227,7 @@ void BM_PoserColdSolveCeres(benchmark::State& state) {
   double energy = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    const std::vector<float> start = NextColdCase(f, poser, options, &frame);
+    const std::vector<float> start = poser.BestComponentMeanStart(NextColdCase(f, poser, &frame), options);
     std::vector<double> x(start.begin(), start.end());
     for (int i = 0; i < s.channel_count(); ++i) x[i] = std::clamp(x[i], poser.lower()[i], poser.upper()[i]);
     ceres::Problem problem;

@@ -37,6 +37,11 @@ struct PoserOptions {
   PoserWeights weights;
   LmOptions lm;
   ScreenCamera camera;
+  // LM iterations that all the starts of SolveFromStarts share (0: no
+  // limit; each start is capped by lm.max_iterations too). Deterministic,
+  // unlike a time budget; it bounds the slowest cold solves, whose starts
+  // each run long (screen constraints: a tenth reach the cap).
+  int start_iteration_budget = 30;
 };
 
 // Component-mean starts a cold solve tries (Poser::SolveCold). On held-out CMU
