@@ -95,6 +95,11 @@ TEST_F(Cli, TrainAndEvaluateAPosePrior) {
                     " --components 3 --factors 2 --iterations 20 --quiet").exit_code, 0);
   std::ifstream a(Path("walk.wprior"), std::ios::binary), b(Path("again.wprior"), std::ios::binary);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+  // --mirror trains on each clip and its mirror image: twice the poses.
+  ASSERT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("mirrored.wprior") +
+                    " --components 3 --factors 2 --iterations 5 --mirror --quiet --report " + Path("mirrored.json")).exit_code, 0);
+  std::ifstream mirrored_report(Path("mirrored.json"));
+  EXPECT_EQ(nlohmann::json::parse(mirrored_report)["training_poses"], 600);
   // Errors: a corrupt prior, too many components.
   {
     std::ofstream bad(Path("bad.wprior"));
@@ -152,6 +157,8 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --train " + Path("train")).exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train")).exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --background 1").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --starts 0").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --start-iterations -1").exit_code, 2);
 }
 
 TEST_F(Cli, PoseSolvesAConstraintFile) {

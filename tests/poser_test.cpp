@@ -323,6 +323,7 @@ TEST_F(PoserWithPrior, MultiStartKeepsTheLowestEnergySolution) {
   poser.SetConstraints(cs);
   PoserOptions options;
   options.weights.prior = 1.0;
+  options.start_iteration_budget = 0;  // every start runs as a single solve would
   const std::vector<float> zero(s.channels.size(), 0.0f);
   const std::vector<std::vector<float>> starts = poser.ComponentMeanStarts(zero, options, 3);
   ASSERT_EQ(starts.size(), 3u);  // the prior has three components
@@ -350,6 +351,13 @@ TEST_F(PoserWithPrior, MultiStartKeepsTheLowestEnergySolution) {
   EXPECT_EQ(best_reversed.start, 2 - best.start);
   const PoseSolution cold = poser.SolveCold(zero, options, 3);
   EXPECT_EQ(cold.values, best.values);
+  // A budget the first start uses up leaves no iterations for the others:
+  // the result is the first start's own solve.
+  PoserOptions budgeted = options;
+  budgeted.start_iteration_budget = poser.Solve(starts[0], options).lm.iterations;
+  const PoseSolution first_only = poser.SolveFromStarts(starts, budgeted);
+  EXPECT_EQ(first_only.start, 0);
+  EXPECT_EQ(first_only.values, poser.Solve(starts[0], options).values);
   EXPECT_THROW(poser.SolveFromStarts({}, options), Error);
   EXPECT_THROW(poser.ComponentMeanStarts(zero, options, 0), Error);
 }

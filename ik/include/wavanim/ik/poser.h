@@ -48,7 +48,8 @@ struct PoserOptions {
 // subjects a single start ended in a worse local minimum than the solve from
 // the true pose in a quarter of the six-point cases; the best of three
 // starts took the MFA's mean joint error from 4.21 to 3.55 cm (eval-poser
-// --folds, 150 poses per fold), ten starts gave no more (3.56).
+// --folds, 150 poses per fold; ten starts: 3.56), and from 4.27 to 3.99 cm
+// on all 2 147 poses with the default iteration budget (docs/poser.md#starts).
 inline constexpr int kDefaultColdStarts = 3;
 
 struct PoseSolution {
