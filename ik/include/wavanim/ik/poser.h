@@ -37,10 +37,12 @@ struct PoserOptions {
   PoserWeights weights;
   LmOptions lm;
   ScreenCamera camera;
-  // LM iterations that all the starts of SolveFromStarts share (0: no
-  // limit; each start is capped by lm.max_iterations too). Deterministic,
-  // unlike a time budget; it bounds the slowest cold solves, whose starts
-  // each run long (screen constraints: a tenth reach the cap).
+  // LM iterations the starts of SolveFromStarts share (0: no limit): the
+  // first start runs as one Solve does (lm.max_iterations), the later ones
+  // get what the earlier ones left of this, each still capped by
+  // lm.max_iterations. Deterministic, unlike a time budget; it bounds the
+  // slowest cold solves, whose starts each run long (screen constraints: a
+  // tenth reach the cap).
   int start_iteration_budget = 30;
 };
 
