@@ -44,13 +44,15 @@ void ModelPose(const Skeleton& s, const std::vector<TransformT<double>>& local, 
   }
 }
 
+// S v = v - 2 (v.a) a: a direction reflected in the plane through the origin.
+glm::dvec3 ReflectVector(const glm::dvec3& v, const glm::dvec3& normal) { return v - 2.0 * glm::dot(v, normal) * normal; }
+
 glm::dquat MirrorRotation(const glm::dquat& q, const glm::dvec3& normal) {
-  const glm::dvec3 v(q.x, q.y, q.z);
-  const glm::dvec3 sv = v - 2.0 * glm::dot(v, normal) * normal;
+  const glm::dvec3 sv = ReflectVector(glm::dvec3(q.x, q.y, q.z), normal);
   return glm::dquat(q.w, -sv.x, -sv.y, -sv.z);
 }
 
-glm::dvec3 MirrorPoint(const glm::dvec3& p, const SkeletonMirror& m) { return p - 2.0 * glm::dot(p - m.centre, m.normal) * m.normal; }
+glm::dvec3 MirrorPoint(const glm::dvec3& p, const SkeletonMirror& m) { return m.centre + ReflectVector(p - m.centre, m.normal); }
 
 }  // namespace
 
