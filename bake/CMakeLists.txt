@@ -6,6 +6,7 @@ add_library(wavanim_bake
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
   src/number_format.cpp
+  src/retarget.cpp
   src/sjson.cpp
   src/svg_plot.cpp
   src/symmetric_eigen.cpp
@@ -39,7 +40,7 @@ wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)
 
 add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
-  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp)
+  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp)
 target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik nlohmann_json::nlohmann_json)
 wavanim_warnings(wavanim)
 wavanim_unoptimised_under_sanitizers(wavanim)

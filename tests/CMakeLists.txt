@@ -20,6 +20,7 @@ add_executable(wavanim_tests
   metrics_test.cpp
   mfa_test.cpp
   mirror_test.cpp
+  retarget_test.cpp
   pose_set_test.cpp
   poser_test.cpp
   prior_asset_test.cpp
@@ -50,6 +51,7 @@ add_executable(wavanim_data_tests
   data_codec_test.cpp
   data_import_test.cpp
   data_pose_prior_test.cpp
+  data_retarget_test.cpp
 )
 target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior GTest::gtest_main nlohmann_json::nlohmann_json)
 # The same tinygltf configuration as bake/ (the tests read files with tinygltf directly).

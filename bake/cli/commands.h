@@ -12,6 +12,7 @@ using Command = int (*)(const std::vector<std::string>& args);
 int Demo(const std::vector<std::string>& args);
 int Inspect(const std::vector<std::string>& args);
 int Convert(const std::vector<std::string>& args);
+int Retarget(const std::vector<std::string>& args);
 int Compare(const std::vector<std::string>& args);
 int TrainPrior(const std::vector<std::string>& args);
 int EvalPrior(const std::vector<std::string>& args);

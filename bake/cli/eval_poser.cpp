@@ -93,6 +93,7 @@ struct EvalSettings {
   std::optional<std::string> prior_path;
   bool free_depth = false;  // six2d without the root depth constraint
   bool mirror = false;      // train on the clips and their mirror images
+  std::vector<ImportedClip> retarget_sources;  // --retarget: more training clips, of other skeletons
 };
 
 // Poses per second, ≥ 1 frame apart, at most max_poses (evenly thinned).
@@ -120,7 +121,8 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   std::vector<int> all(train.clips.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   std::vector<const Clip*> train_clips = ClipPointers(train.clips, all);
-  std::deque<Clip> mirrored;
+  std::deque<Clip> retargeted, mirrored;
+  AddRetargetedClips(settings.retarget_sources, train.clips.front().clip.skeleton, train_clips, retargeted);
   if (settings.mirror) AddMirrorImages(train_clips, mirrored);
   const PoseSet train_set = ExtractPoses(train_clips);
   const Eigen::VectorXd floor = VarianceFloor(train_set.poses, settings.em);
@@ -275,14 +277,15 @@ std::vector<std::string> SplitList(const std::string& list) {
 
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"train", "test", "folds", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
+  valued.insert({"train", "test", "folds", "retarget", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
                  "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations"});
   const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
   if (args.help()) {
     std::printf(
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
         "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
-        "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth] [--json]\n\n"
+        "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth]\n"
+        "                          [--mirror] [--retarget DIR[,DIR...]] [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
         "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
@@ -296,6 +299,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
         "  mfa   the MFA prior (default K = 10, q = 10, --background 0.2: the global factor analyzer's weight)\n"
         "--mirror: train on the training clips and their left/right mirror images (docs/pose_prior.md#mirror).\n"
+        "--retarget: clips of other skeletons (e.g. the CMU Daz-friendly BVH of other subjects) retargeted onto the\n"
+        "first training clip's skeleton and added to every training set, never tested (docs/retarget.md).\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
         "others train; the table pools every fold's test poses (--max-poses per fold).\n"
         "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
@@ -334,6 +339,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.prior_path = args.value("prior");
   settings.free_depth = args.flag("free-depth");
   settings.mirror = args.flag("mirror");
+  if (const auto retarget = args.value("retarget")) settings.retarget_sources = ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), settings.import_options);
 
   std::vector<MethodStats> stats;
   for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {

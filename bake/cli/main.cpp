@@ -20,6 +20,7 @@ const char* kUsage =
     "  demo      generate a sample walk, export it to BVH and glTF, re-import and measure (the default job)\n"
     "  inspect   print a summary of a clip file as JSON\n"
     "  convert   convert between BVH, ASF/AMC, glTF and ACL clip files\n"
+    "  retarget  play a clip on another skeleton (joints paired by humanoid role)\n"
     "  compare   measure the error between two clips of one skeleton (e_p, max joint, max virtual vertex)\n"
     "  train-prior  learn a pose prior (Mixture of Factor Analyzers) from clips into a .wprior asset\n"
     "  eval-prior   log-likelihood of other clips' poses under a .wprior (and its Gaussian baseline)\n"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
       {"demo", wavanim::cli::Demo},
       {"inspect", wavanim::cli::Inspect},
       {"convert", wavanim::cli::Convert},
+      {"retarget", wavanim::cli::Retarget},
       {"compare", wavanim::cli::Compare},
       {"train-prior", wavanim::cli::TrainPrior},
       {"eval-prior", wavanim::cli::EvalPrior},

@@ -7,6 +7,7 @@
 
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/import/import.h"
+#include "wavanim/bake/retarget.h"
 #include "wavanim/pose_prior/mirror.h"
 
 namespace wavanim::cli {
@@ -73,6 +74,24 @@ void AddMirrorImages(std::vector<const Clip*>& clips, std::deque<Clip>& mirrored
     } catch (const Error& e) {
       std::fprintf(stderr, "warning: clip %zu not mirrored: %s\n", i, e.what());
     }
+  }
+}
+
+std::vector<ImportedClip> ImportRetargetSources(const std::vector<std::string>& files, const ImportOptions& options) {
+  std::vector<ImportedClip> out;
+  for (const std::string& file : files) out.push_back(ImportClip(file, options));
+  return out;
+}
+
+void AddRetargetedClips(const std::vector<ImportedClip>& sources, const std::shared_ptr<const Skeleton>& target, std::vector<const Clip*>& clips,
+                        std::deque<Clip>& retargeted) {
+  for (const ImportedClip& source : sources) {
+    try {
+      retargeted.push_back(RetargetClip(source.clip, target, FindRetargetMap(*source.clip.skeleton, *target)));
+    } catch (const Error& e) {
+      throw Error(source.source.path + ": " + e.what());
+    }
+    clips.push_back(&retargeted.back());
   }
 }
 

@@ -31,4 +31,14 @@ std::vector<const Clip*> ClipPointers(const std::vector<ImportedClip>& clips, co
 // skeleton is not left/right symmetric is left out with a warning.
 void AddMirrorImages(std::vector<const Clip*>& clips, std::deque<Clip>& mirrored);
 
+// --retarget: the clips of other skeletons (another naming convention, other
+// proportions) imported once, then played on each training skeleton.
+std::vector<ImportedClip> ImportRetargetSources(const std::vector<std::string>& files, const ImportOptions& options);
+
+// Every clip of `sources` retargeted onto `target` (docs/retarget.md), into
+// `retargeted` (kept alive by the caller), appended to `clips`. A clip whose
+// joints do not map is an error naming its file.
+void AddRetargetedClips(const std::vector<ImportedClip>& sources, const std::shared_ptr<const Skeleton>& target, std::vector<const Clip*>& clips,
+                        std::deque<Clip>& retargeted);
+
 }  // namespace wavanim::cli

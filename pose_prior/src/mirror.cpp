@@ -8,6 +8,7 @@
 
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
 #include "wavanim/runtime/rotation.h"
 
 namespace wavanim {
@@ -34,14 +35,6 @@ Swapped SwappedSide(std::string_view name) {
     if (name.size() > a.right.size() && name.ends_with(a.right)) return {std::string(name.substr(0, name.size() - a.right.size())) + std::string(a.left), false};
   }
   return {};
-}
-
-// Model-space transforms (rigid: the skeleton is checked to have unit scales).
-void ModelPose(const Skeleton& s, const std::vector<TransformT<double>>& local, std::vector<TransformT<double>>& model) {
-  for (int j = 0; j < s.joint_count(); ++j) {
-    const int p = s.joints[j].parent;
-    model[j] = p < 0 ? local[j] : Compose(model[p], local[j]);
-  }
 }
 
 // S v = v - 2 (v.a) a: a direction reflected in the plane through the origin.
@@ -90,7 +83,7 @@ SkeletonMirror FindSkeletonMirror(const Skeleton& s, double tolerance) {
     if (IsTranslation(s.channels[c].type)) values[c] = s.joints[s.channels[c].joint].rest.translation[ChannelComponent(s.channels[c].type)];
   std::vector<TransformT<double>> local(static_cast<std::size_t>(n)), model(static_cast<std::size_t>(n));
   ComputeLocalPose<double>(s, values.data(), 1, local);
-  ModelPose(s, local, model);
+  LocalToModelTransforms<double>(s, local, model);
   glm::dvec3 lateral(0.0);
   for (int j = 0; j < n; ++j)
     if (m.partner[j] > j) {
@@ -128,7 +121,7 @@ Clip MirrorClip(const Clip& clip, const SkeletonMirror& m) {
   std::vector<glm::dvec3> previous(static_cast<std::size_t>(n), glm::dvec3(0.0));  // last frame's Euler angles per joint
   for (int f = 0; f < clip.frame_count; ++f) {
     ComputeLocalPose<double>(s, clip.samples.data() + f, static_cast<std::size_t>(clip.frame_count), local);
-    ModelPose(s, local, model);
+    LocalToModelTransforms<double>(s, local, model);
     for (int j = 0; j < n; ++j) {
       rotation[m.partner[j]] = MirrorRotation(model[j].rotation, m.normal);
       position[m.partner[j]] = MirrorPoint(model[j].translation, m);

@@ -22,6 +22,18 @@ void LocalToModel(const Skeleton& skeleton, std::span<const TransformT<T>> local
   }
 }
 
+// The same pass composing transforms instead of matrices (transform.h
+// Compose: exact for rigid chains), for offline tools that need model-space
+// rotations as quaternions (mirroring, retargeting).
+template <typename T>
+void LocalToModelTransforms(const Skeleton& skeleton, std::span<const TransformT<T>> local, std::span<TransformT<T>> model) {
+  const int n = skeleton.joint_count();
+  for (int j = 0; j < n; ++j) {
+    const int p = skeleton.joints[j].parent;
+    model[j] = p < 0 ? local[j] : Compose(model[p], local[j]);
+  }
+}
+
 // Partial update after editing local[from] (e.g. IK): recomputes `from` and
 // the joints below it, which in depth-first order are the contiguous range
 // after it whose parents lie inside the range. model[] above must be current.

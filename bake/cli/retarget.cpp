@@ -1,0 +1,50 @@
+#include <cstdio>
+
+#include "arguments.h"
+#include "commands.h"
+#include "wavanim/bake/export/export.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/retarget.h"
+
+namespace wavanim::cli {
+
+int Retarget(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"output", "onto", "reference-frame"});
+  const Arguments args(argv, valued, {"quiet"});
+  if (args.help()) {
+    std::printf("usage: wavanim retarget IN --onto SKELETON -o OUT [--reference-frame N] [--quiet] [import options]\n\n"
+                "Plays the clip IN on the skeleton of SKELETON (any clip file, or an .asf) and writes it to OUT\n"
+                "(.bvh, .glb, .gltf; written to a temporary file and renamed). Joints pair by humanoid role (CMU ASF,\n"
+                "Motionbuilder, Daz/Poser and Mixamo names) or equal names; each copies its partner's change of\n"
+                "model-space rotation since the reference pose, after turning its rest bone onto the source's; the\n"
+                "root moves by the source's, scaled by the two hip heights (docs/retarget.md).\n"
+                "--reference-frame N: IN's frame whose pose matches SKELETON's rest pose (default: IN's rest pose).\n"
+                "Prints which joint follows which to stderr unless --quiet.\n\n%s",
+                kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected exactly one input file");
+  const auto output = args.value("output"), onto = args.value("onto");
+  if (!output) throw UsageError("missing -o OUT");
+  if (!onto) throw UsageError("missing --onto SKELETON");
+  RetargetOptions options;
+  options.reference_frame = static_cast<int>(args.number("reference-frame", -1));
+  const ImportOptions import_options = ImportOptionsFrom(args);
+  const ImportedClip source = ImportClip(args.positional()[0], import_options);
+  ImportedClip target = ImportClip(*onto, import_options);
+  const RetargetMap map = FindRetargetMap(*source.clip.skeleton, *target.clip.skeleton);
+  if (!args.flag("quiet")) {
+    const Skeleton& t = *target.clip.skeleton;
+    std::fprintf(stderr, "%d of %d joints of %s follow %s:\n", map.mapped, t.joint_count(), onto->c_str(), args.positional()[0].c_str());
+    for (int j = 0; j < t.joint_count(); ++j)
+      std::fprintf(stderr, "  %-20s <- %s\n", t.joints[j].name.c_str(),
+                   map.source_of[j] >= 0 ? source.clip.skeleton->joints[map.source_of[j]].name.c_str() : "(rest)");
+  }
+  target.clip = RetargetClip(source.clip, target.clip.skeleton, map, options);
+  target.source.animation_name = source.source.animation_name;
+  for (const std::string& w : ExportClip(target, *output)) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return 0;
+}
+
+}  // namespace wavanim::cli

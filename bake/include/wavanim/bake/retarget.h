@@ -1,0 +1,57 @@
+// Retargeting: a clip of one skeleton played on another with the same kind of
+// body (docs/retarget.md). The use here is training a pose prior for one
+// skeleton layout on motion captured or converted for another (the CMU
+// Daz-friendly BVH onto the CMU ASF bones), and moving clips between the
+// naming conventions of the importers (ASF, Motionbuilder BVH, Daz/Poser BVH).
+//
+// Joints correspond by their role in a humanoid (hips, lower spine, chest,
+// left thigh, ...), found from their names; a target joint with no source
+// keeps its rest rotation relative to its parent. Each mapped joint copies
+// its source's change of model-space rotation since the reference pose,
+// expressed in the target's facing frame:
+//
+//   D_s(t)   = R_s(t) R_s(ref)^-1                       (source, model space)
+//   R*_d(t)  = G D_s(t) G^-1 R_d(rest)                  (wanted target rotation)
+//   L_d(t)   = R_d,parent(t)^-1 R*_d(t)                 (its local rotation)
+//
+// where G turns the source's rest frame (up, left) into the target's. The
+// local rotation is written into the target joint's Euler channels; a joint
+// with fewer than three (a 1-DOF knee) keeps the nearest angles it has and its
+// children are solved against the rotation it really took, so a missing DOF
+// does not pull the rest of the chain. The root moves by the source root's
+// displacement, scaled by the ratio of the two skeletons' hip heights.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wavanim/runtime/clip.h"
+
+namespace wavanim {
+
+struct RetargetMap {
+  std::vector<int> source_of;  // per target joint: the source joint it follows, or -1
+  int mapped = 0;              // how many target joints follow a source joint
+};
+
+// Pairs the joints of `target` with those of `source` by humanoid role (the
+// names of CMU ASF, Motionbuilder BVH, Daz/Poser BVH and Mixamo skeletons,
+// case-insensitive, with any "namespace:" prefix dropped), or else by equal
+// names. Throws wavanim::Error when the roots, both thighs or both upper arms
+// find no partner.
+RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target);
+
+struct RetargetOptions {
+  // The source frame whose pose matches the target's rest pose (for the CMU
+  // Daz and Motionbuilder BVH: their T-pose, frame 0, equals their rest pose);
+  // -1 = the source skeleton's rest pose.
+  int reference_frame = -1;
+};
+
+// The source clip on `target`, frame for frame at the source's rate. Throws
+// wavanim::Error when the target has quaternion or scale channels, when
+// `map` does not fit the two skeletons, or for a bad reference frame.
+Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target, const RetargetMap& map, const RetargetOptions& options = {});
+
+}  // namespace wavanim

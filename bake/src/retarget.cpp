@@ -1,0 +1,285 @@
+#include "wavanim/bake/retarget.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cctype>
+#include <string>
+#include <string_view>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
+#include "wavanim/runtime/rotation.h"
+
+namespace wavanim {
+
+namespace {
+
+// Humanoid roles and their joint names in each naming convention ("" = the
+// convention has no such joint; "a|b": either name). Sided roles list the left joint; the right
+// one is the same name with "left" or a leading "l" made "right" or "r". A role is defined by what the
+// joint's rotation moves, so that joints of two conventions with the same
+// role turn the same part of the body: the Daz `hip` turns the pelvis and the
+// lower back up to `abdomen` (ASF root and lowerback), `abdomen` the segment
+// up to `chest` (ASF upperback), `chest` the rib cage and the base of the
+// neck (ASF thorax and lowerneck), Daz `lHand` both the ASF wrist twist and
+// the hand. Docs: docs/retarget.md#roles.
+enum Role : int {
+  kHips, kLowerBack, kUpperBack, kThorax, kLowerNeck, kUpperNeck, kHead,
+  kHipJoint, kThigh, kShin, kFoot, kToes, kClavicle, kUpperArm, kForeArm, kWrist, kHand, kFingers, kThumb,
+  kRoleCount
+};
+constexpr int kFirstSidedRole = kHipJoint;
+
+struct Convention {
+  std::string_view name;
+  std::array<std::string_view, kRoleCount> joints;  // lower case; the left joint of a sided role
+};
+
+// clang-format off
+constexpr std::array<Convention, 4> kConventions = {{
+  {"cmu-asf", {"root|hip", "lowerback", "upperback", "thorax", "lowerneck", "upperneck", "head",
+               "lhipjoint", "lfemur", "ltibia", "lfoot", "ltoes", "lclavicle", "lhumerus", "lradius", "lwrist", "lhand", "lfingers", "lthumb"}},
+  {"motionbuilder", {"hips", "lowerback", "spine", "spine1", "neck", "neck1", "head",
+               "lhipjoint", "leftupleg", "leftleg", "leftfoot", "lefttoebase", "leftshoulder", "leftarm", "leftforearm", "lefthand", "leftfingerbase", "lefthandindex1", "lthumb"}},
+  {"daz", {"hip", "hip", "abdomen", "chest", "chest", "neck", "head",
+               "lbuttock", "lthigh", "lshin", "lfoot", "", "lcollar", "lshldr", "lforearm", "lhand", "lhand", "lmid1", "lthumb1"}},
+  {"mixamo", {"hips", "spine", "spine1", "spine2", "neck", "neck", "head",
+               "", "leftupleg", "leftleg", "leftfoot", "lefttoebase", "leftshoulder", "leftarm", "leftforearm", "lefthand", "lefthand", "lefthandmiddle1", "lefthandthumb1"}},
+}};
+// clang-format on
+
+// Lower case, without a "namespace:" prefix (Mixamo's "mixamorig:").
+std::string NormalName(std::string_view name) {
+  if (const std::size_t colon = name.rfind(':'); colon != std::string_view::npos) name = name.substr(colon + 1);
+  std::string out(name);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+// Per role and side (0 left, 1 right): the joint index in `s`, or -1.
+using RoleJoints = std::array<std::array<int, 2>, kRoleCount>;
+
+int FindNormal(const Skeleton& s, const std::string& normal) {
+  for (int j = 0; j < s.joint_count(); ++j)
+    if (NormalName(s.joints[j].name) == normal) return j;
+  return -1;
+}
+
+// The first of the '|'-separated `names` that `s` has.
+int FindAny(const Skeleton& s, std::string_view names) {
+  for (std::size_t begin = 0; begin <= names.size();) {
+    const std::size_t end = std::min(names.find('|', begin), names.size());
+    if (const int j = FindNormal(s, std::string(names.substr(begin, end - begin))); j >= 0) return j;
+    begin = end + 1;
+  }
+  return -1;
+}
+
+// The convention that names the most joints of `s`, and its role joints.
+RoleJoints FindRoles(const Skeleton& s) {
+  RoleJoints best{};
+  int best_count = -1;
+  for (const Convention& c : kConventions) {
+    RoleJoints roles{};
+    int count = 0;
+    for (int r = 0; r < kRoleCount; ++r) {
+      roles[r] = {-1, -1};
+      if (c.joints[r].empty()) continue;
+      const std::string left(c.joints[r]);
+      if (r < kFirstSidedRole) {
+        roles[r][0] = FindAny(s, left);
+      } else {
+        roles[r][0] = FindNormal(s, left);
+        roles[r][1] = FindNormal(s, left.starts_with("left") ? "right" + left.substr(4) : "r" + left.substr(1));
+      }
+      count += (roles[r][0] >= 0) + (roles[r][1] >= 0);
+    }
+    if (count > best_count) best = roles, best_count = count;
+  }
+  return best;
+}
+
+// Model-space transforms at the rest pose (Euler channels 0, translations at rest).
+std::vector<TransformT<double>> RestModelPose(const Skeleton& s) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count())), model(local.size());
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const Joint& joint = s.joints[j];
+    local[j].translation = glm::dvec3(joint.rest.translation);
+    local[j].rotation = s.HasEulerRotation(j) ? glm::dquat(joint.pre_rotation) * glm::dquat(joint.post_rotation) : glm::dquat(joint.rest.rotation);
+  }
+  LocalToModelTransforms<double>(s, local, model);
+  return model;
+}
+
+// G in the header's equations: the turn about the up axis (model +Y, every
+// importer's convention) that takes the source's left direction at rest onto
+// the target's (left = the upper arms' and the thighs' left minus right).
+glm::dquat FacingChange(const Skeleton& source, const RoleJoints& sr, const Skeleton& target, const RoleJoints& tr) {
+  auto heading = [](const Skeleton& s, const RoleJoints& r) {
+    const std::vector<TransformT<double>> rest = RestModelPose(s);
+    auto at = [&](int role, int side) { return rest[r[role][side]].translation; };
+    const glm::dvec3 left = at(kUpperArm, 0) - at(kUpperArm, 1) + at(kThigh, 0) - at(kThigh, 1);
+    if (!(std::hypot(left.x, left.z) > 1e-9))
+      throw Error("retarget: skeleton '" + s.joints[0].name + "' has no horizontal left/right direction at rest (is it Y-up?)");
+    return std::atan2(left.z, left.x);  // angle of `left` from +X, about -Y
+  };
+  const double turn = heading(source, sr) - heading(target, tr);  // about +Y: x->z is a -90 degree turn
+  return glm::angleAxis(turn, glm::dvec3(0.0, 1.0, 0.0));
+}
+
+// The shortest rotation taking direction a onto direction b (both nonzero).
+glm::dquat RotationBetween(const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 u = glm::normalize(a), v = glm::normalize(b);
+  const double c = glm::dot(u, v);
+  if (c < -1.0 + 1e-12) {  // opposite: half a turn about any axis orthogonal to u
+    const glm::dvec3 axis = std::abs(u.x) < 0.9 ? glm::cross(u, glm::dvec3(1, 0, 0)) : glm::cross(u, glm::dvec3(0, 1, 0));
+    return glm::angleAxis(glm::pi<double>(), glm::normalize(axis));
+  }
+  const glm::dvec3 axis = glm::cross(u, v);
+  return glm::normalize(glm::dquat(1.0 + c, axis.x, axis.y, axis.z));
+}
+
+// Height of the hips above the lowest leg joint along `up`, at rest: the scale of root motion.
+double HipHeight(const Skeleton& s, const RoleJoints& r, const glm::dvec3& up) {
+  const std::vector<TransformT<double>> rest = RestModelPose(s);
+  const double hips = glm::dot(rest[r[kHips][0]].translation, up);
+  double lowest = hips;
+  for (const int role : {kThigh, kShin, kFoot, kToes})
+    for (const int j : r[role])
+      if (j >= 0) lowest = std::min(lowest, glm::dot(rest[j].translation, up));
+  return hips - lowest;
+}
+
+// The first child of target joint j that follows a source joint other than j's (-1 if none).
+int FirstFollowingChild(const Skeleton& d, const RetargetMap& map, int j) {
+  for (int c = j + 1; c < d.joint_count(); ++c)
+    if (d.joints[c].parent == j && map.source_of[c] >= 0 && map.source_of[c] != map.source_of[j]) return c;
+  return -1;
+}
+
+}  // namespace
+
+RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target) {
+  const RoleJoints sr = FindRoles(source), tr = FindRoles(target);
+  RetargetMap map;
+  map.source_of.assign(static_cast<std::size_t>(target.joint_count()), -1);
+  for (int r = 0; r < kRoleCount; ++r)
+    for (int side = 0; side < 2; ++side)
+      if (tr[r][side] >= 0 && sr[r][side] >= 0) map.source_of[tr[r][side]] = sr[r][side];
+  // Joints no role names: by equal name (fingers, props, a second spine bone).
+  for (int j = 0; j < target.joint_count(); ++j)
+    if (map.source_of[j] < 0) map.source_of[j] = FindNormal(source, NormalName(target.joints[j].name));
+  auto require = [&](int role, int side, const char* what) {
+    if (tr[role][side] < 0 || map.source_of[tr[role][side]] < 0)
+      throw Error(std::string("retarget: no ") + what + " found in both skeletons (source root '" + source.joints[0].name + "', target root '" +
+                  target.joints[0].name + "')");
+  };
+  require(kHips, 0, "hips");
+  for (int side = 0; side < 2; ++side) require(kThigh, side, side ? "right thigh" : "left thigh"), require(kUpperArm, side, side ? "right upper arm" : "left upper arm");
+  for (const int s : map.source_of) map.mapped += s >= 0;
+  return map;
+}
+
+Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr, const RetargetMap& map, const RetargetOptions& options) {
+  const Skeleton& s = *source.skeleton;
+  const Skeleton& d = *target_ptr;
+  if (static_cast<int>(map.source_of.size()) != d.joint_count()) throw Error("retarget: the map is for another target skeleton");
+  for (const int j : map.source_of)
+    if (j >= s.joint_count()) throw Error("retarget: the map names a joint the source skeleton does not have");
+  for (const Channel& c : d.channels)
+    if (IsQuaternion(c.type) || IsScale(c.type))
+      throw Error("retarget: target joint '" + d.joints[c.joint].name + "' has a " + std::string(ChannelTypeName(c.type)) +
+                  " channel (Euler and translation channels only)");
+  if (options.reference_frame < -1 || options.reference_frame >= source.frame_count)
+    throw Error("retarget: reference frame " + std::to_string(options.reference_frame) + " is not in the clip (" + std::to_string(source.frame_count) + " frames)");
+
+  const RoleJoints sr = FindRoles(s), tr = FindRoles(d);
+  if (sr[kHips][0] < 0 || tr[kHips][0] < 0 || sr[kThigh][1] < 0 || tr[kThigh][1] < 0 || sr[kUpperArm][1] < 0 || tr[kUpperArm][1] < 0)
+    throw Error("retarget: hips, thighs and upper arms must be found in both skeletons");
+  const glm::dquat g = FacingChange(s, sr, d, tr);
+  const glm::dquat g_inverse = glm::conjugate(g);
+  const glm::dvec3 up(0.0, 1.0, 0.0);
+  const double height_s = HipHeight(s, sr, up), height_d = HipHeight(d, tr, up);
+  if (!(height_s > 0.0) || !(height_d > 0.0)) throw Error("retarget: the hips are not above the legs at rest");
+  const double scale = height_d / height_s;
+  const int root_s = sr[kHips][0], root_d = tr[kHips][0];
+
+  const int ns = s.joint_count(), nd = d.joint_count();
+  std::vector<TransformT<double>> local_s(static_cast<std::size_t>(ns)), model_s(local_s.size());
+  // The source's reference rotations, inverted.
+  std::vector<glm::dquat> reference_inverse(static_cast<std::size_t>(ns));
+  if (options.reference_frame >= 0) {
+    ClipFrameLocalPose<double>(source, options.reference_frame, local_s);
+    LocalToModelTransforms<double>(s, local_s, model_s);
+  } else {
+    model_s = RestModelPose(s);
+  }
+  for (int j = 0; j < ns; ++j) reference_inverse[j] = glm::conjugate(model_s[j].rotation);
+  const std::vector<TransformT<double>> rest_d = RestModelPose(d);
+
+  // Rest-pose correction A_j: the two skeletons' reference poses need not
+  // agree (CMU ASF legs rest 20 degrees apart, the Daz T-pose's hang
+  // straight), so each mapped joint's rest rotation is first turned so that
+  // its bone -- towards its first child that follows another source joint --
+  // points as the source's does in the reference pose. Zero-length bones
+  // (Motionbuilder's Neck at Spine1) and leaves keep A = I.
+  std::vector<glm::dquat> correction(static_cast<std::size_t>(nd), glm::dquat(1.0, 0.0, 0.0, 0.0));
+  for (int c = 0; c < nd; ++c) {
+    const int j = d.joints[c].parent;
+    if (j < 0 || map.source_of[j] < 0 || map.source_of[c] < 0 || map.source_of[c] == map.source_of[j]) continue;
+    if (c != FirstFollowingChild(d, map, j)) continue;
+    const glm::dvec3 bone_d = rest_d[c].translation - rest_d[j].translation;
+    const glm::dvec3 bone_s = g * (model_s[map.source_of[c]].translation - model_s[map.source_of[j]].translation);
+    const double longest = std::max(glm::length(bone_d), glm::length(bone_s));
+    if (glm::length(bone_d) < 1e-3 * longest || glm::length(bone_s) < 1e-3 * longest || longest <= 0.0) continue;
+    correction[j] = RotationBetween(bone_d, bone_s);
+  }
+
+  Clip out;
+  out.skeleton = std::move(target_ptr);
+  out.sample_rate = source.sample_rate;
+  out.Allocate(source.frame_count);
+  std::vector<glm::dquat> world(static_cast<std::size_t>(nd));
+  std::vector<glm::dvec3> previous(static_cast<std::size_t>(nd), glm::dvec3(0.0));
+  std::vector<float> values(static_cast<std::size_t>(d.channel_count()));
+  for (int f = 0; f < source.frame_count; ++f) {
+    ClipFrameLocalPose<double>(source, f, local_s);
+    LocalToModelTransforms<double>(s, local_s, model_s);
+    for (int j = 0; j < nd; ++j) {
+      const Joint& joint = d.joints[j];
+      const JointChannelIndices& idx = d.joint_channels(j);
+      const glm::dquat parent = joint.parent >= 0 ? world[joint.parent] : glm::dquat(1.0, 0.0, 0.0, 0.0);
+      for (int a = 0; a < 3; ++a)
+        if (const int c = idx[static_cast<int>(ChannelType::kTranslationX) + a]; c >= 0) values[c] = joint.rest.translation[a];
+      glm::dquat local = d.HasEulerRotation(j) ? glm::dquat(joint.pre_rotation) * glm::dquat(joint.post_rotation) : glm::dquat(joint.rest.rotation);
+      if (const int sj = map.source_of[j]; sj >= 0 && d.HasEulerRotation(j)) {
+        const glm::dquat change = model_s[sj].rotation * reference_inverse[sj];
+        const glm::dquat wanted = g * change * g_inverse * correction[j] * rest_d[j].rotation;
+        const glm::dquat inner = glm::conjugate(glm::dquat(joint.pre_rotation)) * glm::conjugate(parent) * wanted * glm::conjugate(glm::dquat(joint.post_rotation));
+        glm::dvec3 angles = QuatToEulerNear<double>(joint.rotation_order, glm::normalize(inner), previous[j]);
+        for (int a = 0; a < 3; ++a)
+          if (idx[static_cast<int>(ChannelType::kEulerX) + a] < 0) angles[a] = 0.0;  // a DOF the joint does not have
+        previous[j] = angles;
+        for (int a = 0; a < 3; ++a)
+          if (const int c = idx[static_cast<int>(ChannelType::kEulerX) + a]; c >= 0) values[c] = static_cast<float>(angles[a]);
+        local = glm::dquat(joint.pre_rotation) * EulerToQuat<double>(joint.rotation_order, angles) * glm::dquat(joint.post_rotation);
+      }
+      world[j] = parent * local;
+    }
+    // The hips' translation channels (a root's): the source hips' position,
+    // turned into the target's frame and scaled by the hip heights about the
+    // origin, so that a floor at the origin stays the floor.
+    if (d.joints[root_d].parent < 0) {
+      const glm::dvec3 p = scale * (g * model_s[root_s].translation);
+      const JointChannelIndices& idx = d.joint_channels(root_d);
+      for (int a = 0; a < 3; ++a)
+        if (const int c = idx[static_cast<int>(ChannelType::kTranslationX) + a]; c >= 0) values[c] = static_cast<float>(p[a]);
+    }
+    for (int c = 0; c < d.channel_count(); ++c) out.channel(c)[f] = values[c];
+  }
+  return out;
+}
+
+}  // namespace wavanim

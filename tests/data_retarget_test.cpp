@@ -1,0 +1,93 @@
+// Retargeting (bake/retarget.h) checked against CMU's own conversions of the
+// same trials: the Motionbuilder-friendly BVH (cmu/mb2010) and the
+// Daz-friendly BVH (cmu/daz, retargeted by cgspeed onto one Daz figure)
+// played on the subject's ASF skeleton should give back the AMC clip.
+// BVH frame k+1 = AMC frame k (frame 0 is an added T-pose).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "test_support.h"
+#include "wavanim/bake/import/asf_amc.h"
+#include "wavanim/bake/import/bvh.h"
+#include "wavanim/bake/retarget.h"
+
+namespace wavanim {
+namespace {
+
+struct Agreement {
+  double worst_rotation_deg = 0.0;  // over `rotation_joints`
+  double mean_position_cm = 0.0;    // over every ASF joint, root-relative (root at the AMC's)
+  double worst_position_cm = 0.0;
+};
+
+// The retargeted clip against the AMC: rotations of the joints named in
+// `rotation_joints`, positions of every joint relative to the root.
+Agreement Agree(const Clip& retargeted, const Clip& amc, int frame_offset, const std::vector<std::string>& rotation_joints) {
+  const Skeleton& s = *amc.skeleton;
+  Agreement a;
+  double sum = 0.0;
+  long count = 0;
+  for (int f = 0; f < amc.frame_count; ++f) {
+    const auto r = testing::ModelMatrices(retargeted, f + frame_offset);
+    const auto t = testing::ModelMatrices(amc, f);
+    for (const std::string& name : rotation_joints) {
+      const int j = s.FindJoint(name);
+      a.worst_rotation_deg = std::max(a.worst_rotation_deg, testing::RotationAngleDegrees(testing::RotationPart(r[j]), testing::RotationPart(t[j])));
+    }
+    for (int j = 0; j < s.joint_count(); ++j) {
+      const double d = 100.0 * glm::length((glm::dvec3(r[j][3]) - glm::dvec3(r[0][3])) - (glm::dvec3(t[j][3]) - glm::dvec3(t[0][3])));
+      sum += d, ++count;
+      a.worst_position_cm = std::max(a.worst_position_cm, d);
+    }
+  }
+  a.mean_position_cm = sum / static_cast<double>(count);
+  return a;
+}
+
+TEST(DataRetarget, MotionbuilderBvhOntoAsfGivesTheAmcBack) {
+  WAVANIM_REQUIRE_DATA(data);
+  const ImportedClip bvh = ImportBvhFile(data + "/cmu/mb2010/02_01.bvh");
+  const ImportedClip amc = ImportAmcFile(data + "/cmu-amc/02/02_01.amc", ImportOptions{});
+  const RetargetMap map = FindRetargetMap(*bvh.clip.skeleton, *amc.clip.skeleton);
+  const Clip out = RetargetClip(bvh.clip, amc.clip.skeleton, map);
+  ASSERT_EQ(out.frame_count, amc.clip.frame_count + 1);
+  // Every ASF bone with DOFs has its Motionbuilder joint (the fingers by role or name).
+  std::vector<std::string> rotated;
+  for (int j = 0; j < amc.clip.skeleton->joint_count(); ++j)
+    if (amc.clip.skeleton->HasEulerRotation(j)) {
+      EXPECT_GE(map.source_of[j], 0) << amc.clip.skeleton->joints[j].name;
+      if (map.source_of[j] >= 0) rotated.push_back(amc.clip.skeleton->joints[j].name);
+    }
+  const Agreement a = Agree(out, amc.clip, 1, rotated);
+  std::printf("mb2010 02_01 -> 02.asf: worst rotation %.5f deg, joint positions mean %.4f cm, worst %.4f cm\n", a.worst_rotation_deg,
+              a.mean_position_cm, a.worst_position_cm);
+  // Both sides have the same world rotations (docs: cmu/mb2010), so the
+  // retarget is exact up to float rounding of the channels.
+  EXPECT_LT(a.worst_rotation_deg, 0.01);
+  EXPECT_LT(a.worst_position_cm, 0.01);
+}
+
+TEST(DataRetarget, DazBvhOntoAsfIsCloseToTheAmc) {
+  WAVANIM_REQUIRE_DATA(data);
+  const ImportedClip bvh = ImportBvhFile(data + "/cmu/daz/02/02_01.bvh");
+  const ImportedClip amc = ImportAmcFile(data + "/cmu-amc/02/02_01.amc", ImportOptions{});
+  const RetargetMap map = FindRetargetMap(*bvh.clip.skeleton, *amc.clip.skeleton);
+  RetargetOptions options;
+  options.reference_frame = 0;  // the T-pose
+  const Clip out = RetargetClip(bvh.clip, amc.clip.skeleton, map, options);
+  ASSERT_EQ(out.frame_count, amc.clip.frame_count + 1);
+  // (Rotations are not compared: the two rest poses differ, so do the joints' frames.)
+  const Agreement a = Agree(out, amc.clip, 1, {});
+  std::printf("daz 02_01 -> 02.asf: joint positions mean %.3f cm, worst %.3f cm\n", a.mean_position_cm, a.worst_position_cm);
+  // Not exact: cgspeed fitted the motion to a figure of other proportions
+  // (shorter thighs, longer shins, one spine joint less) and moved the
+  // collar bones more, so the knees sit ~5.5 cm, the hands ~11 cm from the
+  // AMC's relative to the root (6.0 cm mean over all joints when written; 7.2
+  // without the rest-pose correction).
+  EXPECT_LT(a.mean_position_cm, 6.5);
+}
+
+}  // namespace
+}  // namespace wavanim

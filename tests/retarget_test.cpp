@@ -1,0 +1,160 @@
+// Retargeting (docs/retarget.md): joints paired by role across naming
+// conventions, bone directions carried over between skeletons of other
+// proportions, rest poses, rotation orders and ASF axis frames, root motion
+// scaled by the hip heights, and refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/bake/retarget.h"
+#include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/ik/fk_jacobian.h"
+
+namespace wavanim {
+namespace {
+
+// The synthetic walk's Motionbuilder names -> CMU ASF names.
+const std::map<std::string, std::string> kAsfNames = {
+    {"Hips", "root"},         {"LowerBack", "lowerback"}, {"Spine", "upperback"},      {"Spine1", "thorax"},
+    {"Neck", "lowerneck"},    {"Neck1", "upperneck"},     {"Head", "head"},            {"LHipJoint", "lhipjoint"},
+    {"LeftUpLeg", "lfemur"},  {"LeftLeg", "ltibia"},      {"LeftFoot", "lfoot"},       {"LeftToeBase", "ltoes"},
+    {"LeftShoulder", "lclavicle"}, {"LeftArm", "lhumerus"}, {"LeftForeArm", "lradius"}, {"LeftHand", "lwrist"},
+    {"LeftFingerBase", "lhand"}, {"LeftHandIndex1", "lfingers"}, {"LThumb", "lthumb"}, {"RHipJoint", "rhipjoint"},
+    {"RightUpLeg", "rfemur"}, {"RightLeg", "rtibia"},     {"RightFoot", "rfoot"},      {"RightToeBase", "rtoes"},
+    {"RightShoulder", "rclavicle"}, {"RightArm", "rhumerus"}, {"RightForeArm", "rradius"}, {"RightHand", "rwrist"},
+    {"RightFingerBase", "rhand"}, {"RightHandIndex1", "rfingers"}, {"RThumb", "rthumb"},
+};
+
+// Another body for the walk: ASF names, every bone 1.2 times as long, XYZ
+// Euler order inside an ASF-style axis frame per joint (local = C M C^-1),
+// and a rest pose with the upper arms 40 degrees down (an A-pose) where the
+// walk's rests in a T-pose.
+std::shared_ptr<const Skeleton> OtherBody(const Skeleton& walk) {
+  auto s = std::make_shared<Skeleton>(walk);
+  for (int j = 0; j < s->joint_count(); ++j) {
+    Joint& joint = s->joints[j];
+    joint.name = kAsfNames.at(joint.name);
+    joint.rest.translation *= 1.2f;
+    joint.rotation_order = RotationOrder::XYZ;
+    const glm::quat c = glm::angleAxis(0.3f + 0.1f * static_cast<float>(j), glm::normalize(glm::vec3(1.0f, 2.0f, 0.5f + 0.1f * j)));
+    joint.pre_rotation = c;
+    joint.post_rotation = glm::conjugate(c);
+  }
+  for (const char* elbow : {"lradius", "rradius"}) {
+    glm::vec3& t = s->joints[s->FindJoint(elbow)].rest.translation;
+    t = glm::length(t) * glm::vec3(t.x > 0 ? std::cos(0.7f) : -std::cos(0.7f), -std::sin(0.7f), 0.0f);
+  }
+  EXPECT_EQ(s->Finalize(), "");
+  return s;
+}
+
+TEST(Retarget, PairsJointsByRoleAcrossNamingConventions) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 2});
+  const Skeleton& mb = *walk.clip.skeleton;
+  const auto asf = OtherBody(mb);
+  const RetargetMap map = FindRetargetMap(mb, *asf);
+  EXPECT_EQ(map.mapped, asf->joint_count());
+  for (const auto& [from, to] : kAsfNames) EXPECT_EQ(map.source_of[asf->FindJoint(to)], mb.FindJoint(from)) << to;
+}
+
+// Every bone of the target points, in model space, where the source's
+// partner bone points, at every frame, although the rest poses, proportions,
+// rotation orders and axis frames differ; the root moves 1.2 times as far.
+TEST(Retarget, BonesFollowTheSourceBonesDirections) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 240});
+  const Skeleton& mb = *walk.clip.skeleton;
+  const auto asf = OtherBody(mb);
+  const RetargetMap map = FindRetargetMap(mb, *asf);
+  const Clip out = RetargetClip(walk.clip, asf, map);
+  ASSERT_EQ(out.Validate(), "");
+  ASSERT_EQ(out.frame_count, walk.clip.frame_count);
+  FkJacobian source(mb), target(*asf);
+  double worst_angle = 0.0, worst_root = 0.0;
+  int bones = 0;
+  for (int f = 0; f < walk.clip.frame_count; f += 5) {
+    source.SetPose(walk.clip.FrameValues(f));
+    target.SetPose(out.FrameValues(f));
+    worst_root = std::max(worst_root, glm::length(target.PointPosition(0) - 1.2 * source.PointPosition(0)));
+    for (int c = 1; c < asf->joint_count(); ++c) {
+      const int j = asf->joints[c].parent;
+      const glm::dvec3 bone_s = source.PointPosition(map.source_of[c]) - source.PointPosition(map.source_of[j]);
+      const glm::dvec3 bone_d = target.PointPosition(c) - target.PointPosition(j);
+      if (glm::length(bone_s) < 1e-3) continue;  // zero-length source bones (LHipJoint, LowerBack) carry no direction
+      worst_angle = std::max(worst_angle, std::acos(std::clamp(glm::dot(glm::normalize(bone_s), glm::normalize(bone_d)), -1.0, 1.0)));
+      bones += f == 0;
+    }
+  }
+  EXPECT_GT(bones, 20);
+  EXPECT_LT(worst_angle, 1e-4);
+  EXPECT_LT(worst_root, 1e-4);
+  // The A-pose rest was corrected, not copied: the retargeted elbows are not at the target's rest angle.
+}
+
+// Played on its own skeleton, a clip comes back (joint positions and frames).
+TEST(Retarget, OntoItsOwnSkeletonGivesTheClipBack) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 240});
+  const Skeleton& s = *walk.clip.skeleton;
+  const Clip out = RetargetClip(walk.clip, walk.clip.skeleton, FindRetargetMap(s, s));
+  FkJacobian a(s), b(s);
+  double worst = 0.0;
+  for (int f = 0; f < walk.clip.frame_count; f += 3) {
+    a.SetPose(walk.clip.FrameValues(f));
+    b.SetPose(out.FrameValues(f));
+    for (int j = 0; j < s.joint_count(); ++j) {
+      const glm::dvec3 o(0.03, -0.02, 0.04);  // a point off the joint: its frame too
+      worst = std::max(worst, glm::length(a.PointPosition(j, o) - b.PointPosition(j, o)));
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+// A target joint with fewer DOFs (a 1-DOF knee) keeps what it can; its
+// children are solved against the rotation it took, so the foot still points
+// where the source's does.
+TEST(Retarget, AJointWithFewerDofsDoesNotPullItsChildren) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 240});
+  const Skeleton& mb = *walk.clip.skeleton;
+  auto asf = std::make_shared<Skeleton>(*OtherBody(mb));
+  const int knee = asf->FindJoint("ltibia");
+  std::erase_if(asf->channels, [&](const Channel& c) { return c.joint == knee && c.type != ChannelType::kEulerX; });
+  ASSERT_EQ(asf->Finalize(), "");
+  const RetargetMap map = FindRetargetMap(mb, *asf);
+  const Clip out = RetargetClip(walk.clip, asf, map);
+  FkJacobian source(mb), target(*asf);
+  const int foot = asf->FindJoint("lfoot"), toes = asf->FindJoint("ltoes");
+  double worst = 0.0;
+  for (int f = 0; f < walk.clip.frame_count; f += 5) {
+    source.SetPose(walk.clip.FrameValues(f));
+    target.SetPose(out.FrameValues(f));
+    const glm::dvec3 bone_s = source.PointPosition(map.source_of[toes]) - source.PointPosition(map.source_of[foot]);
+    const glm::dvec3 bone_d = target.PointPosition(toes) - target.PointPosition(foot);
+    worst = std::max(worst, std::acos(std::clamp(glm::dot(glm::normalize(bone_s), glm::normalize(bone_d)), -1.0, 1.0)));
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Retarget, RefusesSkeletonsWithoutAHumanoidBodyAndBadReferenceFrames) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 10});
+  auto legless = std::make_shared<Skeleton>(*walk.clip.skeleton);
+  for (Joint& j : legless->joints)
+    if (j.name == "LeftUpLeg") j.name = "LeftStump";
+  ASSERT_EQ(legless->Finalize(), "");
+  try {
+    FindRetargetMap(*walk.clip.skeleton, *legless);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("left thigh"), std::string::npos) << e.what();
+  }
+  const RetargetMap map = FindRetargetMap(*walk.clip.skeleton, *walk.clip.skeleton);
+  EXPECT_THROW(RetargetClip(walk.clip, walk.clip.skeleton, map, {.reference_frame = 10}), Error);
+  RetargetMap short_map = map;
+  short_map.source_of.pop_back();
+  EXPECT_THROW(RetargetClip(walk.clip, walk.clip.skeleton, short_map), Error);
+}
+
+}  // namespace
+}  // namespace wavanim
