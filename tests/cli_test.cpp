@@ -74,6 +74,22 @@ TEST_F(Cli, ConvertAndCompare) {
   EXPECT_LT(j["max_virtual_vertex_error_cm"].get<double>(), 1e-3);
 }
 
+// retarget: the walk played on its own skeleton read from glTF comes back;
+// usage errors exit 2, a skeleton without a body exits 1 and writes nothing.
+TEST_F(Cli, RetargetOntoAnotherFileOfTheSameBody) {
+  ASSERT_EQ(RunTool("demo --export-only --frames 120 --output-dir " + Path("d")).exit_code, 0);
+  const Result r = RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb") + " -o " + Path("r.bvh"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("LeftUpLeg"), std::string::npos) << r.out;  // the joint list
+  const Result compare = RunTool("compare " + Path("d/walk.bvh") + " " + Path("r.bvh"));
+  ASSERT_EQ(compare.exit_code, 0) << compare.out;
+  EXPECT_LT(nlohmann::json::parse(compare.out)["max_joint_error_cm"].get<double>(), 0.01);
+  EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " -o " + Path("r2.bvh")).exit_code, 2);
+  EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb")).exit_code, 2);
+  EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb") + " -o " + Path("r3.bvh") + " --reference-frame 500").exit_code, 1);
+  EXPECT_FALSE(fs::exists(Path("r3.bvh")));
+}
+
 TEST_F(Cli, TrainAndEvaluateAPosePrior) {
   ASSERT_EQ(RunTool("demo --export-only --frames 1200 --output-dir " + Path("d")).exit_code, 0);
   const Result train = RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("walk.wprior") +
@@ -100,6 +116,12 @@ TEST_F(Cli, TrainAndEvaluateAPosePrior) {
                     " --components 3 --factors 2 --iterations 5 --mirror --quiet --report " + Path("mirrored.json")).exit_code, 0);
   std::ifstream mirrored_report(Path("mirrored.json"));
   EXPECT_EQ(nlohmann::json::parse(mirrored_report)["training_poses"], 600);
+  // --retarget adds clips of another skeleton (here the walk itself, from glTF): 300 more poses.
+  ASSERT_EQ(RunTool("convert " + Path("d/walk.bvh") + " -o " + Path("walk.glb")).exit_code, 0);
+  ASSERT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("retargeted.wprior") + " --retarget " + Path("walk.glb") +
+                    " --components 3 --factors 2 --iterations 5 --quiet --report " + Path("retargeted.json")).exit_code, 0);
+  std::ifstream retargeted_report(Path("retargeted.json"));
+  EXPECT_EQ(nlohmann::json::parse(retargeted_report)["training_poses"], 600);
   // Errors: a corrupt prior, too many components.
   {
     std::ofstream bad(Path("bad.wprior"));

@@ -262,17 +262,6 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   return poses.size();
 }
 
-std::vector<std::string> SplitList(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    if (comma > start) out.push_back(list.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
 int EvalPoser(const std::vector<std::string>& argv) {

@@ -11,6 +11,9 @@
 
 namespace wavanim::cli {
 
+// "a,b,,c" -> {"a", "b", "c"}: the folder lists of --train, --folds, --retarget.
+std::vector<std::string> SplitList(const std::string& list);
+
 // Files named directly, and every .amc and .bvh under named folders (sorted).
 std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs);
 

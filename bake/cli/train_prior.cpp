@@ -23,13 +23,13 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background"});
+  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget"});
   const Arguments args(argv, valued, {"cv", "quiet", "mirror"});
   if (args.help()) {
     std::printf(
         "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--fps F]\n"
         "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--background W]\n"
-        "                           [--mirror] [--cv] [--report FILE.json]\n\n"
+        "                           [--mirror] [--retarget DIR[,DIR...]] [--cv] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
         "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
@@ -40,7 +40,9 @@ int TrainPrior(const std::vector<std::string>& argv) {
         "factor analyzer of all poses as a component of weight W (the others scaled by 1 - W), so that poses\n"
         "unlike every cluster keep the global density (docs/pose_prior.md#background; default 0, the paper's\n"
         "MFA; eval-poser found 0.2 better on held-out subjects). --mirror: train on the training clips and their\n"
-        "left/right mirror images (docs/pose_prior.md#mirror; held-out clips are not mirrored).\n"
+        "left/right mirror images (docs/pose_prior.md#mirror; held-out clips are not mirrored). --retarget: also\n"
+        "train on these clips of other skeletons (e.g. the CMU Daz-friendly BVH), played on the first input's\n"
+        "skeleton (docs/retarget.md; before --mirror, so they are mirrored too).\n"
         "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -72,7 +74,10 @@ int TrainPrior(const std::vector<std::string>& argv) {
   for (int i = 0; i < static_cast<int>(inputs.clips.size()); ++i)
     (inputs.clips.size() >= 5 && i % 5 == 4 ? held_clips : train_clips).push_back(i);
   std::vector<const Clip*> train_pointers = ClipPointers(inputs.clips, train_clips);
-  std::deque<Clip> mirrored;
+  std::deque<Clip> retargeted, mirrored;
+  if (const auto retarget = args.value("retarget"))
+    AddRetargetedClips(ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), ImportOptionsFrom(args)), inputs.clips.front().clip.skeleton,
+                       train_pointers, retargeted);
   if (args.flag("mirror")) AddMirrorImages(train_pointers, mirrored);
   const PoseSet train = ExtractPoses(train_pointers, pose_options);
   std::optional<PoseSet> held;

@@ -101,13 +101,21 @@ RoleJoints FindRoles(const Skeleton& s) {
   return best;
 }
 
+// A joint's local rotation at rest: Euler angles 0 inside its pre/post
+// rotations (an ASF axis frame), else its rest rotation (BVH: identity; glTF:
+// the bind pose's).
+glm::dquat RestLocalRotation(const Skeleton& s, int j) {
+  const Joint& joint = s.joints[j];
+  return s.HasEulerRotation(j) ? glm::dquat(joint.pre_rotation) * glm::dquat(joint.post_rotation) : glm::dquat(joint.rest.rotation);
+}
+
 // Model-space transforms at the rest pose (Euler channels 0, translations at rest).
 std::vector<TransformT<double>> RestModelPose(const Skeleton& s) {
   std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count())), model(local.size());
   for (int j = 0; j < s.joint_count(); ++j) {
     const Joint& joint = s.joints[j];
     local[j].translation = glm::dvec3(joint.rest.translation);
-    local[j].rotation = s.HasEulerRotation(j) ? glm::dquat(joint.pre_rotation) * glm::dquat(joint.post_rotation) : glm::dquat(joint.rest.rotation);
+    local[j].rotation = RestLocalRotation(s, j);
   }
   LocalToModelTransforms<double>(s, local, model);
   return model;
@@ -188,10 +196,6 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   if (static_cast<int>(map.source_of.size()) != d.joint_count()) throw Error("retarget: the map is for another target skeleton");
   for (const int j : map.source_of)
     if (j >= s.joint_count()) throw Error("retarget: the map names a joint the source skeleton does not have");
-  for (const Channel& c : d.channels)
-    if (IsQuaternion(c.type) || IsScale(c.type))
-      throw Error("retarget: target joint '" + d.joints[c.joint].name + "' has a " + std::string(ChannelTypeName(c.type)) +
-                  " channel (Euler and translation channels only)");
   if (options.reference_frame < -1 || options.reference_frame >= source.frame_count)
     throw Error("retarget: reference frame " + std::to_string(options.reference_frame) + " is not in the clip (" + std::to_string(source.frame_count) + " frames)");
 
@@ -242,7 +246,8 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   out.sample_rate = source.sample_rate;
   out.Allocate(source.frame_count);
   std::vector<glm::dquat> world(static_cast<std::size_t>(nd));
-  std::vector<glm::dvec3> previous(static_cast<std::size_t>(nd), glm::dvec3(0.0));
+  std::vector<glm::dvec3> previous(static_cast<std::size_t>(nd), glm::dvec3(0.0));  // last frame's Euler angles
+  std::vector<glm::dquat> previous_quaternion(static_cast<std::size_t>(nd), glm::dquat(1.0, 0.0, 0.0, 0.0));
   std::vector<float> values(static_cast<std::size_t>(d.channel_count()));
   for (int f = 0; f < source.frame_count; ++f) {
     ClipFrameLocalPose<double>(source, f, local_s);
@@ -251,20 +256,34 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
       const Joint& joint = d.joints[j];
       const JointChannelIndices& idx = d.joint_channels(j);
       const glm::dquat parent = joint.parent >= 0 ? world[joint.parent] : glm::dquat(1.0, 0.0, 0.0, 0.0);
-      for (int a = 0; a < 3; ++a)
+      for (int a = 0; a < 3; ++a) {
         if (const int c = idx[static_cast<int>(ChannelType::kTranslationX) + a]; c >= 0) values[c] = joint.rest.translation[a];
-      glm::dquat local = d.HasEulerRotation(j) ? glm::dquat(joint.pre_rotation) * glm::dquat(joint.post_rotation) : glm::dquat(joint.rest.rotation);
-      if (const int sj = map.source_of[j]; sj >= 0 && d.HasEulerRotation(j)) {
+        if (const int c = idx[static_cast<int>(ChannelType::kScaleX) + a]; c >= 0) values[c] = joint.rest.scale[a];
+      }
+      glm::dquat local = RestLocalRotation(d, j);
+      if (const int sj = map.source_of[j]; sj >= 0) {
         const glm::dquat change = model_s[sj].rotation * reference_inverse[sj];
         const glm::dquat wanted = g * change * g_inverse * correction[j] * rest_d[j].rotation;
-        const glm::dquat inner = glm::conjugate(glm::dquat(joint.pre_rotation)) * glm::conjugate(parent) * wanted * glm::conjugate(glm::dquat(joint.post_rotation));
-        glm::dvec3 angles = QuatToEulerNear<double>(joint.rotation_order, glm::normalize(inner), previous[j]);
-        for (int a = 0; a < 3; ++a)
-          if (idx[static_cast<int>(ChannelType::kEulerX) + a] < 0) angles[a] = 0.0;  // a DOF the joint does not have
-        previous[j] = angles;
-        for (int a = 0; a < 3; ++a)
-          if (const int c = idx[static_cast<int>(ChannelType::kEulerX) + a]; c >= 0) values[c] = static_cast<float>(angles[a]);
-        local = glm::dquat(joint.pre_rotation) * EulerToQuat<double>(joint.rotation_order, angles) * glm::dquat(joint.post_rotation);
+        const glm::dquat wanted_local = glm::normalize(glm::conjugate(parent) * wanted);
+        if (d.HasEulerRotation(j)) {
+          const glm::dquat inner = glm::conjugate(glm::dquat(joint.pre_rotation)) * wanted_local * glm::conjugate(glm::dquat(joint.post_rotation));
+          glm::dvec3 angles = QuatToEulerNear<double>(joint.rotation_order, glm::normalize(inner), previous[j]);
+          for (int a = 0; a < 3; ++a)
+            if (idx[static_cast<int>(ChannelType::kEulerX) + a] < 0) angles[a] = 0.0;  // a DOF the joint does not have
+          previous[j] = angles;
+          for (int a = 0; a < 3; ++a)
+            if (const int c = idx[static_cast<int>(ChannelType::kEulerX) + a]; c >= 0) values[c] = static_cast<float>(angles[a]);
+          local = glm::dquat(joint.pre_rotation) * EulerToQuat<double>(joint.rotation_order, angles) * glm::dquat(joint.post_rotation);
+        } else if (d.HasQuaternionRotation(j)) {
+          local = wanted_local;
+        }
+      }
+      if (d.HasQuaternionRotation(j)) {
+        // The hemisphere of the previous frame's, so the tracks stay continuous.
+        if (glm::dot(local, previous_quaternion[j]) < 0.0) local = -local;
+        previous_quaternion[j] = local;
+        const double q[4] = {local.x, local.y, local.z, local.w};
+        for (int a = 0; a < 4; ++a) values[idx[static_cast<int>(ChannelType::kQuaternionX) + a]] = static_cast<float>(q[a]);
       }
       world[j] = parent * local;
     }

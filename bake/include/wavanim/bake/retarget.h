@@ -15,7 +15,7 @@
 //   L_d(t)   = R_d,parent(t)^-1 R*_d(t)                 (its local rotation)
 //
 // where G turns the source's rest frame (up, left) into the target's. The
-// local rotation is written into the target joint's Euler channels; a joint
+// local rotation is written into the target joint's channels; a joint
 // with fewer than three (a 1-DOF knee) keeps the nearest angles it has and its
 // children are solved against the rotation it really took, so a missing DOF
 // does not pull the rest of the chain. The root moves by the source root's
@@ -49,9 +49,12 @@ struct RetargetOptions {
   int reference_frame = -1;
 };
 
-// The source clip on `target`, frame for frame at the source's rate. Throws
-// wavanim::Error when the target has quaternion or scale channels, when
-// `map` does not fit the two skeletons, or for a bad reference frame.
+// The source clip on `target`, frame for frame at the source's rate. Euler
+// channels get the nearest angles (continuous from frame to frame),
+// quaternion channels the local rotation itself; scale channels and the
+// translation channels of joints other than the hips keep the rest values.
+// Throws wavanim::Error when `map` does not fit the two skeletons or for a
+// bad reference frame.
 Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target, const RetargetMap& map, const RetargetOptions& options = {});
 
 }  // namespace wavanim
