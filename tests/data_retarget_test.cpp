@@ -20,6 +20,7 @@ struct Agreement {
   double worst_rotation_deg = 0.0;  // over `rotation_joints`
   double mean_position_cm = 0.0;    // over every ASF joint, root-relative (root at the AMC's)
   double worst_position_cm = 0.0;
+  std::string worst_at;             // "joint frame f" (AMC frame)
 };
 
 // The retargeted clip against the AMC: rotations of the joints named in
@@ -39,7 +40,7 @@ Agreement Agree(const Clip& retargeted, const Clip& amc, int frame_offset, const
     for (int j = 0; j < s.joint_count(); ++j) {
       const double d = 100.0 * glm::length((glm::dvec3(r[j][3]) - glm::dvec3(r[0][3])) - (glm::dvec3(t[j][3]) - glm::dvec3(t[0][3])));
       sum += d, ++count;
-      a.worst_position_cm = std::max(a.worst_position_cm, d);
+      if (d > a.worst_position_cm) a.worst_position_cm = d, a.worst_at = s.joints[j].name + " frame " + std::to_string(f);
     }
   }
   a.mean_position_cm = sum / static_cast<double>(count);
@@ -69,24 +70,31 @@ TEST(DataRetarget, MotionbuilderBvhOntoAsfGivesTheAmcBack) {
   EXPECT_LT(a.worst_position_cm, 0.01);
 }
 
+// The four subjects whose trials are in both folders. Not exact: cgspeed
+// fitted the motion to a figure of other proportions (shorter thighs, longer
+// shins, one spine and one neck joint less), so relative to the root the
+// knees sit ~5.5 cm and the hands ~11 cm from the AMC's (02_01: 4.4 cm mean
+// over all joints when written; 5.9 with the Daz collars followed, 7.2
+// without the rest-pose correction; docs/retarget.md#cmu-daz).
 TEST(DataRetarget, DazBvhOntoAsfIsCloseToTheAmc) {
   WAVANIM_REQUIRE_DATA(data);
-  const ImportedClip bvh = ImportBvhFile(data + "/cmu/daz/02/02_01.bvh");
-  const ImportedClip amc = ImportAmcFile(data + "/cmu-amc/02/02_01.amc", ImportOptions{});
-  const RetargetMap map = FindRetargetMap(*bvh.clip.skeleton, *amc.clip.skeleton);
-  RetargetOptions options;
-  options.reference_frame = 0;  // the T-pose
-  const Clip out = RetargetClip(bvh.clip, amc.clip.skeleton, map, options);
-  ASSERT_EQ(out.frame_count, amc.clip.frame_count + 1);
-  // (Rotations are not compared: the two rest poses differ, so do the joints' frames.)
-  const Agreement a = Agree(out, amc.clip, 1, {});
-  std::printf("daz 02_01 -> 02.asf: joint positions mean %.3f cm, worst %.3f cm\n", a.mean_position_cm, a.worst_position_cm);
-  // Not exact: cgspeed fitted the motion to a figure of other proportions
-  // (shorter thighs, longer shins, one spine joint less) and moved the
-  // collar bones more, so the knees sit ~5.5 cm, the hands ~11 cm from the
-  // AMC's relative to the root (6.0 cm mean over all joints when written; 7.2
-  // without the rest-pose correction).
-  EXPECT_LT(a.mean_position_cm, 6.5);
+  struct Pair { const char* daz; const char* amc; };
+  const Pair pairs[] = {{"02/02_01.bvh", "02/02_01.amc"}, {"03/03_01.bvh", "03/03_01.amc"},
+                        {"05/05_01.bvh", "05/md_walk.amc"}, {"07/07_03.bvh", "07/walk_03.amc"}};
+  for (const Pair& p : pairs) {
+    const ImportedClip bvh = ImportBvhFile(data + "/cmu/daz/" + p.daz);
+    ImportOptions amc_options;
+    const std::string amc_path = data + "/cmu-amc/" + p.amc;
+    const ImportedClip amc = ImportAmcFile(amc_path, amc_options);
+    const RetargetMap map = FindRetargetMap(*bvh.clip.skeleton, *amc.clip.skeleton);
+    const Clip out = RetargetClip(bvh.clip, amc.clip.skeleton, map, {.reference_frame = 0});  // the T-pose
+    ASSERT_EQ(out.frame_count, amc.clip.frame_count + 1) << p.daz;
+    // (Rotations are not compared: the two rest poses differ, so do the joints' frames.)
+    const Agreement a = Agree(out, amc.clip, 1, {});
+    std::printf("daz %s -> %s: joint positions mean %.3f cm, worst %.3f cm (%s)\n", p.daz, p.amc, a.mean_position_cm, a.worst_position_cm,
+                a.worst_at.c_str());
+    EXPECT_LT(a.mean_position_cm, 6.0) << p.daz;
+  }
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ constexpr std::array<Convention, 4> kConventions = {{
   {"motionbuilder", {"hips", "lowerback", "spine", "spine1", "neck", "neck1", "head",
                "lhipjoint", "leftupleg", "leftleg", "leftfoot", "lefttoebase", "leftshoulder", "leftarm", "leftforearm", "lefthand", "leftfingerbase", "lefthandindex1", "lthumb"}},
   {"daz", {"hip", "hip", "abdomen", "chest", "chest", "neck", "head",
-               "lbuttock", "lthigh", "lshin", "lfoot", "", "lcollar", "lshldr", "lforearm", "lhand", "lhand", "lmid1", "lthumb1"}},
+               "lbuttock", "lthigh", "lshin", "lfoot", "", "", "lshldr", "lforearm", "lhand", "lhand", "lmid1", "lthumb1"}},
   {"mixamo", {"hips", "spine", "spine1", "spine2", "neck", "neck", "head",
                "", "leftupleg", "leftleg", "leftfoot", "lefttoebase", "leftshoulder", "leftarm", "leftforearm", "lefthand", "lefthand", "lefthandmiddle1", "lefthandthumb1"}},
 }};
@@ -160,10 +160,11 @@ double HipHeight(const Skeleton& s, const RoleJoints& r, const glm::dvec3& up) {
   return hips - lowest;
 }
 
-// The first child of target joint j that follows a source joint other than j's (-1 if none).
-int FirstFollowingChild(const Skeleton& d, const RetargetMap& map, int j) {
+// The child whose direction is target joint j's bone: its first child that
+// follows a source joint (-1 if none).
+int BoneChild(const Skeleton& d, const RetargetMap& map, int j) {
   for (int c = j + 1; c < d.joint_count(); ++c)
-    if (d.joints[c].parent == j && map.source_of[c] >= 0 && map.source_of[c] != map.source_of[j]) return c;
+    if (d.joints[c].parent == j && map.source_of[c] >= 0) return c;
   return -1;
 }
 
@@ -232,8 +233,8 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   std::vector<glm::dquat> correction(static_cast<std::size_t>(nd), glm::dquat(1.0, 0.0, 0.0, 0.0));
   for (int c = 0; c < nd; ++c) {
     const int j = d.joints[c].parent;
-    if (j < 0 || map.source_of[j] < 0 || map.source_of[c] < 0 || map.source_of[c] == map.source_of[j]) continue;
-    if (c != FirstFollowingChild(d, map, j)) continue;
+    if (j < 0 || map.source_of[j] < 0 || map.source_of[c] < 0) continue;
+    if (c != BoneChild(d, map, j)) continue;
     const glm::dvec3 bone_d = rest_d[c].translation - rest_d[j].translation;
     const glm::dvec3 bone_s = g * (model_s[map.source_of[c]].translation - model_s[map.source_of[j]].translation);
     const double longest = std::max(glm::length(bone_d), glm::length(bone_s));
