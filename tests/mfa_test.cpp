@@ -223,6 +223,41 @@ TEST(MfaEm, DeterministicForSeedAndThreads) {
   EXPECT_NE(a.history[0].mean_log_likelihood, c.history[0].mean_log_likelihood);
 }
 
+// An ensemble is the average of its members' densities, one mixture of R K
+// components: log p = log((p_seed + p_seed+1) / 2) at any point.
+TEST(MfaEm, EnsembleIsTheAverageOfItsMembers) {
+  const Eigen::MatrixXd X = Sample(TrueComponents(), 2000, 6);
+  EmOptions options;
+  options.components = 5;  // more than the truth: the members' optima differ
+  options.factors = 2;
+  options.max_iterations = 15;
+  options.threads = 2;
+  options.kmeans_restarts = 1;
+  const MfaModel first = TrainMfa(X, options).model;
+  options.seed = 2;
+  const MfaModel second = TrainMfa(X, options).model;
+  options.seed = 1;
+  options.ensemble = 2;
+  const EmResult ensemble = TrainMfa(X, options);
+  ASSERT_EQ(ensemble.model.component_count(), 10);
+  double total = 0.0;
+  for (const MfaComponent& c : ensemble.model.components()) total += c.weight;
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  Eigen::MatrixXd Y(6, 3);
+  Y.col(0) = X.col(0);
+  Y.col(1) = X.col(1000);
+  Y.col(2) = Eigen::VectorXd::Constant(6, 3.0);
+  const Eigen::VectorXd pe = ensemble.model.LogDensity(Y), p1 = first.LogDensity(Y), p2 = second.LogDensity(Y);
+  double members_differ = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(pe[i], std::log(0.5 * (std::exp(p1[i]) + std::exp(p2[i]))), 1e-9) << i;
+    members_differ = std::max(members_differ, std::abs(p1[i] - p2[i]));
+  }
+  EXPECT_GT(members_differ, 1e-6);  // two seeds, two optima: the test compares something
+  options.ensemble = 0;
+  EXPECT_THROW(TrainMfa(X, options), Error);
+}
+
 TEST(MfaEm, RejectsTooFewPoses) {
   EmOptions options;
   options.components = 10;

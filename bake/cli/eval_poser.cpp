@@ -266,7 +266,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
 
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"train", "test", "folds", "retarget", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
+  valued.insert({"train", "test", "folds", "retarget", "seed", "ensemble", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
                  "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations"});
   const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
   if (args.help()) {
@@ -274,7 +274,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
         "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
         "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth]\n"
-        "                          [--mirror] [--retarget DIR[,DIR...]] [--json]\n\n"
+        "                          [--mirror] [--retarget DIR[,DIR...]] [--seed S] [--ensemble R] [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
         "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
@@ -290,6 +290,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "--mirror: train on the training clips and their left/right mirror images (docs/pose_prior.md#mirror).\n"
         "--retarget: clips of other skeletons (e.g. the CMU Daz-friendly BVH of other subjects) retargeted onto the\n"
         "first training clip's skeleton and added to every training set, never tested (docs/retarget.md).\n"
+        "--seed S: the EM seed of the MFA (default 1; its k-means++ start). --ensemble R: the MFA is the average of\n"
+        "R mixtures trained from seeds S, S+1, ... (R K components; docs/pose_prior.md#ensemble).\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
         "others train; the table pools every fold's test poses (--max-poses per fold).\n"
         "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
@@ -318,6 +320,9 @@ int EvalPoser(const std::vector<std::string>& argv) {
   if (settings.poser.start_iteration_budget < 0) throw UsageError("--start-iterations must be 0 (no limit) or positive");
   settings.import_options = ImportOptionsFrom(args);
   settings.em.components = static_cast<int>(args.number("components", 10));
+  settings.em.seed = static_cast<std::uint64_t>(args.number("seed", 1));
+  settings.em.ensemble = static_cast<int>(args.number("ensemble", 1));
+  if (settings.em.ensemble < 1) throw UsageError("--ensemble must be at least 1");
   settings.em.factors = static_cast<int>(args.number("factors", 10));
   settings.em.background_weight = args.number("background", 0.2);
   settings.em.max_iterations = 50;

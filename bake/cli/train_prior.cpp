@@ -23,13 +23,13 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget"});
+  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget", "ensemble"});
   const Arguments args(argv, valued, {"cv", "quiet", "mirror"});
   if (args.help()) {
     std::printf(
         "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--fps F]\n"
         "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--background W]\n"
-        "                           [--mirror] [--retarget DIR[,DIR...]] [--cv] [--report FILE.json]\n\n"
+        "                           [--mirror] [--retarget DIR[,DIR...]] [--ensemble R] [--cv] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
         "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
@@ -42,7 +42,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
         "MFA; eval-poser found 0.2 better on held-out subjects). --mirror: train on the training clips and their\n"
         "left/right mirror images (docs/pose_prior.md#mirror; held-out clips are not mirrored). --retarget: also\n"
         "train on these clips of other skeletons (e.g. the CMU Daz-friendly BVH), played on the first input's\n"
-        "skeleton (docs/retarget.md; before --mirror, so they are mirrored too).\n"
+        "skeleton (docs/retarget.md; before --mirror, so they are mirrored too). --ensemble R: average R mixtures\n"
+        "trained from seeds S, S+1, ... into one of R K components (docs/pose_prior.md#ensemble).\n"
         "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -59,6 +60,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
   options.psi_floor_fraction = args.number("psi-floor", options.psi_floor_fraction);
   if (!(options.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
   options.background_weight = args.number("background", 0.0);
+  options.ensemble = static_cast<int>(args.number("ensemble", 1));
+  if (options.ensemble < 1) throw UsageError("--ensemble must be at least 1");
   if (!(options.background_weight >= 0 && options.background_weight < 1)) throw UsageError("--background must be in [0, 1)");
   if (options.components < 1 || options.factors < 0 || options.max_iterations < 1) throw UsageError("bad --components, --factors or --iterations");
   PoseSetOptions pose_options;

@@ -318,8 +318,10 @@ double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, in
   return EStep(model, poses, threads, false).log_likelihood / static_cast<double>(poses.cols());
 }
 
-EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
-  if (!poses.allFinite()) throw Error("MFA: poses contain non-finite values");
+namespace {
+
+// EM for one mixture from options.seed's k-means++ start (no background).
+EmResult TrainOneMixture(const Eigen::MatrixXd& poses, const EmOptions& options) {
   EmResult result;
   result.model = InitializeMfa(poses, options);
   double previous = -std::numeric_limits<double>::infinity();
@@ -339,12 +341,43 @@ EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
     }
     result.model = std::move(next);
   }
+  return result;
+}
+
+}  // namespace
+
+EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
+  if (!poses.allFinite()) throw Error("MFA: poses contain non-finite values");
+  if (options.ensemble < 1) throw Error("MFA: the ensemble needs at least one member");
+  EmResult result;
+  if (options.ensemble == 1) {
+    result = TrainOneMixture(poses, options);
+  } else {
+    // Members from seeds seed, seed + 1, ...: the average of their densities
+    // is one mixture of ensemble * K components, each weight divided by the
+    // member count (docs/pose_prior.md#ensemble).
+    std::vector<MfaComponent> components;
+    result.converged = true;
+    for (int m = 0; m < options.ensemble; ++m) {
+      EmOptions member = options;
+      member.seed = options.seed + static_cast<std::uint64_t>(m);
+      EmResult one = TrainOneMixture(poses, member);
+      result.converged = result.converged && one.converged;
+      result.history.insert(result.history.end(), one.history.begin(), one.history.end());
+      for (MfaComponent c : one.model.components()) {
+        c.weight /= options.ensemble;
+        components.push_back(std::move(c));
+      }
+    }
+    result.model = MfaModel(std::move(components));
+  }
   if (options.background_weight > 0.0) {
     EmOptions single = options;
     single.components = 1;
+    single.ensemble = 1;
     single.background_weight = 0.0;
     single.progress = nullptr;
-    MfaComponent background = TrainMfa(poses, single).model.components()[0];
+    MfaComponent background = TrainOneMixture(poses, single).model.components()[0];
     result.model = WithBackgroundComponent(result.model, std::move(background), options.background_weight);
   }
   return result;

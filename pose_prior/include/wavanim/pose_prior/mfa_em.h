@@ -14,6 +14,8 @@
 //   monotone over iterations without a re-seed).
 // - Stops when the relative change of the mean log-likelihood per pose is
 //   below `tolerance`, or after `max_iterations`.
+// - Optionally (ensemble R > 1) R mixtures from R seeds, averaged:
+//   p = (1/R) sum_m p_m, itself a mixture of R K components.
 // - Optionally (background_weight w > 0) the trained mixture is then made
 //   defensive: p = (1 - w) p_MFA + w p_global, the extra component the
 //   factor analyzer (K = 1) of all poses (docs/pose_prior.md#background).
@@ -49,6 +51,10 @@ struct EmOptions {
   double psi_floor_fraction = 1e-3;
   double psi_floor_absolute = 1.9e-5;  // (0.25 degree)^2 in rad^2
   double background_weight = 0.0;      // w of the global component, in [0, 1); 0: none
+  // Members trained from seeds seed, seed + 1, ... and averaged into one
+  // mixture of ensemble * components (docs/pose_prior.md#ensemble): EM's
+  // local optimum depends on its start, and the average varies less.
+  int ensemble = 1;
   std::function<void(const EmIteration&)> progress;
 };
 
