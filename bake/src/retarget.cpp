@@ -183,9 +183,12 @@ RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target) {
   for (int j = 0; j < target.joint_count(); ++j)
     if (map.source_of[j] < 0) map.source_of[j] = FindNormal(source, NormalName(target.joints[j].name));
   auto require = [&](int role, int side, const char* what) {
-    if (tr[role][side] < 0 || map.source_of[tr[role][side]] < 0)
-      throw Error(std::string("retarget: no ") + what + " found in both skeletons (source root '" + source.joints[0].name + "', target root '" +
-                  target.joints[0].name + "')");
+    if (tr[role][side] < 0)
+      throw Error(std::string("retarget: the target skeleton (root '") + target.joints[0].name + "') has no joint named as the " + what +
+                  " in the CMU ASF, Motionbuilder, Daz or Mixamo conventions");
+    if (map.source_of[tr[role][side]] < 0)
+      throw Error(std::string("retarget: the source skeleton (root '") + source.joints[0].name + "') has no " + what + " to follow (target joint '" +
+                  target.joints[tr[role][side]].name + "')");
   };
   require(kHips, 0, "hips");
   for (int side = 0; side < 2; ++side) require(kThigh, side, side ? "right thigh" : "left thigh"), require(kUpperArm, side, side ? "right upper arm" : "left upper arm");
