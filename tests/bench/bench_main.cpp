@@ -8,6 +8,7 @@
 #include "wavanim/bake/export/bvh.h"
 #include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/metrics.h"
+#include "wavanim/bake/retarget.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
@@ -64,6 +65,24 @@ void BM_ImportBvh(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(text.size()));
 }
 BENCHMARK(BM_ImportBvh)->Arg(5000)->Unit(benchmark::kMillisecond);
+
+// Retargeting a clip of N frames onto another body (the walk's skeleton with
+// 1.2 times longer bones and XYZ Euler order): two FK passes and an Euler
+// decomposition per joint and frame. Baseline in the same run: MeasureError
+// above (two FK passes per frame).
+void BM_Retarget(benchmark::State& state) {
+  const Clip& clip = Walk(static_cast<int>(state.range(0))).clip;
+  auto other = std::make_shared<Skeleton>(*clip.skeleton);
+  for (Joint& j : other->joints) {
+    j.rest.translation *= 1.2f;
+    j.rotation_order = RotationOrder::XYZ;
+  }
+  other->Finalize();
+  const RetargetMap map = FindRetargetMap(*clip.skeleton, *other);
+  for (auto _ : state) benchmark::DoNotOptimize(RetargetClip(clip, other, map).samples.data());
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_Retarget)->Arg(5000)->Unit(benchmark::kMillisecond);
 
 // Forward + inverse lifting transform of one channel of N samples.
 void BM_WaveletRoundTrip(benchmark::State& state) {
