@@ -88,6 +88,13 @@ TEST_F(Cli, RetargetOntoAnotherFileOfTheSameBody) {
   EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb")).exit_code, 2);
   EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb") + " -o " + Path("r3.bvh") + " --reference-frame 500").exit_code, 1);
   EXPECT_FALSE(fs::exists(Path("r3.bvh")));
+  // --map: pairs over the automatic ones; a malformed pair is a usage error, an unknown joint bad input.
+  EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb") + " -o " + Path("r4.bvh") + " --map Head=,Neck1=Neck1 --quiet").exit_code, 0);
+  EXPECT_EQ(RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb") + " -o " + Path("r5.bvh") + " --map Head").exit_code, 2);
+  const Result unknown = RunTool("retarget " + Path("d/walk.bvh") + " --onto " + Path("d/walk.glb") + " -o " + Path("r5.bvh") + " --map Head=Nope");
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.out.find("Nope"), std::string::npos) << unknown.out;
+  EXPECT_FALSE(fs::exists(Path("r5.bvh")));
 }
 
 TEST_F(Cli, TrainAndEvaluateAPosePrior) {

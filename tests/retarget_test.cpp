@@ -61,37 +61,74 @@ TEST(Retarget, PairsJointsByRoleAcrossNamingConventions) {
   for (const auto& [from, to] : kAsfNames) EXPECT_EQ(map.source_of[asf->FindJoint(to)], mb.FindJoint(from)) << to;
 }
 
+// The largest angle, over frames and bones, between a target bone and the
+// source bone its joints follow (zero-length source bones skipped), and the
+// largest miss of the root from `root_scale` times the source root.
+struct Following {
+  double worst_angle = 0.0, worst_root = 0.0;
+  int bones = 0;
+};
+Following CompareBones(const Clip& source_clip, const Clip& out, const RetargetMap& map, double root_scale) {
+  const Skeleton& src = *source_clip.skeleton;
+  const Skeleton& dst = *out.skeleton;
+  FkJacobian source(src), target(dst);
+  Following r;
+  for (int f = 0; f < source_clip.frame_count; f += 5) {
+    source.SetPose(source_clip.FrameValues(f));
+    target.SetPose(out.FrameValues(f));
+    r.worst_root = std::max(r.worst_root, glm::length(target.PointPosition(0) - root_scale * source.PointPosition(0)));
+    for (int c = 1; c < dst.joint_count(); ++c) {
+      const int j = dst.joints[c].parent;
+      const glm::dvec3 bone_s = source.PointPosition(map.source_of[c]) - source.PointPosition(map.source_of[j]);
+      const glm::dvec3 bone_d = target.PointPosition(c) - target.PointPosition(j);
+      if (glm::length(bone_s) < 1e-3) continue;  // zero-length source bones (LHipJoint, LowerBack) carry no direction
+      r.worst_angle = std::max(r.worst_angle, std::acos(std::clamp(glm::dot(glm::normalize(bone_s), glm::normalize(bone_d)), -1.0, 1.0)));
+      r.bones += f == 0;
+    }
+  }
+  return r;
+}
+
 // Every bone of the target points, in model space, where the source's
 // partner bone points, at every frame, although the rest poses, proportions,
 // rotation orders and axis frames differ; the root moves 1.2 times as far.
 TEST(Retarget, BonesFollowTheSourceBonesDirections) {
   const ImportedClip walk = MakeSyntheticWalk({.frames = 240});
-  const Skeleton& mb = *walk.clip.skeleton;
-  const auto asf = OtherBody(mb);
-  const RetargetMap map = FindRetargetMap(mb, *asf);
+  const auto asf = OtherBody(*walk.clip.skeleton);
+  const RetargetMap map = FindRetargetMap(*walk.clip.skeleton, *asf);
   const Clip out = RetargetClip(walk.clip, asf, map);
   ASSERT_EQ(out.Validate(), "");
   ASSERT_EQ(out.frame_count, walk.clip.frame_count);
-  FkJacobian source(mb), target(*asf);
-  double worst_angle = 0.0, worst_root = 0.0;
-  int bones = 0;
-  for (int f = 0; f < walk.clip.frame_count; f += 5) {
-    source.SetPose(walk.clip.FrameValues(f));
-    target.SetPose(out.FrameValues(f));
-    worst_root = std::max(worst_root, glm::length(target.PointPosition(0) - 1.2 * source.PointPosition(0)));
-    for (int c = 1; c < asf->joint_count(); ++c) {
-      const int j = asf->joints[c].parent;
-      const glm::dvec3 bone_s = source.PointPosition(map.source_of[c]) - source.PointPosition(map.source_of[j]);
-      const glm::dvec3 bone_d = target.PointPosition(c) - target.PointPosition(j);
-      if (glm::length(bone_s) < 1e-3) continue;  // zero-length source bones (LHipJoint, LowerBack) carry no direction
-      worst_angle = std::max(worst_angle, std::acos(std::clamp(glm::dot(glm::normalize(bone_s), glm::normalize(bone_d)), -1.0, 1.0)));
-      bones += f == 0;
-    }
+  const Following r = CompareBones(walk.clip, out, map, 1.2);
+  EXPECT_GT(r.bones, 20);
+  EXPECT_LT(r.worst_angle, 1e-4);  // 0.7 rad (the A-pose) without the rest-pose correction
+  EXPECT_LT(r.worst_root, 1e-4);
+}
+
+// Names no convention knows: --map pairs every joint, and the hips, thighs
+// and upper arms are found through the pairs; a pair naming a missing joint
+// is refused.
+TEST(Retarget, HandMadePairsServeUnknownNames) {
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 240});
+  const Skeleton& mb = *walk.clip.skeleton;
+  auto other = std::make_shared<Skeleton>(*OtherBody(mb));
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (int j = 0; j < other->joint_count(); ++j) {
+    other->joints[j].name = "bone_" + std::to_string(j);
+    pairs.emplace_back(other->joints[j].name, mb.joints[j].name);
   }
-  EXPECT_GT(bones, 20);
-  EXPECT_LT(worst_angle, 1e-4);
-  EXPECT_LT(worst_root, 1e-4);
-  // The A-pose rest was corrected, not copied: the retargeted elbows are not at the target's rest angle.
+  ASSERT_EQ(other->Finalize(), "");
+  EXPECT_THROW(FindRetargetMap(mb, *other), Error);  // no hips by name
+  const RetargetMap map = FindRetargetMap(mb, *other, pairs);
+  EXPECT_EQ(map.mapped, other->joint_count());
+  const Following r = CompareBones(walk.clip, RetargetClip(walk.clip, other, map), map, 1.2);
+  EXPECT_LT(r.worst_angle, 1e-4);
+  EXPECT_LT(r.worst_root, 1e-4);
+  // A pair that unmaps a joint: it keeps its rest rotation relative to its parent.
+  pairs.emplace_back("bone_" + std::to_string(mb.FindJoint("Head")), "");
+  EXPECT_EQ(FindRetargetMap(mb, *other, pairs).source_of[mb.FindJoint("Head")], -1);
+  pairs.emplace_back("bone_99", "Hips");
+  EXPECT_THROW(FindRetargetMap(mb, *other, pairs), Error);
 }
 
 // Played on its own skeleton, a clip comes back (joint positions and frames).

@@ -2,6 +2,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "pose_inputs.h"
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/retarget.h"
@@ -10,15 +11,18 @@ namespace wavanim::cli {
 
 int Retarget(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "onto", "reference-frame"});
+  valued.insert({"output", "onto", "reference-frame", "map"});
   const Arguments args(argv, valued, {"quiet"});
   if (args.help()) {
-    std::printf("usage: wavanim retarget IN --onto SKELETON -o OUT [--reference-frame N] [--quiet] [import options]\n\n"
+    std::printf("usage: wavanim retarget IN --onto SKELETON -o OUT [--map T=S[,T=S...]] [--reference-frame N] [--quiet]\n"
+                "                        [import options]\n\n"
                 "Plays the clip IN on the skeleton of SKELETON (any clip file, or an .asf) and writes it to OUT\n"
                 "(.bvh, .glb, .gltf; written to a temporary file and renamed). Joints pair by humanoid role (CMU ASF,\n"
                 "Motionbuilder, Daz/Poser and Mixamo names) or equal names; each copies its partner's change of\n"
                 "model-space rotation since the reference pose, after turning its rest bone onto the source's; the\n"
                 "root moves by the source's, scaled by the two hip heights (docs/retarget.md).\n"
+                "--map T=S,...: target joint T follows source joint S (T= : follows nothing), over the automatic pairing;\n"
+                "hips, thighs and upper arms so paired need no known names.\n"
                 "--reference-frame N: IN's frame whose pose matches SKELETON's rest pose (default: IN's rest pose).\n"
                 "Prints which joint follows which to stderr unless --quiet.\n\n%s",
                 kImportOptionsHelp);
@@ -33,7 +37,14 @@ int Retarget(const std::vector<std::string>& argv) {
   const ImportOptions import_options = ImportOptionsFrom(args);
   const ImportedClip source = ImportClip(args.positional()[0], import_options);
   ImportedClip target = ImportClip(*onto, import_options);
-  const RetargetMap map = FindRetargetMap(*source.clip.skeleton, *target.clip.skeleton);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  if (const auto map_arg = args.value("map"))
+    for (const std::string& pair : SplitList(*map_arg)) {
+      const std::size_t eq = pair.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError("--map: expected TARGET=SOURCE, got '" + pair + "'");
+      pairs.emplace_back(pair.substr(0, eq), pair.substr(eq + 1));
+    }
+  const RetargetMap map = FindRetargetMap(*source.clip.skeleton, *target.clip.skeleton, pairs);
   if (!args.flag("quiet")) {
     const Skeleton& t = *target.clip.skeleton;
     std::fprintf(stderr, "%d of %d joints of %s follow %s:\n", map.mapped, t.joint_count(), onto->c_str(), args.positional()[0].c_str());

@@ -172,7 +172,53 @@ int BoneChild(const Skeleton& d, const RetargetMap& map, int j) {
 
 }  // namespace
 
-RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target) {
+namespace {
+
+// The roles of both skeletons under one map: each found by name, and a role
+// that one side's names do not give taken from the other side through the
+// map (the target joint that follows the source's hips is the target's
+// hips), so a hand-made pairing (--map) also works for names no convention
+// knows.
+struct BodyRoles {
+  RoleJoints source, target;
+};
+BodyRoles FindBodyRoles(const Skeleton& source, const Skeleton& target, const RetargetMap& map) {
+  BodyRoles b{FindRoles(source), FindRoles(target)};
+  for (int r = 0; r < kRoleCount; ++r)
+    for (int side = 0; side < 2; ++side) {
+      int& t = b.target[r][side];
+      int& s = b.source[r][side];
+      if (t < 0 && s >= 0)
+        for (int j = 0; j < target.joint_count() && t < 0; ++j)
+          if (map.source_of[j] == s) t = j;
+      if (s < 0 && t >= 0) s = map.source_of[t];
+    }
+  return b;
+}
+
+// Hips, both thighs and both upper arms in both skeletons, the target's
+// following the source's: what the facing, the root scale and the rest of the
+// retarget stand on. Throws naming what is missing.
+void RequireBody(const Skeleton& source, const Skeleton& target, const RetargetMap& map, const BodyRoles& b) {
+  auto require = [&](int role, int side, const char* what) {
+    const int t = b.target[role][side];
+    if (t < 0)
+      throw Error(std::string("retarget: the target skeleton (root '") + target.joints[0].name + "') has no joint named as the " + what +
+                  " in the CMU ASF, Motionbuilder, Daz or Mixamo conventions (pair it with --map)");
+    if (map.source_of[t] < 0 || b.source[role][side] < 0)
+      throw Error(std::string("retarget: the source skeleton (root '") + source.joints[0].name + "') has no " + what + " to follow (target joint '" +
+                  target.joints[t].name + "')");
+  };
+  require(kHips, 0, "hips");
+  for (int side = 0; side < 2; ++side) {
+    require(kThigh, side, side ? "right thigh" : "left thigh");
+    require(kUpperArm, side, side ? "right upper arm" : "left upper arm");
+  }
+}
+
+}  // namespace
+
+RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target, const std::vector<std::pair<std::string, std::string>>& pairs) {
   const RoleJoints sr = FindRoles(source), tr = FindRoles(target);
   RetargetMap map;
   map.source_of.assign(static_cast<std::size_t>(target.joint_count()), -1);
@@ -182,16 +228,14 @@ RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target) {
   // Joints no role names: by equal name (fingers, props, a second spine bone).
   for (int j = 0; j < target.joint_count(); ++j)
     if (map.source_of[j] < 0) map.source_of[j] = FindNormal(source, NormalName(target.joints[j].name));
-  auto require = [&](int role, int side, const char* what) {
-    if (tr[role][side] < 0)
-      throw Error(std::string("retarget: the target skeleton (root '") + target.joints[0].name + "') has no joint named as the " + what +
-                  " in the CMU ASF, Motionbuilder, Daz or Mixamo conventions");
-    if (map.source_of[tr[role][side]] < 0)
-      throw Error(std::string("retarget: the source skeleton (root '") + source.joints[0].name + "') has no " + what + " to follow (target joint '" +
-                  target.joints[tr[role][side]].name + "')");
-  };
-  require(kHips, 0, "hips");
-  for (int side = 0; side < 2; ++side) require(kThigh, side, side ? "right thigh" : "left thigh"), require(kUpperArm, side, side ? "right upper arm" : "left upper arm");
+  for (const auto& [target_name, source_name] : pairs) {
+    const int t = target.FindJoint(target_name);
+    if (t < 0) throw Error("retarget: the target skeleton has no joint '" + target_name + "'");
+    const int s = source_name.empty() ? -1 : source.FindJoint(source_name);
+    if (!source_name.empty() && s < 0) throw Error("retarget: the source skeleton has no joint '" + source_name + "'");
+    map.source_of[t] = s;
+  }
+  RequireBody(source, target, map, FindBodyRoles(source, target, map));
   for (const int s : map.source_of) map.mapped += s >= 0;
   return map;
 }
@@ -205,9 +249,10 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   if (options.reference_frame < -1 || options.reference_frame >= source.frame_count)
     throw Error("retarget: reference frame " + std::to_string(options.reference_frame) + " is not in the clip (" + std::to_string(source.frame_count) + " frames)");
 
-  const RoleJoints sr = FindRoles(s), tr = FindRoles(d);
-  if (sr[kHips][0] < 0 || tr[kHips][0] < 0 || sr[kThigh][1] < 0 || tr[kThigh][1] < 0 || sr[kUpperArm][1] < 0 || tr[kUpperArm][1] < 0)
-    throw Error("retarget: hips, thighs and upper arms must be found in both skeletons");
+  const BodyRoles roles = FindBodyRoles(s, d, map);
+  RequireBody(s, d, map, roles);
+  const RoleJoints& sr = roles.source;
+  const RoleJoints& tr = roles.target;
   const glm::dquat g = FacingChange(s, sr, d, tr);
   const glm::dquat g_inverse = glm::conjugate(g);
   const glm::dvec3 up(0.0, 1.0, 0.0);

@@ -24,6 +24,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wavanim/runtime/clip.h"
@@ -38,9 +39,12 @@ struct RetargetMap {
 // Pairs the joints of `target` with those of `source` by humanoid role (the
 // names of CMU ASF, Motionbuilder BVH, Daz/Poser BVH and Mixamo skeletons,
 // case-insensitive, with any "namespace:" prefix dropped), or else by equal
-// names. Throws wavanim::Error when the roots, both thighs or both upper arms
-// find no partner.
-RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target);
+// names; then `pairs` (target joint, source joint; an empty source: follow
+// nothing) override it. Throws wavanim::Error naming a joint of `pairs` that
+// does not exist, or when the hips, both thighs or both upper arms find no
+// partner (a role that one skeleton's names do not give is taken from the
+// other's through the pairs).
+RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target, const std::vector<std::pair<std::string, std::string>>& pairs = {});
 
 struct RetargetOptions {
   // The source frame whose pose matches the target's rest pose (for the CMU
