@@ -97,5 +97,33 @@ TEST(DataRetarget, DazBvhOntoAsfIsCloseToTheAmc) {
   }
 }
 
+// Every Daz-friendly clip (subject 16's use ASF bone names under a `hip`
+// root) plays on an ASF skeleton: a valid clip with finite samples, whose
+// root is the source hips' position times one constant (the hip-height
+// ratio) at every frame. (Some source clips stand a metre below their floor,
+// 07_12 and 09_10: the retarget keeps that, scaled.)
+TEST(DataRetarget, EveryDazClipPlaysOnAnAsfSkeleton) {
+  WAVANIM_REQUIRE_DATA(data);
+  const ImportedClip amc = ImportAmcFile(data + "/cmu-amc/02/02_01.amc", ImportOptions{});
+  const std::vector<std::string> files = testing::FilesWithExtension(data + "/cmu/daz", ".bvh");
+  ASSERT_GE(files.size(), 50u);
+  for (const std::string& file : files) {
+    const ImportedClip bvh = ImportBvhFile(file);
+    const Clip out = RetargetClip(bvh.clip, amc.clip.skeleton, FindRetargetMap(*bvh.clip.skeleton, *amc.clip.skeleton));
+    ASSERT_EQ(out.Validate(), "") << file;
+    const int hips = bvh.clip.skeleton->FindJoint("hip");
+    double low = 1e9, high = -1e9;
+    for (int f = 0; f < out.frame_count; f += 10) {
+      const glm::dvec3 src(testing::ModelMatrices(bvh.clip, f)[hips][3]), dst(testing::ModelMatrices(out, f)[0][3]);
+      if (glm::length(src) < 0.1) continue;
+      const double k = glm::length(dst) / glm::length(src);
+      low = std::min(low, k), high = std::max(high, k);
+    }
+    EXPECT_LT(high - low, 1e-4) << file;
+    EXPECT_GT(low, 0.8) << file;  // CMU subjects' hips stand 0.9-1.0 m high, the Daz figure's 0.85 m
+    EXPECT_LT(high, 1.3) << file;
+  }
+}
+
 }  // namespace
 }  // namespace wavanim

@@ -245,7 +245,7 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   const Skeleton& d = *target_ptr;
   if (static_cast<int>(map.source_of.size()) != d.joint_count()) throw Error("retarget: the map is for another target skeleton");
   for (const int j : map.source_of)
-    if (j >= s.joint_count()) throw Error("retarget: the map names a joint the source skeleton does not have");
+    if (j < -1 || j >= s.joint_count()) throw Error("retarget: the map names a joint the source skeleton does not have");
   if (options.reference_frame < -1 || options.reference_frame >= source.frame_count)
     throw Error("retarget: reference frame " + std::to_string(options.reference_frame) + " is not in the clip (" + std::to_string(source.frame_count) + " frames)");
 
@@ -257,7 +257,7 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   const glm::dquat g_inverse = glm::conjugate(g);
   const glm::dvec3 up(0.0, 1.0, 0.0);
   const double height_s = HipHeight(s, sr, up), height_d = HipHeight(d, tr, up);
-  if (!(height_s > 0.0) || !(height_d > 0.0)) throw Error("retarget: the hips are not above the legs at rest");
+  if (!(height_s > 0.0) || !(height_d > 0.0)) throw Error("retarget: the hips are not above the legs at rest (are both skeletons Y-up?)");
   const double scale = height_d / height_s;
   const int root_s = sr[kHips][0], root_d = tr[kHips][0];
 
@@ -277,9 +277,11 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   // Rest-pose correction A_j: the two skeletons' reference poses need not
   // agree (CMU ASF legs rest 20 degrees apart, the Daz T-pose's hang
   // straight), so each mapped joint's rest rotation is first turned so that
-  // its bone -- towards its first child that follows another source joint --
-  // points as the source's does in the reference pose. Zero-length bones
-  // (Motionbuilder's Neck at Spine1) and leaves keep A = I.
+  // its bone -- towards its first child that follows a source joint (for a
+  // spine joint the next spine joint, not a clavicle) -- points as the
+  // source's does in the reference pose. Zero-length bones (Motionbuilder's
+  // Neck at Spine1, or two target joints following one source joint) and
+  // leaves keep A = I.
   std::vector<glm::dquat> correction(static_cast<std::size_t>(nd), glm::dquat(1.0, 0.0, 0.0, 0.0));
   for (int c = 0; c < nd; ++c) {
     const int j = d.joints[c].parent;
