@@ -58,6 +58,8 @@ TEST(Retarget, PairsJointsByRoleAcrossNamingConventions) {
   const auto asf = OtherBody(mb);
   const RetargetMap map = FindRetargetMap(mb, *asf);
   EXPECT_EQ(map.mapped, asf->joint_count());
+  EXPECT_EQ(map.source_convention, "motionbuilder");
+  EXPECT_EQ(map.target_convention, "cmu-asf");
   for (const auto& [from, to] : kAsfNames) EXPECT_EQ(map.source_of[asf->FindJoint(to)], mb.FindJoint(from)) << to;
 }
 

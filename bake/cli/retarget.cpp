@@ -47,7 +47,8 @@ int Retarget(const std::vector<std::string>& argv) {
   const RetargetMap map = FindRetargetMap(*source.clip.skeleton, *target.clip.skeleton, pairs);
   if (!args.flag("quiet")) {
     const Skeleton& t = *target.clip.skeleton;
-    std::fprintf(stderr, "%d of %d joints of %s follow %s:\n", map.mapped, t.joint_count(), onto->c_str(), args.positional()[0].c_str());
+    std::fprintf(stderr, "%d of %d joints of %s (names read as %s) follow %s (%s):\n", map.mapped, t.joint_count(), onto->c_str(),
+                 map.target_convention.c_str(), args.positional()[0].c_str(), map.source_convention.c_str());
     for (int j = 0; j < t.joint_count(); ++j)
       std::fprintf(stderr, "  %-20s <- %s\n", t.joints[j].name.c_str(),
                    map.source_of[j] >= 0 ? source.clip.skeleton->joints[map.source_of[j]].name.c_str() : "(rest)");

@@ -80,8 +80,12 @@ int FindAny(const Skeleton& s, std::string_view names) {
 }
 
 // The convention that names the most joints of `s`, and its role joints.
-RoleJoints FindRoles(const Skeleton& s) {
-  RoleJoints best{};
+struct NamedRoles {
+  RoleJoints joints{};
+  std::string_view convention;
+};
+NamedRoles FindNamedRoles(const Skeleton& s) {
+  NamedRoles best;
   int best_count = -1;
   for (const Convention& c : kConventions) {
     RoleJoints roles{};
@@ -98,10 +102,11 @@ RoleJoints FindRoles(const Skeleton& s) {
       }
       count += (roles[r][0] >= 0) + (roles[r][1] >= 0);
     }
-    if (count > best_count) best = roles, best_count = count;
+    if (count > best_count) best = {roles, c.name}, best_count = count;
   }
   return best;
 }
+RoleJoints FindRoles(const Skeleton& s) { return FindNamedRoles(s).joints; }
 
 // A joint's local rotation at rest: Euler angles 0 inside its pre/post
 // rotations (an ASF axis frame), else its rest rotation (BVH: identity; glTF:
@@ -123,20 +128,29 @@ std::vector<TransformT<double>> RestModelPose(const Skeleton& s) {
   return model;
 }
 
+// One side of a retarget: the skeleton, its role joints and its rest pose
+// (model space), computed once.
+struct Body {
+  const Skeleton& skeleton;
+  RoleJoints roles;
+  std::vector<TransformT<double>> rest;
+  glm::dvec3 RestPosition(int role, int side) const { return rest[roles[role][side]].translation; }
+};
+
+// The angle of a body's left direction at rest (the upper arms' and the
+// thighs' left minus right, on the floor) from +X, about -Y.
+double Heading(const Body& b) {
+  const glm::dvec3 left = b.RestPosition(kUpperArm, 0) - b.RestPosition(kUpperArm, 1) + b.RestPosition(kThigh, 0) - b.RestPosition(kThigh, 1);
+  if (!(std::hypot(left.x, left.z) > 1e-9))
+    throw Error("retarget: skeleton '" + b.skeleton.joints[0].name + "' has no horizontal left/right direction at rest (is it Y-up?)");
+  return std::atan2(left.z, left.x);
+}
+
 // G in the header's equations: the turn about the up axis (model +Y, every
 // importer's convention) that takes the source's left direction at rest onto
-// the target's (left = the upper arms' and the thighs' left minus right).
-glm::dquat FacingChange(const Skeleton& source, const RoleJoints& sr, const Skeleton& target, const RoleJoints& tr) {
-  auto heading = [](const Skeleton& s, const RoleJoints& r) {
-    const std::vector<TransformT<double>> rest = RestModelPose(s);
-    auto at = [&](int role, int side) { return rest[r[role][side]].translation; };
-    const glm::dvec3 left = at(kUpperArm, 0) - at(kUpperArm, 1) + at(kThigh, 0) - at(kThigh, 1);
-    if (!(std::hypot(left.x, left.z) > 1e-9))
-      throw Error("retarget: skeleton '" + s.joints[0].name + "' has no horizontal left/right direction at rest (is it Y-up?)");
-    return std::atan2(left.z, left.x);  // angle of `left` from +X, about -Y
-  };
-  const double turn = heading(source, sr) - heading(target, tr);  // about +Y: x->z is a -90 degree turn
-  return glm::angleAxis(turn, glm::dvec3(0.0, 1.0, 0.0));
+// the target's (a turn by a about +Y takes the angle h to h - a).
+glm::dquat FacingChange(const Body& source, const Body& target) {
+  return glm::angleAxis(Heading(source) - Heading(target), glm::dvec3(0.0, 1.0, 0.0));
 }
 
 // The shortest rotation taking direction a onto direction b (both nonzero).
@@ -151,14 +165,13 @@ glm::dquat RotationBetween(const glm::dvec3& a, const glm::dvec3& b) {
   return glm::normalize(glm::dquat(1.0 + c, axis.x, axis.y, axis.z));
 }
 
-// Height of the hips above the lowest leg joint along `up`, at rest: the scale of root motion.
-double HipHeight(const Skeleton& s, const RoleJoints& r, const glm::dvec3& up) {
-  const std::vector<TransformT<double>> rest = RestModelPose(s);
-  const double hips = glm::dot(rest[r[kHips][0]].translation, up);
+// Height of the hips above the lowest leg joint (along +Y) at rest: the scale of root motion.
+double HipHeight(const Body& b) {
+  const double hips = b.RestPosition(kHips, 0).y;
   double lowest = hips;
   for (const int role : {kThigh, kShin, kFoot, kToes})
-    for (const int j : r[role])
-      if (j >= 0) lowest = std::min(lowest, glm::dot(rest[j].translation, up));
+    for (const int j : b.roles[role])
+      if (j >= 0) lowest = std::min(lowest, b.rest[j].translation.y);
   return hips - lowest;
 }
 
@@ -219,8 +232,12 @@ void RequireBody(const Skeleton& source, const Skeleton& target, const RetargetM
 }  // namespace
 
 RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target, const std::vector<std::pair<std::string, std::string>>& pairs) {
-  const RoleJoints sr = FindRoles(source), tr = FindRoles(target);
+  const NamedRoles source_roles = FindNamedRoles(source), target_roles = FindNamedRoles(target);
+  const RoleJoints& sr = source_roles.joints;
+  const RoleJoints& tr = target_roles.joints;
   RetargetMap map;
+  map.source_convention = source_roles.convention;
+  map.target_convention = target_roles.convention;
   map.source_of.assign(static_cast<std::size_t>(target.joint_count()), -1);
   for (int r = 0; r < kRoleCount; ++r)
     for (int side = 0; side < 2; ++side)
@@ -251,28 +268,24 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
 
   const BodyRoles roles = FindBodyRoles(s, d, map);
   RequireBody(s, d, map, roles);
-  const RoleJoints& sr = roles.source;
-  const RoleJoints& tr = roles.target;
-  const glm::dquat g = FacingChange(s, sr, d, tr);
+  const Body source_body{s, roles.source, RestModelPose(s)}, target_body{d, roles.target, RestModelPose(d)};
+  const glm::dquat g = FacingChange(source_body, target_body);
   const glm::dquat g_inverse = glm::conjugate(g);
-  const glm::dvec3 up(0.0, 1.0, 0.0);
-  const double height_s = HipHeight(s, sr, up), height_d = HipHeight(d, tr, up);
+  const double height_s = HipHeight(source_body), height_d = HipHeight(target_body);
   if (!(height_s > 0.0) || !(height_d > 0.0)) throw Error("retarget: the hips are not above the legs at rest (are both skeletons Y-up?)");
   const double scale = height_d / height_s;
-  const int root_s = sr[kHips][0], root_d = tr[kHips][0];
+  const int root_s = roles.source[kHips][0], root_d = roles.target[kHips][0];
 
   const int ns = s.joint_count(), nd = d.joint_count();
-  std::vector<TransformT<double>> local_s(static_cast<std::size_t>(ns)), model_s(local_s.size());
-  // The source's reference rotations, inverted.
-  std::vector<glm::dquat> reference_inverse(static_cast<std::size_t>(ns));
+  std::vector<TransformT<double>> local_s(static_cast<std::size_t>(ns)), model_s = source_body.rest;
+  // The source's reference rotations, inverted (model_s holds the reference pose until the frame loop).
   if (options.reference_frame >= 0) {
     ClipFrameLocalPose<double>(source, options.reference_frame, local_s);
     LocalToModelTransforms<double>(s, local_s, model_s);
-  } else {
-    model_s = RestModelPose(s);
   }
+  std::vector<glm::dquat> reference_inverse(static_cast<std::size_t>(ns));
   for (int j = 0; j < ns; ++j) reference_inverse[j] = glm::conjugate(model_s[j].rotation);
-  const std::vector<TransformT<double>> rest_d = RestModelPose(d);
+  const std::vector<TransformT<double>>& rest_d = target_body.rest;
 
   // Rest-pose correction A_j: the two skeletons' reference poses need not
   // agree (CMU ASF legs rest 20 degrees apart, the Daz T-pose's hang

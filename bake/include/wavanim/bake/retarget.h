@@ -34,6 +34,9 @@ namespace wavanim {
 struct RetargetMap {
   std::vector<int> source_of;  // per target joint: the source joint it follows, or -1
   int mapped = 0;              // how many target joints follow a source joint
+  // The naming convention each skeleton was read in ("cmu-asf",
+  // "motionbuilder", "daz", "mixamo"): the one naming most of its joints.
+  std::string source_convention, target_convention;
 };
 
 // Pairs the joints of `target` with those of `source` by humanoid role (the
