@@ -183,6 +183,22 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   EXPECT_EQ(f["folds"][0]["poses"].get<int>() + f["folds"][1]["poses"].get<int>(), f["poses"].get<int>());
   EXPECT_EQ(f["poses"], 6);
   for (const char* method : {"ik", "mfa"}) EXPECT_TRUE(f["folds"][1]["mean_cm"].contains(method)) << method;
+  // --seeds 2: the evaluation twice, EM seeds 1 and 2 (with --ensemble 2: 1 and 3); the table pools both runs.
+  const Result seeded = RunTool("eval-poser --folds " + Path("train") + "," + Path("test") +
+                                " --max-poses 3 --components 2 --factors 2 --seeds 2 --ensemble 2 --json");
+  ASSERT_EQ(seeded.exit_code, 0) << seeded.out;
+  const auto sj = nlohmann::json::parse(seeded.out.substr(seeded.out.find('{')));
+  ASSERT_EQ(sj["seeds"].size(), 2u);
+  EXPECT_EQ(sj["seeds"][0]["seed"], 1);
+  EXPECT_EQ(sj["seeds"][1]["seed"], 3);
+  EXPECT_EQ(sj["folds"].size(), 4u);
+  EXPECT_EQ(sj["poses"], 6);  // per run
+  for (const char* method : {"ik", "mfa"})
+    EXPECT_NEAR(sj["methods"][method]["mean_cm"].get<double>(),
+                0.5 * (sj["seeds"][0]["mean_cm"][method].get<double>() + sj["seeds"][1]["mean_cm"][method].get<double>()), 1e-9)
+        << method;
+  EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --seeds 0").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --ensemble 0").exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --train " + Path("train")).exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train")).exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --background 1").exit_code, 2);

@@ -266,7 +266,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
 
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"train", "test", "folds", "retarget", "seed", "ensemble", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
+  valued.insert({"train", "test", "folds", "retarget", "seed", "seeds", "ensemble", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
                  "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations"});
   const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
   if (args.help()) {
@@ -274,7 +274,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
         "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
         "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth]\n"
-        "                          [--mirror] [--retarget DIR[,DIR...]] [--seed S] [--ensemble R] [--json]\n\n"
+        "                          [--mirror] [--retarget DIR[,DIR...]] [--seed S] [--seeds N] [--ensemble R] [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
         "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
@@ -291,7 +291,9 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "--retarget: clips of other skeletons (e.g. the CMU Daz-friendly BVH of other subjects) retargeted onto the\n"
         "first training clip's skeleton and added to every training set, never tested (docs/retarget.md).\n"
         "--seed S: the EM seed of the MFA (default 1; its k-means++ start). --ensemble R: the MFA is the average of\n"
-        "R mixtures trained from seeds S, S+1, ... (R K components; docs/pose_prior.md#ensemble).\n"
+        "R mixtures trained from seeds S, S+1, ... (R K components; docs/pose_prior.md#ensemble). --seeds N: the\n"
+        "whole evaluation N times, with seeds S, S+R, S+2R, ...: the table pools the runs, stderr and the JSON's\n"
+        "\"seeds\" give each run's means (the EM start moves one run's means by tenths of a cm).\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
         "others train; the table pools every fold's test poses (--max-poses per fold).\n"
         "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
@@ -340,39 +342,64 @@ int EvalPoser(const std::vector<std::string>& argv) {
     stats.emplace_back();
     stats.back().name = name;
   }
-  std::mt19937 rng(7);
   nlohmann::ordered_json out;
-  std::size_t pose_count = 0;
-  if (folds_arg) {
-    if (settings.prior_path) throw UsageError("--prior cannot be used with --folds (each fold trains its own prior)");
-    const std::vector<std::string> folds = SplitList(*folds_arg);
-    if (folds.size() < 2) throw UsageError("--folds needs at least two folders");
-    for (std::size_t f = 0; f < folds.size(); ++f) {
-      std::vector<std::string> train_dirs;
-      for (std::size_t g = 0; g < folds.size(); ++g)
-        if (g != f) train_dirs.push_back(folds[g]);
-      std::fprintf(stderr, "fold %zu/%zu: test %s\n", f + 1, folds.size(), folds[f].c_str());
-      const std::size_t n = EvaluateSplit(CollectClipFiles(train_dirs), CollectClipFiles({folds[f]}), settings, true, rng, stats);
-      out["folds"].push_back({{"test", folds[f]}, {"poses", n}});
-      if (n == 0) continue;  // skipped (warned above)
-      std::string line;
-      for (const MethodStats& m : stats) {  // this fold's poses are the last n
-        double sum = 0.0;
-        for (std::size_t i = m.error_cm.size() - n; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
-        const double mean = sum / static_cast<double>(n);
-        out["folds"].back()["mean_cm"][m.name] = mean;
-        char part[64];
-        std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
-        line += part;
+  std::size_t pose_count = 0;  // per seed
+  // --seeds N: the whole evaluation once per EM seed (S, S + R, S + 2R, ...
+  // with R the ensemble size, so members never repeat), the same test poses
+  // and noise each time; the table pools every run, "seeds" in the JSON gives
+  // each run's means (the EM start moves single runs by tenths of a cm).
+  const int seed_count = static_cast<int>(args.number("seeds", 1));
+  if (seed_count < 1) throw UsageError("--seeds must be at least 1");
+  const std::uint64_t first_seed = settings.em.seed;
+  for (int run = 0; run < seed_count; ++run) {
+    settings.em.seed = first_seed + static_cast<std::uint64_t>(run) * static_cast<std::uint64_t>(settings.em.ensemble);
+    const std::size_t before = stats.front().error_cm.size();
+    std::mt19937 rng(7);
+    pose_count = 0;
+    if (folds_arg) {
+      if (settings.prior_path) throw UsageError("--prior cannot be used with --folds (each fold trains its own prior)");
+      const std::vector<std::string> folds = SplitList(*folds_arg);
+      if (folds.size() < 2) throw UsageError("--folds needs at least two folders");
+      for (std::size_t f = 0; f < folds.size(); ++f) {
+        std::vector<std::string> train_dirs;
+        for (std::size_t g = 0; g < folds.size(); ++g)
+          if (g != f) train_dirs.push_back(folds[g]);
+        std::fprintf(stderr, "fold %zu/%zu: test %s\n", f + 1, folds.size(), folds[f].c_str());
+        const std::size_t n = EvaluateSplit(CollectClipFiles(train_dirs), CollectClipFiles({folds[f]}), settings, true, rng, stats);
+        out["folds"].push_back({{"test", folds[f]}, {"seed", settings.em.seed}, {"poses", n}});
+        if (n == 0) continue;  // skipped (warned above)
+        std::string line;
+        for (const MethodStats& m : stats) {  // this fold's poses are the last n
+          double sum = 0.0;
+          for (std::size_t i = m.error_cm.size() - n; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
+          const double mean = sum / static_cast<double>(n);
+          out["folds"].back()["mean_cm"][m.name] = mean;
+          char part[64];
+          std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
+          line += part;
+        }
+        std::fprintf(stderr, "fold %zu mean cm:%s\n", f + 1, line.c_str());
+        pose_count += n;
       }
-      std::fprintf(stderr, "fold %zu mean cm:%s\n", f + 1, line.c_str());
-      pose_count += n;
+    } else {
+      pose_count = EvaluateSplit(CollectClipFiles(SplitList(*train_arg)), CollectClipFiles(SplitList(*test_arg)), settings, false, rng, stats);
     }
-  } else {
-    pose_count = EvaluateSplit(CollectClipFiles(SplitList(*train_arg)), CollectClipFiles(SplitList(*test_arg)), settings, false, rng, stats);
+    std::string line;
+    out["seeds"].push_back({{"seed", settings.em.seed}});
+    for (const MethodStats& m : stats) {
+      double sum = 0.0;
+      for (std::size_t i = before; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
+      const double mean = sum / static_cast<double>(std::max<std::size_t>(1, m.error_cm.size() - before));
+      out["seeds"].back()["mean_cm"][m.name] = mean;
+      char part[64];
+      std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
+      line += part;
+    }
+    std::fprintf(stderr, "seed %llu mean cm:%s\n", static_cast<unsigned long long>(settings.em.seed), line.c_str());
   }
 
   out["poses"] = pose_count;
+  out["seed_count"] = seed_count;
   out["constraints"] = settings.set;
   out["noise_cm"] = settings.noise_cm;
   if (!args.flag("json"))
