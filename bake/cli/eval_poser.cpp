@@ -262,6 +262,22 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   return poses.size();
 }
 
+// Each method's mean joint error over its results from index `from` on,
+// into `json` (method -> cm), and as " ik 4.99 pca ..." for a progress line.
+std::string MeansSince(const std::vector<MethodStats>& stats, nlohmann::ordered_json& json, std::size_t from) {
+  std::string line;
+  for (const MethodStats& m : stats) {
+    double sum = 0.0;
+    for (std::size_t i = from; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
+    const double mean = sum / static_cast<double>(std::max<std::size_t>(1, m.error_cm.size() - from));
+    json[m.name] = mean;
+    char part[64];
+    std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
+    line += part;
+  }
+  return line;
+}
+
 }  // namespace
 
 int EvalPoser(const std::vector<std::string>& argv) {
@@ -368,33 +384,15 @@ int EvalPoser(const std::vector<std::string>& argv) {
         const std::size_t n = EvaluateSplit(CollectClipFiles(train_dirs), CollectClipFiles({folds[f]}), settings, true, rng, stats);
         out["folds"].push_back({{"test", folds[f]}, {"seed", settings.em.seed}, {"poses", n}});
         if (n == 0) continue;  // skipped (warned above)
-        std::string line;
-        for (const MethodStats& m : stats) {  // this fold's poses are the last n
-          double sum = 0.0;
-          for (std::size_t i = m.error_cm.size() - n; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
-          const double mean = sum / static_cast<double>(n);
-          out["folds"].back()["mean_cm"][m.name] = mean;
-          char part[64];
-          std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
-          line += part;
-        }
-        std::fprintf(stderr, "fold %zu mean cm:%s\n", f + 1, line.c_str());
+        const std::size_t fold_start = stats.front().error_cm.size() - n;  // this fold's poses are the last n
+        std::fprintf(stderr, "fold %zu mean cm:%s\n", f + 1, MeansSince(stats, out["folds"].back()["mean_cm"], fold_start).c_str());
         pose_count += n;
       }
     } else {
       pose_count = EvaluateSplit(CollectClipFiles(SplitList(*train_arg)), CollectClipFiles(SplitList(*test_arg)), settings, false, rng, stats);
     }
-    std::string line;
     out["seeds"].push_back({{"seed", settings.em.seed}});
-    for (const MethodStats& m : stats) {
-      double sum = 0.0;
-      for (std::size_t i = before; i < m.error_cm.size(); ++i) sum += m.error_cm[i];
-      const double mean = sum / static_cast<double>(std::max<std::size_t>(1, m.error_cm.size() - before));
-      out["seeds"].back()["mean_cm"][m.name] = mean;
-      char part[64];
-      std::snprintf(part, sizeof part, " %s %.2f", m.name.c_str(), mean);
-      line += part;
-    }
+    const std::string line = MeansSince(stats, out["seeds"].back()["mean_cm"], before);
     std::fprintf(stderr, "seed %llu mean cm:%s\n", static_cast<unsigned long long>(settings.em.seed), line.c_str());
   }
 
