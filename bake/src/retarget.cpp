@@ -108,22 +108,10 @@ NamedRoles FindNamedRoles(const Skeleton& s) {
 }
 RoleJoints FindRoles(const Skeleton& s) { return FindNamedRoles(s).joints; }
 
-// A joint's local rotation at rest: Euler angles 0 inside its pre/post
-// rotations (an ASF axis frame), else its rest rotation (BVH: identity; glTF:
-// the bind pose's).
-glm::dquat RestLocalRotation(const Skeleton& s, int j) {
-  const Joint& joint = s.joints[j];
-  return s.HasEulerRotation(j) ? glm::dquat(joint.pre_rotation) * glm::dquat(joint.post_rotation) : glm::dquat(joint.rest.rotation);
-}
-
-// Model-space transforms at the rest pose (Euler channels 0, translations at rest).
+// Model-space transforms at the rest pose (local_pose.h RestLocalPose).
 std::vector<TransformT<double>> RestModelPose(const Skeleton& s) {
   std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count())), model(local.size());
-  for (int j = 0; j < s.joint_count(); ++j) {
-    const Joint& joint = s.joints[j];
-    local[j].translation = glm::dvec3(joint.rest.translation);
-    local[j].rotation = RestLocalRotation(s, j);
-  }
+  RestLocalPose<double>(s, local);
   LocalToModelTransforms<double>(s, local, model);
   return model;
 }
@@ -315,6 +303,8 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   std::vector<glm::dvec3> previous(static_cast<std::size_t>(nd), glm::dvec3(0.0));  // last frame's Euler angles
   std::vector<glm::dquat> previous_quaternion(static_cast<std::size_t>(nd), glm::dquat(1.0, 0.0, 0.0, 0.0));
   std::vector<float> values(static_cast<std::size_t>(d.channel_count()));
+  std::vector<TransformT<double>> rest_local_d(static_cast<std::size_t>(nd));  // what an unmapped joint keeps
+  RestLocalPose<double>(d, rest_local_d);
   for (int f = 0; f < source.frame_count; ++f) {
     ClipFrameLocalPose<double>(source, f, local_s);
     LocalToModelTransforms<double>(s, local_s, model_s);
@@ -326,7 +316,7 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
         if (const int c = idx[static_cast<int>(ChannelType::kTranslationX) + a]; c >= 0) values[c] = joint.rest.translation[a];
         if (const int c = idx[static_cast<int>(ChannelType::kScaleX) + a]; c >= 0) values[c] = joint.rest.scale[a];
       }
-      glm::dquat local = RestLocalRotation(d, j);
+      glm::dquat local = rest_local_d[j].rotation;
       if (const int sj = map.source_of[j]; sj >= 0) {
         const glm::dquat change = model_s[sj].rotation * reference_inverse[sj];
         const glm::dquat wanted = g * change * g_inverse * correction[j] * rest_d[j].rotation;

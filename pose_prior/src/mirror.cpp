@@ -77,12 +77,9 @@ SkeletonMirror FindSkeletonMirror(const Skeleton& s, double tolerance) {
       throw Error("mirror: the parents of '" + s.joints[j].name + "' and '" + s.joints[m.partner[j]].name + "' are not partners");
   }
 
-  // The rest pose: every Euler channel 0, translation channels at the rest translation.
-  std::vector<float> values(s.channels.size(), 0.0f);
-  for (std::size_t c = 0; c < values.size(); ++c)
-    if (IsTranslation(s.channels[c].type)) values[c] = s.joints[s.channels[c].joint].rest.translation[ChannelComponent(s.channels[c].type)];
+  // The rest pose: every Euler channel 0, translations at rest.
   std::vector<TransformT<double>> local(static_cast<std::size_t>(n)), model(static_cast<std::size_t>(n));
-  ComputeLocalPose<double>(s, values.data(), 1, local);
+  RestLocalPose<double>(s, local);
   LocalToModelTransforms<double>(s, local, model);
   glm::dvec3 lateral(0.0);
   for (int j = 0; j < n; ++j)
