@@ -106,7 +106,6 @@ NamedRoles FindNamedRoles(const Skeleton& s) {
   }
   return best;
 }
-RoleJoints FindRoles(const Skeleton& s) { return FindNamedRoles(s).joints; }
 
 // Model-space transforms at the rest pose (local_pose.h RestLocalPose).
 std::vector<TransformT<double>> RestModelPose(const Skeleton& s) {
@@ -175,16 +174,15 @@ int BoneChild(const Skeleton& d, const RetargetMap& map, int j) {
 
 namespace {
 
-// The roles of both skeletons under one map: each found by name, and a role
-// that one side's names do not give taken from the other side through the
-// map (the target joint that follows the source's hips is the target's
+// The roles of both skeletons under one map: `b` as found by name, then a
+// role that one side's names do not give taken from the other side through
+// the map (the target joint that follows the source's hips is the target's
 // hips), so a hand-made pairing (--map) also works for names no convention
 // knows.
 struct BodyRoles {
   RoleJoints source, target;
 };
-BodyRoles FindBodyRoles(const Skeleton& source, const Skeleton& target, const RetargetMap& map) {
-  BodyRoles b{FindRoles(source), FindRoles(target)};
+BodyRoles CompleteRoles(BodyRoles b, const Skeleton& target, const RetargetMap& map) {
   for (int r = 0; r < kRoleCount; ++r)
     for (int side = 0; side < 2; ++side) {
       int& t = b.target[r][side];
@@ -240,7 +238,7 @@ RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target, cons
     if (!source_name.empty() && s < 0) throw Error("retarget: the source skeleton has no joint '" + source_name + "'");
     map.source_of[t] = s;
   }
-  RequireBody(source, target, map, FindBodyRoles(source, target, map));
+  RequireBody(source, target, map, CompleteRoles({sr, tr}, target, map));
   for (const int s : map.source_of) map.mapped += s >= 0;
   return map;
 }
@@ -254,7 +252,7 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   if (options.reference_frame < -1 || options.reference_frame >= source.frame_count)
     throw Error("retarget: reference frame " + std::to_string(options.reference_frame) + " is not in the clip (" + std::to_string(source.frame_count) + " frames)");
 
-  const BodyRoles roles = FindBodyRoles(s, d, map);
+  const BodyRoles roles = CompleteRoles({FindNamedRoles(s).joints, FindNamedRoles(d).joints}, d, map);
   RequireBody(s, d, map, roles);
   const Body source_body{s, roles.source, RestModelPose(s)}, target_body{d, roles.target, RestModelPose(d)};
   const glm::dquat g = FacingChange(source_body, target_body);
