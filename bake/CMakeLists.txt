@@ -1,6 +1,9 @@
 # wavanim::bake — offline: importers, exporters, metrics; and the `wavanim` tool.
 add_library(wavanim_bake
   src/atomic_file.cpp
+  src/error.cpp
+  src/folder_walk.cpp
+  src/input_limits.cpp
   src/clip_summary.cpp
   src/metrics.cpp
   src/tinygltf_implementation.cpp
@@ -13,6 +16,7 @@ add_library(wavanim_bake
   src/synthetic_walk.cpp
   src/text_scanner.cpp
   src/unit_guess.cpp
+  src/utf8.cpp
   src/import/import.cpp
   src/import/acl_sjson.cpp
   src/import/asf_amc.cpp

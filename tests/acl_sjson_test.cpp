@@ -71,7 +71,7 @@ TEST(Sjson, ParsesTheDialect) {
   ASSERT_EQ(v.members.size(), 4u);
   EXPECT_EQ(v.Find("a")->number, 1.0);
   EXPECT_EQ(v.Find("b")->string, "x");
-  EXPECT_EQ(v.Find("c")->array.size(), 3u);
+  EXPECT_EQ(v.Find("c")->size(), 3u);
   EXPECT_TRUE(v.Find("d")->Find("e")->boolean);
 }
 

@@ -132,7 +132,8 @@ TEST(Bvh, BadInputsGiveErrorsWithFileAndLine) {
   ExpectImportError(testing::ReplaceOnce(good, "CHANNELS 2", "CHANNELS 9"), "0 to 6 channels");
   ExpectImportError(testing::ReplaceOnce(good, "Frame Time: 1e-2", "Frame Time: 0"), "Frame Time must be positive");
   ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t0"), "no frames");
-  ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t99999999999"), "more than the file can hold");
+  ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t99999999999"), "over the cap of 1000000 (--max-frames)");
+  ExpectImportError(testing::ReplaceOnce(good, "Frames:\t2", "Frames:\t999999"), "more than the file can hold");
   ExpectImportError(testing::ReplaceOnce(good, "\t\t\tOFFSET 0 80 0\r\n", ""), "has no OFFSET");
   ExpectImportError(testing::ReplaceOnce(good, "OFFSET 0 10 0", "OFFSET 0 1e999 0"), "finite number");
   ExpectImportError(testing::ReplaceOnce(good, "5 70 0", "5 1e300 0"), "out of range");

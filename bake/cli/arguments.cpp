@@ -1,5 +1,7 @@
 #include "arguments.h"
 
+#include <cmath>
+
 #include "wavanim/bake/text_scanner.h"
 
 namespace wavanim::cli {
@@ -51,7 +53,8 @@ double Arguments::number(const std::string& name, double fallback) const {
   return *parsed;
 }
 
-const std::set<std::string> kImportOptionNames = {"unit", "asf", "amc-fps", "animation", "gltf-fps", "skeleton-from"};
+const std::set<std::string> kImportOptionNames = {"unit",      "asf",        "amc-fps",    "animation",         "gltf-fps",
+                                                   "skeleton-from", "max-frames", "max-joints", "max-input-mb", "allow-files-under"};
 
 const char* kImportOptionsHelp =
     "import options:\n"
@@ -61,7 +64,11 @@ const char* kImportOptionsHelp =
     "  --amc-fps F      AMC sample rate (default 120, CMU's capture rate)\n"
     "  --animation A    glTF animation name or index (default: the first)\n"
     "  --gltf-fps F     glTF resampling rate (default: the densest key rate)\n"
-    "  --skeleton-from FILE  a clip with the skeleton of a .wclip baked with --strip-skeleton\n";
+    "  --skeleton-from FILE  a clip with the skeleton of a .wclip baked with --strip-skeleton\n"
+    "  --max-frames N   refuse clips of more frames, also when resampling glTF (default 1000000)\n"
+    "  --max-joints N   refuse skeletons of more joints (default 65536)\n"
+    "  --max-input-mb N refuse input files larger than N MiB (default 512)\n"
+    "  --allow-files-under DIR  let a glTF read buffers under DIR (default: only its own folder)\n";
 
 ImportOptions ImportOptionsFrom(const Arguments& args) {
   ImportOptions options;
@@ -78,6 +85,17 @@ ImportOptions ImportOptionsFrom(const Arguments& args) {
   options.gltf_sample_rate = args.number("gltf-fps", 0.0);
   if (options.gltf_sample_rate < 0) throw UsageError("--gltf-fps must be positive");
   if (const auto s = args.value("skeleton-from")) options.wclip_skeleton_path = *s;
+  if (const auto s = args.value("allow-files-under")) options.gltf_file_root = *s;
+  auto cap = [&](const char* name, double fallback, double most) {
+    const double v = args.number(name, fallback);
+    if (!(v >= 1 && v <= most && v == std::floor(v)))
+      throw UsageError(std::string("--") + name + " must be a whole number from 1 to " + std::to_string(static_cast<long long>(most)));
+    return v;
+  };
+  options.limits.max_frames = static_cast<long long>(cap("max-frames", double(options.limits.max_frames), 1e9));
+  options.limits.max_joints = static_cast<long long>(cap("max-joints", double(options.limits.max_joints), 1e7));
+  options.limits.max_file_bytes =
+      static_cast<std::uint64_t>(cap("max-input-mb", double(options.limits.max_file_bytes >> 20), 1 << 20)) << 20;
   return options;
 }
 

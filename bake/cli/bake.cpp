@@ -12,6 +12,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
@@ -148,16 +149,12 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["foot_contact_frames"] = r.foot_contact.contact_frames;
   j["foot_contact_error_cm"] = r.foot_contact.mean_error_cm;
   j["foot_contact_max_error_cm"] = r.foot_contact.max_error_cm;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 namespace {
 
-bool IsClipFile(const std::filesystem::path& p) {
-  const std::string name = p.filename().string();
-  const std::string ext = p.extension().string();
-  return ext == ".bvh" || ext == ".amc" || ext == ".gltf" || ext == ".glb" || (name.size() > 11 && name.ends_with(".acl.sjson"));
-}
+
 
 struct DirRow {
   std::string input;
@@ -166,14 +163,12 @@ struct DirRow {
 };
 
 int BakeDirectory(const Arguments& args, const std::string& dir, const std::string& out_dir) {
-  std::vector<std::filesystem::path> inputs;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && IsClipFile(e.path())) inputs.push_back(e.path());
-  std::sort(inputs.begin(), inputs.end());
+  const std::vector<std::filesystem::path> inputs = FilesUnder(dir, IsClipFileName);
   if (inputs.empty()) throw UsageError("no clip files (.bvh, .amc, .gltf, .glb, .acl.sjson) under " + dir);
   const int threads = static_cast<int>(args.number("threads", std::max(1u, std::thread::hardware_concurrency())));
   if (threads < 1 || threads > 256) throw UsageError("--threads must be in [1, 256]");
   std::vector<DirRow> rows(inputs.size());
+  OutputSet outputs;  // every asset that baked and the reports, committed together at the end
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print;
   const bool terminal = isatty(fileno(stderr)) != 0;
@@ -193,7 +188,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
         else stem = out.stem().string();
         out.replace_filename(stem + ".wclip");
         std::filesystem::create_directories(out.parent_path());
-        WriteFileAtomically(out.string(), r.bytes);
+        outputs.Add(out.string(), r.bytes);
         row.report = nlohmann::ordered_json::parse(BakeReportJson(clip, settings, r));
         row.report["input"] = row.input;
         if (!r.target_met) row.error = "target not met";
@@ -252,8 +247,9 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
   }
   std::printf("%zu clips, %d failed; total %.0f -> %.0f bytes, ratio %.2f\n", rows.size(), failures, raw, compressed, compressed > 0 ? raw / compressed : 0.0);
   std::filesystem::create_directories(out_dir);
-  WriteFileAtomically((std::filesystem::path(out_dir) / "bake_report.json").string(), all.dump(2) + "\n");
-  WriteFileAtomically((std::filesystem::path(out_dir) / "bake_report.csv").string(), csv);
+  outputs.Add((std::filesystem::path(out_dir) / "bake_report.json").string(), all.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  outputs.Add((std::filesystem::path(out_dir) / "bake_report.csv").string(), csv);
+  outputs.Commit();
   return failures ? 1 : 0;
 }
 
@@ -274,9 +270,11 @@ int Bake(const std::vector<std::string>& argv) {
   const ImportedClip clip = ImportClip(args.positional()[0], ImportOptionsFrom(args));
   const BakeSettings settings = BakeSettingsFrom(args, clip);
   const BakeResult result = BakeWaveletClip(clip.clip, settings);
-  WriteFileAtomically(*output, result.bytes);
   const std::string report = BakeReportJson(clip, settings, result);
-  if (auto path = args.value("report")) WriteFileAtomically(*path, report + "\n");
+  OutputSet outputs;  // the asset and its report, or neither
+  outputs.Add(*output, result.bytes);
+  if (auto path = args.value("report")) outputs.Add(*path, report + "\n");
+  outputs.Commit();
   if (!args.flag("quiet")) std::printf("%s\n", report.c_str());
   if (!result.target_met) {
     std::fprintf(stderr, "wavanim bake: %s: the target was not met (best result written)\n", clip.source.path.c_str());

@@ -424,7 +424,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
                   row["p90_cm"].get<double>(), row["aligned_median_cm"].get<double>(), row[settings.screen ? "residual_px" : "residual_mm"].get<double>(),
                   m.limit_violations, row["ms_median"].get<double>(), row["ms_p99"].get<double>());
   }
-  if (args.flag("json")) std::printf("%s\n", out.dump(2).c_str());
+  if (args.flag("json")) std::printf("%s\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -74,8 +75,14 @@ int main(int argc, char** argv) {
   } catch (const wavanim::UsageError& e) {
     std::fprintf(stderr, "wavanim %s: %s (see 'wavanim %s --help')\n", name.c_str(), e.what(), name.c_str());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "wavanim %s: out of memory: the input needs more memory than this process may use "
+                 "(lower --max-frames, --max-joints or --max-input-mb to refuse such files early; docs/security.md)\n",
+                 name.c_str());
+    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "wavanim %s: %s\n", name.c_str(), e.what());
+    std::fprintf(stderr, "wavanim %s: %s\n", name.c_str(), wavanim::ElideForMessage(e.what(), 600).c_str());
     return 1;
   }
 }

@@ -181,6 +181,9 @@ int Pose(const std::vector<std::string>& argv) {
   const int starts = static_cast<int>(args.number("starts", kDefaultColdStarts));
   if (starts < 1) throw UsageError("--starts must be at least 1");
   const PoseSolution sol = args.flag("no-prior-start") ? poser.Solve(current, options) : poser.SolveCold(current, options, starts);
+  bool finite = std::isfinite(sol.energy) && std::isfinite(sol.prior_energy);
+  for (const double v : sol.values) finite = finite && std::isfinite(v);
+  if (!finite) throw Error("the solve gave a non-finite pose or energy: the prior or the constraints hold values out of range");
 
   nlohmann::ordered_json report;
   report["status"] = LmStatusName(sol.lm.status);
@@ -196,9 +199,9 @@ int Pose(const std::vector<std::string>& argv) {
   const std::string output = args.value("output").value_or("");
   std::string ext = std::filesystem::path(output).extension().string();
   if (output.empty()) {
-    std::printf("%s\n", report.dump(2).c_str());
+    std::printf("%s\n", report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else if (ext == ".json") {
-    WriteFileAtomically(output, report.dump(2) + "\n");
+    WriteFileAtomically(output, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   } else {
     clip.clip.Allocate(1);
     for (int c = 0; c < s.channel_count(); ++c) clip.clip.channel(c)[0] = sol.values[c];

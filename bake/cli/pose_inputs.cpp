@@ -1,5 +1,7 @@
 #include "pose_inputs.h"
 
+#include "wavanim/bake/folder_walk.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -32,12 +34,12 @@ std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs
       continue;
     }
     std::vector<std::string> found;
-    for (const auto& e : fs::recursive_directory_iterator(input, fs::directory_options::follow_directory_symlink)) {
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      if (e.is_regular_file() && (ext == ".amc" || ext == ".bvh")) found.push_back(e.path().string());
-    }
-    std::sort(found.begin(), found.end());
+    for (const fs::path& p : FilesUnder(input, [](const fs::path& f) {
+           std::string ext = f.extension().string();
+           std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+           return ext == ".amc" || ext == ".bvh";
+         }))
+      found.push_back(p.string());
     if (found.empty()) throw Error(input + ": no .amc or .bvh files in this folder");
     files.insert(files.end(), found.begin(), found.end());
   }

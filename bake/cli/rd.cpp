@@ -10,6 +10,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/clip_signals.h"
 #include "wavanim/bake/codec/paper_baseline.h"
@@ -123,14 +124,7 @@ int Rd(const std::vector<std::string>& argv) {
   std::vector<std::string> inputs;
   for (const std::string& p : args.positional()) {
     if (std::filesystem::is_directory(p)) {
-      std::vector<std::string> found;
-      for (const auto& e : std::filesystem::recursive_directory_iterator(p)) {
-        const std::string name = e.path().filename().string(), ext = e.path().extension().string();
-        if (e.is_regular_file() && (ext == ".bvh" || ext == ".amc" || ext == ".glb" || ext == ".gltf" || name.ends_with(".acl.sjson")))
-          found.push_back(e.path().string());
-      }
-      std::sort(found.begin(), found.end());
-      inputs.insert(inputs.end(), found.begin(), found.end());
+      for (const std::filesystem::path& f : FilesUnder(p, IsClipFileName)) inputs.push_back(f.string());
     } else {
       inputs.push_back(p);
     }
@@ -224,16 +218,18 @@ int Rd(const std::vector<std::string>& argv) {
       csv += line;
     }
   std::filesystem::create_directories(*out_dir);
-  WriteFileAtomically((std::filesystem::path(*out_dir) / "rd.csv").string(), csv);
+  OutputSet outputs;  // the table and both figures, or none
+  outputs.Add((std::filesystem::path(*out_dir) / "rd.csv").string(), csv);
   PlotOptions o;
   o.log_x = o.log_y = true;
   o.title = "Compression ratio vs target (" + std::string(metric == "vv" ? "max virtual-vertex error" : "e_p") + "), " + std::to_string(inputs.size()) + " clips";
   o.x_label = "target (cm)";
   o.y_label = "ratio (raw float bytes / asset bytes)";
-  WriteFileAtomically((std::filesystem::path(*out_dir) / "rd_ratio.svg").string(), LinePlotSvg(by_target, o));
+  outputs.Add((std::filesystem::path(*out_dir) / "rd_ratio.svg").string(), LinePlotSvg(by_target, o));
   o.title = "Compression ratio vs mean positional distortion";
   o.x_label = "mean e_p (cm)";
-  WriteFileAtomically((std::filesystem::path(*out_dir) / "rd_ep.svg").string(), LinePlotSvg(by_ep, o));
+  outputs.Add((std::filesystem::path(*out_dir) / "rd_ep.svg").string(), LinePlotSvg(by_ep, o));
+  outputs.Commit();
   return 0;
 }
 

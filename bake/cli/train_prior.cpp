@@ -135,7 +135,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
 
   PriorAsset asset = MakePriorAsset(train, result.model);
   asset.gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
-  WritePriorAssetFile(asset, *output);
+  OutputSet outputs;  // the prior and its report, or neither
+  outputs.Add(*output, WritePriorAsset(asset));
 
   report["components"] = options.components;
   report["factors"] = options.factors;
@@ -156,7 +157,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
                options.components, options.factors, train_seconds, result.history.size(), result.converged ? ", converged" : "",
                report["train_log_likelihood"].get<double>(),
                held ? std::to_string(report["held_out_log_likelihood"].get<double>()).c_str() : "-", output->c_str());
-  if (const auto path = args.value("report")) WriteFileAtomically(*path, report.dump(2) + "\n");
+  if (const auto path = args.value("report")) outputs.Add(*path, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  outputs.Commit();
   return 0;
 }
 

@@ -70,7 +70,7 @@ int Eval(const std::vector<std::string>& argv) {
   j["foot_contact_frames"] = feet.contact_frames;
   j["foot_contact_error_cm"] = feet.mean_error_cm;
   j["foot_contact_max_error_cm"] = feet.max_error_cm;
-  std::printf("%s\n", j.dump(2).c_str());
+  std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   return 0;
 }
 

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wavanim/bake/utf8.h"
+
 namespace wavanim {
 
 int CountAnimatedChannels(const Clip& clip) {
@@ -23,8 +25,8 @@ std::string ClipSummaryJson(const ImportedClip& imported) {
   const Skeleton& skeleton = *clip.skeleton;
   nlohmann::ordered_json j;
   j["format"] = SourceFormatName(imported.source.format);
-  j["path"] = imported.source.path;
-  if (!imported.source.animation_name.empty()) j["animation"] = imported.source.animation_name;
+  j["path"] = ValidUtf8(imported.source.path);
+  if (!imported.source.animation_name.empty()) j["animation"] = ValidUtf8(imported.source.animation_name);
   j["joints"] = skeleton.joint_count();
   j["end_sites"] = skeleton.end_sites.size();
   j["frames"] = clip.frame_count;
@@ -44,12 +46,12 @@ std::string ClipSummaryJson(const ImportedClip& imported) {
                {"metres", imported.source.unit_in_metres},
                {"reason", imported.source.unit_reason}};
   nlohmann::ordered_json names = nlohmann::ordered_json::array();
-  for (const Joint& joint : skeleton.joints) names.push_back(joint.name);
+  for (const Joint& joint : skeleton.joints) names.push_back(ValidUtf8(joint.name));
   j["joint_names"] = names;
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(skeleton.LayoutHash()));
   j["layout_hash"] = hash;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace wavanim

@@ -9,11 +9,10 @@ namespace wavanim {
 
 namespace {
 
-constexpr int kMaxDepth = 64;
 
 class SjsonParser {
  public:
-  SjsonParser(std::string_view text, const std::string& file) : text_(text), file_(file) {}
+  SjsonParser(std::string_view text, const std::string& file) : text_(WithoutByteOrderMark(text)), file_(file) {}
 
   SjsonValue Document() {
     SjsonValue root;
@@ -64,6 +63,7 @@ class SjsonParser {
         Fail("expected '=' after key '" + key + "'");
       ++pos_;
       SjsonValue value = Value(depth + 1);
+      CountNode();
       object.keys.push_back(std::move(key));
       object.members.push_back(std::move(value));
     }
@@ -95,8 +95,64 @@ class SjsonParser {
     return out;
   }
 
+  static bool IsFlatNumbers(const SjsonValue& e) {
+    return e.type == SjsonValue::Type::kArray && e.packed && e.row_length == 0 && !e.numbers.empty();
+  }
+
+  // Adds element `e` to array `a`, keeping `a` packed while it can be.
+  void Append(SjsonValue& a, SjsonValue e) {
+    if (a.packed) {
+      const bool empty = a.numbers.empty();
+      if (e.type == SjsonValue::Type::kNumber && (empty || a.row_length == 0)) {
+        a.numbers.push_back(e.number);
+        return;
+      }
+      if (IsFlatNumbers(e) && (empty || a.row_length == e.numbers.size())) {
+        a.row_length = e.numbers.size();
+        a.numbers.insert(a.numbers.end(), e.numbers.begin(), e.numbers.end());
+        a.row_lines.push_back(e.line);
+        return;
+      }
+      Unpack(a);
+    }
+    CountNode();
+    a.array.push_back(std::move(e));
+  }
+
+  // Turns a packed array into one of nodes (its elements then mix types).
+  void Unpack(SjsonValue& a) {
+    const std::size_t n = a.size();
+    a.array.reserve(n + 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      CountNode();
+      SjsonValue e;
+      e.line = a.ElementLine(i);
+      if (a.row_length == 0) {
+        e.type = SjsonValue::Type::kNumber;
+        e.number = a.numbers[i];
+      } else {
+        e.type = SjsonValue::Type::kArray;
+        e.packed = true;
+        e.numbers.assign(a.numbers.begin() + static_cast<std::ptrdiff_t>(i * a.row_length),
+                         a.numbers.begin() + static_cast<std::ptrdiff_t>((i + 1) * a.row_length));
+      }
+      a.array.push_back(std::move(e));
+    }
+    a.packed = false;
+    a.row_length = 0;
+    a.numbers.clear();
+    a.numbers.shrink_to_fit();
+    a.row_lines.clear();
+    a.row_lines.shrink_to_fit();
+  }
+
+  void CountNode() {
+    if (++nodes_ > kSjsonMaxNodes)
+      Fail("more than " + std::to_string(kSjsonMaxNodes) + " values outside number arrays: not an ACL clip");
+  }
+
   SjsonValue Value(int depth) {
-    if (depth > kMaxDepth) Fail("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (depth > kSjsonMaxDepth) Fail("nesting deeper than " + std::to_string(kSjsonMaxDepth) + " levels");
     SkipSpaceAndComments();
     if (pos_ >= text_.size()) Fail("unexpected end of file: expected a value");
     SjsonValue v;
@@ -109,6 +165,7 @@ class SjsonParser {
     } else if (c == '[') {
       ++pos_;
       v.type = SjsonValue::Type::kArray;
+      v.packed = true;
       for (;;) {
         SkipSpaceAndComments();
         if (pos_ >= text_.size()) Fail("unexpected end of file: missing ']'");
@@ -116,7 +173,7 @@ class SjsonParser {
           ++pos_;
           break;
         }
-        v.array.push_back(Value(depth + 1));
+        Append(v, Value(depth + 1));
       }
     } else if (c == '"') {
       v.type = SjsonValue::Type::kString;
@@ -146,6 +203,7 @@ class SjsonParser {
   const std::string& file_;
   std::size_t pos_ = 0;
   int line_ = 1;
+  std::size_t nodes_ = 0;  // nodes outside packed arrays
 };
 
 }  // namespace
@@ -154,6 +212,29 @@ const SjsonValue* SjsonValue::Find(std::string_view key) const {
   for (std::size_t i = 0; i < keys.size(); ++i)
     if (keys[i] == key) return &members[i];
   return nullptr;
+}
+
+std::size_t SjsonValue::size() const {
+  if (!packed) return array.size();
+  return row_length == 0 ? numbers.size() : numbers.size() / row_length;
+}
+
+int SjsonValue::ElementLine(std::size_t i) const {
+  if (!packed) return i < array.size() ? array[i].line : line;
+  return row_length > 0 && i < row_lines.size() ? row_lines[i] : line;
+}
+
+bool SjsonValue::ElementNumbers(std::size_t i, std::size_t count, const double** out) const {
+  if (type != Type::kArray || i >= size()) return false;
+  if (packed) {
+    if (row_length != count || count == 0) return false;
+    *out = numbers.data() + i * count;
+    return true;
+  }
+  const SjsonValue& e = array[i];
+  if (e.type != Type::kArray || !e.packed || e.row_length != 0 || e.numbers.size() != count) return false;
+  *out = e.numbers.data();
+  return true;
 }
 
 SjsonValue ParseSjson(std::string_view text, const std::string& file_name) { return SjsonParser(text, file_name).Document(); }

@@ -1,10 +1,13 @@
 #include "wavanim/bake/text_scanner.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <iterator>
-#include <sstream>
+#include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "wavanim/bake/error.h"
 
@@ -27,16 +30,43 @@ std::optional<long long> ParseInteger(std::string_view token) {
   return value;
 }
 
-std::string ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ImportError(path, "", "cannot open file");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) throw ImportError(path, "", "read error");
-  return std::move(bytes).str();
+std::string ReadFileBytes(const std::string& path, std::uint64_t max_bytes) {
+  // Opened first, then checked through the descriptor, so that what is
+  // checked is what is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw ImportError(path, "", std::string("cannot open file: ") + std::strerror(errno));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw ImportError(path, "", std::string("cannot read file: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw ImportError(path, "", "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) throw ImportError(path, "", "is not a regular file (a device, pipe or socket)");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes)
+    throw ImportError(path, "", "file of " + std::to_string(size) + " bytes is over the input cap of " +
+                                    std::to_string(max_bytes) + " bytes (--max-input-mb)");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    const ssize_t n = ::read(fd, bytes.data() + got, bytes.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ImportError(path, "", std::string("read error: ") + std::strerror(errno));
+    if (n == 0) break;  // the file shrank while being read
+    got += static_cast<std::size_t>(n);
+  }
+  bytes.resize(got);
+  return bytes;
 }
 
-TextScanner::TextScanner(std::string_view text, std::string file_name) : text_(text), file_(std::move(file_name)) {}
+std::string_view WithoutByteOrderMark(std::string_view text) {
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.remove_prefix(3);
+  return text;
+}
+
+TextScanner::TextScanner(std::string_view text, std::string file_name)
+    : text_(WithoutByteOrderMark(text)), file_(std::move(file_name)) {}
 
 void TextScanner::SkipSpaces() {
   while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\r')) ++pos_;

@@ -86,6 +86,10 @@ std::string WritePriorAsset(const PriorAsset& asset) {
 
 void WritePriorAssetFile(const PriorAsset& asset, const std::string& path) { WriteFileAtomically(path, WritePriorAsset(asset)); }
 
+// Bounds on the stored parameters (see `bounded` below).
+constexpr double kMaxPriorValue = 1e6;
+constexpr double kMinPriorVariance = 1e-12;
+
 PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
   ByteReader in(bytes, file);
   if (bytes.size() < kHeaderBytes + 8) in.Fail(0, "too small for a .wprior file (" + std::to_string(bytes.size()) + " bytes)");
@@ -114,6 +118,15 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 4);
   if (crc != stored) in.Fail(bytes.size() - 8, "checksum mismatch (the file is corrupt)");
 
+  // Magnitudes a pose prior can have (radians, squared radians): finite but
+  // larger values make the densities overflow to NaN in a solve.
+  auto bounded = [&](const char* what, double lo, double hi) {
+    const std::size_t at = in.position();
+    const double v = in.Finite(what);
+    if (!(v >= lo && v <= hi))
+      in.Fail(at, std::string(what) + " " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  };
   PriorAsset asset;
   asset.training_poses = in.U64("training pose count");
   in.Skip(8, "reserved");
@@ -127,8 +140,8 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
     dof.type = static_cast<ChannelType>(type);
     in.Skip((8 - in.position() % 8) % 8, "padding");
     const std::size_t limits_at = in.position();
-    dof.lower = in.Finite("DOF lower limit");
-    dof.upper = in.Finite("DOF upper limit");
+    dof.lower = bounded("DOF lower limit", -kMaxPriorValue, kMaxPriorValue);
+    dof.upper = bounded("DOF upper limit", -kMaxPriorValue, kMaxPriorValue);
     if (dof.lower > dof.upper) in.Fail(limits_at, "DOF lower limit above upper limit");
     dof.has_limits = true;
     dofs.push_back(std::move(dof));
@@ -137,9 +150,9 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
   if (asset.layout.Hash() != hash) in.Fail(24, "layout hash does not match the DOF table");
   if (in.remaining() != component_bytes + gaussian_bytes + 8) in.Fail(in.position(), "section sizes do not add up to the file size");
 
-  auto read_vector = [&](Eigen::Index n, const char* what) {
+  auto read_vector = [&](Eigen::Index n, const char* what, double lo = -kMaxPriorValue, double hi = kMaxPriorValue) {
     Eigen::VectorXd v(n);
-    for (Eigen::Index i = 0; i < n; ++i) v[i] = in.Finite(what);
+    for (Eigen::Index i = 0; i < n; ++i) v[i] = bounded(what, lo, hi);
     return v;
   };
   std::vector<MfaComponent> components;
@@ -153,11 +166,9 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
     weight_sum += c.weight;
     stored_log_dets.emplace_back(in.position(), in.Finite("component log-determinant"));
     c.mean = read_vector(r, "component mean");
-    const std::size_t psi_at = in.position();
-    c.psi = read_vector(r, "component psi");
-    if ((c.psi.array() <= 0.0).any()) in.Fail(psi_at, "component " + std::to_string(k) + " psi must be positive");
+    c.psi = read_vector(r, "component psi", kMinPriorVariance, kMaxPriorValue);
     c.factors.resize(r, q);
-    for (Eigen::Index i = 0; i < c.factors.size(); ++i) c.factors.data()[i] = in.Finite("component factors");
+    for (Eigen::Index i = 0; i < c.factors.size(); ++i) c.factors.data()[i] = bounded("component factors", -kMaxPriorValue, kMaxPriorValue);
     components.push_back(std::move(c));
   }
   if (std::abs(weight_sum - 1.0) > 1e-9) in.Fail(kHeaderBytes, "component weights do not sum to 1");
@@ -176,7 +187,7 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
     const double log_det = in.Finite("Gaussian log-determinant");
     Eigen::VectorXd mean = read_vector(r, "Gaussian mean");
     Eigen::MatrixXd cov(r, r);
-    for (Eigen::Index i = 0; i < cov.size(); ++i) cov.data()[i] = in.Finite("Gaussian covariance");
+    for (Eigen::Index i = 0; i < cov.size(); ++i) cov.data()[i] = bounded("Gaussian covariance", -kMaxPriorValue, kMaxPriorValue);
     if (!cov.isApprox(cov.transpose(), 1e-12)) in.Fail(at, "Gaussian covariance is not symmetric");
     try {
       asset.gaussian = GaussianPrior(std::move(mean), std::move(cov));
@@ -190,7 +201,7 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
 }
 
 PriorAsset ReadPriorAssetFile(const std::string& path) {
-  const std::string bytes = ReadFileBytes(path);
+  const std::string bytes = ReadFileBytes(path);  // the default input cap
   return ReadPriorAsset(bytes, path);
 }
 

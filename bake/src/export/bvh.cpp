@@ -5,6 +5,7 @@
 
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/number_format.h"
 #include "wavanim/runtime/local_pose.h"
 
@@ -34,16 +35,15 @@ struct JointLayout {
 
 std::vector<JointLayout> PlanLayout(const Skeleton& skeleton) {
   std::vector<JointLayout> layout(skeleton.joints.size());
+  std::vector<std::vector<ChannelType>> channels_of(skeleton.joints.size());  // in source order
+  for (const Channel& ch : skeleton.channels) channels_of[ch.joint].push_back(ch.type);
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     const Joint& joint = skeleton.joints[j];
     bool bvh_expressible = IsIdentity(joint.pre_rotation) && IsIdentity(joint.post_rotation) &&
                            IsIdentity(joint.rest.rotation) && !skeleton.HasQuaternionRotation(j);
-    std::vector<ChannelType> own;
-    for (const Channel& ch : skeleton.channels) {
-      if (ch.joint != j) continue;
-      if (IsScale(ch.type)) bvh_expressible = false;
-      own.push_back(ch.type);
-    }
+    std::vector<ChannelType> own = channels_of[j];
+    for (const ChannelType t : own)
+      if (IsScale(t)) bvh_expressible = false;
     if (bvh_expressible) {
       // BVH composes rotations in the order it lists them: put the Euler
       // channels in the joint's rotation order (a BVH source already has them
@@ -85,39 +85,59 @@ void AppendVector(std::string& out, const glm::vec3& v, double unit) {
   }
 }
 
-void WriteJoint(std::string& out, const Skeleton& skeleton, const std::vector<JointLayout>& layout,
-                const std::vector<std::vector<int>>& children, int j, int depth, double unit) {
-  const Joint& joint = skeleton.joints[j];
+struct Hierarchy {
+  std::vector<std::vector<int>> children;
+  std::vector<std::vector<int>> end_sites;  // indices into skeleton.end_sites, per joint
+};
+
+void WriteEndSite(std::string& out, const glm::vec3& offset, int depth, double unit) {
   Indent(out, depth);
-  out += (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n";
+  out += "End Site\n";
   Indent(out, depth);
   out += "{\n";
   Indent(out, depth + 1);
   out += "OFFSET";
-  AppendVector(out, joint.rest.translation, unit);
+  AppendVector(out, offset, unit);
   out += "\n";
-  if (!layout[j].channels.empty() || joint.parent < 0) {
-    Indent(out, depth + 1);
-    out += "CHANNELS " + std::to_string(layout[j].channels.size());
-    for (const ChannelType t : layout[j].channels) out += std::string(" ") + BvhChannelName(t);
-    out += "\n";
-  }
-  for (const int c : children[j]) WriteJoint(out, skeleton, layout, children, c, depth + 1, unit);
-  for (const EndSite& site : skeleton.end_sites) {
-    if (site.parent != j) continue;
-    Indent(out, depth + 1);
-    out += "End Site\n";
-    Indent(out, depth + 1);
-    out += "{\n";
-    Indent(out, depth + 2);
-    out += "OFFSET";
-    AppendVector(out, site.offset, unit);
-    out += "\n";
-    Indent(out, depth + 1);
-    out += "}\n";
-  }
   Indent(out, depth);
   out += "}\n";
+}
+
+// The hierarchy from root `root`, depth first, with an explicit stack (no
+// recursion: the depth comes from the input).
+void WriteHierarchy(std::string& out, const Skeleton& skeleton, const std::vector<JointLayout>& layout, const Hierarchy& tree,
+                    int root, double unit) {
+  struct Item { int joint; int depth; bool closing; };
+  std::vector<Item> stack{{root, 0, false}};
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const int j = item.joint, depth = item.depth;
+    if (item.closing) {
+      for (const int e : tree.end_sites[j]) WriteEndSite(out, skeleton.end_sites[e].offset, depth + 1, unit);
+      Indent(out, depth);
+      out += "}\n";
+      continue;
+    }
+    const Joint& joint = skeleton.joints[j];
+    Indent(out, depth);
+    out += (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n";
+    Indent(out, depth);
+    out += "{\n";
+    Indent(out, depth + 1);
+    out += "OFFSET";
+    AppendVector(out, joint.rest.translation, unit);
+    out += "\n";
+    if (!layout[j].channels.empty() || joint.parent < 0) {
+      Indent(out, depth + 1);
+      out += "CHANNELS " + std::to_string(layout[j].channels.size());
+      for (const ChannelType t : layout[j].channels) out += std::string(" ") + BvhChannelName(t);
+      out += "\n";
+    }
+    stack.push_back({j, depth, true});
+    const auto& children = tree.children[j];
+    for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, depth + 1, false});
+  }
 }
 
 }  // namespace
@@ -128,9 +148,21 @@ std::string ExportBvh(const ImportedClip& imported, const BvhExportOptions& opti
   const Skeleton& skeleton = *clip.skeleton;
   const double unit = options.unit_in_metres.value_or(imported.source.unit_in_metres);
   const std::vector<JointLayout> layout = PlanLayout(skeleton);
-  std::vector<std::vector<int>> children(skeleton.joints.size());
-  for (int j = 0; j < skeleton.joint_count(); ++j)
-    if (skeleton.joints[j].parent >= 0) children[skeleton.joints[j].parent].push_back(j);
+  Hierarchy tree;
+  tree.children.resize(skeleton.joints.size());
+  tree.end_sites.resize(skeleton.joints.size());
+  std::vector<int> depth(skeleton.joints.size(), 0);
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    const int p = skeleton.joints[j].parent;
+    if (p < 0) continue;
+    tree.children[p].push_back(j);
+    depth[j] = depth[p] + 1;
+    // Deeper than any BVH reader takes (ours included), and each line indents by its depth.
+    if (depth[j] > kBvhMaxDepth)
+      throw Error("cannot export BVH: the hierarchy is deeper than " + std::to_string(kBvhMaxDepth) +
+                  " joints at '" + ElideForMessage(skeleton.joints[j].name, 80) + "' (BVH readers, wavanim's included, refuse it; export glTF)");
+  }
+  for (std::size_t e = 0; e < skeleton.end_sites.size(); ++e) tree.end_sites[skeleton.end_sites[e].parent].push_back(static_cast<int>(e));
   if (warnings) {
     for (const Channel& ch : skeleton.channels) {
       if (IsScale(ch.type)) {
@@ -144,7 +176,7 @@ std::string ExportBvh(const ImportedClip& imported, const BvhExportOptions& opti
   out.reserve(static_cast<std::size_t>(clip.frame_count) * skeleton.channels.size() * 10 + 4096);
   out += "HIERARCHY\n";
   for (int j = 0; j < skeleton.joint_count(); ++j)
-    if (skeleton.joints[j].parent < 0) WriteJoint(out, skeleton, layout, children, j, 0, unit);
+    if (skeleton.joints[j].parent < 0) WriteHierarchy(out, skeleton, layout, tree, j, unit);
   out += "MOTION\nFrames: " + std::to_string(clip.frame_count) + "\nFrame Time: ";
   AppendNumber(out, 1.0 / clip.sample_rate, 8);
   out += "\n";

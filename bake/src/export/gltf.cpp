@@ -6,6 +6,7 @@
 #include "../import/gltf_document.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/utf8.h"
 #include "wavanim/runtime/local_pose.h"
 
 namespace wavanim {
@@ -74,7 +75,7 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
     for (int j = 0; j < joints; ++j) {
       const Joint& joint = skeleton.joints[j];
       tinygltf::Node node;
-      node.name = joint.name;
+      node.name = ValidUtf8(joint.name);
       const glm::quat r = joint.rest.rotation;
       node.translation = {joint.rest.translation.x, joint.rest.translation.y, joint.rest.translation.z};
       node.rotation = {r.x, r.y, r.z, r.w};
@@ -118,7 +119,7 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
   for (int f = 0; f < n; ++f) times[f] = static_cast<float>(f / clip.sample_rate);
 
   tinygltf::Animation animation;
-  animation.name = imported.source.animation_name.empty() ? "wavanim" : imported.source.animation_name;
+  animation.name = imported.source.animation_name.empty() ? "wavanim" : ValidUtf8(imported.source.animation_name);
   const int input = AppendFloats(model, times, TINYGLTF_TYPE_SCALAR, true);
   auto add_channel = [&](int j, const std::vector<float>& data, int type, const char* path) {
     tinygltf::AnimationSampler sampler;

@@ -8,6 +8,7 @@
 #include <strings.h>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/input_limits.h"
 #include "wavanim/bake/text_scanner.h"
 
 namespace wavanim {
@@ -57,12 +58,12 @@ bool IsSectionKeyword(std::string_view t) { return !t.empty() && t.front() == ':
 // "(-inf", "inf)" or with spaces around the parentheses.
 class AsfReader {
  public:
-  AsfReader(std::string_view text, const std::string& file) : scan_(text, file) {}
+  AsfReader(std::string_view text, const std::string& file, const InputLimits& limits) : scan_(text, file), limits_(limits) {}
 
   AsfSkeleton Read() {
     AsfSkeleton s;
     s.root.name = "root";
-    bool have_hierarchy = false;
+    bool have_hierarchy = false, have_root = false;
     std::map<std::string, int> bone_index;
     for (;;) {
       const auto t = scan_.Next();
@@ -90,11 +91,13 @@ class AsfReader {
       } else if (t.text == ":documentation") {
         while (!scan_.AtEnd() && !IsSectionKeyword(scan_.Peek().text)) scan_.Next();
       } else if (t.text == ":root") {
+        have_root = true;
         ReadRoot(s);
       } else if (t.text == ":bonedata") {
         while (scan_.Peek().text == "begin") {
           scan_.Next();
           AsfBone bone = ReadBone(s.degrees);
+          CheckJointCount(static_cast<long long>(s.bones.size()) + 2, limits_, scan_.file_name(), std::to_string(bone.line));
           if (bone.name == "root" || bone_index.count(bone.name)) scan_.Fail(bone.line, "duplicate bone name '" + bone.name + "'");
           bone_index[bone.name] = static_cast<int>(s.bones.size());
           s.bones.push_back(std::move(bone));
@@ -110,7 +113,9 @@ class AsfReader {
                                std::string(t.text.substr(0, 40)) + "'");
       }
     }
-    if (!have_hierarchy && !s.bones.empty()) scan_.Fail(scan_.line(), "missing :hierarchy section");
+    if (!have_root) scan_.Fail(scan_.line(), "no :root section: not an ASF skeleton");
+    if (s.bones.empty()) scan_.Fail(scan_.line(), "no bones in :bonedata: not an ASF skeleton");
+    if (!have_hierarchy) scan_.Fail(scan_.line(), "missing :hierarchy section");
     return s;
   }
 
@@ -270,6 +275,7 @@ class AsfReader {
   }
 
   TextScanner scan_;
+  const InputLimits& limits_;
 };
 
 glm::quat AxisFrame(const AsfBone& bone) { return glm::quat(EulerToQuat<double>(bone.axis_order, bone.axis_angles)); }
@@ -365,8 +371,8 @@ ImportedClip MakeResult(const BuiltSkeleton& built, const std::string& path, con
 
 }  // namespace
 
-ImportedClip ImportAsf(std::string_view asf_text, const std::string& asf_name, const ImportOptions&) {
-  const AsfSkeleton asf = AsfReader(asf_text, asf_name).Read();
+ImportedClip ImportAsf(std::string_view asf_text, const std::string& asf_name, const ImportOptions& options) {
+  const AsfSkeleton asf = AsfReader(asf_text, asf_name, options.limits).Read();
   const BuiltSkeleton built = BuildSkeleton(asf, asf_name);
   ImportedClip result = MakeResult(built, asf_name, asf);
   result.clip.sample_rate = 120.0;
@@ -379,7 +385,7 @@ ImportedClip ImportAsf(std::string_view asf_text, const std::string& asf_name, c
 
 ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name, std::string_view amc_text,
                           const std::string& amc_name, const ImportOptions& options) {
-  const AsfSkeleton asf = AsfReader(asf_text, asf_name).Read();
+  const AsfSkeleton asf = AsfReader(asf_text, asf_name, options.limits).Read();
   const BuiltSkeleton built = BuildSkeleton(asf, asf_name);
   const Skeleton& sk = *built.skeleton;
   std::map<std::string, std::pair<int, int>, std::less<>> bone_channels;  // name -> (first channel, count)
@@ -409,7 +415,6 @@ ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name
     if (IsTranslation(sk.channels[c].type)) current[c] = sk.joints[0].rest.translation[ChannelComponent(sk.channels[c].type)];
   std::vector<float> frames;  // frame-major while reading
   long long expected_number = -1;
-  std::vector<char> seen_in_frame(asf.bones.size() + 1, 0);
   int frame_count = 0;
   while (!scan.AtEnd()) {
     const auto number_token = scan.Next();
@@ -422,7 +427,6 @@ ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name
       scan.Fail(number_token.line, "frame " + std::to_string(*number) + " follows frame " + std::to_string(expected_number - 1));
     expected_number = *number + 1;
     if (scan.MoreOnLine()) scan.Fail(number_token.line, "unexpected text after the frame number");
-    std::fill(seen_in_frame.begin(), seen_in_frame.end(), 0);
     while (!scan.AtEnd() && !ParseInteger(scan.Peek().text)) {
       const auto name = scan.Next();
       const auto it = bone_channels.find(name.text);
@@ -442,6 +446,10 @@ ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name
       if (scan.MoreOnLine())
         scan.Fail(name.line, "bone '" + it->first + "' has more than " + std::to_string(count) + " values");
     }
+    // Checked before storing: a frame may list no bones (they hold their
+    // values), so a few bytes of frame numbers must not become gigabytes.
+    CheckFrameCount(frame_count + 1, static_cast<long long>(channels), options.limits, amc_name,
+                    std::to_string(number_token.line));
     frames.insert(frames.end(), current.begin(), current.end());
     ++frame_count;
   }
@@ -449,6 +457,8 @@ ImportedClip ImportAsfAmc(std::string_view asf_text, const std::string& asf_name
 
   ImportedClip result = MakeResult(built, amc_name, asf);
   result.clip.sample_rate = options.amc_sample_rate;
+  if (const std::string problem = SampleRateProblem(options.amc_sample_rate); !problem.empty())
+    throw ImportError(amc_name, "", "--amc-fps: " + problem);
   result.clip.Allocate(frame_count);
   for (int f = 0; f < frame_count; ++f)
     for (std::size_t c = 0; c < channels; ++c) result.clip.channel(static_cast<int>(c))[f] = frames[f * channels + c];
@@ -481,13 +491,13 @@ std::string FindAsfFor(const std::string& amc_path, const ImportOptions& options
 
 ImportedClip ImportAmcFile(const std::string& amc_path, const ImportOptions& options) {
   const std::string asf_path = FindAsfFor(amc_path, options);
-  const std::string asf = ReadFileBytes(asf_path);
-  const std::string amc = ReadFileBytes(amc_path);
+  const std::string asf = ReadFileBytes(asf_path, options.limits.max_file_bytes);
+  const std::string amc = ReadFileBytes(amc_path, options.limits.max_file_bytes);
   return ImportAsfAmc(asf, asf_path, amc, amc_path, options);
 }
 
 ImportedClip ImportAsfFile(const std::string& asf_path, const ImportOptions& options) {
-  return ImportAsf(ReadFileBytes(asf_path), asf_path, options);
+  return ImportAsf(ReadFileBytes(asf_path, options.limits.max_file_bytes), asf_path, options);
 }
 
 }  // namespace wavanim

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <numbers>
 #include <strings.h>
+#include <unordered_set>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/input_limits.h"
 #include "wavanim/bake/text_scanner.h"
 #include "wavanim/bake/unit_guess.h"
 
@@ -13,7 +15,7 @@ namespace wavanim {
 
 namespace {
 
-constexpr int kMaxDepth = 256;  // deeper nesting is not a skeleton but a hostile file
+constexpr int kMaxDepth = kBvhMaxDepth;  // deeper nesting is not a skeleton but a hostile file
 
 bool EqualsNoCase(std::string_view a, std::string_view b) {
   return a.size() == b.size() && ::strncasecmp(a.data(), b.data(), a.size()) == 0;
@@ -56,6 +58,10 @@ class BvhReader {
     const double frame_time = scan_.ExpectNumber("the frame time");
     if (frames < 1) scan_.Fail(frame_kw.line - 1, "the clip has no frames (Frames: " + std::to_string(frames) + ")");
     if (!(frame_time > 0.0)) scan_.Fail(frame_kw.line, "Frame Time must be positive");
+    if (const std::string problem = SampleRateProblem(1.0 / frame_time); !problem.empty())
+      scan_.Fail(frame_kw.line, "Frame Time: " + problem);
+    CheckFrameCount(frames, static_cast<long long>(skeleton_->channels.size()), options_.limits, scan_.file_name(),
+                    std::to_string(frame_kw.line - 1));
 
     if (const std::string problem = skeleton_->Finalize(); !problem.empty())
       throw ImportError(scan_.file_name(), "", problem);
@@ -135,9 +141,10 @@ class BvhReader {
       opened = true;
     }
     if (name.empty()) scan_.Fail(name_token.line, "joint without a name");
-    if (skeleton_->FindJoint(name) >= 0) scan_.Fail(name_token.line, "duplicate joint name '" + name + "'");
+    if (!names_.insert(name).second) scan_.Fail(name_token.line, "duplicate joint name '" + name + "'");
     if (!opened) scan_.Expect("{");
     const int index = skeleton_->joint_count();
+    CheckJointCount(index + 1, options_.limits, scan_.file_name(), std::to_string(name_token.line));
     Joint joint;
     joint.name = name;
     joint.parent = parent;
@@ -160,14 +167,15 @@ class BvhReader {
         has_channels = true;
         const long long n = scan_.ExpectInteger("the channel count");
         if (n < 0 || n > 6) scan_.Fail(t.line, "CHANNELS " + std::to_string(n) + ": a joint has 0 to 6 channels");
+        const std::size_t first_of_joint = skeleton_->channels.size();
         for (long long i = 0; i < n; ++i) {
           const auto c = scan_.Next();
           const auto type = ParseBvhChannel(c.text);
           if (!type)
             scan_.Fail(c.line, "joint '" + name + "': expected " + std::to_string(n) +
                                    " channel names (Xposition ... Zrotation), found " + Describe(c.text));
-          for (const Channel& existing : skeleton_->channels)
-            if (existing.joint == index && existing.type == *type)
+          for (std::size_t e = first_of_joint; e < skeleton_->channels.size(); ++e)
+            if (skeleton_->channels[e].type == *type)
               scan_.Fail(c.line, "joint '" + name + "' lists " + std::string(c.text) + " twice");
           if (IsEuler(*type)) rotation_axes.push_back(ChannelComponent(*type));
           skeleton_->channels.push_back({index, *type});
@@ -206,6 +214,7 @@ class BvhReader {
   std::shared_ptr<Skeleton> skeleton_;
   std::size_t text_size_ = 0;
   std::vector<glm::dvec3> joint_offsets_, site_offsets_;  // file units, as read
+  std::unordered_set<std::string> names_;                 // hashed: a lookup per joint stays O(1)
 };
 
 }  // namespace
@@ -217,7 +226,7 @@ ImportedClip ImportBvh(std::string_view text, const std::string& file_name, cons
 }
 
 ImportedClip ImportBvhFile(const std::string& path, const ImportOptions& options) {
-  const std::string text = ReadFileBytes(path);
+  const std::string text = ReadFileBytes(path, options.limits.max_file_bytes);
   return ImportBvh(text, path, options);
 }
 

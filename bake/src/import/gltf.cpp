@@ -6,9 +6,11 @@
 #include <tuple>
 #include <filesystem>
 #include <limits>
+#include <unordered_set>
 
 #include "gltf_document.h"
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/input_limits.h"
 #include "wavanim/bake/text_scanner.h"
 
 namespace wavanim {
@@ -201,21 +203,33 @@ Transform NodeRest(const tinygltf::Node& node, const std::string& file, int inde
   return x;
 }
 
-// External buffers: regular files only (not devices or fifos), at most 1 GiB.
-bool ReadRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::is_regular_file(status)) {
-    if (err) *err += "external buffer '" + path + "' is not a readable regular file\n";
-    return false;
+// External buffers: regular files only (not devices or fifos), inside the
+// allowed folder (symlinks resolved first), within the input size cap.
+struct BufferReadPolicy {
+  std::filesystem::path root;  // canonical
+  std::uint64_t max_bytes = 0;
+};
+
+bool IsInside(const std::filesystem::path& path, const std::filesystem::path& root) {
+  auto p = path.begin();
+  for (auto r = root.begin(); r != root.end(); ++r, ++p) {
+    if (r->empty()) continue;  // a trailing separator
+    if (p == path.end() || *p != *r) return false;
   }
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > (std::uintmax_t{1} << 30)) {
-    if (err) *err += "external buffer '" + path + "' is larger than 1 GiB\n";
+  return true;
+}
+
+bool ReadConfinedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user_data) {
+  const auto& policy = *static_cast<const BufferReadPolicy*>(user_data);
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(path, ec);
+  if (ec || !IsInside(real, policy.root)) {
+    if (err) *err += "external buffer '" + ElideForMessage(path, 120) + "' is outside the folder '" + policy.root.string() +
+                     "' (pass --allow-files-under DIR to allow it)\n";
     return false;
   }
   try {
-    const std::string bytes = ReadFileBytes(path);
+    const std::string bytes = ReadFileBytes(real.string(), policy.max_bytes);
     out->assign(bytes.begin(), bytes.end());
   } catch (const ImportError& e) {
     if (err) *err += std::string(e.what()) + "\n";
@@ -224,15 +238,60 @@ bool ReadRegularFile(std::vector<unsigned char>* out, std::string* err, const st
   return true;
 }
 
+// tinygltf parses JSON recursively: a document nested deeper than this is
+// refused before it reaches the parser (a glTF needs a dozen levels).
+constexpr int kMaxJsonDepth = 128;
+
+// The JSON text of a .gltf, or the JSON chunk of a .glb (empty when the
+// header is malformed: the loader then reports that itself).
+std::string_view JsonText(const std::string& bytes, bool binary) {
+  if (!binary) return bytes;
+  if (bytes.size() < 20) return {};
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  if (length > bytes.size() - 20) return {};
+  return std::string_view(bytes).substr(20, length);
+}
+
+// Throws when arrays and objects nest deeper than kMaxJsonDepth (an iterative
+// scan that skips strings).
+void CheckJsonDepth(std::string_view json, const std::string& file) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw ImportError(file, "byte " + std::to_string(i), "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const std::string& file_name,
-                                               const std::string& base_dir, bool binary) {
+                                               const std::string& base_dir, bool binary, const ImportOptions& options) {
+  CheckJsonDepth(JsonText(bytes, binary), file_name);
   auto doc = std::make_shared<GltfDocument>();
   doc->binary = binary;
+  BufferReadPolicy policy;
+  policy.max_bytes = options.limits.max_file_bytes;
+  {
+    const std::string root = options.gltf_file_root.empty() ? (base_dir.empty() ? "." : base_dir) : options.gltf_file_root;
+    std::error_code ec;
+    policy.root = std::filesystem::canonical(root, ec);
+    if (ec) throw ImportError(file_name, "", "cannot resolve the folder '" + root + "' for external buffers: " + ec.message());
+  }
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&KeepImageUndecoded, nullptr);
-  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &ReadRegularFile, &tinygltf::WriteWholeFile, nullptr});
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &ReadConfinedFile, &tinygltf::WriteWholeFile, &policy});
   std::string err, warn;
   const bool ok = binary ? loader.LoadBinaryFromMemory(&doc->model, &err, &warn,
                                                        reinterpret_cast<const unsigned char*>(bytes.data()),
@@ -252,7 +311,7 @@ std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const s
 ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool binary, const ImportOptions& options,
                         const std::string& base_dir) {
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw ImportError(file, "", "file too large");
-  std::shared_ptr<GltfDocument> doc = LoadGltfDocument(bytes, file, base_dir, binary);
+  std::shared_ptr<GltfDocument> doc = LoadGltfDocument(bytes, file, base_dir, binary, options);
   const tinygltf::Model& model = doc->model;
   const int node_count = static_cast<int>(model.nodes.size());
 
@@ -271,10 +330,13 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
       parent[c] = i;
     }
   }
-  for (int i = 0; i < node_count; ++i) {  // a cycle never reaches a root within node_count steps
-    int p = i, steps = 0;
-    while (p >= 0 && steps <= node_count) p = parent[p], ++steps;
-    if (p >= 0) throw ImportError(file, "nodes[" + std::to_string(i) + "]", "node hierarchy has a cycle");
+  {  // A cycle: a walk up from a node comes back to a node of the same walk. Each node is walked once (linear).
+    std::vector<int> walk_of(node_count, -1);
+    for (int i = 0; i < node_count; ++i) {
+      int p = i;
+      while (p >= 0 && walk_of[p] < 0) walk_of[p] = i, p = parent[p];
+      if (p >= 0 && walk_of[p] == i) throw ImportError(file, "nodes[" + std::to_string(i) + "]", "node hierarchy has a cycle");
+    }
   }
 
   // The animation.
@@ -316,9 +378,10 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
       selected[n] = 1;
     }
   }
-  for (int i = 0; i < node_count; ++i)
-    if (selected[i])
-      for (int p = parent[i]; p >= 0; p = parent[p]) selected[p] = 1;
+  for (int i = 0; i < node_count; ++i)  // ancestors; a marked ancestor has its own marked (linear)
+    if (selected[i] == 1)
+      for (int p = parent[i]; p >= 0 && selected[p] != 2; p = parent[p]) selected[p] = 2;
+  for (char& s : selected) s = s != 0;
   if (std::find(selected.begin(), selected.end(), 1) == selected.end())
     throw ImportError(file, "", "no skin and no node animation: nothing to import");
 
@@ -326,14 +389,19 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
   auto skeleton = std::make_shared<Skeleton>();
   std::vector<int> joint_of_node(node_count, -1), node_of_joint;
   std::vector<int> stack;
+  std::unordered_set<std::string> names;
   for (int i = node_count - 1; i >= 0; --i)
     if (parent[i] < 0 && selected[i]) stack.push_back(i);
   while (!stack.empty()) {
     const int n = stack.back();
     stack.pop_back();
+    CheckJointCount(skeleton->joint_count() + 1, options.limits, file, "nodes[" + std::to_string(n) + "]");
     Joint joint;
     joint.name = model.nodes[n].name.empty() ? "node" + std::to_string(n) : model.nodes[n].name;
-    if (skeleton->FindJoint(joint.name) >= 0) joint.name += "_node" + std::to_string(n);  // glTF names need not be unique
+    if (!names.insert(joint.name).second) {  // glTF names need not be unique
+      joint.name += "_node" + std::to_string(n);
+      names.insert(joint.name);
+    }
     joint.parent = parent[n] >= 0 ? joint_of_node[parent[n]] : -1;
     joint.rest = NodeRest(model.nodes[n], file, n);
     joint_of_node[n] = skeleton->joint_count();
@@ -347,6 +415,7 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
   // Decode the animation's tracks.
   const AccessorReader reader(model, file);
   std::vector<Track> tracks;
+  std::unordered_set<std::int64_t> targets;  // joint * 3 + path
   if (animation_index >= 0) {
     const auto& anim = model.animations[animation_index];
     const std::string anim_path = "animations[" + std::to_string(animation_index) + "]";
@@ -359,9 +428,8 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
       else if (ch.target_path == "scale") track.path = 2, track.components = 3;
       else continue;
       track.joint = joint_of_node[ch.target_node];
-      for (const Track& other : tracks)
-        if (other.joint == track.joint && other.path == track.path)
-          throw ImportError(file, where, "second channel for the same node and path");
+      if (!targets.insert(std::int64_t{track.joint} * 3 + track.path).second)
+        throw ImportError(file, where, "second channel for the same node and path");
       if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
         throw ImportError(file, where + ".sampler", "sampler index out of range");
       const auto& sampler = anim.samplers[ch.sampler];
@@ -405,11 +473,17 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
     if (std::abs(rate - std::round(rate)) < 1e-3 * rate) rate = std::round(rate);
     rate = std::clamp(rate, 0.01, 480.0);
   }
+  if (const std::string problem = SampleRateProblem(rate); !problem.empty()) throw ImportError(file, "", "--gltf-fps: " + problem);
+  // The resampled length is checked against the caps before anything is allocated.
   const double frames_f = std::round((end - start) * rate) + 1.0;
-  if (frames_f > 1e7) throw ImportError(file, "", "animation too long to resample at " + std::to_string(rate) + " Hz");
-  if (frames_f * static_cast<double>(4 * tracks.size() + 1) > double(1 << 28))  // 1 GiB of samples
-    throw ImportError(file, "", "animation too large: " + std::to_string(static_cast<long long>(frames_f)) + " frames");
+  const std::string resampling = "animation resampled at " + std::to_string(rate) + " Hz";
+  if (!(frames_f <= double(options.limits.max_frames)))
+    throw ImportError(file, "", resampling + " is " + (std::isfinite(frames_f) ? std::to_string(static_cast<long long>(frames_f)) : std::string("unbounded")) +
+                                    " frames, over the cap of " + std::to_string(options.limits.max_frames) + " (--max-frames, or a lower --gltf-fps)");
   const int frames = static_cast<int>(frames_f);
+  long long channel_total = 0;
+  for (const Track& t : tracks) channel_total += t.components;
+  CheckFrameCount(frames, channel_total, options.limits, file, "");
 
   // Channels: per joint, translation, rotation (quaternion), scale.
   std::vector<int> first_channel(tracks.size());
@@ -462,7 +536,7 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
 }
 
 ImportedClip ImportGltfFile(const std::string& path, const ImportOptions& options) {
-  const std::string bytes = ReadFileBytes(path);
+  const std::string bytes = ReadFileBytes(path, options.limits.max_file_bytes);
   const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   return ImportGltf(bytes, path, binary, options, base_dir);

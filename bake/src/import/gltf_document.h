@@ -21,7 +21,9 @@ struct GltfDocument {
 };
 
 // Loads .gltf / .glb bytes with images left undecoded; throws ImportError.
+// External buffers are read only under options.gltf_file_root (default:
+// base_dir), within options.limits.
 std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const std::string& file_name,
-                                               const std::string& base_dir, bool binary);
+                                               const std::string& base_dir, bool binary, const ImportOptions& options);
 
 }  // namespace wavanim

@@ -5,6 +5,8 @@
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/input_limits.h"
+#include "wavanim/bake/text_scanner.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/runtime/wavelet_clip.h"
 
@@ -12,7 +14,12 @@ namespace wavanim {
 
 ImportedClip ImportWclipFile(const std::string& path, const ImportOptions& options) {
   WaveletClipFile file;
-  if (std::string e = file.Open(path); !e.empty()) throw ImportError(path, "", e.substr(e.find(": ") == std::string::npos ? 0 : e.find(": ") + 2));
+  const std::string bytes = ReadFileBytes(path, options.limits.max_file_bytes);
+  if (std::string e = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, path); !e.empty())
+    throw ImportError(path, "", e.substr(e.find(": ") == std::string::npos ? 0 : e.find(": ") + 2));
+  // Decoding makes frames x channels floats: the caps of any other clip apply.
+  CheckFrameCount(file.clip().frame_count(), static_cast<long long>(file.clip().signals().size()),
+                  options.limits, path, "header");
   ImportedClip out;
   out.source.format = SourceFormat::kWaveletClip;
   out.source.path = path;

@@ -1,13 +1,21 @@
 // Errors of the offline tools. Every message names the file, the place in it
 // (line, byte offset or JSON path) and what is wrong, e.g.
 //   "walk.bvh:212: expected 96 values in frame 17, found 95"
-// The command-line tool prints what() on one line and exits with 1.
+// The command-line tool prints what() on one line and exits with 1. Parts that
+// come from the input (a token, a name, a path) are elided to a few hundred
+// characters, so that a hostile file cannot make a message of megabytes.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace wavanim {
+
+// `text` if at most `max_chars` long, else its start and end around " ... ";
+// line breaks become spaces, so a message stays one line.
+std::string ElideForMessage(std::string_view text, std::size_t max_chars = 300);
 
 class Error : public std::runtime_error {
  public:
@@ -19,7 +27,8 @@ class Error : public std::runtime_error {
 class ImportError : public Error {
  public:
   ImportError(const std::string& file, const std::string& where, const std::string& what)
-      : Error(file + (where.empty() ? "" : ":" + where) + ": " + what) {}
+      : Error(ElideForMessage(file, 200) + (where.empty() ? "" : ":" + ElideForMessage(where, 80)) + ": " +
+              ElideForMessage(what)) {}
 };
 
 // Bad command-line usage (exit code 2).

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "wavanim/bake/input_limits.h"
 #include "wavanim/runtime/clip.h"
 
 namespace wavanim {
@@ -54,6 +55,11 @@ struct ImportOptions {
   double gltf_sample_rate = 0.0;
   // .wclip baked without its skeleton: a clip file with the same skeleton (--skeleton).
   std::string wclip_skeleton_path;
+  // glTF: external buffers may be read from this folder and below (--allow-files-under);
+  // empty = only the glTF's own folder and below.
+  std::string gltf_file_root;
+  // Caps on untrusted input (docs/security.md).
+  InputLimits limits;
 };
 
 // Parses "m", "cm", "mm", "in", "inch", "ft", "asf" (1/0.45 inch) or a number of metres.

@@ -1,12 +1,15 @@
 // Whitespace-separated token reader with line numbers, shared by the BVH,
 // ASF and AMC readers. Tokens never contain spaces, tabs, CR or LF; "\r\n"
 // and "\n" both end a line. All number parsing is strict: the whole token
-// must be a finite number.
+// must be a finite number. A leading UTF-8 byte-order mark is skipped.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "wavanim/bake/input_limits.h"
 
 namespace wavanim {
 
@@ -15,8 +18,12 @@ std::optional<double> ParseFiniteDouble(std::string_view token);
 // Parses a whole token as a base-10 integer; nullopt otherwise.
 std::optional<long long> ParseInteger(std::string_view token);
 
-// Reads a whole file into memory; throws ImportError if it cannot be read.
-std::string ReadFileBytes(const std::string& path);
+// Reads a whole regular file into memory; throws ImportError if it cannot be
+// read, is a directory or device, or is larger than `max_bytes`.
+std::string ReadFileBytes(const std::string& path, std::uint64_t max_bytes = InputLimits{}.max_file_bytes);
+
+// `text` without a leading UTF-8 byte-order mark (which editors on Windows write).
+std::string_view WithoutByteOrderMark(std::string_view text);
 
 class TextScanner {
  public:

@@ -12,6 +12,9 @@
 
 namespace wavanim {
 
+// Deepest joint nesting the reader accepts, and the writer writes.
+inline constexpr int kBvhMaxDepth = 256;
+
 ImportedClip ImportBvh(std::string_view text, const std::string& file_name, const ImportOptions& options = {});
 ImportedClip ImportBvhFile(const std::string& path, const ImportOptions& options = {});
 
