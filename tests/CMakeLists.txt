@@ -17,6 +17,7 @@ add_executable(wavanim_tests
   codec_cli_test.cpp
   fk_jacobian_test.cpp
   gltf_test.cpp
+  hostile_input_test.cpp
   metrics_test.cpp
   mfa_test.cpp
   mirror_test.cpp

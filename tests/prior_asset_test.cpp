@@ -150,6 +150,10 @@ TEST(PriorAsset, InconsistentFieldsWithAValidChecksumAreRejected) {
   expect(first_component, &nan, 8, "not finite");
   expect(first_component, &negative, 8, "weight must be positive");
   expect(first_component + 8, &negative, 8, "log-determinant disagrees");
+  // Finite but out of range: a solve with them would give NaN energies.
+  const double huge = 1e308, tiny = 1e-300;
+  expect(first_component + 16, &huge, 8, "component mean");
+  expect(first_component + 16 + 8 * 6, &tiny, 8, "component psi");
   const std::uint64_t wrong_hash = 99;
   expect(24, &wrong_hash, 8, "layout hash");
   expect(0, "WAVPRIOX", 8, "bad magic");

@@ -1,6 +1,7 @@
 #include "wavanim/bake/retarget.h"
 
 #include <algorithm>
+#include <unordered_map>
 #include <array>
 #include <cmath>
 #include <cctype>
@@ -63,28 +64,38 @@ std::string NormalName(std::string_view name) {
 // Per role and side (0 left, 1 right): the joint index in `s`, or -1.
 using RoleJoints = std::array<std::array<int, 2>, kRoleCount>;
 
-int FindNormal(const Skeleton& s, const std::string& normal) {
-  for (int j = 0; j < s.joint_count(); ++j)
-    if (NormalName(s.joints[j].name) == normal) return j;
-  return -1;
-}
-
-// The first of the '|'-separated `names` that `s` has.
-int FindAny(const Skeleton& s, std::string_view names) {
-  for (std::size_t begin = 0; begin <= names.size();) {
-    const std::size_t end = std::min(names.find('|', begin), names.size());
-    if (const int j = FindNormal(s, std::string(names.substr(begin, end - begin))); j >= 0) return j;
-    begin = end + 1;
+// A skeleton's joints by normal name (the first joint of each), built once:
+// lookups by name stay O(1) whatever the joint count.
+class NormalNames {
+ public:
+  explicit NormalNames(const Skeleton& s) {
+    for (int j = 0; j < s.joint_count(); ++j) index_.emplace(NormalName(s.joints[j].name), j);
   }
-  return -1;
-}
+  int Find(const std::string& normal) const {
+    const auto it = index_.find(normal);
+    return it == index_.end() ? -1 : it->second;
+  }
+  // The first of the '|'-separated `names` present.
+  int FindAny(std::string_view names) const {
+    for (std::size_t begin = 0; begin <= names.size();) {
+      const std::size_t end = std::min(names.find('|', begin), names.size());
+      if (const int j = Find(std::string(names.substr(begin, end - begin))); j >= 0) return j;
+      begin = end + 1;
+    }
+    return -1;
+  }
+
+ private:
+  std::unordered_map<std::string, int> index_;
+};
 
 // The convention that names the most joints of `s`, and its role joints.
 struct NamedRoles {
   RoleJoints joints{};
   std::string_view convention;
 };
-NamedRoles FindNamedRoles(const Skeleton& s) {
+NamedRoles FindNamedRoles(const Skeleton& skeleton) {
+  const NormalNames s(skeleton);
   NamedRoles best;
   int best_count = -1;
   for (const Convention& c : kConventions) {
@@ -95,10 +106,10 @@ NamedRoles FindNamedRoles(const Skeleton& s) {
       if (c.joints[r].empty()) continue;
       const std::string left(c.joints[r]);
       if (r < kFirstSidedRole) {
-        roles[r][0] = FindAny(s, left);
+        roles[r][0] = s.FindAny(left);
       } else {
-        roles[r][0] = FindNormal(s, left);
-        roles[r][1] = FindNormal(s, left.starts_with("left") ? "right" + left.substr(4) : "r" + left.substr(1));
+        roles[r][0] = s.Find(left);
+        roles[r][1] = s.Find(left.starts_with("left") ? "right" + left.substr(4) : "r" + left.substr(1));
       }
       count += (roles[r][0] >= 0) + (roles[r][1] >= 0);
     }
@@ -229,8 +240,9 @@ RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target, cons
     for (int side = 0; side < 2; ++side)
       if (tr[r][side] >= 0 && sr[r][side] >= 0) map.source_of[tr[r][side]] = sr[r][side];
   // Joints no role names: by equal name (fingers, props, a second spine bone).
+  const NormalNames source_names(source);
   for (int j = 0; j < target.joint_count(); ++j)
-    if (map.source_of[j] < 0) map.source_of[j] = FindNormal(source, NormalName(target.joints[j].name));
+    if (map.source_of[j] < 0) map.source_of[j] = source_names.Find(NormalName(target.joints[j].name));
   for (const auto& [target_name, source_name] : pairs) {
     const int t = target.FindJoint(target_name);
     if (t < 0) throw Error("retarget: the target skeleton has no joint '" + target_name + "'");

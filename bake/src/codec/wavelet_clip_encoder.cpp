@@ -61,30 +61,44 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
     const int j = skeleton.FindJoint(name);
     if (j < 0) throw Error("--joint-error: no joint named '" + name + "'");
     if (!(scale > 0) || !std::isfinite(scale)) throw Error("--joint-error: scale of '" + name + "' must be positive");
-    // The scale applies to the joint and everything below it unless overridden there.
+    // The scale applies to the joint and everything below it unless overridden
+    // there (parents come before their children: one pass).
+    std::vector<char> below(J, 0);
     for (int k = j; k < J; ++k) {
-      bool below = k == j;
-      for (int a = skeleton.joints[k].parent; a >= 0 && !below; a = skeleton.joints[a].parent) below = a == j;
-      if (below) p.joint_scale[k] = scale;
+      below[k] = k == j || (skeleton.joints[k].parent >= j && below[skeleton.joints[k].parent]);
+      if (below[k]) p.joint_scale[k] = scale;
     }
   }
   const double shell = settings.shell_cm / 100.0;
   // reach[j]: max over points below j of (chain length from j + shell) / scale of the point's joint.
-  std::vector<double> reach(J, 0.0);
+  // Computed bottom-up in one pass: per joint, for each distinct scale, the
+  // longest chain + shell below it (a few scales: 1 and the --joint-error ones).
+  std::vector<double> scales(p.joint_scale);
+  std::sort(scales.begin(), scales.end());
+  scales.erase(std::unique(scales.begin(), scales.end()), scales.end());
+  const std::size_t S = scales.size();
+  auto scale_index = [&](int joint) {
+    return static_cast<std::size_t>(std::lower_bound(scales.begin(), scales.end(), p.joint_scale[joint]) - scales.begin());
+  };
+  constexpr double kNone = -1e300;
+  std::vector<double> longest(static_cast<std::size_t>(J) * S, kNone);
   for (int j = 0; j < J; ++j) {
-    double chain = 0;  // accumulate up the ancestors
-    for (int a = j; a >= 0; a = skeleton.joints[a].parent) {
-      const double per_joint_shell = settings.per_joint_shell_cm.empty() ? shell : settings.per_joint_shell_cm[j] / 100.0;
-      reach[a] = std::max(reach[a], (chain + per_joint_shell) / p.joint_scale[j]);
-      chain += glm::length(glm::dvec3(skeleton.joints[a].rest.translation));
-    }
+    const double per_joint_shell = settings.per_joint_shell_cm.empty() ? shell : settings.per_joint_shell_cm[j] / 100.0;
+    longest[j * S + scale_index(j)] = per_joint_shell;
   }
   for (const EndSite& e : skeleton.end_sites) {
-    double chain = glm::length(glm::dvec3(e.offset));
-    for (int a = e.parent; a >= 0; a = skeleton.joints[a].parent) {
-      reach[a] = std::max(reach[a], chain / p.joint_scale[e.parent]);
-      chain += glm::length(glm::dvec3(skeleton.joints[a].rest.translation));
-    }
+    double& l = longest[e.parent * S + scale_index(e.parent)];
+    l = std::max(l, glm::length(glm::dvec3(e.offset)));
+  }
+  std::vector<double> reach(J, 0.0);
+  for (int j = J - 1; j >= 0; --j) {
+    for (std::size_t k = 0; k < S; ++k)
+      if (longest[j * S + k] > kNone) reach[j] = std::max(reach[j], longest[j * S + k] / scales[k]);
+    const int parent = skeleton.joints[j].parent;
+    if (parent < 0) continue;
+    const double bone = glm::length(glm::dvec3(skeleton.joints[j].rest.translation));
+    for (std::size_t k = 0; k < S; ++k)
+      if (longest[j * S + k] > kNone) longest[parent * S + k] = std::max(longest[parent * S + k], longest[j * S + k] + bone);
   }
   // A translation moves every point below by the same amount.
   std::vector<double> finest_scale(J, 1e300);

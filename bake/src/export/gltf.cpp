@@ -87,6 +87,13 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
     }
     model.scenes.push_back(scene);
     model.defaultScene = 0;
+    // A skin of every joint (no mesh, no inverse bind matrices: both are
+    // optional), so that joints the clip does not animate are still joints to
+    // a reader, ours included.
+    tinygltf::Skin skin;
+    skin.name = "wavanim";
+    for (int j = 0; j < joints; ++j) skin.joints.push_back(j);
+    model.skins.push_back(skin);
   }
 
   // Which joints get which channels: those the clip animates.

@@ -224,8 +224,7 @@ bool ReadConfinedFile(std::vector<unsigned char>* out, std::string* err, const s
   std::error_code ec;
   const std::filesystem::path real = std::filesystem::canonical(path, ec);
   if (ec || !IsInside(real, policy.root)) {
-    if (err) *err += "external buffer '" + ElideForMessage(path, 120) + "' is outside the folder '" + policy.root.string() +
-                     "' (pass --allow-files-under DIR to allow it)\n";
+    if (err) *err += "outside the glTF's folder (--allow-files-under DIR allows it): external buffer '" + ElideForMessage(path, 120) + "'\n";
     return false;
   }
   try {
