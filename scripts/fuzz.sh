@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
-# Runs each libFuzzer target for SECONDS (default 60).
-#   bash scripts/fuzz.sh 600               # builds build/fuzz (clang, ASan + UBSan) first
-#   bash scripts/fuzz.sh 10 build/sanitize # uses an existing build configured with -DWAVANIM_FUZZERS=ON
+# Runs every libFuzzer target, for a time or for a number of executions.
+#   bash scripts/fuzz.sh 600                    # each target 600 s; builds build/fuzz (clang, ASan + UBSan) first
+#   bash scripts/fuzz.sh 10 build/sanitize      # uses an existing build configured with -DWAVANIM_FUZZERS=ON
+#   bash scripts/fuzz.sh --runs 10000000        # the campaign of docs/reliability.md: 10^7 executions each
 # Corpora live in BUILD/corpus/<target>, seeded from tests/fuzz/seeds and from
-# files the demo and train-prior generate; crashes go to BUILD/crashes.
+# files the demo and train-prior generate; dictionaries from tests/fuzz/dict;
+# crashes go to BUILD/crashes; BUILD/fuzz-summary.tsv gets one line per target
+# (executions, seconds, coverage edges, features, corpus files and bytes, findings).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${1:-60}
+mode=time
+if [ "${1:-}" = "--runs" ]; then mode=runs; shift; fi
+amount=${1:-60}
 build=${2:-}
-targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip)
+targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip fuzz_hierarchy fuzz_export_bvh fuzz_export_gltf)
 if [ -z "$build" ]; then
   build=build/fuzz
-  CC=clang CXX=clang++ bash scripts/configure.sh "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DWAVANIM_FUZZERS=ON \
+  CC=clang CXX=clang++ bash scripts/configure.sh "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DWAVANIM_FUZZERS=ON \
     -DWAVANIM_BUILD_TESTS=OFF -DWAVANIM_WERROR=ON >/dev/null
 fi
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" wavanim
@@ -24,22 +29,34 @@ mkdir -p "$build"/crashes "$build"/demo
 "$tool" demo --export-only --frames 40 --output-dir "$build"/demo40 >/dev/null
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk.wclip --max-error 0.1 --foot-ik --quiet
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-packed.wclip --max-error 0.1 --coding packed --quiet
-# One target: corpus seeded, run for $seconds, its summary in $build/fuzz-$t.log.
+# One target: corpus seeded, run, its summary in $build/fuzz-$t.log and a line of $build/fuzz-summary-$t.tsv.
 run_target() {
-  local t=$1 corpus=$build/corpus/$1
+  local t=$1 corpus=$build/corpus/$1 seeds=${1#fuzz_} dict=""
+  case $t in fuzz_export_*) seeds=export ;; esac
   mkdir -p "$corpus"
-  cp -n tests/fuzz/seeds/"${t#fuzz_}"/* "$corpus"/ 2>/dev/null || true
+  cp -n tests/fuzz/seeds/"$seeds"/* "$corpus"/ 2>/dev/null || true
   case $t in
     fuzz_bvh) cp -n "$build"/demo/walk.bvh "$corpus"/ ;;
     fuzz_gltf) cp -n "$build"/demo/walk.glb "$corpus"/ ;;
     fuzz_prior_asset) cp -n "$build"/demo/walk.wprior "$corpus"/ ;;
     fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$corpus"/ ;;
   esac
-  { echo "-- $t for ${seconds}s"
-    ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
-      -rss_limit_mb=2048 -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" 2>&1 |
-      grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|Done" || true
-  } >"$build"/fuzz-"$t".log
+  [ -f tests/fuzz/dict/"$seeds".dict ] && dict=-dict=tests/fuzz/dict/"$seeds".dict
+  local limit=-max_total_time="$amount"
+  [ "$mode" = runs ] && limit=-runs="$amount"
+  local max_len=8192
+  [ "$t" = fuzz_hierarchy ] && max_len=128
+  local start=$SECONDS
+  ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" "$limit" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 $dict \
+    -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" >"$build"/fuzz-"$t".full.log 2>&1 || true
+  grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|DONE|Done" "$build"/fuzz-"$t".full.log >"$build"/fuzz-"$t".log || true
+  local execs cov ft findings
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build"/fuzz-"$t".full.log | tail -1 || true)
+  cov=$({ grep -oE 'cov: [0-9]+' "$build"/fuzz-"$t".full.log || true; } | tail -1 | cut -d' ' -f2)
+  ft=$({ grep -oE 'ft: [0-9]+' "$build"/fuzz-"$t".full.log || true; } | tail -1 | cut -d' ' -f2)
+  findings=$(find "$build"/crashes -name "$t-*" | wc -l)
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "${execs:-0}" $((SECONDS - start)) "${cov:-0}" "${ft:-0}" \
+    "$(ls "$corpus" | wc -l)" "$(du -sb "$corpus" | cut -f1)" "$findings" >"$build"/fuzz-summary-"$t".tsv
 }
 # As many targets at once as there are cores (each fuzzer is single-threaded).
 parallel=$(nproc)
@@ -49,10 +66,13 @@ for t in "${targets[@]}"; do
 done
 wait
 status=0
+printf 'target\texecutions\tseconds\tcoverage_edges\tfeatures\tcorpus_files\tcorpus_bytes\tfindings\n' >"$build"/fuzz-summary.tsv
 for t in "${targets[@]}"; do
   cat "$build"/fuzz-"$t".log
+  cat "$build"/fuzz-summary-"$t".tsv >>"$build"/fuzz-summary.tsv
   if ls "$build"/crashes/"$t"-* >/dev/null 2>&1; then
     echo "$t: crash found ($build/crashes)"; status=1
   fi
 done
+column -t -s $'\t' "$build"/fuzz-summary.tsv
 exit $status

@@ -168,3 +168,28 @@ TEST(Bvh, DeeplyNestedHierarchyIsRejected) {
 
 }  // namespace
 }  // namespace wavanim
+
+namespace wavanim {
+namespace {
+
+TEST(Bvh, NamesAreWrittenSoThatTheyReadBackAsTheSameJoints) {
+  ImportedClip walk = MakeSyntheticWalk({.frames = 3});
+  auto renamed = std::make_shared<Skeleton>(*walk.clip.skeleton);
+  Skeleton& s = *renamed;
+  s.joints[1].name = "line\nbreak";
+  s.joints[2].name = " padded ";
+  s.joints[3].name = "brace{";
+  s.joints[4].name = "line_break";  // what joints[1] becomes: made unique
+  ASSERT_EQ(s.Finalize(), "");
+  walk.clip.skeleton = renamed;
+  const ImportedClip back = ImportBvh(ExportBvh(walk), "back.bvh");
+  ASSERT_EQ(back.clip.skeleton->joint_count(), s.joint_count());
+  EXPECT_EQ(back.clip.skeleton->joints[1].name, "line_break");
+  EXPECT_EQ(back.clip.skeleton->joints[2].name, "_padded_");
+  EXPECT_EQ(back.clip.skeleton->joints[3].name, "brace{_");
+  EXPECT_EQ(back.clip.skeleton->joints[4].name, "line_break_4");
+  for (int j = 5; j < s.joint_count(); ++j) EXPECT_EQ(back.clip.skeleton->joints[j].name, s.joints[j].name);
+}
+
+}  // namespace
+}  // namespace wavanim

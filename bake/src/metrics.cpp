@@ -179,7 +179,7 @@ ErrorReport ErrorMeasurer::Measure(const Clip& decoded, Kept* kept) const {
     for (int j = 0; j < joints; ++j) {
       if (!kept->affected_[j]) continue;
       // The same arithmetic as LocalToModel: model = parent's model * local matrix.
-      const glm::dmat4 m = ToMatrix(ComputeJointLocal<double>(b, j, decoded.samples.data() + f, stride));
+      const glm::dmat4 m = ToMatrix(ComputeJointLocal<double>(b, j, decoded.frame_samples(f), stride));
       const int p = b.joints[j].parent;
       const glm::dmat4* parent = p < 0 ? nullptr : kept->affected_[p] ? &kept->candidate_model_[row + p] : &kept->model_[row + p];
       kept->candidate_model_[row + j] = parent ? *parent * m : m;

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/runtime/joint_name_index.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 #include "wavanim/runtime/rotation.h"
@@ -62,9 +63,10 @@ SkeletonMirror FindSkeletonMirror(const Skeleton& s, double tolerance) {
   m.partner.resize(static_cast<std::size_t>(n));
   std::vector<bool> left(static_cast<std::size_t>(n), false);
   int pairs = 0;
+  const JointNameIndex names(s);
   for (int j = 0; j < n; ++j) {
     const Swapped other = SwappedSide(s.joints[j].name);
-    const int k = other.name.empty() ? -1 : s.FindJoint(other.name);
+    const int k = other.name.empty() ? -1 : names.Find(other.name);
     m.partner[j] = k >= 0 ? k : j;
     left[j] = other.left;
     pairs += k >= 0;
@@ -117,7 +119,7 @@ Clip MirrorClip(const Clip& clip, const SkeletonMirror& m) {
   std::vector<glm::dvec3> position(static_cast<std::size_t>(n));
   std::vector<glm::dvec3> previous(static_cast<std::size_t>(n), glm::dvec3(0.0));  // last frame's Euler angles per joint
   for (int f = 0; f < clip.frame_count; ++f) {
-    ComputeLocalPose<double>(s, clip.samples.data() + f, static_cast<std::size_t>(clip.frame_count), local);
+    ComputeLocalPose<double>(s, clip.frame_samples(f), static_cast<std::size_t>(clip.frame_count), local);
     LocalToModelTransforms<double>(s, local, model);
     for (int j = 0; j < n; ++j) {
       rotation[m.partner[j]] = MirrorRotation(model[j].rotation, m.normal);

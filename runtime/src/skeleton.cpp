@@ -1,6 +1,7 @@
 #include "wavanim/runtime/skeleton.h"
 
 #include <cmath>
+#include <unordered_set>
 
 #include "wavanim/runtime/fnv1a.h"
 
@@ -26,12 +27,11 @@ int ChannelComponent(ChannelType t) {
 std::string Skeleton::Finalize() {
   joint_channels_.assign(joints.size(), JointChannelIndices{});
   for (auto& row : joint_channels_) row.fill(-1);
-  joint_of_name_.clear();
-  joint_of_name_.reserve(joints.size());
+  std::unordered_set<std::string_view> names;
   for (int j = 0; j < joint_count(); ++j) {
     const Joint& joint = joints[j];
     if (joint.name.empty()) return "joint " + std::to_string(j) + " has no name";
-    if (!joint_of_name_.emplace(joint.name, j).second) return "duplicate joint name '" + joint.name + "'";
+    if (!names.insert(joint.name).second) return "duplicate joint name '" + joint.name + "'";
     if (joint.parent < -1 || joint.parent >= j)
       return "joint '" + joint.name + "' has parent index " + std::to_string(joint.parent) +
              " (parents must come before their children)";
@@ -65,13 +65,6 @@ std::string Skeleton::Finalize() {
 }
 
 int Skeleton::FindJoint(std::string_view name) const {
-  // The index is used while it matches the joints (Finalize() after an edit
-  // rebuilds it); a skeleton being built falls back to a scan.
-  if (joint_of_name_.size() == joints.size()) {
-    const auto it = joint_of_name_.find(std::string(name));
-    if (it == joint_of_name_.end()) return -1;
-    if (it->second < joint_count() && joints[it->second].name == name) return it->second;
-  }
   for (int j = 0; j < joint_count(); ++j)
     if (joints[j].name == name) return j;
   return -1;

@@ -2,7 +2,9 @@
 // bytes first, so mutations reach the field validation behind it.
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
+#include <string_view>
 #include <string>
 
 #include "wavanim/bake/error.h"
@@ -17,11 +19,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const wavanim::PriorAsset asset = wavanim::ReadPriorAsset(bytes, "fuzz.wprior");
+    // A prior that loads gives finite energies and gradients where a solve
+    // starts (the origin and the first component's mean).
     wavanim::MfaModel::Workspace w;
-    const Eigen::VectorXd x = Eigen::VectorXd::Zero(asset.mfa.dimension());
     Eigen::VectorXd g;
-    (void)asset.mfa.NegLogDensity(x, &g, w);
-  } catch (const wavanim::ImportError&) {
+    for (const Eigen::VectorXd& x : {Eigen::VectorXd(Eigen::VectorXd::Zero(asset.mfa.dimension())), asset.mfa.components()[0].mean}) {
+      const double e = asset.mfa.NegLogDensity(x, &g, w);
+      if (!std::isfinite(e) || !g.allFinite()) __builtin_trap();
+    }
+  } catch (const wavanim::ImportError& e) {
+    if (std::string_view(e.what()).find("fuzz.wprior") == std::string_view::npos) __builtin_trap();
   }
   return 0;
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <unordered_set>
 
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/error.h"
@@ -88,7 +89,33 @@ void AppendVector(std::string& out, const glm::vec3& v, double unit) {
 struct Hierarchy {
   std::vector<std::vector<int>> children;
   std::vector<std::vector<int>> end_sites;  // indices into skeleton.end_sites, per joint
+  std::vector<std::string> names;           // as written
 };
+
+// Joint names as a BVH reader reads them back: the rest of the line, trimmed,
+// a trailing '{' taken as the brace. Control characters become '_', as do
+// leading and trailing spaces and a trailing '{'; a name that then repeats
+// another gets "_<index>".
+std::vector<std::string> BvhJointNames(const Skeleton& skeleton) {
+  std::vector<std::string> names(skeleton.joints.size());
+  std::unordered_set<std::string> used;
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    std::string name = skeleton.joints[j].name;
+    for (char& c : name)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+    for (std::size_t i = 0; i < name.size() && name[i] == ' '; ++i) name[i] = '_';
+    for (std::size_t i = name.size(); i > 0 && name[i - 1] == ' '; --i) name[i - 1] = '_';
+    if (name.empty() || name.back() == '{') name += '_';
+    if (used.count(name)) {
+      std::string unique = name + "_" + std::to_string(j);
+      while (used.count(unique)) unique += "_";
+      name = unique;
+    }
+    used.insert(name);
+    names[j] = std::move(name);
+  }
+  return names;
+}
 
 void WriteEndSite(std::string& out, const glm::vec3& offset, int depth, double unit) {
   Indent(out, depth);
@@ -121,7 +148,7 @@ void WriteHierarchy(std::string& out, const Skeleton& skeleton, const std::vecto
     }
     const Joint& joint = skeleton.joints[j];
     Indent(out, depth);
-    out += (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n";
+    out += (joint.parent < 0 ? "ROOT " : "JOINT ") + tree.names[j] + "\n";
     Indent(out, depth);
     out += "{\n";
     Indent(out, depth + 1);
@@ -149,6 +176,7 @@ std::string ExportBvh(const ImportedClip& imported, const BvhExportOptions& opti
   const double unit = options.unit_in_metres.value_or(imported.source.unit_in_metres);
   const std::vector<JointLayout> layout = PlanLayout(skeleton);
   Hierarchy tree;
+  tree.names = BvhJointNames(skeleton);
   tree.children.resize(skeleton.joints.size());
   tree.end_sites.resize(skeleton.joints.size());
   std::vector<int> depth(skeleton.joints.size(), 0);

@@ -206,7 +206,7 @@ Transform NodeRest(const tinygltf::Node& node, const std::string& file, int inde
 // External buffers: regular files only (not devices or fifos), inside the
 // allowed folder (symlinks resolved first), within the input size cap.
 struct BufferReadPolicy {
-  std::filesystem::path root;  // canonical
+  std::string root;  // resolved (canonical) only when a file is read
   std::uint64_t max_bytes = 0;
 };
 
@@ -221,9 +221,10 @@ bool IsInside(const std::filesystem::path& path, const std::filesystem::path& ro
 
 bool ReadConfinedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user_data) {
   const auto& policy = *static_cast<const BufferReadPolicy*>(user_data);
-  std::error_code ec;
+  std::error_code ec, root_ec;
   const std::filesystem::path real = std::filesystem::canonical(path, ec);
-  if (ec || !IsInside(real, policy.root)) {
+  const std::filesystem::path root = std::filesystem::canonical(policy.root, root_ec);
+  if (ec || root_ec || !IsInside(real, root)) {
     if (err) *err += "outside the glTF's folder (--allow-files-under DIR allows it): external buffer '" + ElideForMessage(path, 120) + "'\n";
     return false;
   }
@@ -282,12 +283,7 @@ std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const s
   doc->binary = binary;
   BufferReadPolicy policy;
   policy.max_bytes = options.limits.max_file_bytes;
-  {
-    const std::string root = options.gltf_file_root.empty() ? (base_dir.empty() ? "." : base_dir) : options.gltf_file_root;
-    std::error_code ec;
-    policy.root = std::filesystem::canonical(root, ec);
-    if (ec) throw ImportError(file_name, "", "cannot resolve the folder '" + root + "' for external buffers: " + ec.message());
-  }
+  policy.root = options.gltf_file_root.empty() ? (base_dir.empty() ? "." : base_dir) : options.gltf_file_root;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&KeepImageUndecoded, nullptr);
   loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &ReadConfinedFile, &tinygltf::WriteWholeFile, &policy});

@@ -33,6 +33,9 @@ class Clip {
     return {samples.data() + static_cast<std::size_t>(c) * frame_count, static_cast<std::size_t>(frame_count)};
   }
   float value(int c, int f) const { return samples[static_cast<std::size_t>(c) * frame_count + f]; }
+  // Channel 0 at frame f, the start of a frame's strided values (stride
+  // frame_count); null for a clip without channels.
+  const float* frame_samples(int f) const { return samples.empty() ? nullptr : samples.data() + f; }
 
   // Every channel's value at one frame, in channel order (one pose vector;
   // allocates: for tools and tests, not the per-frame path).

@@ -36,7 +36,7 @@ void RestLocalPose(const Skeleton& skeleton, std::span<TransformT<T>> out) {
 // The local pose of frame `frame` (0 <= frame < clip.frame_count) of a clip.
 template <typename T>
 void ClipFrameLocalPose(const Clip& clip, int frame, std::span<TransformT<T>> out) {
-  ComputeLocalPose<T>(*clip.skeleton, clip.samples.data() + frame, static_cast<std::size_t>(clip.frame_count), out);
+  ComputeLocalPose<T>(*clip.skeleton, clip.frame_samples(frame), static_cast<std::size_t>(clip.frame_count), out);
 }
 
 }  // namespace wavanim

@@ -19,7 +19,6 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "wavanim/runtime/rotation.h"
@@ -91,7 +90,7 @@ class Skeleton {
 
   // Valid after Finalize().
   const JointChannelIndices& joint_channels(int joint) const { return joint_channels_[joint]; }
-  int FindJoint(std::string_view name) const;  // -1 if absent; O(1) after Finalize()
+  int FindJoint(std::string_view name) const;  // -1 if absent
   bool HasEulerRotation(int joint) const;
   bool HasQuaternionRotation(int joint) const;
 
@@ -105,7 +104,6 @@ class Skeleton {
 
  private:
   std::vector<JointChannelIndices> joint_channels_;
-  std::unordered_map<std::string, int> joint_of_name_;  // built by Finalize()
 };
 
 }  // namespace wavanim
