@@ -46,9 +46,14 @@ run_target() {
   [ "$mode" = runs ] && limit=-runs="$amount"
   local max_len=8192
   [ "$t" = fuzz_hierarchy ] && max_len=128
+  # The hierarchy generator builds up to 4096 joints deep: on a 512 KiB stack a
+  # recursive walk over them overflows, where 8 MiB would hide it.
+  local stack=8192
+  [ "$t" = fuzz_hierarchy ] && stack=512
   local start=$SECONDS
-  ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" "$limit" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 $dict \
-    -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" >"$build"/fuzz-"$t".full.log 2>&1 || true
+  ( ulimit -s "$stack"
+    ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" "$limit" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 $dict \
+      -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" >"$build"/fuzz-"$t".full.log 2>&1 ) || true
   grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|DONE|Done" "$build"/fuzz-"$t".full.log >"$build"/fuzz-"$t".log || true
   local execs cov ft findings
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build"/fuzz-"$t".full.log | tail -1 || true)

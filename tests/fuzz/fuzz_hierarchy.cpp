@@ -21,7 +21,7 @@
 
 namespace {
 
-constexpr int kMaxJoints = 12'000;
+constexpr int kMaxJoints = 4096;
 
 // parent[j] < j, -1 for the root (joint 0).
 struct Hierarchy {
@@ -30,7 +30,7 @@ struct Hierarchy {
 };
 
 // Bytes: < 128 add a child and descend; < 192 climb (b - 127) levels;
-// < 240 add a child without descending (a fan); else a chain of (b - 239) * 256.
+// < 240 add a child without descending (a fan); else a chain of (b - 239) * 64.
 Hierarchy Build(const std::uint8_t* data, std::size_t size) {
   Hierarchy h;
   h.parent.push_back(-1);
@@ -51,7 +51,7 @@ Hierarchy Build(const std::uint8_t* data, std::size_t size) {
     } else if (b < 240) {
       add(current);
     } else {
-      for (int k = 0; k < (b - 239) * 256 && static_cast<int>(h.parent.size()) < kMaxJoints; ++k) current = add(current);
+      for (int k = 0; k < (b - 239) * 64 && static_cast<int>(h.parent.size()) < kMaxJoints; ++k) current = add(current);
     }
   }
   return h;

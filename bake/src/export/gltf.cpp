@@ -2,6 +2,9 @@
 
 #include <cstring>
 #include <sstream>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "../import/gltf_document.h"
 #include "wavanim/bake/atomic_file.h"
@@ -47,6 +50,49 @@ int AppendFloats(tinygltf::Model& model, const std::vector<float>& data, int typ
   }
   model.accessors.push_back(accessor);
   return static_cast<int>(model.accessors.size()) - 1;
+}
+
+// tinygltf writes an object with no members (a scene without nodes, an empty
+// sampler) as null, which readers, tinygltf included, refuse; such entries of
+// the top-level arrays are written as {} instead.
+// Returns the fixed text, or an empty string when there was nothing to fix.
+std::string ReplaceNullEntries(std::string_view json_text, bool pretty) {
+  nlohmann::json doc = nlohmann::json::parse(json_text.begin(), json_text.end());
+  bool changed = false;
+  for (auto& [key, value] : doc.items()) {
+    if (!value.is_array()) continue;
+    for (auto& entry : value)
+      if (entry.is_null()) entry = nlohmann::json::object(), changed = true;
+  }
+  if (!changed) return {};
+  return doc.dump(pretty ? 2 : -1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::string WithoutNullObjects(std::string out, bool binary) {
+  if (!binary) {
+    std::string fixed = out.find("null") == std::string::npos ? std::string() : ReplaceNullEntries(out, true);
+    return fixed.empty() ? out : fixed;
+  }
+  // GLB: header (magic, version, length), the JSON chunk, then the BIN chunk.
+  std::uint32_t json_length = 0;
+  if (out.size() < 20) throw Error("glTF writer: GLB output too short");
+  std::memcpy(&json_length, out.data() + 12, 4);
+  if (json_length > out.size() - 20) throw Error("glTF writer: bad GLB JSON chunk");
+  const std::string_view json_text(out.data() + 20, json_length);
+  if (json_text.find("null") == std::string_view::npos) return out;
+  std::string json = ReplaceNullEntries(json_text, false);
+  if (json.empty()) return out;
+  json.append((4 - json.size() % 4) % 4, ' ');
+  const std::string rest = out.substr(20 + json_length);
+  std::string glb = out.substr(0, 12);
+  const auto new_length = static_cast<std::uint32_t>(json.size());
+  glb.append(reinterpret_cast<const char*>(&new_length), 4);
+  glb.append(out, 16, 4);  // "JSON"
+  glb += json;
+  glb += rest;
+  const auto total = static_cast<std::uint32_t>(glb.size());
+  std::memcpy(glb.data() + 8, &total, 4);
+  return glb;
 }
 
 }  // namespace
@@ -152,7 +198,7 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
   writer.SetImageWriter(&KeepImageAsIs, nullptr);
   std::ostringstream stream;
   if (!writer.WriteGltfSceneToStream(&model, stream, !binary, binary)) throw Error("glTF writer failed");
-  return std::move(stream).str();
+  return WithoutNullObjects(std::move(stream).str(), binary);
 }
 
 void ExportGltfFile(const ImportedClip& clip, const std::string& path, std::vector<std::string>* warnings) {

@@ -42,7 +42,7 @@ class BvhReader {
       const auto t = scan_.Peek();
       if (t.text == "ROOT") {
         scan_.Next();
-        ReadJoint(-1, 0);
+        ReadJoint(-1);
       } else {
         break;
       }
@@ -129,9 +129,15 @@ class BvhReader {
     return token.empty() ? std::string("end of file") : "'" + std::string(token.substr(0, 40)) + "'";
   }
 
-  // After "ROOT"/"JOINT": name, '{', OFFSET, CHANNELS, children, '}'.
-  void ReadJoint(int parent, int depth) {
-    if (depth > kMaxDepth) scan_.Fail(scan_.line(), "hierarchy nested deeper than " + std::to_string(kMaxDepth));
+  // A joint whose '}' has not been read yet.
+  struct OpenJoint {
+    int index = 0;
+    bool has_offset = false, has_channels = false;
+    std::vector<int> rotation_axes;  // in the order the channels list them
+  };
+
+  // After "ROOT"/"JOINT": the name and '{'; adds the joint and returns it open.
+  OpenJoint BeginJoint(int parent) {
     auto name_token = scan_.RestOfLine();
     std::string name(name_token.text);
     bool opened = false;
@@ -150,21 +156,32 @@ class BvhReader {
     joint.parent = parent;
     skeleton_->joints.push_back(joint);
     joint_offsets_.emplace_back(0.0);
+    OpenJoint open;
+    open.index = index;
+    return open;
+  }
 
-    bool has_offset = false, has_channels = false;
-    std::vector<int> rotation_axes;
-    for (;;) {
+  // A root and everything below it, up to its closing '}': OFFSET, CHANNELS,
+  // JOINT, End Site. An explicit stack of open joints, not recursion, so
+  // that the depth a file asks for never becomes call depth.
+  void ReadJoint(int parent) {
+    std::vector<OpenJoint> open;
+    open.push_back(BeginJoint(parent));
+    while (!open.empty()) {
+      OpenJoint& current = open.back();
+      const int index = current.index;
+      const std::string& name = skeleton_->joints[index].name;
       const auto t = scan_.Next();
       if (t.text == "OFFSET") {
-        if (has_offset) scan_.Fail(t.line, "second OFFSET in joint '" + name + "'");
-        has_offset = true;
+        if (current.has_offset) scan_.Fail(t.line, "second OFFSET in joint '" + name + "'");
+        current.has_offset = true;
         glm::dvec3 offset;
         for (int a = 0; a < 3; ++a) offset[a] = scan_.ExpectNumber("an OFFSET value");
         joint_offsets_[index] = offset;
         skeleton_->joints[index].rest.translation = glm::vec3(offset);  // file units until the unit is known
       } else if (t.text == "CHANNELS") {
-        if (has_channels) scan_.Fail(t.line, "second CHANNELS in joint '" + name + "'");
-        has_channels = true;
+        if (current.has_channels) scan_.Fail(t.line, "second CHANNELS in joint '" + name + "'");
+        current.has_channels = true;
         const long long n = scan_.ExpectInteger("the channel count");
         if (n < 0 || n > 6) scan_.Fail(t.line, "CHANNELS " + std::to_string(n) + ": a joint has 0 to 6 channels");
         const std::size_t first_of_joint = skeleton_->channels.size();
@@ -177,11 +194,13 @@ class BvhReader {
           for (std::size_t e = first_of_joint; e < skeleton_->channels.size(); ++e)
             if (skeleton_->channels[e].type == *type)
               scan_.Fail(c.line, "joint '" + name + "' lists " + std::string(c.text) + " twice");
-          if (IsEuler(*type)) rotation_axes.push_back(ChannelComponent(*type));
+          if (IsEuler(*type)) current.rotation_axes.push_back(ChannelComponent(*type));
           skeleton_->channels.push_back({index, *type});
         }
       } else if (t.text == "JOINT") {
-        ReadJoint(index, depth + 1);
+        if (static_cast<int>(open.size()) > kMaxDepth)
+          scan_.Fail(t.line, "hierarchy nested deeper than " + std::to_string(kMaxDepth));
+        open.push_back(BeginJoint(index));  // `current` is not used past this point
       } else if (t.text == "End") {
         scan_.Expect("Site");
         scan_.Expect("{");
@@ -195,18 +214,19 @@ class BvhReader {
         scan_.Expect("}");
         skeleton_->end_sites.push_back(site);
       } else if (t.text == "}") {
-        break;
+        if (!current.has_offset) scan_.Fail(t.line, "joint '" + name + "' has no OFFSET");
+        // Rotation order: the order the rotation channels are listed (outermost
+        // first); missing axes go innermost, where a zero angle changes nothing.
+        std::vector<int>& axes = current.rotation_axes;
+        for (int a = 0; a < 3; ++a)
+          if (std::find(axes.begin(), axes.end(), a) == axes.end()) axes.push_back(a);
+        skeleton_->joints[index].rotation_order = RotationOrderFromAxes(axes[0], axes[1], axes[2]);
+        open.pop_back();
       } else {
         scan_.Fail(t.line, "in joint '" + name + "': expected OFFSET, CHANNELS, JOINT, End Site or '}', found " +
                                Describe(t.text));
       }
     }
-    if (!has_offset) scan_.Fail(scan_.line(), "joint '" + name + "' has no OFFSET");
-    // Rotation order: the order the rotation channels are listed (outermost
-    // first); missing axes go innermost, where a zero angle changes nothing.
-    for (int a = 0; a < 3; ++a)
-      if (std::find(rotation_axes.begin(), rotation_axes.end(), a) == rotation_axes.end()) rotation_axes.push_back(a);
-    skeleton_->joints[index].rotation_order = RotationOrderFromAxes(rotation_axes[0], rotation_axes[1], rotation_axes[2]);
   }
 
   TextScanner scan_;
