@@ -13,7 +13,8 @@ mode=time
 if [ "${1:-}" = "--runs" ]; then mode=runs; shift; fi
 amount=${1:-60}
 build=${2:-}
-targets=(fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip fuzz_hierarchy fuzz_export_bvh fuzz_export_gltf)
+# Slowest first, so that the parallel runs end together.
+targets=(fuzz_hierarchy fuzz_gltf fuzz_export_gltf fuzz_wclip fuzz_export_bvh fuzz_asf_amc fuzz_bvh fuzz_acl_sjson fuzz_prior_asset)
 if [ -z "$build" ]; then
   build=build/fuzz
   CC=clang CXX=clang++ bash scripts/configure.sh "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DWAVANIM_FUZZERS=ON \
@@ -44,8 +45,15 @@ run_target() {
   [ -f tests/fuzz/dict/"$seeds".dict ] && dict=-dict=tests/fuzz/dict/"$seeds".dict
   local limit=-max_total_time="$amount"
   [ "$mode" = runs ] && limit=-runs="$amount"
-  local max_len=8192
-  [ "$t" = fuzz_hierarchy ] && max_len=128
+  # Inputs up to 1 KiB: twice the executions per second of 16 KiB at the same
+  # coverage; depth beyond that is the hierarchy generator's part. It builds
+  # thousands of joints an input (a few executions a second), so in --runs
+  # mode it runs for a time instead ($WAVANIM_FUZZ_HIERARCHY_SECONDS, 900).
+  local max_len=1024
+  if [ "$t" = fuzz_hierarchy ]; then
+    max_len=128
+    [ "$mode" = runs ] && limit=-max_total_time="${WAVANIM_FUZZ_HIERARCHY_SECONDS:-900}"
+  fi
   # The hierarchy generator builds up to 4096 joints deep: on a 512 KiB stack a
   # recursive walk over them overflows, where 8 MiB would hide it.
   local stack=8192
