@@ -149,6 +149,9 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
     has_rotation[ch.joint] |= IsEuler(ch.type) || IsQuaternion(ch.type);
     has_scale[ch.joint] |= IsScale(ch.type);
   }
+  // glTF keeps time only in its tracks: a clip with no channels still gets
+  // one (the root's translation), so that its frames come back.
+  if (skeleton.channels.empty() && joints > 0) has_translation[0] = 1;
   const int n = clip.frame_count;
   std::vector<std::vector<float>> translation(joints), rotation(joints), scale(joints);
   std::vector<TransformT<float>> local(joints);
