@@ -14,7 +14,7 @@ if [ "${1:-}" = "--runs" ]; then mode=runs; shift; fi
 amount=${1:-60}
 build=${2:-}
 # Slowest first, so that the parallel runs end together.
-targets=(fuzz_hierarchy fuzz_gltf fuzz_export_gltf fuzz_wclip fuzz_export_bvh fuzz_asf_amc fuzz_bvh fuzz_acl_sjson fuzz_prior_asset)
+targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_hierarchy fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset)
 if [ -z "$build" ]; then
   build=build/fuzz
   CC=clang CXX=clang++ bash scripts/configure.sh "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DWAVANIM_FUZZERS=ON \
@@ -44,12 +44,14 @@ run_target() {
   esac
   [ -f tests/fuzz/dict/"$seeds".dict ] && dict=-dict=tests/fuzz/dict/"$seeds".dict
   local limit=-max_total_time="$amount"
-  [ "$mode" = runs ] && limit=-runs="$amount"
+  # --runs: N executions, or $WAVANIM_FUZZ_MAX_SECONDS (default 3600) if that comes first.
+  [ "$mode" = runs ] && limit="-runs=$amount -max_total_time=${WAVANIM_FUZZ_MAX_SECONDS:-3600}"
   # Inputs up to 1 KiB: twice the executions per second of 16 KiB at the same
   # coverage; depth beyond that is the hierarchy generator's part. It builds
   # thousands of joints an input (a few executions a second), so in --runs
   # mode it runs for a time instead ($WAVANIM_FUZZ_HIERARCHY_SECONDS, 900).
   local max_len=1024
+  [ "$t" = fuzz_wclip ] && max_len=16384  # an asset is larger than 1 KiB: truncated, none would load
   if [ "$t" = fuzz_hierarchy ]; then
     max_len=128
     [ "$mode" = runs ] && limit=-max_total_time="${WAVANIM_FUZZ_HIERARCHY_SECONDS:-900}"
@@ -60,7 +62,7 @@ run_target() {
   [ "$t" = fuzz_hierarchy ] && stack=512
   local start=$SECONDS
   ( ulimit -s "$stack"
-    ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" "$limit" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 $dict \
+    ASAN_OPTIONS=detect_leaks=1 "$build"/tests/fuzz/"$t" $limit -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 $dict \
       -artifact_prefix="$build"/crashes/"$t"- -print_final_stats=1 "$corpus" >"$build"/fuzz-"$t".full.log 2>&1 ) || true
   grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|DONE|Done" "$build"/fuzz-"$t".full.log >"$build"/fuzz-"$t".log || true
   local execs cov ft findings

@@ -17,7 +17,6 @@ add_executable(wavanim_tests
   codec_cli_test.cpp
   fk_jacobian_test.cpp
   gltf_test.cpp
-  hostile_input_test.cpp
   metrics_test.cpp
   mfa_test.cpp
   mirror_test.cpp
@@ -44,6 +43,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 gtest_discover_tests(wavanim_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Hostile input through the tool, in every test build: under an address-space
+# limit (RLIMIT_AS) in the plain build, under ASan's RSS limit in the
+# sanitizer build (ASan reserves more address space than any such limit).
+add_executable(wavanim_hostile_input_tests hostile_input_test.cpp)
+target_link_libraries(wavanim_hostile_input_tests PRIVATE wavanim::bake GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(wavanim_hostile_input_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
+add_dependencies(wavanim_hostile_input_tests wavanim)
+wavanim_warnings(wavanim_hostile_input_tests)
+gtest_discover_tests(wavanim_hostile_input_tests DISCOVERY_TIMEOUT 60)
 
 if(WAVANIM_DATA_TESTS)
 # Data tests: use ../shared/data (or $WAVANIM_DATA) and skip without it.
