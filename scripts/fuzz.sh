@@ -15,6 +15,8 @@ amount=${1:-60}
 build=${2:-}
 # Slowest first, so that the parallel runs end together.
 targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_hierarchy fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset)
+# WAVANIM_FUZZ_TARGETS="fuzz_bvh fuzz_gltf" runs only those.
+if [ -n "${WAVANIM_FUZZ_TARGETS:-}" ]; then read -r -a targets <<<"$WAVANIM_FUZZ_TARGETS"; fi
 if [ -z "$build" ]; then
   build=build/fuzz
   CC=clang CXX=clang++ bash scripts/configure.sh "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DWAVANIM_FUZZERS=ON \

@@ -151,6 +151,11 @@ TEST(AsfAmc, BadInputsGiveErrors) {
   ExpectError(testing::ReplaceOnce(asf, "axis 0 0 90 XYZ", "axis 0 0 90 XYQ"), amc, "axis order");
   ExpectError(testing::ReplaceOnce(asf, "direction 0 1 0", "direction 0 x 0"), amc, "t.asf:19:");
   ExpectError(testing::ReplaceOnce(asf, "root upper", "root upper upper"), amc, "two parents");
+  // The fuzzer's find: an empty :hierarchy before the :bonedata left its bones unplaced.
+  ExpectError(testing::ReplaceOnce(asf, ":bonedata\n", ":hierarchy\n  begin\n  end\n:bonedata\n"), amc, "second :hierarchy");
+  const std::size_t h = asf.find(":hierarchy\n");
+  ExpectError(testing::ReplaceOnce(asf.substr(0, h), ":bonedata\n", ":hierarchy\n  begin\n  end\n:bonedata\n"), amc,
+              "not connected to the root");
 }
 
 TEST(AsfAmc, TruncatedFilesNeverCrash) {

@@ -19,18 +19,7 @@ namespace fs = std::filesystem;
 using Result = testing::ToolResult;
 using testing::RunTool;
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wavanim_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
+class Cli : public testing::ScratchDirTest {};
 
 TEST_F(Cli, HelpAndUsageExitCodes) {
   EXPECT_EQ(RunTool("--help").exit_code, 0);

@@ -21,12 +21,10 @@ using Result = testing::ToolResult;
 using testing::RunTool;
 using testing::Slurp;
 
-class CodecCli : public ::testing::Test {
+class CodecCli : public testing::ScratchDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wavanim_codec_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    ScratchDirTest::SetUp();
     fs::create_directories(dir_ / "in" / "sub");
     for (int i = 0; i < 3; ++i) {
       SyntheticWalkOptions o;
@@ -36,9 +34,7 @@ class CodecCli : public ::testing::Test {
       ExportBvhFile(MakeSyntheticWalk(o), (dir_ / "in" / (i == 2 ? "sub" : "") / ("walk" + std::to_string(i) + ".bvh")).string(), {}, nullptr);
     }
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  std::string P(const std::string& name) const { return Path(name); }
 };
 
 TEST_F(CodecCli, BakeExportEvalRoundTrip) {

@@ -50,16 +50,8 @@ testing::ToolResult RunCapped(const std::string& args, int memory_mib = 1024) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
 }
 
-class HostileInput : public ::testing::Test {
+class HostileInput : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wavanim_hostile_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
   std::string Write(const std::string& name, const std::string& text) const {
     std::ofstream(Path(name), std::ios::binary) << text;
     return Path(name);
@@ -72,7 +64,6 @@ class HostileInput : public ::testing::Test {
     EXPECT_LT(r.out.size(), 1000u) << "message too long";
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   }
-  fs::path dir_;
 };
 
 // A BVH of one root with `channels` ("CHANNELS 0" or 3 rotations), the given Frames and Frame Time lines.

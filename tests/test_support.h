@@ -12,6 +12,8 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/metrics.h"
@@ -33,6 +35,22 @@ inline ToolResult RunTool(const std::string& args) {
   return {WEXITSTATUS(::pclose(pipe)), out};
 }
 #endif
+
+// A fixture with a fresh folder for each test, removed after it:
+// dir_ and Path("name") inside it.
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("wavanim_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+};
 
 // A whole file as bytes.
 inline std::string Slurp(const std::filesystem::path& p) {

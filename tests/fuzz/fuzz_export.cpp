@@ -63,7 +63,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const wavanim::ImportedClip back = wavanim::ImportBvh(exported, "back.bvh", options);
 #endif
     wavanim::fuzz::CheckClip(back, options);
-    if (back.clip.frame_count != clip.clip.frame_count) __builtin_trap();
+#if WAVANIM_FUZZ_EXPORT_GLTF
+    // glTF stores key times, not a rate: the reader resamples at the densest
+    // key rate up to 480 Hz (docs/formats.md), so faster clips come back slower.
+    const bool same_rate = clip.clip.sample_rate <= 480.0;
+#else
+    const bool same_rate = true;
+#endif
+    if (same_rate && back.clip.frame_count != clip.clip.frame_count) __builtin_trap();
     if (back.clip.skeleton->joint_count() != clip.clip.skeleton->joint_count()) __builtin_trap();
   } catch (const wavanim::ImportError&) {
     __builtin_trap();  // the exporter wrote what its own reader refuses

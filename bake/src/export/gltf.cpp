@@ -1,5 +1,7 @@
 #include "wavanim/bake/export/gltf.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <string_view>
@@ -50,6 +52,25 @@ int AppendFloats(tinygltf::Model& model, const std::vector<float>& data, int typ
   }
   model.accessors.push_back(accessor);
   return static_cast<int>(model.accessors.size()) - 1;
+}
+
+// tinygltf writes an integer accessor's min/max as static_cast<int>, undefined
+// for values out of int's range: the source's bounds are clamped to what the
+// component type can hold (outside it they are invalid anyway).
+void ClampIntegerBounds(tinygltf::Model& model) {
+  for (tinygltf::Accessor& a : model.accessors) {
+    double lo = 0, hi = 0;
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_BYTE: lo = -128, hi = 127; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: lo = 0, hi = 255; break;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: lo = -32768, hi = 32767; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: lo = 0, hi = 65535; break;
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: continue;
+      default: lo = 0, hi = 2147483647; break;  // UNSIGNED_INT (and invalid types), as int holds it
+    }
+    for (auto* values : {&a.minValues, &a.maxValues})
+      for (double& v : *values) v = std::isfinite(v) ? std::clamp(v, lo, hi) : lo;
+  }
 }
 
 // tinygltf writes an object with no members (a scene without nodes, an empty
@@ -110,6 +131,7 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
     // Keep meshes, skins, materials and images; replace the animations.
     model = imported.source.gltf->model;
     model.animations.clear();
+    ClampIntegerBounds(model);
     node_of_joint = imported.source.gltf_nodes;
     if (binary && model.buffers.size() > 1 && warnings)
       warnings->push_back("source has several buffers; the animation is appended to the first");

@@ -103,6 +103,7 @@ class AsfReader {
           s.bones.push_back(std::move(bone));
         }
       } else if (t.text == ":hierarchy") {
+        if (have_hierarchy) scan_.Fail(t.line, "second :hierarchy section");
         have_hierarchy = true;
         ReadHierarchy(s, bone_index);
       } else if (IsSectionKeyword(t.text)) {
@@ -116,6 +117,7 @@ class AsfReader {
     if (!have_root) scan_.Fail(scan_.line(), "no :root section: not an ASF skeleton");
     if (s.bones.empty()) scan_.Fail(scan_.line(), "no bones in :bonedata: not an ASF skeleton");
     if (!have_hierarchy) scan_.Fail(scan_.line(), "missing :hierarchy section");
+    CheckConnected(s);
     return s;
   }
 
@@ -261,7 +263,11 @@ class AsfReader {
         (parent_is_root ? s.root_children : s.bones[parent_it->second].children).push_back(it->second);
       }
     }
-    // Every bone reachable from the root, and no cycle.
+  }
+
+  // Every bone reachable from the root, and no cycle: checked once the whole
+  // file is read, since a :bonedata section may follow the :hierarchy.
+  void CheckConnected(const AsfSkeleton& s) {
     std::vector<char> seen(s.bones.size(), 0);
     std::vector<int> stack(s.root_children.begin(), s.root_children.end());
     while (!stack.empty()) {

@@ -208,6 +208,7 @@ Transform NodeRest(const tinygltf::Node& node, const std::string& file, int inde
 struct BufferReadPolicy {
   std::string root;  // resolved (canonical) only when a file is read
   std::uint64_t max_bytes = 0;
+  std::string refused;  // the first path refused for lying outside `root`
 };
 
 bool IsInside(const std::filesystem::path& path, const std::filesystem::path& root) {
@@ -220,12 +221,13 @@ bool IsInside(const std::filesystem::path& path, const std::filesystem::path& ro
 }
 
 bool ReadConfinedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user_data) {
-  const auto& policy = *static_cast<const BufferReadPolicy*>(user_data);
+  auto& policy = *static_cast<BufferReadPolicy*>(user_data);
   std::error_code ec, root_ec;
   const std::filesystem::path real = std::filesystem::canonical(path, ec);
   const std::filesystem::path root = std::filesystem::canonical(policy.root, root_ec);
   if (ec || root_ec || !IsInside(real, root)) {
-    if (err) *err += "outside the glTF's folder (--allow-files-under DIR allows it): external buffer '" + ElideForMessage(path, 120) + "'\n";
+    if (policy.refused.empty()) policy.refused = path;
+    if (err) *err += "outside the glTF's folder\n";
     return false;
   }
   try {
@@ -293,6 +295,9 @@ std::shared_ptr<GltfDocument> LoadGltfDocument(const std::string& bytes, const s
                                                        static_cast<unsigned int>(bytes.size()), base_dir)
                          : loader.LoadASCIIFromString(&doc->model, &err, &warn, bytes.data(),
                                                       static_cast<unsigned int>(bytes.size()), base_dir);
+  if (!ok && !policy.refused.empty())
+    throw ImportError(file_name, "buffers", "external buffer '" + ElideForMessage(policy.refused, 120) +
+                                                "' is outside the glTF's folder (--allow-files-under DIR allows it)");
   if (!ok) {
     std::string message = err.empty() ? "not a valid glTF file" : err;
     while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
