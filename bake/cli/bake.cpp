@@ -11,6 +11,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/error.h"
@@ -149,12 +150,10 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["foot_contact_frames"] = r.foot_contact.contact_frames;
   j["foot_contact_error_cm"] = r.foot_contact.mean_error_cm;
   j["foot_contact_max_error_cm"] = r.foot_contact.max_error_cm;
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  return JsonText(j);
 }
 
 namespace {
-
-
 
 struct DirRow {
   std::string input;
@@ -247,7 +246,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
   }
   std::printf("%zu clips, %d failed; total %.0f -> %.0f bytes, ratio %.2f\n", rows.size(), failures, raw, compressed, compressed > 0 ? raw / compressed : 0.0);
   std::filesystem::create_directories(out_dir);
-  outputs.Add((std::filesystem::path(out_dir) / "bake_report.json").string(), all.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  outputs.Add((std::filesystem::path(out_dir) / "bake_report.json").string(), JsonText(all) + "\n");
   outputs.Add((std::filesystem::path(out_dir) / "bake_report.csv").string(), csv);
   outputs.Commit();
   return failures ? 1 : 0;

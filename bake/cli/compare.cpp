@@ -4,6 +4,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
 
@@ -44,7 +45,7 @@ int Compare(const std::vector<std::string>& argv) {
       j["per_joint"][s.joints[k].name] = {{"max_joint_error_cm", r.per_joint_max_joint_error_cm[k]},
                                           {"max_virtual_vertex_error_cm", r.per_joint_max_virtual_vertex_error_cm[k]}};
   }
-  std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  std::printf("%s\n", JsonText(j).c_str());
   return 0;
 }
 

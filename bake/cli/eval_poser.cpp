@@ -14,6 +14,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "pose_inputs.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/ik/poser.h"
@@ -424,7 +425,7 @@ int EvalPoser(const std::vector<std::string>& argv) {
                   row["p90_cm"].get<double>(), row["aligned_median_cm"].get<double>(), row[settings.screen ? "residual_px" : "residual_mm"].get<double>(),
                   m.limit_violations, row["ms_median"].get<double>(), row["ms_p99"].get<double>());
   }
-  if (args.flag("json")) std::printf("%s\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  if (args.flag("json")) std::printf("%s\n", JsonText(out).c_str());
   return 0;
 }
 

@@ -5,6 +5,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "pose_inputs.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/pose_prior/prior_asset.h"
@@ -44,7 +45,7 @@ int EvalPrior(const std::vector<std::string>& argv) {
   j["mfa_log_likelihood"] = mfa;
   if (prior.gaussian) j["gaussian_log_likelihood"] = prior.gaussian->LogDensity(set.poses).mean();
   if (args.flag("json")) {
-    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    std::printf("%s\n", JsonText(j).c_str());
   } else {
     std::printf("%zu clips, %lld poses: log-likelihood per pose %.3f (MFA K=%d, q=%d)", inputs.clips.size(),
                 static_cast<long long>(set.poses.cols()), mfa, prior.mfa.component_count(), prior.mfa.factor_count());

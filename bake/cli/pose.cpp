@@ -7,6 +7,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
@@ -199,9 +200,9 @@ int Pose(const std::vector<std::string>& argv) {
   const std::string output = args.value("output").value_or("");
   std::string ext = std::filesystem::path(output).extension().string();
   if (output.empty()) {
-    std::printf("%s\n", report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    std::printf("%s\n", JsonText(report).c_str());
   } else if (ext == ".json") {
-    WriteFileAtomically(output, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    WriteFileAtomically(output, JsonText(report) + "\n");
   } else {
     clip.clip.Allocate(1);
     for (int c = 0; c < s.channel_count(); ++c) clip.clip.channel(c)[0] = sol.values[c];

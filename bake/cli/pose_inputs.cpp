@@ -1,13 +1,12 @@
 #include "pose_inputs.h"
 
-#include "wavanim/bake/folder_walk.h"
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/retarget.h"
 #include "wavanim/pose_prior/mirror.h"

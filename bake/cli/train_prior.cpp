@@ -6,6 +6,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "pose_inputs.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/pose_prior/mfa_em.h"
@@ -157,7 +158,7 @@ int TrainPrior(const std::vector<std::string>& argv) {
                options.components, options.factors, train_seconds, result.history.size(), result.converged ? ", converged" : "",
                report["train_log_likelihood"].get<double>(),
                held ? std::to_string(report["held_out_log_likelihood"].get<double>()).c_str() : "-", output->c_str());
-  if (const auto path = args.value("report")) outputs.Add(*path, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  if (const auto path = args.value("report")) outputs.Add(*path, JsonText(report) + "\n");
   outputs.Commit();
   return 0;
 }

@@ -7,6 +7,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "json_text.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/export/export.h"
@@ -70,7 +71,7 @@ int Eval(const std::vector<std::string>& argv) {
   j["foot_contact_frames"] = feet.contact_frames;
   j["foot_contact_error_cm"] = feet.mean_error_cm;
   j["foot_contact_max_error_cm"] = feet.max_error_cm;
-  std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  std::printf("%s\n", JsonText(j).c_str());
   return 0;
 }
 

@@ -143,8 +143,7 @@ void OutputSet::Add(const std::string& path, std::string_view bytes) {
     ReleaseTemporary(slot);
     throw Error(path + ": cannot write file: " + std::strerror(e ? e : EIO));
   }
-  static std::mutex mutex;
-  std::lock_guard<std::mutex> lock(mutex);
+  std::lock_guard<std::mutex> lock(mutex_);
   pending_.push_back({temp, path, slot});
 }
 

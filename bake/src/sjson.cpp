@@ -95,10 +95,6 @@ class SjsonParser {
     return out;
   }
 
-  static bool IsFlatNumbers(const SjsonValue& e) {
-    return e.type == SjsonValue::Type::kArray && e.packed && e.row_length == 0 && !e.numbers.empty();
-  }
-
   // Adds element `e` to array `a`, keeping `a` packed while it can be.
   void Append(SjsonValue& a, SjsonValue e) {
     if (a.packed) {
@@ -107,7 +103,7 @@ class SjsonParser {
         a.numbers.push_back(e.number);
         return;
       }
-      if (IsFlatNumbers(e) && (empty || a.row_length == e.numbers.size())) {
+      if (e.IsNumberArray() && !e.numbers.empty() && (empty || a.row_length == e.numbers.size())) {
         a.row_length = e.numbers.size();
         a.numbers.insert(a.numbers.end(), e.numbers.begin(), e.numbers.end());
         a.row_lines.push_back(e.line);
@@ -231,9 +227,12 @@ bool SjsonValue::ElementNumbers(std::size_t i, std::size_t count, const double**
     *out = numbers.data() + i * count;
     return true;
   }
-  const SjsonValue& e = array[i];
-  if (e.type != Type::kArray || !e.packed || e.row_length != 0 || e.numbers.size() != count) return false;
-  *out = e.numbers.data();
+  return array[i].Numbers(count, out);
+}
+
+bool SjsonValue::Numbers(std::size_t count, const double** out) const {
+  if (!IsNumberArray() || numbers.size() != count) return false;
+  *out = numbers.data();
   return true;
 }
 

@@ -154,9 +154,7 @@ class AclReader {
   // Element `index` of array `v` as `count` numbers; index -1: `v` itself.
   std::vector<double> Numbers(const SjsonValue& v, long long index, std::size_t count) const {
     const double* data = nullptr;
-    const bool ok = index >= 0 ? v.ElementNumbers(static_cast<std::size_t>(index), count, &data)
-                               : v.type == SjsonValue::Type::kArray && v.packed && v.row_length == 0 && v.numbers.size() == count &&
-                                     (data = v.numbers.data(), true);
+    const bool ok = index >= 0 ? v.ElementNumbers(static_cast<std::size_t>(index), count, &data) : v.Numbers(count, &data);
     if (!ok)
       throw ImportError(file_, std::to_string(index >= 0 ? v.ElementLine(static_cast<std::size_t>(index)) : v.line),
                         (index >= 0 ? "element " + std::to_string(index) + ": " : std::string()) + "expected an array of " +

@@ -8,6 +8,7 @@
 // folder inputs skip them (IsOutputTemporary).
 #pragma once
 
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +34,7 @@ class OutputSet {
     std::string temp, path;
     int slot;  // in the signal-cleanup table, or -1
   };
+  std::mutex mutex_;  // guards pending_ (a folder bake adds from several threads)
   std::vector<Pending> pending_;
 };
 

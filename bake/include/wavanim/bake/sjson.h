@@ -37,6 +37,10 @@ struct SjsonValue {
   std::size_t size() const;
   // The line of element i of an array (of the array, for packed numbers).
   int ElementLine(std::size_t i) const;
+  // True for an array whose elements are numbers (stored in `numbers`).
+  bool IsNumberArray() const { return type == Type::kArray && packed && row_length == 0; }
+  // This array as exactly `count` numbers, if it is an array of `count` numbers.
+  bool Numbers(std::size_t count, const double** out) const;
   // Element i of an array as exactly `count` numbers, if it is an array of
   // `count` numbers (packed row or packed element); false otherwise.
   bool ElementNumbers(std::size_t i, std::size_t count, const double** out) const;
