@@ -10,6 +10,9 @@ add_library(wavanim_runtime
   src/coefficient_planes.cpp
   src/packed_clip_builder.cpp
   src/compact_clip.cpp
+  src/resident_payload.cpp
+  src/resident_clip_builder.cpp
+  src/resident_decode.cpp
   src/wavelet_clip.cpp
   src/sampling_job.cpp
   src/signal_pose.cpp

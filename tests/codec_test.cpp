@@ -118,6 +118,7 @@ TEST(Codec, AutoLevelsKeepTheSmallestOfZeroToFour) {
   const ImportedClip walk = Walk(100);
   BakeSettings s;
   s.value = 0.1;
+  s.coding = ClipCoding::kRange;
   s.selection = Selection::kStandard;
   std::size_t smallest = SIZE_MAX;
   int best_levels = 0;
@@ -145,6 +146,7 @@ TEST(Codec, TheLevelRaceKeepsTheAssetOfTheLevelItChose) {
   const ImportedClip walk = Walk(100);
   BakeSettings s;
   s.value = 0.05;
+  s.coding = ClipCoding::kRange;  // the resident form has 0 levels: no race
   const BakeResult race = BakeWaveletClip(walk.clip, s);  // the default: the race, optimised selection
   ASSERT_TRUE(race.target_met);
   ASSERT_GE(race.levels, 0);
@@ -432,6 +434,7 @@ TEST(Sampler, PlaysASignalThatStoresNoLanes) {
   const ImportedClip walk = Walk(150);
   BakeSettings fixed;
   fixed.fixed_tolerance_cm = 0.005;
+  fixed.coding = ClipCoding::kPacked;
   WaveletClipFile baked = LoadBaked(BakeWaveletClip(walk.clip, fixed).bytes);
   for (const int flat : {0, static_cast<int>(baked.clip().animated().size()) / 2}) {
     WaveletClipFile file = LoadBaked(WithFlatSignal(baked.clip(), flat));
@@ -464,6 +467,9 @@ TEST(Sampler, AgreesWithTheReferenceDecoderAtEveryFrameAndRandomTimes) {
   s.value = 0.01;
   ExpectSamplerMatchesReference(Walk(203), s);
   ExpectSamplerMatchesReference(testing::QuaternionWalk(97), s);
+  ExpectSamplerMatchesReference(Walk(50), s);
+  // The packed form, with wavelet levels.
+  s.coding = ClipCoding::kRange;
   s.levels = 7;
   ExpectSamplerMatchesReference(Walk(400), s);
   s.levels = 0;
@@ -530,8 +536,9 @@ TEST(Sampler, AJointsPoseDoesNotDependOnTheMask) {
   const ImportedClip walk = Walk(241);
   BakeSettings fixed;
   fixed.fixed_tolerance_cm = 0.01;
-  for (const int levels : {1, 2, 3}) {
+  for (const int levels : {0, 1, 2, 3}) {  // 0: the resident form; else packed planes
     fixed.levels = levels;
+    fixed.coding = levels == 0 ? ClipCoding::kResident : ClipCoding::kPacked;
     WaveletClipFile file = LoadBaked(BakeWaveletClip(walk.clip, fixed).bytes);
     const Skeleton& skeleton = *walk.clip.skeleton;
     std::vector<std::uint8_t> mask(skeleton.joint_count());
@@ -737,7 +744,7 @@ TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
   const ImportedClip walk = Walk(60);
   BakeSettings fixed;
   fixed.fixed_tolerance_cm = 0.01;
-  fixed.entropy_coded = false;  // the packed form: its fields are checked directly
+  fixed.coding = ClipCoding::kPacked;  // the packed form: its fields are checked directly
   const std::string bytes = BakeWaveletClip(walk.clip, fixed).bytes;
   auto patched = [&](std::size_t offset, const void* value, std::size_t size) {
     std::string b = bytes;

@@ -347,9 +347,9 @@ TEST(CompactClip, ExpandsToThePackedBakeByteForByte) {
       s.fixed_tolerance_cm = 0.02;
       s.embed_skeleton = skeleton;
       if (feet) s.foot_joints = DetectFeet(*walk.clip.skeleton);
-      s.entropy_coded = true;
+      s.coding = ClipCoding::kRange;
       const std::string compact = BakeWaveletClip(walk.clip, s).bytes;
-      s.entropy_coded = false;
+      s.coding = ClipCoding::kPacked;
       const std::string packed = BakeWaveletClip(walk.clip, s).bytes;
       ASSERT_TRUE(IsCompactClip({reinterpret_cast<const std::byte*>(compact.data()), compact.size()}));
       if (!skeleton) {  // (the skeleton section is stored as is)
@@ -376,6 +376,7 @@ TEST(CompactClip, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
   const ImportedClip walk = Walk(60);
   BakeSettings s;
   s.fixed_tolerance_cm = 0.01;
+  s.coding = ClipCoding::kRange;
   const std::string bytes = BakeWaveletClip(walk.clip, s).bytes;
   auto patched = [&](std::size_t offset, const void* value, std::size_t size) {
     std::string b = bytes;

@@ -42,7 +42,8 @@ const char* kBakeHelp =
     "                    auto: full bakes at 0 to 4, keeping the smallest asset\n"
     "  --joint-error NAME=SCALE[,NAME=SCALE...]  per-joint (and subtree) error multipliers\n"
     "  --strip-skeleton  leave the skeleton section out (the engine binds by hash)\n"
-    "  --coding range|packed  range-coded payload (default; expanded on load) or the packed form, used in place\n"
+    "  --coding resident|range|packed  the resident form, sampled where it lies (default; 0 levels), the\n"
+    "                    range-coded file (smallest on disk; expanded on load) or the coefficient planes\n"
     "  --rotations vector|source|auto  joints with three Euler channels as rotation vectors (default),\n"
     "                    as their Euler angles, or both, keeping the smaller asset (auto: twice the bake time)\n"
     "  --foot-ik         store foot-correction signals, applied by two-bone IK at decode\n"
@@ -91,9 +92,12 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   }
   if (auto j = args.value("joint-error")) s.joint_error_scale = ParseJointErrors(*j);
   s.embed_skeleton = !args.flag("strip-skeleton");
-  const std::string coding = args.value("coding").value_or("range");
-  if (coding == "packed") s.entropy_coded = false;
-  else if (coding != "range") throw UsageError("--coding must be range or packed");
+  const std::string coding = args.value("coding").value_or("resident");
+  if (coding == "packed") s.coding = ClipCoding::kPacked;
+  else if (coding == "range") s.coding = ClipCoding::kRange;
+  else if (coding != "resident") throw UsageError("--coding must be resident, range or packed");
+  if (s.coding == ClipCoding::kResident && s.levels > 0)
+    throw UsageError("--levels " + std::to_string(s.levels) + ": the resident form has no wavelet levels; give --coding range or packed with it");
   const std::string rotations = args.value("rotations").value_or("vector");
   if (rotations == "source") s.rotation_signals = RotationSignals::kSource;
   else if (rotations == "vector") s.rotation_signals = RotationSignals::kRotationVector;
@@ -131,7 +135,7 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["sample_rate"] = clip.clip.sample_rate;
   j["raw_bytes"] = RawClipBytes(clip.clip);
   j["compressed_bytes"] = r.bytes.size();
-  j["coding"] = settings.entropy_coded ? "range" : "packed";
+  j["coding"] = settings.coding == ClipCoding::kRange ? "range" : settings.coding == ClipCoding::kPacked ? "packed" : "resident";
   j["runtime_bytes"] = r.runtime_bytes;
   j["rotation_vector_joints"] = r.rotation_vector_joints;
   j["levels"] = r.levels;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "resident_decode.h"
 #include "wavanim/runtime/signal_pose.h"
 #include "wavanim/runtime/two_bone_ik.h"
 #include "wavanim/runtime/wavelet_synthesis.h"
@@ -199,11 +200,11 @@ void AccumulatePlane(const Lane* data, std::uint32_t lanes, const wavelet::Synth
 // The planes of lane size class c, every segment with terms, summed into
 // one accumulator per frame: a signal keeps its lane in every segment.
 template <typename Lane, int kFrames>
-void AccumulateLaneSize(const WaveletClip& clip, int c, const wavelet::SynthesisPairRow& row, const SamplingContext::Run* runs, int run_count,
-                        float* acc0, float* acc1) {
+void AccumulateLaneSize(const WaveletClip& clip, int c, int segments, const wavelet::SynthesisPairRow& row, const SamplingContext::Run* runs,
+                        int run_count, float* acc0, float* acc1) {
   const std::uint8_t* readable_end = clip.payload() + clip.planes().payload_size;
   bool first = true;
-  for (int s = 0; s <= clip.levels(); ++s) {
+  for (int s = 0; s < segments; ++s) {
     const int k_begin = s == 0 ? 0 : row.segment_end[s - 1], k_end = row.segment_end[s];
     if (k_end == k_begin) continue;  // no terms: the segment adds nothing
     const wclip::Plane& p = clip.plane(s, c);
@@ -270,9 +271,28 @@ void SamplingJob::SelectLanes() const {
 // With `blend` >= 0 (frames 2), decodes instead the blend (1 - blend) x_f +
 // blend x_f+1 into values_[0] alone: the two rows' weights blended, one
 // accumulator (the sampler's path for a seek, where no frame is reused).
-void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) const {
+int SamplingJob::DroppedLevels() const { return std::clamp(level_of_detail, 0, clip->detail_levels()); }
+
+// DecodeFrames for a resident clip: each value is read where it lies, one
+// signal after another (resident_decode.h).
+void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) const {
   SamplingContext& ctx = *context;
-  const int n = clip->frame_count(), segments = clip->levels() + 1;
+  const bool keys_only = DroppedLevels() > 0;
+  detail::PrefetchResidentFrames(*clip, frame, keys_only);
+  float* v0 = ctx.values_[first].data();
+  float* v1 = frames == 2 ? ctx.values_[1].data() : nullptr;
+  detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, v0, v1);
+  if (blend >= 0.0f) {
+    const std::size_t animated = clip->animated().size();
+    for (std::size_t a = 0; a < animated; ++a) v0[a] += blend * (v1[a] - v0[a]);
+  }
+}
+
+void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) const {
+  if (clip->resident()) return DecodeResident(frame, frames, first, blend);
+  SamplingContext& ctx = *context;
+  // Dropped levels of detail: the finest detail segments are left out (read as 0).
+  const int n = clip->frame_count(), segments = clip->levels() + 1 - DroppedLevels();
   // The per-lane tables are read after the rows: start fetching them now.
   PrefetchRange(clip->lane_scales(), std::size_t{4} * clip->planes().lane_count);
   PrefetchRange(clip->approximation_bases(), std::size_t{4} * clip->animated().size());
@@ -282,7 +302,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   } else {
     wavelet::SynthesisRow r0;
     wavelet::SynthesisWeightsFast(n, clip->levels(), frame, &r0);
-    wavelet::MergeSynthesisRows(r0, nullptr, segments, &row);
+    wavelet::MergeSynthesisRows(r0, nullptr, clip->levels() + 1, &row);
   }
   if (blend >= 0.0f) {
     for (int k = 0; k < row.count; ++k) row.weight[0][k] = (1.0f - blend) * row.weight[0][k] + blend * row.weight[1][k];
@@ -337,12 +357,12 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
     const int run_count = static_cast<int>(ctx.class_runs_[c][1] - ctx.class_runs_[c][0]);
     if (run_count == 0) continue;  // nothing selected
     switch (p.lane_bytes * 2 + (frames == 2)) {
-      case 8: AccumulateLaneSize<std::int32_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
-      case 9: AccumulateLaneSize<std::int32_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
-      case 4: AccumulateLaneSize<std::int16_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
-      case 5: AccumulateLaneSize<std::int16_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
-      case 2: AccumulateLaneSize<std::int8_t, 1>(*clip, c, row, runs, run_count, acc0, acc1); break;
-      default: AccumulateLaneSize<std::int8_t, 2>(*clip, c, row, runs, run_count, acc0, acc1); break;
+      case 8: AccumulateLaneSize<std::int32_t, 1>(*clip, c, segments, row, runs, run_count, acc0, acc1); break;
+      case 9: AccumulateLaneSize<std::int32_t, 2>(*clip, c, segments, row, runs, run_count, acc0, acc1); break;
+      case 4: AccumulateLaneSize<std::int16_t, 1>(*clip, c, segments, row, runs, run_count, acc0, acc1); break;
+      case 5: AccumulateLaneSize<std::int16_t, 2>(*clip, c, segments, row, runs, run_count, acc0, acc1); break;
+      case 2: AccumulateLaneSize<std::int8_t, 1>(*clip, c, segments, row, runs, run_count, acc0, acc1); break;
+      default: AccumulateLaneSize<std::int8_t, 2>(*clip, c, segments, row, runs, run_count, acc0, acc1); break;
     }
     const std::size_t lane0 = p.first_lane;  // the lane size's first value position
     if (frames == 2) ScatterLanes<2>(clip->lane_scales() + lane0, base + lane0, runs, run_count, acc0, acc1, v0 + lane0, v1 + lane0);
@@ -417,6 +437,10 @@ bool SamplingJob::Run() const {
   const bool need_next = alpha > 0.0f;
   const std::size_t joints = static_cast<std::size_t>(clip->joint_count());
   const bool same_mask = joint_mask.empty() ? ctx.mask_empty_ : !ctx.mask_empty_ && std::memcmp(joint_mask.data(), ctx.mask_.data(), joints) == 0;
+  if (ctx.level_of_detail_ != DroppedLevels()) {
+    ctx.Invalidate();
+    ctx.level_of_detail_ = DroppedLevels();
+  }
   if (ctx.clip_id_ != clip->content_id() || !ctx.have_selection_ || !same_mask) {
     ctx.Invalidate();
     ctx.clip_id_ = clip->content_id();

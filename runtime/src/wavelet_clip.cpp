@@ -7,6 +7,7 @@
 
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/resident_clip_builder.h"
 #include "wavanim/runtime/wavelet.h"
 #include "wavanim/runtime/wavelet_synthesis.h"
 
@@ -92,7 +93,8 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     return Where(offsetof(Header, skeleton_offset), "skeleton section given without the skeleton flag");
   }
   if (((h.flags & kHasFootCorrection) != 0) != (h.foot_count != 0)) return Where(47, "foot-correction flag disagrees with the foot count");
-  if (h.flags & ~(kHasSkeleton | kHasFootCorrection)) return Where(47, "unknown flags");
+  if (h.flags & ~(kHasSkeleton | kHasFootCorrection | kResident)) return Where(47, "unknown flags");
+  if ((h.flags & kResident) && h.levels != 0) return Where(46, "a resident clip has no wavelet levels");
 
   WaveletClip clip;
   clip.base_ = base;
@@ -160,12 +162,21 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (!(largest * 4.0 <= kMaxMagnitude * n)) return Where(where, "animated signal " + std::to_string(a) + ": coefficient range exceeds the decodable magnitude");
     if (e.reserved[0] != 0 || e.reserved[1] != 0) return Where(where + 8, "animated signal " + std::to_string(a) + ": reserved fields are not 0");
   }
-  clip.planes_ = ComputePlaneLayout(clip.animated(), L, clip.segment_begin_);
-  if (clip.planes_.payload_size != h.payload_size)
-    return Where(offsetof(Header, payload_size), "payload of " + std::to_string(h.payload_size) + " bytes, its coefficient planes need " +
-                                                      std::to_string(clip.planes_.payload_size));
-  if (std::string e = CheckPlanes(clip.planes_, clip.animated(), clip.segment_begin_, h.segment_gain, clip.payload()); !e.empty())
-    return Where(h.payload_offset, e);
+  if (h.flags & kResident) {
+    clip.resident_ = true;
+    if (std::string e = CheckResidentPayload(clip.payload(), h.payload_size, n, clip.animated(), h.segment_gain[0], kMaxMagnitude, &clip.resident_layout_);
+        !e.empty())
+      return Where(h.payload_offset, e);
+    clip.position_offset_ = clip.resident_layout_.position_offset;
+  } else {
+    clip.planes_ = ComputePlaneLayout(clip.animated(), L, clip.segment_begin_);
+    if (clip.planes_.payload_size != h.payload_size)
+      return Where(offsetof(Header, payload_size), "payload of " + std::to_string(h.payload_size) + " bytes, its coefficient planes need " +
+                                                        std::to_string(clip.planes_.payload_size));
+    if (std::string e = CheckPlanes(clip.planes_, clip.animated(), clip.segment_begin_, h.segment_gain, clip.payload()); !e.empty())
+      return Where(h.payload_offset, e);
+    clip.position_offset_ = clip.planes_.position_offset;
+  }
   for (std::uint32_t f = 0; f < h.foot_count; ++f) {
     const FootEntry& e = clip.feet()[f];
     const std::size_t where = h.foot_table_offset + sizeof(FootEntry) * f;
@@ -291,7 +302,7 @@ std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, double*
   return {};
 }
 
-std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std::string& name) {
+std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std::string& name, Expansion expansion) {
   clip_ = WaveletClip();
   storage_.clear();
   std::string error;
@@ -302,6 +313,16 @@ std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std:
       storage_.resize((reader.expanded_size() + sizeof(Block) - 1) / sizeof(Block));
       error = reader.Expand({reinterpret_cast<std::byte*>(storage_.data()), reader.expanded_size()});
       if (error.empty()) error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), reader.expanded_size()}, &clip_);
+    }
+    if (error.empty() && expansion == Expansion::kResident && clip_.levels() == 0) {
+      ResidentClipBuilder builder;
+      error = builder.Prepare(clip_);
+      if (error.empty()) {
+        std::vector<Block> resident((builder.size() + sizeof(Block) - 1) / sizeof(Block));
+        builder.Write({reinterpret_cast<std::byte*>(resident.data()), builder.size()});
+        storage_ = std::move(resident);
+        error = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage_.data()), builder.size()}, &clip_);
+      }
     }
   } else {
     storage_.assign((bytes.size() + sizeof(Block) - 1) / sizeof(Block), Block{});
@@ -316,12 +337,12 @@ std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std:
   return {};
 }
 
-std::string WaveletClipFile::Open(const std::string& path) {
+std::string WaveletClipFile::Open(const std::string& path, Expansion expansion) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return path + ": cannot open";
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return path + ": read error";
-  return Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, path);
+  return Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, path, expansion);
 }
 
 }  // namespace wavanim

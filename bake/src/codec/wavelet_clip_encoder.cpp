@@ -37,13 +37,28 @@ struct PreparedSignal {
 struct Prepared {
   const Clip* clip = nullptr;
   double source_unit_in_metres = 1.0;
-  bool entropy_coded = true;
+  ClipCoding coding = ClipCoding::kResident;
   int levels = 0;
   std::vector<wclip::RotationSource> rotation_source;
   std::vector<PreparedSignal> signals;
   std::vector<double> joint_scale;  // error scale per joint
   SynthesisBasis basis;             // of (frame count, levels), for the closed-loop rounding
 };
+
+// Whether `clip` holds the quantised signals of the packed asset `packed`.
+bool SameQuantisedSignals(const WaveletClip& clip, const std::string& packed) {
+  WaveletClipFile reference;
+  if (!reference.Assign({reinterpret_cast<const std::byte*>(packed.data()), packed.size()}, "packed clip").empty()) return false;
+  const WaveletClip& r = reference.clip();
+  if (r.animated().size() != clip.animated().size() || r.frame_count() != clip.frame_count()) return false;
+  std::vector<std::int32_t> a(clip.frame_count()), b(clip.frame_count());
+  for (std::size_t i = 0; i < clip.animated().size(); ++i) {
+    clip.ReadQuantised(static_cast<int>(i), a.data());
+    r.ReadQuantised(static_cast<int>(i), b.data());
+    if (a != b || clip.animated()[i].step != r.animated()[i].step) return false;
+  }
+  return true;
+}
 
 bool IsAngleOrScale(wclip::SignalKind k) { return k >= wclip::SignalKind::kEulerX; }
 
@@ -53,7 +68,7 @@ Prepared Prepare(const Clip& clip, const BakeSettings& settings) {
   Prepared p;
   p.clip = &clip;
   p.source_unit_in_metres = settings.source_unit_in_metres;
-  p.entropy_coded = settings.entropy_coded;
+  p.coding = settings.coding;
   p.levels = std::clamp(settings.levels, 0, std::min(wavelet::LevelCount(n), wclip::kMaxSegments - 1));
   p.basis = SynthesisBasis(n, p.levels);
   p.joint_scale.assign(J, 1.0);
@@ -229,7 +244,7 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
   WaveletClipContents c;
   c.skeleton = clip.skeleton.get();
   c.embed_skeleton = embed_skeleton;
-  c.entropy_coded = p.entropy_coded;
+  c.coding = p.coding;
   c.source_unit_in_metres = p.source_unit_in_metres;
   c.frame_count = n;
   c.sample_rate = static_cast<float>(clip.sample_rate);
@@ -435,12 +450,19 @@ class TargetSearch {
     result_.error = std::move(best_.error);
     result_.target_met = best_.met;
     WaveletClipFile file;
-    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(result_.bytes.data()), result_.bytes.size()}, "baked clip"); !why.empty())
+    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(result_.bytes.data()), result_.bytes.size()}, "baked clip",
+                                      WaveletClipFile::Expansion::kPacked);
+        !why.empty())
       throw Error("internal: the baked clip does not load: " + why);
-    if (!best_.packed.empty() &&
+    if (p_.coding == ClipCoding::kRange &&
         (file.clip().size_bytes() != best_.packed.size() || std::memcmp(&file.clip().header(), best_.packed.data(), best_.packed.size()) != 0))
       throw Error("internal: the compact clip does not expand to the packed form its error was measured on");
-    result_.runtime_bytes = file.clip().size_bytes();
+    if (p_.coding == ClipCoding::kResident && !SameQuantisedSignals(file.clip(), best_.packed))
+      throw Error("internal: the resident clip does not hold the integers of the packed form its error was measured on");
+    // What an engine holds: the file as it is, or a compact file expanded as WaveletClipFile does.
+    WaveletClipFile loaded;
+    (void)loaded.Assign({reinterpret_cast<const std::byte*>(result_.bytes.data()), result_.bytes.size()}, "baked clip");
+    result_.runtime_bytes = loaded.clip().size_bytes();
     for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result_.animated_signals : result_.constant_signals);
     result_.levels = file.clip().levels();
     for (int j = 0; j < file.clip().joint_count(); ++j)
@@ -478,9 +500,9 @@ class TargetSearch {
     if (!feet.empty()) {
       // The decode is the same from either form; the packed one is quicker
       // to write and leaves the chooser to the asset's own signals.
-      contents.entropy_coded = false;
+      contents.coding = ClipCoding::kPacked;
       const Clip uncorrected = Decode(WriteWaveletClip(contents));
-      contents.entropy_coded = p_.entropy_coded;
+      contents.coding = p_.coding;
       const std::vector<std::vector<double>> d = FootCorrectionSignals(in_.original_positions, uncorrected, feet);
       const double foot_tau = settings_.foot_error_cm > 0 ? settings_.foot_error_cm / 100.0 : plan.tau;
       std::vector<double> scratch(clip.frame_count);
@@ -493,13 +515,19 @@ class TargetSearch {
         }
       }
     }
-    e.bytes = WriteWaveletClip(contents, &writer_cache_);
     // The error is measured on the packed form, to which the compact file
-    // expands byte for byte (checked for the kept asset at the end): the same
-    // decode without the range decoding.
-    if (contents.entropy_coded) {
-      contents.entropy_coded = false;
+    // expands byte for byte and which holds the resident form's integers
+    // (both checked for the kept asset at the end): the same decode.
+    if (contents.coding == ClipCoding::kResident) {
+      contents.coding = ClipCoding::kPacked;
       e.packed = WriteWaveletClip(contents);
+      e.bytes = ResidentFromPacked(e.packed);
+    } else {
+      e.bytes = WriteWaveletClip(contents, &writer_cache_);
+      if (contents.coding == ClipCoding::kRange) {
+        contents.coding = ClipCoding::kPacked;
+        e.packed = WriteWaveletClip(contents);
+      }
     }
     const Clip decoded = Decode(e.packed.empty() ? e.bytes : e.packed);
     e.error = kept_ ? in_.measurer->Measure(decoded, kept_) : in_.measurer->Measure(decoded);
@@ -564,6 +592,12 @@ int DefaultLevels(BakeTarget target) {
 }
 
 BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
+  if (settings.coding == ClipCoding::kResident && settings.levels != 0) {
+    if (settings.levels > 0) throw Error("cannot bake: the resident form has no wavelet levels (give --levels 0, or --coding range or packed)");
+    BakeSettings resolved = settings;
+    resolved.levels = 0;
+    return BakeWaveletClip(clip, resolved);
+  }
   if (settings.levels == kLevelsDefault) {
     BakeSettings resolved = settings;
     resolved.levels = DefaultLevels(settings.target);

@@ -1,5 +1,7 @@
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
 
+#include "wavanim/runtime/resident_clip_builder.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -250,7 +252,21 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
 std::string WriteWaveletClip(const WaveletClipContents& c, CompactWriterCache* cache) {
   const std::string skeleton_section = c.embed_skeleton ? WriteSkeletonSection(*c.skeleton, c.source_unit_in_metres) : std::string();
   const wclip::PackedClipTables tables = PackedTables(c, skeleton_section);
-  return c.entropy_coded ? WriteCompactClip(c, tables, cache) : WritePackedClip(c, tables);
+  switch (c.coding) {
+    case ClipCoding::kRange: return WriteCompactClip(c, tables, cache);
+    case ClipCoding::kResident: return ResidentFromPacked(WritePackedClip(c, tables));
+    case ClipCoding::kPacked: break;
+  }
+  return WritePackedClip(c, tables);
+}
+
+std::string ResidentFromPacked(const std::string& packed) {
+  WaveletClipFile file;
+  if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(packed.data()), packed.size()}, "packed clip"); !why.empty())
+    throw Error("wavelet clip writer: " + why);
+  std::string out;
+  if (std::string why = BuildResidentClip(file.clip(), &out); !why.empty()) throw Error("wavelet clip writer: " + why);
+  return out;
 }
 
 }  // namespace wavanim

@@ -60,6 +60,7 @@ class SamplingContext {
   bool have_selection_ = false;    // selected_ and runs_ are for mask_ (empty: every joint)
   bool mask_empty_ = true;
   std::vector<std::uint8_t> mask_;  // per joint, a copy of the mask they were built for
+  int level_of_detail_ = 0;  // of the cached frames
   std::int64_t frame_ = -1;  // values_[0] holds frame_; values_[1] frame_ + 1 when have_next_
   std::int64_t seek_frame_ = -2;  // the pair of the last seek, decoded blended (not cached)
   bool have_next_ = false;
@@ -90,6 +91,13 @@ struct SamplingJob {
   // entries are not written. A corrected
   // foot (foot IK) is corrected only when its whole chain up to the root is sampled.
   std::span<const std::uint8_t> joint_mask;
+  // Levels of detail dropped (docs/runtime.md#level-of-detail): 0 samples
+  // everything stored; each level more drops the finest remaining wavelet
+  // level of a packed clip (its details read as 0); on a resident clip 1 or
+  // more samples its keys alone (every 8th frame, interpolated). Clamped to
+  // clip->detail_levels(). A character far from the camera reads and
+  // computes less.
+  int level_of_detail = 0;
   SamplingContext* context = nullptr;  // Reserve()d for the clip
   std::span<Transform> output;  // >= joint count
 
@@ -101,6 +109,8 @@ struct SamplingJob {
   void SelectLanes() const;
   void PrefetchConversion() const;
   void DecodeFrames(int frame, int frames, int first, float blend = -1.0f) const;
+  void DecodeResident(int frame, int frames, int first, float blend) const;
+  int DroppedLevels() const;
 };
 
 // Converts a clip time to the stored frame pair: frame f, weight of f + 1.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "wavanim/runtime/coefficient_planes.h"
+#include "wavanim/runtime/resident_payload.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/wavelet_clip_format.h"
 
@@ -61,20 +62,31 @@ class WaveletClip {
   int SegmentLength(int s) const { return segment_begin_[s + 1] - segment_begin_[s]; }
   int SegmentBegin(int s) const { return segment_begin_[s]; }
 
-  // The payload's coefficient planes (coefficient_planes.h).
+  // The resident form (resident_payload.h): keys and residual blocks instead
+  // of coefficient planes; 0 wavelet levels.
+  bool resident() const { return resident_; }
+  const wclip::ResidentLayout& resident_layout() const { return resident_layout_; }
+  // Levels of detail a sampler can drop (SamplingJob::level_of_detail): the
+  // wavelet levels of a packed clip; 1 for a resident clip (its keys alone).
+  int detail_levels() const { return resident_ ? (resident_layout_.block_count > 0 ? 1 : 0) : hot_.levels; }
+
+  // The payload's coefficient planes (coefficient_planes.h); empty for a resident clip.
   const wclip::PlaneLayout& planes() const { return planes_; }
   const wclip::Plane& plane(int segment, int lane_class) const { return planes_.plane[segment][lane_class]; }
   const std::uint16_t* lane_table() const { return reinterpret_cast<const std::uint16_t*>(payload()); }
   // Per animated signal: where the sampler keeps its value (coefficient_planes.h: value order).
-  const std::uint16_t* value_positions() const { return reinterpret_cast<const std::uint16_t*>(payload() + planes_.position_offset); }
+  const std::uint16_t* value_positions() const { return reinterpret_cast<const std::uint16_t*>(payload() + position_offset_); }
   const float* lane_scales() const { return reinterpret_cast<const float*>(payload() + planes_.lane_scale_offset); }
   // Per value position: the signal's value before its lanes are added.
   const float* approximation_bases() const { return reinterpret_cast<const float*>(payload() + planes_.base_offset); }
   template <typename Lane>
   const Lane* PlaneData(const wclip::Plane& p) const { return reinterpret_cast<const Lane*>(payload() + p.offset); }
-  // The quantised coefficients q[0..frame_count) of animated signal a of a
-  // packed clip, segments in order (for tools and the reference decoder).
-  void ReadQuantised(int a, std::int32_t* q) const { wclip::ReadSignalLanes(planes_, animated(), a, segment_begin_, payload(), q); }
+  // The quantised coefficients q[0..frame_count) of animated signal a,
+  // segments in order (for tools and the reference decoder).
+  void ReadQuantised(int a, std::int32_t* q) const {
+    if (resident_) wclip::ReadResidentSignal(resident_layout_, payload(), animated(), frame_count(), a, q);
+    else wclip::ReadSignalLanes(planes_, animated(), a, segment_begin_, payload(), q);
+  }
   float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * hot_.segment_gain[segment]; }
 
   float ConstantValue(const wclip::SignalEntry& s) const { return constants()[s.index]; }
@@ -103,6 +115,9 @@ class WaveletClip {
   } hot_;
   int segment_begin_[wclip::kMaxSegments + 1] = {};
   wclip::PlaneLayout planes_;
+  bool resident_ = false;
+  wclip::ResidentLayout resident_layout_;
+  std::uint32_t position_offset_ = 0;  // of the value positions in the payload
 };
 
 // The skeleton section of a clip baked with one (for tools: export, inspect),
@@ -110,14 +125,20 @@ class WaveletClip {
 // Allocates; not for the per-frame path. Returns an empty string on success.
 std::string ReadEmbeddedSkeleton(const WaveletClip& clip, Skeleton* out, double* source_unit_in_metres = nullptr);
 
-// Owns a 16-byte aligned copy of a .wclip file and its loaded view; a
-// compact (range-coded) file is expanded to its packed form (compact_clip.h).
+// Owns a 16-byte aligned copy of a .wclip file and its loaded view. A
+// compact (range-coded) file is expanded (compact_clip.h) into the resident
+// form when it has no wavelet levels, else into the packed form; packed and
+// resident files are used as they are.
 class WaveletClipFile {
  public:
+  enum class Expansion {
+    kResident,  // compact files with 0 levels become resident (the default)
+    kPacked,    // compact files become packed (tools, benchmark baselines)
+  };
   // Reads and validates `path`; returns an empty string on success, else a
   // message that starts with the path.
-  std::string Open(const std::string& path);
-  std::string Assign(std::span<const std::byte> bytes, const std::string& name);
+  std::string Open(const std::string& path, Expansion expansion = Expansion::kResident);
+  std::string Assign(std::span<const std::byte> bytes, const std::string& name, Expansion expansion = Expansion::kResident);
   const WaveletClip& clip() const { return clip_; }
 
  private:

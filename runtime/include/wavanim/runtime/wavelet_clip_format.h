@@ -39,6 +39,7 @@ enum HeaderFlags : std::uint8_t {
   kHasFootCorrection = 2,
   // 4 was "entropy coded" (range-coded streams inside this layout); those files
   // are now the compact form below, and the bit is refused.
+  kResident = 8,  // the payload is the resident form (resident_payload.h), not coefficient planes
 };
 
 struct Header {            // 128 bytes

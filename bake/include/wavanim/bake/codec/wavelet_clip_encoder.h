@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/runtime/clip.h"
 
@@ -80,9 +81,10 @@ struct BakeSettings {
   double fixed_tolerance_cm = 0.0;
   int levels = kLevelsDefault;  // clamped to [0, min(LevelCount(n), 7)], or kLevelsAuto / kLevelsDefault / kLevelsRace
   bool embed_skeleton = true;
-  // Range-coded payload (the default; expanded to the packed form on load)
-  // or the packed form itself, usable in place with no expansion.
-  bool entropy_coded = true;
+  // The resident form (the default: sampled in place; 0 wavelet levels, so
+  // any level setting but 0 is an error and the race is not run), the
+  // range-coded file (smallest on disk, expanded on load) or the packed form.
+  ClipCoding coding = ClipCoding::kResident;
   // Rotation vectors by default: smaller than Euler angles on most CMU clips
   // at every target measured (docs/compression.md#signals).
   RotationSignals rotation_signals = RotationSignals::kRotationVector;
@@ -94,7 +96,7 @@ struct BakeSettings {
 
 struct BakeResult {
   std::string bytes;            // the asset
-  std::size_t runtime_bytes = 0;  // its size once loaded (packed form)
+  std::size_t runtime_bytes = 0;  // its size once loaded (WaveletClipFile: a range-coded file is expanded)
   ErrorReport error;            // measured by decoding `bytes` (reference decoder, foot correction applied)
   double tolerance_cm = 0.0;    // the global tau found
   bool target_met = false;

@@ -22,12 +22,17 @@ struct QuantisedSignal {
   std::vector<std::int32_t> q;      // n quantised coefficients, layout [s_L | d_L | ... | d_1]
 };
 
+// The forms of a .wclip (docs/format.md).
+enum class ClipCoding {
+  kPacked,    // coefficient planes, sampled in place (the benchmark baseline)
+  kRange,     // the compact, range-coded file: smallest on disk, expanded on load
+  kResident,  // keys and residual blocks, sampled in place (0 wavelet levels)
+};
+
 struct WaveletClipContents {
   const Skeleton* skeleton = nullptr;
   bool embed_skeleton = true;
-  // Write the compact, range-coded form (compact_clip.h: smaller; expanded to
-  // the packed form on load) instead of the packed form.
-  bool entropy_coded = false;
+  ClipCoding coding = ClipCoding::kPacked;
   double source_unit_in_metres = 1.0;  // recorded in the skeleton section, for exports
   int frame_count = 0;
   float sample_rate = 30.0f;
@@ -72,8 +77,12 @@ struct CompactWriterCache {
 };
 
 // The asset bytes. Throws wavanim::Error when a width exceeds the format's
-// limit.
+// limit, or when the resident form is asked for a clip with wavelet levels.
 std::string WriteWaveletClip(const WaveletClipContents& contents, CompactWriterCache* cache = nullptr);
+
+// The resident form of packed asset bytes (resident_clip_builder.h). Throws
+// wavanim::Error when they do not load or have wavelet levels.
+std::string ResidentFromPacked(const std::string& packed);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
 std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres);

@@ -1,0 +1,192 @@
+#include "wavanim/runtime/resident_clip_builder.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "wavanim/runtime/packed_clip_builder.h"
+
+namespace wavanim {
+
+namespace {
+
+using namespace wclip;
+
+std::uint64_t Align(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
+
+// Bits of the smallest unsigned width holding [0, range].
+int UnsignedWidth(std::int64_t range) {
+  int w = 0;
+  while (w < 63 && (std::int64_t{1} << w) <= range) ++w;
+  return w;
+}
+
+// Bits of the smallest two's-complement width holding every value of [lo, hi] (0 when both are 0).
+int SignedWidth(std::int64_t lo, std::int64_t hi) {
+  if (lo == 0 && hi == 0) return 0;
+  int w = 1;
+  while (w < 63 && !(lo >= -(std::int64_t{1} << (w - 1)) && hi < (std::int64_t{1} << (w - 1)))) ++w;
+  return w;
+}
+
+// ORs the low `width` bits of v into `data` at `bit` (LSB first); the bytes
+// must be zero there and readable 8 bytes on.
+void PutBits(std::uint8_t* data, std::uint64_t bit, int width, std::uint64_t v) {
+  if (width == 0) return;
+  v &= (std::uint64_t{1} << width) - 1;
+  std::uint64_t word;
+  std::memcpy(&word, data + (bit >> 3), sizeof word);
+  word |= v << (bit & 7);
+  std::memcpy(data + (bit >> 3), &word, sizeof word);
+}
+
+}  // namespace
+
+std::string ResidentClipBuilder::Prepare(const WaveletClip& packed) {
+  *this = ResidentClipBuilder();
+  if (packed.empty()) return "the clip is empty";
+  if (packed.resident()) return "the clip is already resident";
+  if (packed.levels() != 0)
+    return "the resident form stores clips without wavelet levels; this one has " + std::to_string(packed.levels()) + " (bake with --levels 0)";
+  const int n = packed.frame_count(), K = kResidentBlockFrames;
+  const std::uint32_t A = static_cast<std::uint32_t>(packed.animated().size());
+  const int key_count = ResidentKeyCount(n, K);
+  q_.resize(A);
+  minimum_.resize(A);
+  signals_.resize(A);
+  std::uint64_t key_row_bits = 0;
+  const double gain0 = packed.segment_gain(0);
+  for (std::uint32_t a = 0; a < A; ++a) {
+    q_[a].resize(n);
+    packed.ReadQuantised(static_cast<int>(a), q_[a].data());
+    std::int64_t lo = q_[a][0], hi = q_[a][0];
+    for (int k = 0; k < key_count; ++k) {
+      const std::int64_t v = q_[a][ResidentKeyFrame(k, n, K)];
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    const int key_width = UnsignedWidth(hi - lo);
+    if (key_width > kMaxWidth) return "animated signal " + std::to_string(a) + ": its keys span more than " + std::to_string(kMaxWidth) + " bits";
+    minimum_[a] = static_cast<std::int32_t>(lo);
+    ResidentSignal& r = signals_[a];
+    const double step = packed.animated()[a].step;
+    r.scale = static_cast<float>(step * gain0);
+    r.base = static_cast<float>(step * gain0 * minimum_[a]);
+    r.key_bit = static_cast<std::uint32_t>(key_row_bits);
+    r.key_width = static_cast<std::uint8_t>(key_width);
+    key_row_bits += key_width;
+  }
+  if (!ComputeResidentLayout(n, A, key_row_bits, &layout_)) return "the key rows exceed the format's 4 GiB";
+
+  // Residual widths per block and signal, then each signal's width base: the
+  // codes reach 15 above it.
+  const std::uint32_t blocks = layout_.block_count;
+  std::vector<std::uint8_t> widths(std::size_t{blocks} * A, 0);
+  for (std::uint32_t a = 0; a < A; ++a) {
+    int widest = 0;
+    for (std::uint32_t b = 0; b < blocks; ++b) {
+      const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);
+      const std::int64_t k0 = q_[a][first], d = std::int64_t{q_[a][first + len]} - k0;
+      std::int64_t lo = 0, hi = 0;
+      for (int j = 1; j < len; ++j) {
+        const std::int64_t r = q_[a][first + j] - (k0 + ResidentPrediction(d, j, len));
+        lo = std::min(lo, r), hi = std::max(hi, r);
+      }
+      const int w = SignedWidth(lo, hi);
+      if (w > kMaxWidth) return "animated signal " + std::to_string(a) + ": a residual needs more than " + std::to_string(kMaxWidth) + " bits";
+      widths[std::size_t{b} * A + a] = static_cast<std::uint8_t>(w);
+      widest = std::max(widest, w);
+    }
+    signals_[a].width_base = static_cast<std::uint8_t>(std::max(0, widest - (kResidentWidthCodes - 1)));
+  }
+  codes_.resize(widths.size());
+  block_offset_.resize(std::size_t{blocks} + 1);
+  std::uint64_t at = layout_.blocks_offset;
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    block_offset_[b] = static_cast<std::uint32_t>(at);
+    const int interior = ResidentBlockLength(layout_, static_cast<int>(b), n) - 1;
+    std::uint64_t bits = 0;
+    for (std::uint32_t a = 0; a < A; ++a) {
+      const std::size_t i = std::size_t{b} * A + a;
+      const int w = std::max<int>(widths[i], signals_[a].width_base);
+      codes_[i] = static_cast<std::uint8_t>(w - signals_[a].width_base);
+      bits += static_cast<std::uint64_t>(w) * interior;
+    }
+    at += WidthCodeBytes(A) + (bits + 7) / 8;
+    if (at > 0x1FFFFFFFull) return "clip payload exceeds 512 MiB";
+  }
+  block_offset_[blocks] = static_cast<std::uint32_t>(at);
+  payload_size_ = static_cast<std::uint32_t>(at + kPayloadPadding);
+  const Header& h = packed.header();
+  std::uint64_t total = Align(std::uint64_t{h.payload_offset} + payload_size_);
+  total += Align(packed.skeleton_section().size());
+  if (total > 0xFFFFFFF0ull) return "the clip would exceed 4 GiB";
+  total_size_ = total;
+  packed_ = &packed;
+  return {};
+}
+
+void ResidentClipBuilder::Write(std::span<std::byte> out) const {
+  auto* file = reinterpret_cast<std::uint8_t*>(out.data());
+  std::memset(file, 0, total_size_);
+  const WaveletClip& packed = *packed_;
+  Header h = packed.header();
+  std::memcpy(file, &packed.header(), h.payload_offset);  // the header and every table
+  const int n = packed.frame_count(), K = kResidentBlockFrames;
+  const std::uint32_t A = static_cast<std::uint32_t>(signals_.size());
+  h.flags = static_cast<std::uint8_t>(h.flags | kResident);
+  h.payload_size = payload_size_;
+  h.total_size = static_cast<std::uint32_t>(total_size_);
+  if (h.skeleton_size != 0) {
+    h.skeleton_offset = static_cast<std::uint32_t>(Align(std::uint64_t{h.payload_offset} + payload_size_));
+    std::memcpy(file + h.skeleton_offset, packed.skeleton_section().data(), h.skeleton_size);
+  }
+  h.content_id = 0, h.checksum = 0;
+  std::memcpy(file, &h, sizeof h);
+  auto* animated = reinterpret_cast<AnimatedEntry*>(file + h.animated_table_offset);
+  for (std::uint32_t a = 0; a < A; ++a) {
+    animated[a].approximation_bias = minimum_[a];
+    std::memset(animated[a].width, 0, sizeof animated[a].width);
+    animated[a].width[0] = signals_[a].key_width;
+  }
+
+  std::uint8_t* payload = file + h.payload_offset;
+  const ResidentHeader rh{layout_.block_frames, layout_.key_row_bits, layout_.key_count, layout_.block_count};
+  std::memcpy(payload, &rh, sizeof rh);
+  for (std::uint32_t a = 0; a < A; ++a) {
+    const auto position = static_cast<std::uint16_t>(a);
+    std::memcpy(payload + layout_.position_offset + 2 * a, &position, 2);
+  }
+  std::memcpy(payload + layout_.signal_offset, signals_.data(), sizeof(ResidentSignal) * A);
+  std::memcpy(payload + layout_.block_table_offset, block_offset_.data(), 4 * block_offset_.size());
+  std::uint8_t* keys = payload + layout_.key_offset;
+  for (std::uint32_t k = 0; k < layout_.key_count; ++k)
+    for (std::uint32_t a = 0; a < A; ++a)
+      PutBits(keys, std::uint64_t{k} * layout_.key_row_bits + signals_[a].key_bit, signals_[a].key_width,
+              static_cast<std::uint64_t>(q_[a][ResidentKeyFrame(static_cast<int>(k), n, K)] - minimum_[a]));
+  for (std::uint32_t b = 0; b < layout_.block_count; ++b) {
+    std::uint8_t* block = payload + block_offset_[b];
+    const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);
+    std::uint64_t bit = std::uint64_t{WidthCodeBytes(A)} * 8;
+    for (std::uint32_t a = 0; a < A; ++a) {
+      const std::uint8_t code = codes_[std::size_t{b} * A + a];
+      block[a / 2] = static_cast<std::uint8_t>(block[a / 2] | (code << ((a & 1) * 4)));
+      const int w = signals_[a].width_base + code;
+      const std::int64_t k0 = q_[a][first], d = std::int64_t{q_[a][first + len]} - k0;
+      for (int j = 1; j < len; ++j, bit += w)
+        PutBits(block, bit, w, static_cast<std::uint64_t>(q_[a][first + j] - (k0 + ResidentPrediction(d, j, len))));
+    }
+  }
+  SealPackedClip(file);
+}
+
+std::string BuildResidentClip(const WaveletClip& packed, std::string* out) {
+  ResidentClipBuilder builder;
+  if (std::string why = builder.Prepare(packed); !why.empty()) return why;
+  // 16-byte aligned scratch, then copied out (a std::string's buffer has no alignment promise).
+  struct alignas(16) Block { std::byte bytes[16]; };
+  std::vector<Block> storage((builder.size() + 15) / 16);
+  builder.Write({reinterpret_cast<std::byte*>(storage.data()), builder.size()});
+  out->assign(reinterpret_cast<const char*>(storage.data()), builder.size());
+  return {};
+}
+
+}  // namespace wavanim
