@@ -436,9 +436,9 @@ TEST(Sampler, PlaysASignalThatStoresNoLanes) {
   fixed.fixed_tolerance_cm = 0.005;
   fixed.coding = ClipCoding::kPacked;
   WaveletClipFile baked = LoadBaked(BakeWaveletClip(walk.clip, fixed).bytes);
-  for (const int flat : {0, static_cast<int>(baked.clip().animated().size()) / 2}) {
+  for (const int flat : {0, static_cast<int>(baked.clip().animated_count()) / 2}) {
     WaveletClipFile file = LoadBaked(WithFlatSignal(baked.clip(), flat));
-    ASSERT_LT(file.clip().planes().lane_count, file.clip().animated().size());
+    ASSERT_LT(file.clip().planes().lane_count, file.clip().animated_count());
     ExpectClipSamplesMatchReference(file.clip(), walk.clip.skeleton);
   }
 }

@@ -11,7 +11,7 @@ std::string ClipBasePose::Build(const WaveletClip& clip, const Skeleton& skeleto
   if (clip.empty()) return "the clip is empty";
   if (std::string problem = clip.CheckSkeleton(skeleton); !problem.empty()) return problem;
   // Every joint converted with the animated signals at 0; the static joints' are kept.
-  const std::vector<float> zeros(clip.animated().size(), 0.0f);
+  const std::vector<float> zeros(clip.animated_count(), 0.0f);
   std::vector<Transform> transforms(static_cast<std::size_t>(clip.joint_count()));
   SignalsToLocalPose(clip, skeleton, nullptr, zeros.data(), nullptr, 0.0f, {}, transforms);
   // The animated joints' slots with the constants in place (the animated

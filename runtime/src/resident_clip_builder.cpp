@@ -48,7 +48,7 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed) {
   if (packed.levels() != 0)
     return "the resident form stores clips without wavelet levels; this one has " + std::to_string(packed.levels()) + " (bake with --levels 0)";
   const int n = packed.frame_count(), K = kResidentBlockFrames;
-  const std::uint32_t A = static_cast<std::uint32_t>(packed.animated().size());
+  const std::uint32_t A = static_cast<std::uint32_t>(packed.animated_count());
   const int key_count = ResidentKeyCount(n, K);
   q_.resize(A);
   minimum_.resize(A);
@@ -67,9 +67,8 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed) {
     if (key_width > kMaxWidth) return "animated signal " + std::to_string(a) + ": its keys span more than " + std::to_string(kMaxWidth) + " bits";
     minimum_[a] = static_cast<std::int32_t>(lo);
     ResidentSignal& r = signals_[a];
-    const double step = packed.animated()[a].step;
-    r.scale = static_cast<float>(step * gain0);
-    r.base = static_cast<float>(step * gain0 * minimum_[a]);
+    r.scale = static_cast<float>(static_cast<double>(packed.animated()[a].step) * gain0);
+    r.key_minimum = minimum_[a];
     r.key_bit = static_cast<std::uint32_t>(key_row_bits);
     r.key_width = static_cast<std::uint8_t>(key_width);
     key_row_bits += key_width;
@@ -115,11 +114,27 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed) {
   }
   block_offset_[blocks] = static_cast<std::uint32_t>(at);
   payload_size_ = static_cast<std::uint32_t>(at + kPayloadPadding);
+  // The packed clip's tables but the animated one (the signal records replace it).
   const Header& h = packed.header();
-  std::uint64_t total = Align(std::uint64_t{h.payload_offset} + payload_size_);
-  total += Align(packed.skeleton_section().size());
-  if (total > 0xFFFFFFF0ull) return "the clip would exceed 4 GiB";
-  total_size_ = total;
+  header_ = h;
+  std::uint64_t end = sizeof(Header);
+  auto section = [&end](std::uint64_t bytes, std::uint32_t* offset) {
+    *offset = bytes == 0 ? 0 : static_cast<std::uint32_t>(end);
+    end = Align(end + bytes);
+  };
+  section(sizeof(JointEntry) * h.joint_count, &header_.joint_table_offset);
+  section(sizeof(SignalEntry) * h.signal_count, &header_.signal_table_offset);
+  header_.animated_table_offset = 0;
+  section(sizeof(float) * h.constant_count, &header_.constant_table_offset);
+  section(sizeof(FootEntry) * h.foot_count, &header_.foot_table_offset);
+  section(payload_size_, &header_.payload_offset);
+  header_.payload_size = payload_size_;
+  section(h.skeleton_size, &header_.skeleton_offset);
+  if (end > 0xFFFFFFF0ull) return "the clip would exceed 4 GiB";
+  header_.flags = static_cast<std::uint8_t>(h.flags | kResident);
+  header_.total_size = static_cast<std::uint32_t>(end);
+  header_.content_id = 0, header_.checksum = 0;
+  total_size_ = end;
   packed_ = &packed;
   return {};
 }
@@ -128,25 +143,20 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
   auto* file = reinterpret_cast<std::uint8_t*>(out.data());
   std::memset(file, 0, total_size_);
   const WaveletClip& packed = *packed_;
-  Header h = packed.header();
-  std::memcpy(file, &packed.header(), h.payload_offset);  // the header and every table
+  const Header& from = packed.header();
+  const Header& h = header_;
+  const auto* source = reinterpret_cast<const std::uint8_t*>(&from);
+  auto copy = [&](std::uint32_t to, std::uint32_t at, std::size_t bytes) {
+    if (bytes) std::memcpy(file + to, source + at, bytes);
+  };
+  std::memcpy(file, &h, sizeof h);
+  copy(h.joint_table_offset, from.joint_table_offset, sizeof(JointEntry) * h.joint_count);
+  copy(h.signal_table_offset, from.signal_table_offset, sizeof(SignalEntry) * h.signal_count);
+  copy(h.constant_table_offset, from.constant_table_offset, sizeof(float) * h.constant_count);
+  copy(h.foot_table_offset, from.foot_table_offset, sizeof(FootEntry) * h.foot_count);
+  copy(h.skeleton_offset, from.skeleton_offset, h.skeleton_size);
   const int n = packed.frame_count(), K = kResidentBlockFrames;
   const std::uint32_t A = static_cast<std::uint32_t>(signals_.size());
-  h.flags = static_cast<std::uint8_t>(h.flags | kResident);
-  h.payload_size = payload_size_;
-  h.total_size = static_cast<std::uint32_t>(total_size_);
-  if (h.skeleton_size != 0) {
-    h.skeleton_offset = static_cast<std::uint32_t>(Align(std::uint64_t{h.payload_offset} + payload_size_));
-    std::memcpy(file + h.skeleton_offset, packed.skeleton_section().data(), h.skeleton_size);
-  }
-  h.content_id = 0, h.checksum = 0;
-  std::memcpy(file, &h, sizeof h);
-  auto* animated = reinterpret_cast<AnimatedEntry*>(file + h.animated_table_offset);
-  for (std::uint32_t a = 0; a < A; ++a) {
-    animated[a].approximation_bias = minimum_[a];
-    std::memset(animated[a].width, 0, sizeof animated[a].width);
-    animated[a].width[0] = signals_[a].key_width;
-  }
 
   std::uint8_t* payload = file + h.payload_offset;
   const ResidentHeader rh{layout_.block_frames, layout_.key_row_bits, layout_.key_count, layout_.block_count};

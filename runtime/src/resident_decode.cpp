@@ -40,7 +40,7 @@ inline void PrefetchRange(const void* p, std::size_t bytes) {
 void PrefetchResidentFrames(const WaveletClip& clip, int frame, bool keys_only) {
   const ResidentLayout& l = clip.resident_layout();
   const std::uint8_t* payload = clip.payload();
-  const std::size_t signals = clip.animated().size();
+  const std::size_t signals = clip.animated_count();
   PrefetchRange(payload + l.signal_offset, sizeof(ResidentSignal) * signals);
   if (l.block_count == 0) {
     PrefetchRange(payload + l.key_offset, (l.key_row_bits + 7) / 8);
@@ -59,12 +59,12 @@ void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t
   const std::uint8_t* payload = clip.payload();
   const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
   const std::uint8_t* keys = payload + l.key_offset;
-  const int signals = static_cast<int>(clip.animated().size());
+  const int signals = static_cast<int>(clip.animated_count());
   if (l.block_count == 0) {  // one frame: the keys are the clip
     for (int a = 0; a < signals; ++a) {
       if (!selected[a]) continue;
       const ResidentSignal& r = records[a];
-      v0[a] = r.base + r.scale * static_cast<float>(ReadUnsignedBits(keys, r.key_bit, r.key_width));
+      v0[a] = r.scale * static_cast<float>(r.key_minimum + std::int64_t{ReadUnsignedBits(keys, r.key_bit, r.key_width)});
       if (v1) v1[a] = v0[a];
     }
     return;
@@ -89,11 +89,11 @@ void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t
       std::int64_t u0 = k0;
       if (j0 == len) u0 = k1;
       else if (j0 > 0) u0 += Prediction(d, j0, len) + (width ? ReadSignedBits(block, bit + std::uint64_t(j0 - 1) * width, width) : 0);
-      v0[a] = r.base + r.scale * static_cast<float>(u0);
+      v0[a] = r.scale * static_cast<float>(r.key_minimum + u0);
       if (v1) {
         std::int64_t u1 = k1;
         if (j1 < len) u1 = k0 + Prediction(d, j1, len) + (width ? ReadSignedBits(block, bit + std::uint64_t(j0) * width, width) : 0);
-        v1[a] = r.base + r.scale * static_cast<float>(u1);
+        v1[a] = r.scale * static_cast<float>(r.key_minimum + u1);
       }
     }
     bit += static_cast<std::uint64_t>(interior) * width;

@@ -15,6 +15,7 @@ std::string Where(std::uint64_t offset, const std::string& what) { return "paylo
 
 bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_bits, ResidentLayout* out) {
   ResidentLayout l;
+  l.signals = signals;
   l.block_frames = kResidentBlockFrames;
   l.key_count = static_cast<std::uint32_t>(ResidentKeyCount(n, kResidentBlockFrames));
   l.block_count = l.key_count - 1;
@@ -37,19 +38,15 @@ bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_b
   return true;
 }
 
-std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::span<const AnimatedEntry> animated,
-                                 float segment_gain0, double max_magnitude, ResidentLayout* layout) {
-  const std::uint32_t A = static_cast<std::uint32_t>(animated.size());
+std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::uint32_t A, double max_magnitude,
+                                 ResidentLayout* layout) {
   if (payload_size < sizeof(ResidentHeader) + kPayloadPadding) return Where(0, "shorter than the resident header and padding");
   ResidentHeader h;
   std::memcpy(&h, payload, sizeof h);
   if (h.block_frames != static_cast<std::uint32_t>(kResidentBlockFrames))
     return Where(0, "block length " + std::to_string(h.block_frames) + ", this runtime reads " + std::to_string(kResidentBlockFrames));
-  std::uint64_t key_row_bits = 0;
-  for (std::uint32_t a = 0; a < A; ++a) key_row_bits += animated[a].width[0];
   ResidentLayout l;
-  if (!ComputeResidentLayout(n, A, key_row_bits, &l)) return Where(0, "the key rows exceed the format's 4 GiB");
-  if (h.key_row_bits != l.key_row_bits) return Where(4, "key rows of " + std::to_string(h.key_row_bits) + " bits, the key widths add up to " + std::to_string(l.key_row_bits));
+  if (!ComputeResidentLayout(n, A, h.key_row_bits, &l)) return Where(4, "the key rows exceed the format's 4 GiB");
   if (h.key_count != l.key_count || h.block_count != l.block_count)
     return Where(8, "key and block counts do not match the " + std::to_string(n) + "-frame clip");
   if (std::uint64_t{l.blocks_offset} + kPayloadPadding > payload_size) return Where(l.blocks_offset, "the payload ends before its blocks");
@@ -57,23 +54,20 @@ std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payl
   const auto* positions = reinterpret_cast<const std::uint16_t*>(payload + l.position_offset);
   const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
   const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
-  std::uint32_t key_bit = 0;
+  std::uint64_t key_bit = 0;
   for (std::uint32_t a = 0; a < A; ++a) {
     const std::uint64_t where = l.signal_offset + sizeof(ResidentSignal) * a;
     const std::string signal = "animated signal " + std::to_string(a);
     if (positions[a] != a) return Where(l.position_offset + 2 * a, signal + ": value position is not its index");
     const ResidentSignal& r = records[a];
-    const AnimatedEntry& e = animated[a];
-    const float scale = static_cast<float>(static_cast<double>(e.step) * segment_gain0);
-    const float base = static_cast<float>(static_cast<double>(e.step) * segment_gain0 * e.approximation_bias);
-    if (std::memcmp(&r.scale, &scale, 4) != 0) return Where(where, signal + ": scale is not the step times segment gain 0");
-    if (std::memcmp(&r.base, &base, 4) != 0 || !std::isfinite(base)) return Where(where + 4, signal + ": base is not the step times the key minimum");
+    if (!std::isfinite(r.scale) || r.scale <= 0.0f) return Where(where, signal + ": scale is not positive and finite");
     if (r.key_bit != key_bit) return Where(where + 8, signal + ": key bit " + std::to_string(r.key_bit) + ", the earlier key widths add up to " + std::to_string(key_bit));
-    if (r.key_width != e.width[0]) return Where(where + 12, signal + ": key width disagrees with the animated table");
+    if (r.key_width > kMaxWidth) return Where(where + 12, signal + ": key width exceeds " + std::to_string(kMaxWidth));
     if (r.width_base > kMaxWidth) return Where(where + 13, signal + ": width base exceeds " + std::to_string(kMaxWidth));
     if (r.reserved != 0) return Where(where + 14, signal + ": reserved field is not 0");
     key_bit += r.key_width;
   }
+  if (key_bit != h.key_row_bits) return Where(4, "key rows of " + std::to_string(h.key_row_bits) + " bits, the key widths add up to " + std::to_string(key_bit));
 
   // Blocks: each one's size follows from its width codes.
   std::vector<std::uint8_t> widest(A, 0);
@@ -101,32 +95,31 @@ std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payl
   for (std::uint64_t i = blocks_end; i < payload_size; ++i)
     if (payload[i] != 0) return Where(i, "padding is not zero");
 
-  // Every value is base + scale * (key0 + prediction + residual): bounded by
-  // the key minimum, twice the key range and the widest residual.
+  // Every value is scale * (key minimum + key0 + prediction + residual):
+  // bounded by the key minimum, twice the key range and the widest residual.
   for (std::uint32_t a = 0; a < A; ++a) {
     const ResidentSignal& r = records[a];
-    const double largest = std::abs(static_cast<double>(r.scale)) *
-                           (std::abs(static_cast<double>(animated[a].approximation_bias)) + std::ldexp(2.0, r.key_width) + std::ldexp(1.0, widest[a]));
+    const double largest = static_cast<double>(r.scale) *
+                           (std::abs(static_cast<double>(r.key_minimum)) + std::ldexp(2.0, r.key_width) + std::ldexp(1.0, widest[a]));
     if (!(largest <= max_magnitude)) return Where(l.signal_offset + sizeof(ResidentSignal) * a, "animated signal " + std::to_string(a) + ": values exceed the decodable magnitude");
   }
   *layout = l;
   return {};
 }
 
-void ReadResidentSignal(const ResidentLayout& l, const std::uint8_t* payload, std::span<const AnimatedEntry> animated, int n, int a, std::int32_t* q) {
+void ReadResidentSignal(const ResidentLayout& l, const std::uint8_t* payload, int n, int a, std::int32_t* q) {
   const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
   const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
   const ResidentSignal& r = records[a];
   const std::uint8_t* keys = payload + l.key_offset;
-  const std::int32_t minimum = animated[a].approximation_bias;
+  const std::int32_t minimum = r.key_minimum;
   auto key = [&](std::uint32_t k) { return static_cast<std::int64_t>(ReadUnsignedBits(keys, std::uint64_t{k} * l.key_row_bits + r.key_bit, r.key_width)); };
   q[0] = static_cast<std::int32_t>(minimum + key(0));
-  const int signals = static_cast<int>(animated.size());
   for (std::uint32_t b = 0; b < l.block_count; ++b) {
     const std::uint8_t* block = payload + table[b];
     const int first = ResidentKeyFrame(static_cast<int>(b), n, static_cast<int>(l.block_frames));
     const int len = ResidentBlockLength(l, static_cast<int>(b), n);
-    std::uint64_t bit = std::uint64_t{WidthCodeBytes(static_cast<std::uint32_t>(signals))} * 8;
+    std::uint64_t bit = std::uint64_t{WidthCodeBytes(l.signals)} * 8;
     for (int s = 0; s < a; ++s) bit += static_cast<std::uint64_t>(records[s].width_base + WidthCode(block, s)) * (len - 1);
     const int width = r.width_base + WidthCode(block, a);
     const std::int64_t k0 = key(b), k1 = key(b + 1);

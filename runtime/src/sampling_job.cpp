@@ -28,7 +28,7 @@ std::size_t AccumulatorLanes(const WaveletClip& clip) {
 
 void SamplingContext::Reserve(const WaveletClip& clip) {
   if (clip.empty() || Fits(clip)) return;
-  const std::size_t animated = std::max(values_[0].size(), static_cast<std::size_t>(clip.animated().size()));
+  const std::size_t animated = std::max(values_[0].size(), static_cast<std::size_t>(clip.animated_count()));
   const std::size_t lanes = std::max(runs_.size(), static_cast<std::size_t>(clip.planes().lane_count));
   const std::size_t plane = std::max(accumulator_[0].size(), AccumulatorLanes(clip));
   for (int i = 0; i < 2; ++i) {
@@ -44,7 +44,7 @@ void SamplingContext::Reserve(const WaveletClip& clip) {
 }
 
 bool SamplingContext::Fits(const WaveletClip& clip) const {
-  return values_[0].size() >= clip.animated().size() && mask_.size() >= static_cast<std::size_t>(clip.joint_count()) && runs_.size() >= clip.planes().lane_count &&
+  return values_[0].size() >= clip.animated_count() && mask_.size() >= static_cast<std::size_t>(clip.joint_count()) && runs_.size() >= clip.planes().lane_count &&
          accumulator_[0].size() >= AccumulatorLanes(clip);
 }
 
@@ -232,7 +232,7 @@ void ScatterLanes(const float* __restrict lane_scale, const float* __restrict ba
 // Which animated signals the mask samples, and the runs of their lanes in each lane size.
 void SamplingJob::SelectLanes() const {
   SamplingContext& ctx = *context;
-  const int animated = static_cast<int>(clip->animated().size());
+  const int animated = static_cast<int>(clip->animated_count());
   if (joint_mask.empty()) {
     std::fill(ctx.selected_.begin(), ctx.selected_.begin() + animated, 1);
   } else {
@@ -283,7 +283,7 @@ void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) 
   float* v1 = frames == 2 ? ctx.values_[1].data() : nullptr;
   detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, v0, v1);
   if (blend >= 0.0f) {
-    const std::size_t animated = clip->animated().size();
+    const std::size_t animated = clip->animated_count();
     for (std::size_t a = 0; a < animated; ++a) v0[a] += blend * (v1[a] - v0[a]);
   }
 }
@@ -295,7 +295,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   const int n = clip->frame_count(), segments = clip->levels() + 1 - DroppedLevels();
   // The per-lane tables are read after the rows: start fetching them now.
   PrefetchRange(clip->lane_scales(), std::size_t{4} * clip->planes().lane_count);
-  PrefetchRange(clip->approximation_bases(), std::size_t{4} * clip->animated().size());
+  PrefetchRange(clip->approximation_bases(), std::size_t{4} * clip->animated_count());
   wavelet::SynthesisPairRow row;
   if (frames == 2) {
     wavelet::SynthesisPairWeightsFast(n, clip->levels(), frame, &row);
@@ -344,7 +344,7 @@ void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) co
   // per signal. A signal storing no lanes (every width 0; after the lanes in
   // value order) is its base alone.
   const float* base = clip->approximation_bases();
-  const std::size_t animated = clip->animated().size(), lane_count = clip->planes().lane_count;
+  const std::size_t animated = clip->animated_count(), lane_count = clip->planes().lane_count;
   if (lane_count < animated) {
     std::memcpy(v0 + lane_count, base + lane_count, (animated - lane_count) * sizeof(float));
     if (frames == 2) std::memcpy(v1 + lane_count, base + lane_count, (animated - lane_count) * sizeof(float));

@@ -82,7 +82,11 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   }
   if (std::string e = CheckTable(h, h.joint_table_offset, h.joint_count, sizeof(JointEntry), "joint table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.signal_table_offset, h.signal_count, sizeof(SignalEntry), "signal table"); !e.empty()) return e;
-  if (std::string e = CheckTable(h, h.animated_table_offset, h.animated_count, sizeof(AnimatedEntry), "animated table"); !e.empty()) return e;
+  if (h.flags & kResident) {
+    if (h.animated_table_offset != 0) return Where(offsetof(Header, animated_table_offset), "a resident clip has no animated table (its payload holds the signals)");
+  } else if (std::string e = CheckTable(h, h.animated_table_offset, h.animated_count, sizeof(AnimatedEntry), "animated table"); !e.empty()) {
+    return e;
+  }
   if (std::string e = CheckTable(h, h.constant_table_offset, h.constant_count, sizeof(float), "constant table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.foot_table_offset, h.foot_count, sizeof(FootEntry), "foot table"); !e.empty()) return e;
   if (std::string e = CheckTable(h, h.payload_offset, h.payload_size, 1, "payload"); !e.empty()) return e;
@@ -100,6 +104,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   clip.base_ = base;
   clip.header_ = &h;
   clip.CacheHeader();
+  clip.resident_ = (h.flags & kResident) != 0;
   const int L = h.levels;
   SegmentBegins(n, L, clip.segment_begin_);
 
@@ -144,7 +149,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   }
 
   // Animated entries: steps, widths, value range, streams inside the payload.
-  for (int a = 0; a < h.animated_count; ++a) {
+  for (int a = 0; a < (clip.resident() ? 0 : h.animated_count); ++a) {
     const AnimatedEntry& e = clip.animated()[a];
     const std::size_t where = h.animated_table_offset + sizeof(AnimatedEntry) * a;
     if (!std::isfinite(e.step) || e.step <= 0.0f) return Where(where, "animated signal " + std::to_string(a) + ": step is not positive and finite");
@@ -163,8 +168,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (e.reserved[0] != 0 || e.reserved[1] != 0) return Where(where + 8, "animated signal " + std::to_string(a) + ": reserved fields are not 0");
   }
   if (h.flags & kResident) {
-    clip.resident_ = true;
-    if (std::string e = CheckResidentPayload(clip.payload(), h.payload_size, n, clip.animated(), h.segment_gain[0], kMaxMagnitude, &clip.resident_layout_);
+    if (std::string e = CheckResidentPayload(clip.payload(), h.payload_size, n, h.animated_count, kMaxMagnitude, &clip.resident_layout_);
         !e.empty())
       return Where(h.payload_offset, e);
     clip.position_offset_ = clip.resident_layout_.position_offset;

@@ -6,12 +6,11 @@
 namespace wavanim {
 
 std::vector<double> DequantisedCoefficients(const WaveletClip& clip, int a) {
-  const wclip::AnimatedEntry& e = clip.animated()[a];
   std::vector<std::int32_t> q(clip.frame_count());
   clip.ReadQuantised(a, q.data());
   std::vector<double> c(clip.frame_count());
   for (int s = 0; s <= clip.levels(); ++s) {
-    const double step = static_cast<double>(e.step) * clip.header().segment_gain[s];
+    const double step = clip.CoefficientStep(a, s);
     for (int i = clip.SegmentBegin(s); i < clip.SegmentBegin(s + 1); ++i) c[i] = step * q[i];
   }
   return c;

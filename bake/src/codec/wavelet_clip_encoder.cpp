@@ -50,12 +50,13 @@ bool SameQuantisedSignals(const WaveletClip& clip, const std::string& packed) {
   WaveletClipFile reference;
   if (!reference.Assign({reinterpret_cast<const std::byte*>(packed.data()), packed.size()}, "packed clip").empty()) return false;
   const WaveletClip& r = reference.clip();
-  if (r.animated().size() != clip.animated().size() || r.frame_count() != clip.frame_count()) return false;
+  if (r.animated_count() != clip.animated_count() || r.frame_count() != clip.frame_count()) return false;
   std::vector<std::int32_t> a(clip.frame_count()), b(clip.frame_count());
-  for (std::size_t i = 0; i < clip.animated().size(); ++i) {
+  for (std::size_t i = 0; i < clip.animated_count(); ++i) {
     clip.ReadQuantised(static_cast<int>(i), a.data());
     r.ReadQuantised(static_cast<int>(i), b.data());
-    if (a != b || clip.animated()[i].step != r.animated()[i].step) return false;
+    if (a != b || static_cast<float>(clip.CoefficientStep(static_cast<int>(i), 0)) != static_cast<float>(r.CoefficientStep(static_cast<int>(i), 0)))
+      return false;
   }
   return true;
 }

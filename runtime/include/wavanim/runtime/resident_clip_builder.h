@@ -1,7 +1,7 @@
 // Writes the resident form of a clip (resident_payload.h,
-// docs/format.md#resident) from its packed form: the same header, tables,
-// quantised samples and skeleton section, the coefficient planes replaced by
-// keys and residual blocks. Lossless: the resident clip decodes to the same
+// docs/format.md#resident) from its packed form: the same header fields,
+// tables, quantised samples and skeleton section; the animated table and the
+// coefficient planes replaced by signal records, keys and residual blocks. Lossless: the resident clip decodes to the same
 // integers, so it has the packed clip's error. One writer for the baker
 // (`--coding resident`, the default) and for loading a compact file
 // (WaveletClipFile), so both give the same bytes.
@@ -30,6 +30,7 @@ class ResidentClipBuilder {
 
  private:
   const WaveletClip* packed_ = nullptr;
+  wclip::Header header_{};
   wclip::ResidentLayout layout_;
   std::vector<wclip::ResidentSignal> signals_;
   std::vector<std::int32_t> minimum_;

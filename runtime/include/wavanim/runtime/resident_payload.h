@@ -55,9 +55,9 @@ struct ResidentHeader {  // 16 bytes
 };
 static_assert(sizeof(ResidentHeader) == 16);
 
-struct ResidentSignal {  // 16 bytes
-  float scale;              // the value of one quantisation step: (f32)(step * segment_gain[0])
-  float base;               // the value of a zero offset: (f32)(step * segment_gain[0] * key_minimum), computed in double
+struct ResidentSignal {  // 16 bytes; a resident clip has no animated table
+  float scale;              // the value of one quantisation step (> 0): q_t is worth scale * q_t
+  std::int32_t key_minimum; // the smallest key: q = key_minimum + the stored offset
   std::uint32_t key_bit;    // where the signal's key lies in a key row: the sum of the earlier signals' key widths
   std::uint8_t key_width;   // bits of a key, 0..kMaxWidth
   std::uint8_t width_base;  // a block's residual width = width_base + its width code, <= kMaxWidth
@@ -103,7 +103,7 @@ inline std::uint32_t WidthCodeBytes(std::uint32_t signals) { return (signals + 1
 // Where everything in a resident payload lies. All but the block offsets
 // follow from the frame count, the signal count and the key widths.
 struct ResidentLayout {
-  std::uint32_t block_frames = 0, key_row_bits = 0, key_count = 0, block_count = 0;
+  std::uint32_t signals = 0, block_frames = 0, key_row_bits = 0, key_count = 0, block_count = 0;
   std::uint32_t position_offset = 0, signal_offset = 0, block_table_offset = 0, key_offset = 0, key_bytes = 0, blocks_offset = 0;
 };
 
@@ -117,17 +117,16 @@ inline int ResidentBlockLength(const ResidentLayout& l, int b, int n) {
   return ResidentKeyFrame(b + 1, n, static_cast<int>(l.block_frames)) - ResidentKeyFrame(b, n, static_cast<int>(l.block_frames));
 }
 
-// Validates a resident payload against the clip's animated table (steps and
-// key minima in it, see docs/format.md#resident): header, positions, signal
-// records bit for bit, every block's width codes and size, the padding, and
-// that no value the samplers can form exceeds `max_magnitude`. Empty on
-// success, else "payload byte N: what".
-std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::span<const AnimatedEntry> animated,
-                                 float segment_gain0, double max_magnitude, ResidentLayout* layout);
+// Validates the resident payload of a clip of n frames and `signals`
+// animated signals (docs/format.md#resident): header, positions, signal
+// records, every block's width codes and size, the padding, and that no
+// value the samplers can form exceeds `max_magnitude`. Empty on success, else
+// "payload byte N: what".
+std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::uint32_t signals, double max_magnitude,
+                                 ResidentLayout* layout);
 
 // The quantised samples q[0..n) of animated signal a (for tools and the
 // reference decoder).
-void ReadResidentSignal(const ResidentLayout& layout, const std::uint8_t* payload, std::span<const AnimatedEntry> animated, int n, int a,
-                        std::int32_t* q);
+void ReadResidentSignal(const ResidentLayout& layout, const std::uint8_t* payload, int n, int a, std::int32_t* q);
 
 }  // namespace wavanim::wclip

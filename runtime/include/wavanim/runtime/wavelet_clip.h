@@ -46,7 +46,17 @@ class WaveletClip {
 
   std::span<const wclip::JointEntry> joints() const { return {hot_.joints, hot_.joint_count}; }
   std::span<const wclip::SignalEntry> signals() const { return {hot_.signals, hot_.signal_count}; }
-  std::span<const wclip::AnimatedEntry> animated() const { return {hot_.animated, hot_.animated_count}; }
+  // Animated signals (and foot corrections), in either form.
+  std::size_t animated_count() const { return hot_.animated_count; }
+  // The packed form's animated table (empty for a resident clip, whose
+  // per-signal records are in its payload: resident_signals()).
+  std::span<const wclip::AnimatedEntry> animated() const { return {hot_.animated, resident_ ? 0 : hot_.animated_count}; }
+  const wclip::ResidentSignal* resident_signals() const { return reinterpret_cast<const wclip::ResidentSignal*>(payload() + resident_layout_.signal_offset); }
+  // The value of one quantisation step of coefficient segment s of animated
+  // signal a (the reference decoder's dequantisation).
+  double CoefficientStep(int a, int s) const {
+    return resident_ ? resident_signals()[a].scale : static_cast<double>(hot_.animated[a].step) * hot_.segment_gain[s];
+  }
   std::span<const wclip::FootEntry> feet() const { return {hot_.feet, hot_.foot_count}; }
   std::span<const float> constants() const { return {hot_.constants, hot_.constant_count}; }
   const std::uint8_t* payload() const { return hot_.payload; }
@@ -84,10 +94,9 @@ class WaveletClip {
   // The quantised coefficients q[0..frame_count) of animated signal a,
   // segments in order (for tools and the reference decoder).
   void ReadQuantised(int a, std::int32_t* q) const {
-    if (resident_) wclip::ReadResidentSignal(resident_layout_, payload(), animated(), frame_count(), a, q);
+    if (resident_) wclip::ReadResidentSignal(resident_layout_, payload(), frame_count(), a, q);
     else wclip::ReadSignalLanes(planes_, animated(), a, segment_begin_, payload(), q);
   }
-  float SegmentStep(const wclip::AnimatedEntry& a, int segment) const { return a.step * hot_.segment_gain[segment]; }
 
   float ConstantValue(const wclip::SignalEntry& s) const { return constants()[s.index]; }
 
