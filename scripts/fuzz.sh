@@ -32,6 +32,7 @@ mkdir -p "$build"/crashes "$build"/demo
 "$tool" demo --export-only --frames 40 --output-dir "$build"/demo40 >/dev/null
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk.wclip --max-error 0.1 --foot-ik --quiet
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-packed.wclip --max-error 0.1 --coding packed --quiet
+"$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-range.wclip --max-error 0.1 --coding range --quiet
 # One target: corpus seeded, run, its summary in $build/fuzz-$t.log and a line of $build/fuzz-summary-$t.tsv.
 run_target() {
   local t=$1 corpus=$build/corpus/$1 seeds=${1#fuzz_} dict=""
@@ -42,7 +43,7 @@ run_target() {
     fuzz_bvh) cp -n "$build"/demo/walk.bvh "$corpus"/ ;;
     fuzz_gltf) cp -n "$build"/demo/walk.glb "$corpus"/ ;;
     fuzz_prior_asset) cp -n "$build"/demo/walk.wprior "$corpus"/ ;;
-    fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$corpus"/ ;;
+    fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$build"/demo/walk-range.wclip "$corpus"/ ;;
   esac
   [ -f tests/fuzz/dict/"$seeds".dict ] && dict=-dict=tests/fuzz/dict/"$seeds".dict
   local limit=-max_total_time="$amount"

@@ -1,7 +1,10 @@
-// libFuzzer: the .wclip reader, the compact-clip expander and the
-// sampler behind them. The size field and checksum are fixed up over the
-// mutated bytes first, so mutations reach the field validation; a clip that
-// loads is then sampled (with its embedded skeleton) at several times.
+// libFuzzer: the .wclip reader (packed and resident forms), the compact-clip
+// expander and the sampler behind them. The size field and checksum are fixed
+// up over the mutated bytes first, so mutations reach the field validation; a
+// clip that loads is then sampled (with its embedded skeleton) at every
+// stored frame (the first 512), between frames and at odd times, at every
+// level of detail, with and without its base pose.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -34,12 +37,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   job.output = pose;
   wavanim::ClipBasePose base;
   if (!base.Build(clip, skeleton).empty()) __builtin_trap();  // CheckSkeleton passed
-  for (const float t : {0.0f, 0.013f, 0.5f * clip.duration(), clip.duration(), -1.0f, 1e9f}) {
-    job.time = t;
-    job.base_pose = nullptr;
-    if (!job.Run()) __builtin_trap();
-    job.base_pose = &base;
-    if (!job.Run()) __builtin_trap();
+  std::vector<float> times = {0.0f, 0.013f, 0.5f * clip.duration(), clip.duration(), -1.0f, 1e9f};
+  for (int f = 0; f < std::min(clip.frame_count(), 512); ++f) {
+    times.push_back(static_cast<float>(f) / clip.sample_rate());
+    times.push_back((static_cast<float>(f) + 0.5f) / clip.sample_rate());
+  }
+  for (int lod = 0; lod <= clip.detail_levels(); ++lod) {
+    job.level_of_detail = lod;
+    for (const float t : times) {
+      job.time = t;
+      job.base_pose = (static_cast<int>(t * 7.0f) & 1) ? &base : nullptr;
+      if (!job.Run()) __builtin_trap();
+    }
   }
   return 0;
 }

@@ -1,0 +1,221 @@
+// The resident form (docs/format.md#resident): lossless against the packed
+// form, sampled like it, its level of detail, and its validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "codec_support.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
+#include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/packed_clip_builder.h"
+#include "wavanim/runtime/resident_clip_builder.h"
+#include "wavanim/runtime/sampling_job.h"
+
+namespace wavanim {
+namespace {
+
+using testing::LoadBaked;
+
+ImportedClip Walk(int frames) {
+  SyntheticWalkOptions options;
+  options.frames = frames;
+  return MakeSyntheticWalk(options);
+}
+
+std::string PackedBake(const ImportedClip& walk, double tolerance_cm = 0.01) {
+  BakeSettings s;
+  s.fixed_tolerance_cm = tolerance_cm;
+  s.levels = 0;
+  s.coding = ClipCoding::kPacked;
+  return BakeWaveletClip(walk.clip, s).bytes;
+}
+
+std::vector<std::int32_t> Quantised(const WaveletClip& clip, int a) {
+  std::vector<std::int32_t> q(static_cast<std::size_t>(clip.frame_count()));
+  clip.ReadQuantised(a, q.data());
+  return q;
+}
+
+// The packed clip `wc` with animated signal a's samples replaced by q[a].
+std::string PackedWithSamples(const WaveletClip& wc, const std::vector<std::vector<std::int32_t>>& q) {
+  wclip::PackedClipTables t;
+  t.skeleton_hash = wc.skeleton_hash();
+  t.frame_count = static_cast<std::uint32_t>(wc.frame_count());
+  t.sample_rate = wc.sample_rate();
+  for (int s = 0; s < wclip::kMaxSegments; ++s) t.segment_gain[s] = wc.header().segment_gain[s];
+  t.joints.assign(wc.joints().begin(), wc.joints().end());
+  t.signals.assign(wc.signals().begin(), wc.signals().end());
+  t.constants.assign(wc.constants().begin(), wc.constants().end());
+  t.animated.assign(wc.animated().begin(), wc.animated().end());
+  t.feet.assign(wc.feet().begin(), wc.feet().end());
+  t.skeleton_section = wc.skeleton_section();
+  for (std::size_t a = 0; a < t.animated.size(); ++a) {  // widths for the new samples (0 levels: unsigned from the bias)
+    const auto [lo, hi] = std::minmax_element(q[a].begin(), q[a].end());
+    t.animated[a].approximation_bias = *lo;
+    int w = 0;
+    while ((std::int64_t{1} << w) <= std::int64_t{*hi} - *lo) ++w;
+    t.animated[a].width[0] = static_cast<std::uint8_t>(w);
+  }
+  wclip::PackedClipLayout layout;
+  EXPECT_EQ(wclip::LayOutPackedClip(t, &layout), "");
+  std::string bytes(layout.header.total_size, '\0');
+  auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
+  wclip::WritePackedClipTables(t, layout, file);
+  for (std::size_t a = 0; a < t.animated.size(); ++a)
+    EXPECT_TRUE(wclip::WriteSignalLanes(layout.planes, t.animated, static_cast<int>(a), layout.segment_begin, q[a].data(), layout.payload(file)));
+  wclip::SealPackedClip(file);
+  return bytes;
+}
+
+// Max over joints and times of the rotation and translation differences of two clips' poses.
+double MaxPoseDifference(const WaveletClip& a, int lod_a, const WaveletClip& b, int lod_b, const Skeleton& skeleton) {
+  SamplingContext ca(a), cb(b);
+  std::vector<Transform> pa(skeleton.joint_count()), pb(skeleton.joint_count());
+  SamplingJob ja, jb;
+  ja.clip = &a, ja.skeleton = &skeleton, ja.context = &ca, ja.output = pa, ja.level_of_detail = lod_a;
+  jb.clip = &b, jb.skeleton = &skeleton, jb.context = &cb, jb.output = pb, jb.level_of_detail = lod_b;
+  double worst = 0;
+  const int n = a.frame_count();
+  for (int k = 0; k < 4 * n + 50; ++k) {
+    // Forward in quarter frames, then seeks.
+    const double u = k < 4 * n ? k / 4.0 : std::fmod(k * 7.31, static_cast<double>(n));
+    ja.time = jb.time = static_cast<float>(u / a.sample_rate());
+    EXPECT_TRUE(ja.Run());
+    EXPECT_TRUE(jb.Run());
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+      worst = std::max<double>(worst, 1.0 - std::abs(glm::dot(pa[j].rotation, pb[j].rotation)));
+      worst = std::max<double>(worst, glm::length(pa[j].translation - pb[j].translation));
+    }
+  }
+  return worst;
+}
+
+TEST(ResidentClip, HoldsThePackedIntegersAtEveryFrameCount) {
+  for (const int n : {1, 2, 3, 8, 9, 10, 16, 17, 63, 64, 65, 121}) {
+    const ImportedClip walk = Walk(n);
+    WaveletClipFile packed = LoadBaked(PackedBake(walk));
+    std::string resident;
+    ASSERT_EQ(BuildResidentClip(packed.clip(), &resident), "") << n;
+    WaveletClipFile file = LoadBaked(resident);
+    ASSERT_TRUE(file.clip().resident());
+    ASSERT_EQ(file.clip().animated_count(), packed.clip().animated_count());
+    for (int a = 0; a < static_cast<int>(packed.clip().animated_count()); ++a) {
+      EXPECT_EQ(Quantised(file.clip(), a), Quantised(packed.clip(), a)) << n << " frames, signal " << a;
+      ASSERT_EQ(static_cast<float>(file.clip().CoefficientStep(a, 0)), static_cast<float>(packed.clip().CoefficientStep(a, 0)));
+    }
+    if (n >= 64) {
+      EXPECT_LT(resident.size(), packed.clip().size_bytes()) << n;
+    }
+    // The same clip gives the same bytes.
+    std::string again;
+    ASSERT_EQ(BuildResidentClip(packed.clip(), &again), "");
+    EXPECT_EQ(again, resident);
+  }
+}
+
+TEST(ResidentClip, SamplesAsThePackedFormDoes) {
+  const ImportedClip walk = Walk(203);
+  WaveletClipFile packed = LoadBaked(PackedBake(walk));
+  std::string resident;
+  ASSERT_EQ(BuildResidentClip(packed.clip(), &resident), "");
+  WaveletClipFile file = LoadBaked(resident);
+  EXPECT_LT(MaxPoseDifference(file.clip(), 0, packed.clip(), 0, *walk.clip.skeleton), 2e-6);
+}
+
+TEST(ResidentClip, ItsKeysAloneAreTheCoarseLevelOfDetail) {
+  const ImportedClip walk = Walk(203);
+  WaveletClipFile packed = LoadBaked(PackedBake(walk));
+  std::string resident;
+  ASSERT_EQ(BuildResidentClip(packed.clip(), &resident), "");
+  WaveletClipFile file = LoadBaked(resident);
+  ASSERT_EQ(file.clip().detail_levels(), 1);
+  // The reference: every residual zeroed, i.e. each frame the rounded linear
+  // prediction from the keys around it.
+  const int n = packed.clip().frame_count(), K = wclip::kResidentBlockFrames;
+  std::vector<std::vector<std::int32_t>> keys_only;
+  for (int a = 0; a < static_cast<int>(packed.clip().animated_count()); ++a) {
+    std::vector<std::int32_t> q = Quantised(packed.clip(), a), p = q;
+    for (int t = 0; t < n; ++t) {
+      const int k0 = t / K * K, k1 = std::min(k0 + K, n - 1);
+      if (t == k0 || k1 == k0) continue;
+      p[t] = static_cast<std::int32_t>(q[k0] + wclip::ResidentPrediction(std::int64_t{q[k1]} - q[k0], t - k0, k1 - k0));
+    }
+    keys_only.push_back(p);
+  }
+  WaveletClipFile reference = LoadBaked(PackedWithSamples(packed.clip(), keys_only));
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  EXPECT_LT(MaxPoseDifference(file.clip(), 1, reference.clip(), 0, skeleton), 2e-6);
+  EXPECT_LT(MaxPoseDifference(file.clip(), 5, reference.clip(), 0, skeleton), 2e-6);  // clamped to the coarsest
+  EXPECT_GT(MaxPoseDifference(file.clip(), 0, reference.clip(), 0, skeleton), 1e-5);  // the residuals matter
+}
+
+// A packed clip with levels: dropping l levels samples as the same clip with
+// its l finest detail segments zeroed.
+TEST(LevelOfDetail, DroppingWaveletLevelsZeroesTheFinestDetails) {
+  const ImportedClip walk = Walk(150);
+  BakeSettings s;
+  s.fixed_tolerance_cm = 0.01;
+  s.levels = 3;
+  s.coding = ClipCoding::kPacked;
+  WaveletClipFile packed = LoadBaked(BakeWaveletClip(walk.clip, s).bytes);
+  const WaveletClip& clip = packed.clip();
+  ASSERT_EQ(clip.detail_levels(), 3);
+  for (int lod = 1; lod <= 3; ++lod) {
+    std::vector<std::vector<std::int32_t>> zeroed;
+    for (int a = 0; a < static_cast<int>(clip.animated_count()); ++a) {
+      std::vector<std::int32_t> q = Quantised(clip, a);
+      for (int i = clip.SegmentBegin(clip.levels() + 1 - lod); i < clip.frame_count(); ++i) q[i] = 0;
+      zeroed.push_back(q);
+    }
+    // Same tables, widths kept: write the zeroed coefficients into a copy of the planes.
+    std::string bytes(reinterpret_cast<const char*>(&clip.header()), clip.size_bytes());
+    auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
+    wclip::PackedClipLayout layout;
+    layout.header = clip.header();
+    layout.planes = clip.planes();
+    for (int seg = 0; seg <= wclip::kMaxSegments; ++seg) layout.segment_begin[seg] = seg <= clip.levels() + 1 ? clip.SegmentBegin(std::min(seg, clip.levels() + 1)) : 0;
+    for (int a = 0; a < static_cast<int>(clip.animated_count()); ++a)
+      ASSERT_TRUE(wclip::WriteSignalLanes(clip.planes(), clip.animated(), a, layout.segment_begin, zeroed[a].data(), layout.payload(file)));
+    wclip::SealPackedClip(file);
+    WaveletClipFile reference = LoadBaked(bytes);
+    EXPECT_LT(MaxPoseDifference(clip, lod, reference.clip(), 0, *walk.clip.skeleton), 2e-6) << lod;
+    EXPECT_GT(MaxPoseDifference(clip, 0, reference.clip(), 0, *walk.clip.skeleton), 1e-6) << lod;  // the dropped details matter
+  }
+}
+
+TEST(ResidentClip, NamesTheFieldOfACorruptPayloadBehindAValidChecksum) {
+  const ImportedClip walk = Walk(60);
+  BakeSettings s;
+  s.fixed_tolerance_cm = 0.01;
+  const std::string bytes = BakeWaveletClip(walk.clip, s).bytes;  // the default: resident
+  WaveletClipFile good = LoadBaked(bytes);
+  ASSERT_TRUE(good.clip().resident());
+  const wclip::ResidentLayout l = good.clip().resident_layout();
+  const std::size_t payload = good.clip().header().payload_offset;
+  auto error = [&](std::size_t offset, const void* value, std::size_t size) {
+    std::string b = bytes;
+    std::memcpy(b.data() + offset, value, size);
+    const std::uint32_t crc = Crc32(b.data() + 16, b.size() - 16);
+    std::memcpy(b.data() + 12, &crc, 4);
+    WaveletClipFile file;
+    return file.Assign({reinterpret_cast<const std::byte*>(b.data()), b.size()}, "x.wclip");
+  };
+  const std::uint32_t sixteen = 16, one = 1;
+  const std::uint8_t wide = 25, all_codes = 0xFF;
+  const float nan = std::nanf("");
+  EXPECT_NE(error(payload, &sixteen, 4).find("block length 16"), std::string::npos);
+  EXPECT_NE(error(payload + 4, &one, 4).find("key rows"), std::string::npos);
+  EXPECT_NE(error(payload + l.signal_offset, &nan, 4).find("scale"), std::string::npos);
+  EXPECT_NE(error(payload + l.signal_offset + 12, &wide, 1).find("key width"), std::string::npos);
+  EXPECT_NE(error(payload + l.signal_offset + 13, &wide, 1).find("width base"), std::string::npos);
+  EXPECT_NE(error(payload + l.block_table_offset + 4, &one, 4).find("block 0 ends at 1"), std::string::npos);
+  const std::uint32_t first_block = *reinterpret_cast<const std::uint32_t*>(good.clip().payload() + l.block_table_offset);
+  EXPECT_NE(error(payload + first_block, &all_codes, 1).find("width codes say"), std::string::npos);
+  EXPECT_NE(error(payload + good.clip().header().payload_size - 1, &one, 1).find("padding"), std::string::npos);
+  const std::uint8_t levels = 1;
+  EXPECT_NE(error(46, &levels, 1).find("no wavelet levels"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wavanim
