@@ -155,7 +155,7 @@ TEST(ResidentClip, ItsKeysAloneAreTheCoarseLevelOfDetail) {
 TEST(LevelOfDetail, DroppingWaveletLevelsZeroesTheFinestDetails) {
   const ImportedClip walk = Walk(150);
   BakeSettings s;
-  s.fixed_tolerance_cm = 0.01;
+  s.fixed_tolerance_cm = 0.0002;  // fine: the detail coefficients are not all 0
   s.levels = 3;
   s.coding = ClipCoding::kPacked;
   WaveletClipFile packed = LoadBaked(BakeWaveletClip(walk.clip, s).bytes);
@@ -179,8 +179,10 @@ TEST(LevelOfDetail, DroppingWaveletLevelsZeroesTheFinestDetails) {
       ASSERT_TRUE(wclip::WriteSignalLanes(clip.planes(), clip.animated(), a, layout.segment_begin, zeroed[a].data(), layout.payload(file)));
     wclip::SealPackedClip(file);
     WaveletClipFile reference = LoadBaked(bytes);
-    EXPECT_LT(MaxPoseDifference(clip, lod, reference.clip(), 0, *walk.clip.skeleton), 2e-6) << lod;
-    EXPECT_GT(MaxPoseDifference(clip, 0, reference.clip(), 0, *walk.clip.skeleton), 1e-6) << lod;  // the dropped details matter
+    const double same = MaxPoseDifference(clip, lod, reference.clip(), 0, *walk.clip.skeleton);
+    const double dropped = MaxPoseDifference(clip, 0, reference.clip(), 0, *walk.clip.skeleton);
+    EXPECT_LT(same, 3e-7) << lod;
+    EXPECT_GT(dropped, 10 * same) << lod;  // the dropped details matter
   }
 }
 
