@@ -43,7 +43,7 @@ for b in runs:
     if "context_bytes" in b:
         extra[clip] = b["context_bytes"]
     if "bytes" in b and stage == "BM_SamplePose":
-        asset[clip] = b["bytes"]
+        asset[clip] = (b["file_bytes"], b["bytes"], b["base_pose_bytes"])
 print(f"\n{sys.argv[2]}\n")
 print("| benchmark | " + " | ".join(clips) + " |")
 print("|---|" + "---|" * len(clips))
@@ -51,7 +51,9 @@ for stage, values in rows.items():
     print(f"| `{stage}` | " + " | ".join(f"{values[c] / 1000:.2f} µs" if c in values else "" for c in clips) + " |")
 ratio = lambda c: rows["BM_SamplePose"][c] / rows["BM_RawSamplePose"][c]
 print("| `BM_SamplePose` / `BM_RawSamplePose` | " + " | ".join(f"{ratio(c):.2f}" for c in clips) + " |")
-print("| asset in memory | " + " | ".join(f"{asset[c] / 1024:.1f} KB" if c in asset else "" for c in clips) + " |")
+print("| file on disk | " + " | ".join(f"{asset[c][0]:,.0f} B" if c in asset else "" for c in clips) + " |")
+print("| asset in memory | " + " | ".join(f"{asset[c][1]:,.0f} B" if c in asset else "" for c in clips) + " |")
+print("| base pose (shared) | " + " | ".join(f"{asset[c][2]:,.0f} B" if c in asset else "" for c in clips) + " |")
 print("| context per clip slot | " + " | ".join(f"{extra[c] / 1024:.1f} KB" if c in extra else "" for c in clips) + " |")
 PY
 done

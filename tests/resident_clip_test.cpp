@@ -106,6 +106,9 @@ TEST(ResidentClip, HoldsThePackedIntegersAtEveryFrameCount) {
     }
     if (n >= 64) {
       EXPECT_LT(resident.size(), packed.clip().size_bytes()) << n;
+      int predicted = 0;  // a walk's signals move together: some residuals are predicted
+      for (std::size_t a = 0; a < file.clip().animated_count(); ++a) predicted += file.clip().resident_signals()[a].reference != 0;
+      EXPECT_GT(predicted, 0) << n;
     }
     // The same clip gives the same bytes.
     std::string again;

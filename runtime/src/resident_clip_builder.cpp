@@ -41,8 +41,9 @@ void PutBits(std::uint8_t* data, std::uint64_t bit, int width, std::uint64_t v) 
 
 }  // namespace
 
-std::string ResidentClipBuilder::Prepare(const WaveletClip& packed) {
+std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Options& options) {
   *this = ResidentClipBuilder();
+  options_ = options;
   if (packed.empty()) return "the clip is empty";
   if (packed.resident()) return "the clip is already resident";
   if (packed.levels() != 0)
@@ -75,25 +76,80 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed) {
   }
   if (!ComputeResidentLayout(n, A, key_row_bits, &layout_)) return "the key rows exceed the format's 4 GiB";
 
-  // Residual widths per block and signal, then each signal's width base: the
-  // codes reach 15 above it.
+  // Every signal's residuals (0 at the keys), then its prediction from an
+  // earlier signal's, then the widths per block and the width base (the codes
+  // reach 15 above it).
   const std::uint32_t blocks = layout_.block_count;
-  std::vector<std::uint8_t> widths(std::size_t{blocks} * A, 0);
-  for (std::uint32_t a = 0; a < A; ++a) {
-    int widest = 0;
+  residual_.assign(A, std::vector<std::int32_t>(static_cast<std::size_t>(n), 0));
+  for (std::uint32_t a = 0; a < A; ++a)
     for (std::uint32_t b = 0; b < blocks; ++b) {
       const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);
       const std::int64_t k0 = q_[a][first], d = std::int64_t{q_[a][first + len]} - k0;
-      std::int64_t lo = 0, hi = 0;
       for (int j = 1; j < len; ++j) {
         const std::int64_t r = q_[a][first + j] - (k0 + ResidentPrediction(d, j, len));
-        lo = std::min(lo, r), hi = std::max(hi, r);
+        if (r <= -kMaxResidentResidual / 2 || r >= kMaxResidentResidual / 2) return "animated signal " + std::to_string(a) + ": a residual exceeds 2^25";
+        residual_[a][first + j] = static_cast<std::int32_t>(r);
       }
-      const int w = SignedWidth(lo, hi);
-      if (w > kMaxWidth) return "animated signal " + std::to_string(a) + ": a residual needs more than " + std::to_string(kMaxWidth) + " bits";
-      widths[std::size_t{b} * A + a] = static_cast<std::uint8_t>(w);
-      widest = std::max(widest, w);
     }
+  // The stored residuals of signal a with a given prediction, and their bits.
+  auto stored = [&](std::uint32_t a, int reference, int weight, std::vector<std::int32_t>* out) {
+    out->resize(static_cast<std::size_t>(n));
+    for (int t = 0; t < n; ++t)
+      (*out)[t] = residual_[a][t] - (reference ? ResidualPrediction(weight, residual_[a - reference][t]) : 0);
+  };
+  auto block_widths = [&](const std::vector<std::int32_t>& r, std::uint8_t* widths_of_blocks) {
+    std::uint64_t bits = 0;
+    for (std::uint32_t b = 0; b < blocks; ++b) {
+      const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);
+      std::int64_t lo = 0, hi = 0;
+      for (int j = 1; j < len; ++j) lo = std::min<std::int64_t>(lo, r[first + j]), hi = std::max<std::int64_t>(hi, r[first + j]);
+      const int w = SignedWidth(lo, hi);
+      if (widths_of_blocks) widths_of_blocks[b] = static_cast<std::uint8_t>(std::min(w, 255));
+      bits += static_cast<std::uint64_t>(w) * (len - 1);
+    }
+    return bits;
+  };
+  std::vector<std::uint8_t> widths(std::size_t{blocks} * A, 0), row(blocks);
+  std::vector<std::int64_t> bound(A, 0);  // as CheckResidentPayload bounds the residuals
+  stored_.resize(A);
+  std::vector<std::int32_t> trial;
+  for (std::uint32_t a = 0; a < A; ++a) {
+    int best_reference = 0, best_weight = 0;
+    std::uint64_t best_bits = block_widths(residual_[a], nullptr);
+    if (options_.predict_residuals) {
+      for (int reference = 1; reference <= static_cast<int>(std::min<std::uint32_t>(a, kMaxResidentReference)); ++reference) {
+        const std::vector<std::int32_t>& x = residual_[a - reference];
+        double xy = 0, xx = 0;
+        for (int t = 0; t < n; ++t) xy += double(x[t]) * residual_[a][t], xx += double(x[t]) * x[t];
+        if (xx <= 0) continue;
+        const long centre = std::lround(std::clamp(32.0 * xy / xx, -128.0, 127.0));
+        for (long weight = std::max(-128L, centre - 1); weight <= std::min(127L, centre + 1); ++weight) {
+          if (weight == 0) continue;
+          stored(a, reference, static_cast<int>(weight), &trial);
+          const std::uint64_t bits = block_widths(trial, nullptr);
+          if (bits < best_bits) best_bits = bits, best_reference = reference, best_weight = static_cast<int>(weight);
+        }
+      }
+    }
+    stored(a, best_reference, best_weight, &stored_[a]);
+    block_widths(stored_[a], row.data());
+    int widest = 0;
+    for (std::uint32_t b = 0; b < blocks; ++b) widest = std::max<int>(widest, row[b]);
+    std::int64_t limit = widest ? std::int64_t{1} << (widest - 1) : 0;
+    if (best_reference) limit += (std::abs(std::int64_t{best_weight}) * bound[a - best_reference] + 16) / 32 + 1;
+    if (widest > kMaxWidth || limit >= kMaxResidentResidual) {  // no prediction then
+      best_reference = 0, best_weight = 0;
+      stored(a, 0, 0, &stored_[a]);
+      block_widths(stored_[a], row.data());
+      widest = 0;
+      for (std::uint32_t b = 0; b < blocks; ++b) widest = std::max<int>(widest, row[b]);
+      limit = widest ? std::int64_t{1} << (widest - 1) : 0;
+      if (widest > kMaxWidth) return "animated signal " + std::to_string(a) + ": a residual needs more than " + std::to_string(kMaxWidth) + " bits";
+    }
+    bound[a] = limit;
+    signals_[a].reference = static_cast<std::uint8_t>(best_reference);
+    signals_[a].weight = static_cast<std::int8_t>(best_weight);
+    for (std::uint32_t b = 0; b < blocks; ++b) widths[std::size_t{b} * A + a] = row[b];
     signals_[a].width_base = static_cast<std::uint8_t>(std::max(0, widest - (kResidentWidthCodes - 1)));
   }
   codes_.resize(widths.size());
@@ -180,17 +236,15 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
       const std::uint8_t code = codes_[std::size_t{b} * A + a];
       block[a / 2] = static_cast<std::uint8_t>(block[a / 2] | (code << ((a & 1) * 4)));
       const int w = signals_[a].width_base + code;
-      const std::int64_t k0 = q_[a][first], d = std::int64_t{q_[a][first + len]} - k0;
-      for (int j = 1; j < len; ++j, bit += w)
-        PutBits(block, bit, w, static_cast<std::uint64_t>(q_[a][first + j] - (k0 + ResidentPrediction(d, j, len))));
+      for (int j = 1; j < len; ++j, bit += w) PutBits(block, bit, w, static_cast<std::uint64_t>(static_cast<std::int64_t>(stored_[a][first + j])));
     }
   }
   SealPackedClip(file);
 }
 
-std::string BuildResidentClip(const WaveletClip& packed, std::string* out) {
+std::string BuildResidentClip(const WaveletClip& packed, std::string* out, const ResidentClipBuilder::Options& options) {
   ResidentClipBuilder builder;
-  if (std::string why = builder.Prepare(packed); !why.empty()) return why;
+  if (std::string why = builder.Prepare(packed, options); !why.empty()) return why;
   // 16-byte aligned scratch, then copied out (a std::string's buffer has no alignment promise).
   struct alignas(16) Block { std::byte bytes[16]; };
   std::vector<Block> storage((builder.size() + 15) / 16);

@@ -10,11 +10,9 @@ using namespace wclip;
 
 static_assert(kResidentBlockFrames == 8, "the prediction below divides by 2K with a shift");
 
-// ResidentPrediction for a whole block (len = K): the division is a shift.
-inline std::int64_t FullBlockPrediction(std::int64_t d, int j) { return (2 * d * j + kResidentBlockFrames) >> 4; }
-
-inline std::int64_t Prediction(std::int64_t d, int j, int len) {
-  return len == kResidentBlockFrames ? FullBlockPrediction(d, j) : ResidentPrediction(d, j, len);
+// ResidentPrediction, for a whole block (len = K) a shift.
+inline std::int32_t Prediction32(std::int32_t d, int j, int len) {
+  return len == kResidentBlockFrames ? (2 * d * j + kResidentBlockFrames) >> 4 : static_cast<std::int32_t>(ResidentPrediction(d, j, len));
 }
 
 // The block holding frame f and f's place in it (j = len only for the last frame).
@@ -50,7 +48,6 @@ void PrefetchResidentFrames(const WaveletClip& clip, int frame, bool keys_only) 
   PrefetchRange(payload + l.key_offset + static_cast<std::uint64_t>(b) * l.key_row_bits / 8, (2 * std::uint64_t{l.key_row_bits} + 15) / 8);
   if (keys_only) return;
   const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
-  Prefetch(table + b);
   PrefetchRange(payload + table[b], table[b + 1] - table[b]);
 }
 
@@ -76,27 +73,41 @@ void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t
   const int j0 = frame - first, j1 = j0 + 1;  // j0 in [0, len]; j0 = len only at the last frame, alone
   const std::uint64_t row0 = std::uint64_t{static_cast<std::uint32_t>(b)} * l.key_row_bits, row1 = row0 + l.key_row_bits;
   const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
-  const std::uint8_t* block = keys_only ? nullptr : payload + table[b];
+  const std::uint8_t* block = payload + table[b];
   const int interior = len - 1;
+  // Which residual of a signal's run each frame reads (-1: none, a key).
+  const int r0 = j0 > 0 && j0 < len ? j0 - 1 : -1, r1 = v1 != nullptr && j1 < len ? j1 - 1 : -1;
+  const bool residuals = !keys_only && (r0 >= 0 || r1 >= 0);
+  // The residuals of the last kMaxResidentReference + 1 signals, for the
+  // predictions of those after them: every signal's residual is decoded, a
+  // selected one may predict from one the mask leaves out.
+  constexpr int kRing = 64;
+  static_assert(kRing > kMaxResidentReference);
+  std::int32_t e0[kRing], e1[kRing];
   std::uint64_t bit = std::uint64_t{WidthCodeBytes(static_cast<std::uint32_t>(signals))} * 8;
   for (int a = 0; a < signals; ++a) {
     const ResidentSignal& r = records[a];
-    const int width = keys_only ? 0 : r.width_base + WidthCode(block, a);
-    if (selected[a]) {
-      const std::int64_t k0 = ReadUnsignedBits(keys, row0 + r.key_bit, r.key_width);
-      const std::int64_t k1 = ReadUnsignedBits(keys, row1 + r.key_bit, r.key_width);
-      const std::int64_t d = k1 - k0;
-      std::int64_t u0 = k0;
-      if (j0 == len) u0 = k1;
-      else if (j0 > 0) u0 += Prediction(d, j0, len) + (width ? ReadSignedBits(block, bit + std::uint64_t(j0 - 1) * width, width) : 0);
-      v0[a] = r.scale * static_cast<float>(r.key_minimum + u0);
-      if (v1) {
-        std::int64_t u1 = k1;
-        if (j1 < len) u1 = k0 + Prediction(d, j1, len) + (width ? ReadSignedBits(block, bit + std::uint64_t(j0) * width, width) : 0);
-        v1[a] = r.scale * static_cast<float>(r.key_minimum + u1);
+    std::int32_t res0 = 0, res1 = 0;
+    if (residuals) {
+      const int width = r.width_base + WidthCode(block, a);
+      if (r0 >= 0) res0 = ReadSignedBits(block, bit + std::uint64_t(r0) * static_cast<std::uint32_t>(width), width);
+      if (r1 >= 0) res1 = ReadSignedBits(block, bit + std::uint64_t(r1) * static_cast<std::uint32_t>(width), width);
+      if (r.reference) {
+        const int from = (a - r.reference) & (kRing - 1);
+        res0 += ResidualPrediction(r.weight, e0[from]);
+        res1 += ResidualPrediction(r.weight, e1[from]);
       }
+      e0[a & (kRing - 1)] = res0;
+      e1[a & (kRing - 1)] = res1;
+      bit += static_cast<std::uint64_t>(interior) * static_cast<std::uint32_t>(width);
     }
-    bit += static_cast<std::uint64_t>(interior) * width;
+    if (!selected[a]) continue;
+    // 32-bit integers suffice: keys and their differences below 2^25, 2 d j below 2^29, residuals below 2^26.
+    const std::int32_t k0 = static_cast<std::int32_t>(ReadUnsignedBits(keys, row0 + r.key_bit, r.key_width));
+    const std::int32_t k1 = static_cast<std::int32_t>(ReadUnsignedBits(keys, row1 + r.key_bit, r.key_width));
+    const std::int32_t d = k1 - k0, base = r.key_minimum + k0;
+    v0[a] = r.scale * static_cast<float>(base + Prediction32(d, j0, len) + res0);
+    if (v1) v1[a] = r.scale * static_cast<float>(base + Prediction32(d, j1, len) + res1);
   }
 }
 

@@ -64,7 +64,8 @@ std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payl
     if (r.key_bit != key_bit) return Where(where + 8, signal + ": key bit " + std::to_string(r.key_bit) + ", the earlier key widths add up to " + std::to_string(key_bit));
     if (r.key_width > kMaxWidth) return Where(where + 12, signal + ": key width exceeds " + std::to_string(kMaxWidth));
     if (r.width_base > kMaxWidth) return Where(where + 13, signal + ": width base exceeds " + std::to_string(kMaxWidth));
-    if (r.reserved != 0) return Where(where + 14, signal + ": reserved field is not 0");
+    if (r.reference > std::min<std::uint32_t>(a, kMaxResidentReference)) return Where(where + 14, signal + ": residual reference " + std::to_string(r.reference) + " reaches before the first signal or too far");
+    if ((r.reference == 0) != (r.weight == 0)) return Where(where + 15, signal + ": a residual reference needs a non-zero weight, and only it");
     key_bit += r.key_width;
   }
   if (key_bit != h.key_row_bits) return Where(4, "key rows of " + std::to_string(h.key_row_bits) + " bits, the key widths add up to " + std::to_string(key_bit));
@@ -96,11 +97,17 @@ std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payl
     if (payload[i] != 0) return Where(i, "padding is not zero");
 
   // Every value is scale * (key minimum + key0 + prediction + residual):
-  // bounded by the key minimum, twice the key range and the widest residual.
+  // bounded by the key minimum, twice the key range and the largest residual
+  // (its stored width, plus what its reference's adds, in signal order).
+  std::vector<std::int64_t> residual_bound(A, 0);
   for (std::uint32_t a = 0; a < A; ++a) {
     const ResidentSignal& r = records[a];
+    std::int64_t bound = widest[a] ? std::int64_t{1} << (widest[a] - 1) : 0;
+    if (r.reference) bound += (std::abs(std::int64_t{r.weight}) * residual_bound[a - r.reference] + 16) / 32 + 1;
+    if (bound >= kMaxResidentResidual) return Where(l.signal_offset + sizeof(ResidentSignal) * a, "animated signal " + std::to_string(a) + ": its residuals can exceed 2^26");
+    residual_bound[a] = bound;
     const double largest = static_cast<double>(r.scale) *
-                           (std::abs(static_cast<double>(r.key_minimum)) + std::ldexp(2.0, r.key_width) + std::ldexp(1.0, widest[a]));
+                           (std::abs(static_cast<double>(r.key_minimum)) + std::ldexp(2.0, r.key_width) + static_cast<double>(bound));
     if (!(largest <= max_magnitude)) return Where(l.signal_offset + sizeof(ResidentSignal) * a, "animated signal " + std::to_string(a) + ": values exceed the decodable magnitude");
   }
   *layout = l;
@@ -110,22 +117,32 @@ std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payl
 void ReadResidentSignal(const ResidentLayout& l, const std::uint8_t* payload, int n, int a, std::int32_t* q) {
   const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
   const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
-  const ResidentSignal& r = records[a];
   const std::uint8_t* keys = payload + l.key_offset;
-  const std::int32_t minimum = r.key_minimum;
-  auto key = [&](std::uint32_t k) { return static_cast<std::int64_t>(ReadUnsignedBits(keys, std::uint64_t{k} * l.key_row_bits + r.key_bit, r.key_width)); };
-  q[0] = static_cast<std::int32_t>(minimum + key(0));
+  auto key = [&](int s, std::uint32_t k) {
+    return static_cast<std::int64_t>(ReadUnsignedBits(keys, std::uint64_t{k} * l.key_row_bits + records[s].key_bit, records[s].key_width));
+  };
+  const ResidentSignal& r = records[a];
+  q[0] = static_cast<std::int32_t>(r.key_minimum + key(a, 0));
+  // The residuals of signals 0..a of one block (a's references come before it).
+  std::vector<std::int32_t> residual(static_cast<std::size_t>(a + 1) * l.block_frames);
   for (std::uint32_t b = 0; b < l.block_count; ++b) {
     const std::uint8_t* block = payload + table[b];
     const int first = ResidentKeyFrame(static_cast<int>(b), n, static_cast<int>(l.block_frames));
     const int len = ResidentBlockLength(l, static_cast<int>(b), n);
     std::uint64_t bit = std::uint64_t{WidthCodeBytes(l.signals)} * 8;
-    for (int s = 0; s < a; ++s) bit += static_cast<std::uint64_t>(records[s].width_base + WidthCode(block, s)) * (len - 1);
-    const int width = r.width_base + WidthCode(block, a);
-    const std::int64_t k0 = key(b), k1 = key(b + 1);
+    for (int s = 0; s <= a; ++s) {
+      const int width = records[s].width_base + WidthCode(block, s);
+      for (int j = 1; j < len; ++j) {
+        std::int32_t e = ReadSignedBits(block, bit + std::uint64_t(j - 1) * width, width);
+        if (records[s].reference) e += ResidualPrediction(records[s].weight, residual[std::size_t(s - records[s].reference) * l.block_frames + j]);
+        residual[std::size_t(s) * l.block_frames + j] = e;
+      }
+      bit += static_cast<std::uint64_t>(width) * (len - 1);
+    }
+    const std::int64_t k0 = key(a, b), k1 = key(a, b + 1);
     for (int j = 1; j < len; ++j)
-      q[first + j] = static_cast<std::int32_t>(minimum + k0 + ResidentPrediction(k1 - k0, j, len) + ReadSignedBits(block, bit + std::uint64_t(j - 1) * width, width));
-    q[first + len] = static_cast<std::int32_t>(minimum + k1);
+      q[first + j] = static_cast<std::int32_t>(r.key_minimum + k0 + ResidentPrediction(k1 - k0, j, len) + residual[std::size_t(a) * l.block_frames + j]);
+    q[first + len] = static_cast<std::int32_t>(r.key_minimum + k1);
   }
 }
 

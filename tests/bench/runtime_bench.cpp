@@ -34,6 +34,7 @@ std::string g_data_dir;
 
 struct BakedClip {
   std::string name;
+  std::size_t file_bytes = 0;  // the baked file, as it ships
   ImportedClip source;
   std::unique_ptr<WaveletClipFile> file;
   std::unique_ptr<ClipBasePose> base;  // shared by every sampler of the clip, as a game would
@@ -44,16 +45,23 @@ std::vector<BakedClip>& Clips() {
   return clips;
 }
 
-void AddClip(const std::string& name, ImportedClip clip) {
-  BakeSettings settings;
-  settings.value = 0.01;
-  if (!clip.source.acl_vertex_distance_cm.empty()) settings.per_joint_shell_cm = clip.source.acl_vertex_distance_cm;
-  const BakeResult r = BakeWaveletClip(clip.clip, settings);
-  auto file = std::make_unique<WaveletClipFile>();
-  if (std::string e = file->Assign({reinterpret_cast<const std::byte*>(r.bytes.data()), r.bytes.size()}, name); !e.empty()) std::abort();
-  auto base = std::make_unique<ClipBasePose>();
-  if (!base->Build(file->clip(), *clip.clip.skeleton).empty()) std::abort();
-  Clips().push_back({name, std::move(clip), std::move(file), std::move(base)});
+// Each clip twice, in the same run: the resident form (the default bake,
+// sampled where it lies) and, as the baseline, the coefficient planes a
+// range-coded bake (the level race) expands to on load (name + "-planes").
+void AddClip(const std::string& name, const ImportedClip& clip) {
+  for (const ClipCoding coding : {ClipCoding::kResident, ClipCoding::kRange}) {
+    BakeSettings settings;
+    settings.value = 0.01;
+    settings.coding = coding;
+    if (!clip.source.acl_vertex_distance_cm.empty()) settings.per_joint_shell_cm = clip.source.acl_vertex_distance_cm;
+    const BakeResult r = BakeWaveletClip(clip.clip, settings);
+    auto file = std::make_unique<WaveletClipFile>();
+    if (std::string e = file->Assign({reinterpret_cast<const std::byte*>(r.bytes.data()), r.bytes.size()}, name, WaveletClipFile::Expansion::kPacked); !e.empty())
+      std::abort();
+    auto base = std::make_unique<ClipBasePose>();
+    if (!base->Build(file->clip(), *clip.clip.skeleton).empty()) std::abort();
+    Clips().push_back({coding == ClipCoding::kResident ? name : name + "-planes", r.bytes.size(), clip, std::move(file), std::move(base)});
+  }
 }
 
 void LoadClips() {
@@ -112,6 +120,8 @@ void SamplePose(benchmark::State& state, const BakedClip* clip) {
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["bytes"] = static_cast<double>(clip->file->clip().size_bytes());
+  state.counters["file_bytes"] = static_cast<double>(clip->file_bytes);
+  state.counters["base_pose_bytes"] = static_cast<double>(clip->base->size_bytes());
 }
 
 // Random seeks, cache flushed between calls is not simulated: random times defeat the cursor cache.

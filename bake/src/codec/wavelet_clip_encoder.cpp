@@ -446,6 +446,7 @@ class TargetSearch {
   BakeResult Finish() {
     const Clip& clip = *in_.clip;
     const std::vector<int> measured_feet = settings_.foot_joints.empty() ? DetectFeet(*clip.skeleton) : settings_.foot_joints;
+    if (p_.coding == ClipCoding::kResident) best_.bytes = ResidentFromPacked(best_.packed);
     result_.foot_contact = MeasureFootContact(clip, Decode(best_.bytes), measured_feet);
     result_.bytes = std::move(best_.bytes);
     result_.error = std::move(best_.error);
@@ -522,7 +523,10 @@ class TargetSearch {
     if (contents.coding == ClipCoding::kResident) {
       contents.coding = ClipCoding::kPacked;
       e.packed = WriteWaveletClip(contents);
-      e.bytes = ResidentFromPacked(e.packed);
+      // The search ranks candidates without residual predictions (choosing
+      // them costs more than the rest of a candidate); the kept asset gets
+      // them in Finish.
+      e.bytes = ResidentFromPacked(e.packed, false);
     } else {
       e.bytes = WriteWaveletClip(contents, &writer_cache_);
       if (contents.coding == ClipCoding::kRange) {

@@ -260,12 +260,14 @@ std::string WriteWaveletClip(const WaveletClipContents& c, CompactWriterCache* c
   return WritePackedClip(c, tables);
 }
 
-std::string ResidentFromPacked(const std::string& packed) {
+std::string ResidentFromPacked(const std::string& packed, bool predict_residuals) {
   WaveletClipFile file;
   if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(packed.data()), packed.size()}, "packed clip"); !why.empty())
     throw Error("wavelet clip writer: " + why);
   std::string out;
-  if (std::string why = BuildResidentClip(file.clip(), &out); !why.empty()) throw Error("wavelet clip writer: " + why);
+  ResidentClipBuilder::Options options;
+  options.predict_residuals = predict_residuals;
+  if (std::string why = BuildResidentClip(file.clip(), &out, options); !why.empty()) throw Error("wavelet clip writer: " + why);
   return out;
 }
 

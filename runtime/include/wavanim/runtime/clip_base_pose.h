@@ -64,6 +64,13 @@ class ClipBasePose {
   std::span<const SignalSlot> signal_slots() const { return signal_slots_; }
   std::span<const std::uint32_t> slot_begin() const { return slot_begin_; }
 
+  // The bytes a sample reads from it (the arrays above): what it adds to the
+  // memory a clip costs, once per clip and skeleton.
+  std::size_t size_bytes() const {
+    return static_joints().size_bytes() + static_transforms().size_bytes() + animated_joints().size_bytes() + animated_rotation_sources().size_bytes() +
+           slots().size_bytes() + signal_slots().size_bytes() + slot_begin().size_bytes();
+  }
+
  private:
   std::uint64_t content_id_ = 0;
   std::vector<std::uint16_t> static_joints_;

@@ -9,9 +9,11 @@
 //             the signal's key width; all signals' keys of one key frame
 //             form one key row of R bits;
 //   residuals per block of frames between two keys, the interior frames'
-//             q_t - (key0 + P(key1 - key0, j, len)) (P: the rounded linear
-//             prediction below), signed, in a width chosen per signal and
-//             block (the signal's width base + a 4-bit code).
+//             r = q_t - (key0 + P(key1 - key0, j, len)) (P: the rounded linear
+//             prediction below), less a multiple of an earlier signal's r at
+//             the same frame (the signals of a skeleton move together), signed,
+//             in a width chosen per signal and block (the signal's width base
+//             + a 4-bit code).
 // Every value is one fixed-width read from a position computed from the
 // block's width codes, so any frame decodes in O(1) with no context: random
 // access costs what forward playback does, as with ACL's segments. The keys
@@ -46,6 +48,13 @@ namespace wavanim::wclip {
 // ACL clips and CMU 01_01 (docs/runtime.md#resident-layout).
 inline constexpr int kResidentBlockFrames = 8;
 inline constexpr int kResidentWidthCodes = 16;  // a block's width code is 4 bits
+inline constexpr int kMaxResidentReference = 63;  // how far back a residual prediction may look
+// |residual| must stay below this (checked on load), so that the sampler's
+// 32-bit sums and the predictions of predictions cannot overflow.
+inline constexpr std::int64_t kMaxResidentResidual = std::int64_t{1} << 26;
+
+// The prediction of a residual from its reference's: floor((weight * r_ref + 16) / 32).
+inline std::int32_t ResidualPrediction(std::int32_t weight, std::int32_t reference_residual) { return (weight * reference_residual + 16) >> 5; }
 
 struct ResidentHeader {  // 16 bytes
   std::uint32_t block_frames;  // K, kResidentBlockFrames
@@ -61,7 +70,10 @@ struct ResidentSignal {  // 16 bytes; a resident clip has no animated table
   std::uint32_t key_bit;    // where the signal's key lies in a key row: the sum of the earlier signals' key widths
   std::uint8_t key_width;   // bits of a key, 0..kMaxWidth
   std::uint8_t width_base;  // a block's residual width = width_base + its width code, <= kMaxWidth
-  std::uint16_t reserved;   // 0
+  // Residual prediction: the stored residual is r - floor((weight * r_ref + 16) / 32),
+  // r_ref the residual of signal a - reference at the same frame (0: none).
+  std::uint8_t reference;   // 0 or 1..kMaxResidentReference
+  std::int8_t weight;       // non-zero exactly when reference is
 };
 static_assert(sizeof(ResidentSignal) == 16);
 
