@@ -111,4 +111,65 @@ void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t
   }
 }
 
+int ResidentBlockOf(const WaveletClip& clip, int frame) {
+  const ResidentLayout& l = clip.resident_layout();
+  return l.block_count == 0 ? 0 : BlockOf(l, frame);
+}
+
+void DecodeResidentBlock(const WaveletClip& clip, int b, bool keys_only, const ResidentBlockView& out) {
+  const ResidentLayout& l = clip.resident_layout();
+  const std::uint8_t* payload = clip.payload();
+  const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
+  const std::uint8_t* keys = payload + l.key_offset;
+  const int signals = static_cast<int>(clip.animated_count()), n = clip.frame_count();
+  const std::uint64_t row0 = std::uint64_t{static_cast<std::uint32_t>(b)} * l.key_row_bits, row1 = l.block_count ? row0 + l.key_row_bits : row0;
+  for (int a = 0; a < signals; ++a) {
+    const ResidentSignal& r = records[a];
+    const std::int32_t k0 = static_cast<std::int32_t>(ReadUnsignedBits(keys, row0 + r.key_bit, r.key_width));
+    const std::int32_t k1 = static_cast<std::int32_t>(ReadUnsignedBits(keys, row1 + r.key_bit, r.key_width));
+    out.base[a] = r.key_minimum + k0;
+    out.delta[a] = k1 - k0;
+  }
+  if (l.block_count == 0) return;
+  const int interior = ResidentBlockLength(l, b, n) - 1;
+  std::int32_t* residual = out.residual;
+  if (keys_only) {
+    std::fill(residual, residual + static_cast<std::size_t>(interior) * signals, 0);
+    return;
+  }
+  const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
+  const std::uint8_t* block = payload + table[b];
+  std::uint64_t bit = std::uint64_t{WidthCodeBytes(static_cast<std::uint32_t>(signals))} * 8;
+  for (int a = 0; a < signals; ++a) {
+    const ResidentSignal& r = records[a];
+    const int width = r.width_base + WidthCode(block, a);
+    // A signal's frames are independent of each other: its predictions overlap.
+    for (int j = 0; j < interior; ++j) {
+      std::int32_t e = ReadSignedBits(block, bit + std::uint64_t(j) * static_cast<std::uint32_t>(width), width);
+      if (r.reference) e += ResidualPrediction(r.weight, residual[std::size_t(j) * signals + (a - r.reference)]);
+      residual[std::size_t(j) * signals + a] = e;
+    }
+    bit += static_cast<std::uint64_t>(interior) * static_cast<std::uint32_t>(width);
+  }
+}
+
+void ResidentFramesFromBlock(const WaveletClip& clip, int b, int frame, const std::uint8_t* selected, const ResidentBlockView& in, float* v0,
+                             float* v1) {
+  const ResidentLayout& l = clip.resident_layout();
+  const auto* records = reinterpret_cast<const ResidentSignal*>(clip.payload() + l.signal_offset);
+  const int signals = static_cast<int>(clip.animated_count()), n = clip.frame_count();
+  const int first = l.block_count ? ResidentKeyFrame(b, n, static_cast<int>(l.block_frames)) : 0;
+  const int len = l.block_count ? ResidentBlockLength(l, b, n) : 1;
+  const int j0 = frame - first, j1 = j0 + 1;
+  const std::int32_t* e0 = j0 > 0 && j0 < len ? in.residual + std::size_t(j0 - 1) * signals : nullptr;
+  const std::int32_t* e1 = j1 < len ? in.residual + std::size_t(j1 - 1) * signals : nullptr;
+  for (int a = 0; a < signals; ++a) {
+    if (!selected[a]) continue;
+    const float scale = records[a].scale;
+    const std::int32_t base = in.base[a], d = in.delta[a];
+    v0[a] = scale * static_cast<float>(base + (l.block_count ? Prediction32(d, j0, len) : 0) + (e0 ? e0[a] : 0));
+    if (v1) v1[a] = scale * static_cast<float>(base + (l.block_count ? Prediction32(d, j1, len) : 0) + (e1 ? e1[a] : 0));
+  }
+}
+
 }  // namespace wavanim::detail

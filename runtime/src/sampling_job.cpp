@@ -19,6 +19,11 @@ template <typename Lane>
 constexpr int kLaneBlock = sizeof(Lane) == 4 ? 4 : 8;
 constexpr int kMaxLaneBlock = 8;
 
+// A resident cursor: base and delta per signal, and a block's interior residuals.
+std::size_t ResidentCursorValues(const WaveletClip& clip) {
+  return clip.animated_count() * (2 + static_cast<std::size_t>(clip.resident_layout().block_frames));
+}
+
 // The accumulators hold a plane's lanes rounded up to the largest block.
 std::size_t AccumulatorLanes(const WaveletClip& clip) {
   return (static_cast<std::size_t>(clip.planes().max_plane_lanes) + kMaxLaneBlock - 1) / kMaxLaneBlock * kMaxLaneBlock;
@@ -38,6 +43,8 @@ void SamplingContext::Reserve(const WaveletClip& clip) {
   selected_.assign(animated, 0);
   mask_.assign(std::max(mask_.size(), static_cast<std::size_t>(clip.joint_count())), 0);
   runs_.assign(lanes, Run{0, 0});  // a plane of m lanes has at most ceil(m / 2) runs
+  if (clip.resident())
+    block_values_.assign(std::max(block_values_.size(), ResidentCursorValues(clip)), 0);
   clip_id_ = 0;
   have_selection_ = false;
   Invalidate();
@@ -45,18 +52,20 @@ void SamplingContext::Reserve(const WaveletClip& clip) {
 
 bool SamplingContext::Fits(const WaveletClip& clip) const {
   return values_[0].size() >= clip.animated_count() && mask_.size() >= static_cast<std::size_t>(clip.joint_count()) && runs_.size() >= clip.planes().lane_count &&
-         accumulator_[0].size() >= AccumulatorLanes(clip);
+         accumulator_[0].size() >= AccumulatorLanes(clip) && (!clip.resident() || block_values_.size() >= ResidentCursorValues(clip));
 }
 
 void SamplingContext::Invalidate() {
   frame_ = -1;
   seek_frame_ = -2;
   have_next_ = false;
+  block_ = -1;
+  last_block_ = -2;
 }
 
 std::size_t SamplingContext::size_bytes() const {
   return sizeof(*this) + 2 * (values_[0].capacity() + accumulator_[0].capacity()) * sizeof(float) + selected_.capacity() + mask_.capacity() +
-         runs_.capacity() * sizeof(Run);
+         runs_.capacity() * sizeof(Run) + block_values_.capacity() * sizeof(std::int32_t);
 }
 
 void ClipFrameAt(const WaveletClip& clip, float time, bool loop, int* frame, float* alpha) {
@@ -278,10 +287,23 @@ int SamplingJob::DroppedLevels() const { return std::clamp(level_of_detail, 0, c
 void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) const {
   SamplingContext& ctx = *context;
   const bool keys_only = DroppedLevels() > 0;
-  detail::PrefetchResidentFrames(*clip, frame, keys_only);
   float* v0 = ctx.values_[first].data();
   float* v1 = frames == 2 ? ctx.values_[1].data() : nullptr;
-  detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, v0, v1);
+  const int block = detail::ResidentBlockOf(*clip, frame);
+  const std::size_t signals = clip->animated_count();
+  const detail::ResidentBlockView cursor{ctx.block_values_.data(), ctx.block_values_.data() + signals, ctx.block_values_.data() + 2 * signals};
+  const bool playing = ctx.last_block_ >= block - 1 && ctx.last_block_ <= block + 1;
+  ctx.last_block_ = block;
+  if (ctx.block_ != block && playing) {
+    detail::DecodeResidentBlock(*clip, block, keys_only, cursor);
+    ctx.block_ = block;
+  }
+  if (ctx.block_ == block) {
+    detail::ResidentFramesFromBlock(*clip, block, frame, ctx.selected_.data(), cursor, v0, v1);
+  } else {
+    detail::PrefetchResidentFrames(*clip, frame, keys_only);
+    detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, v0, v1);
+  }
   if (blend >= 0.0f) {
     const std::size_t animated = clip->animated_count();
     for (std::size_t a = 0; a < animated; ++a) v0[a] += blend * (v1[a] - v0[a]);

@@ -27,8 +27,8 @@
 namespace wavanim {
 
 // Per-character, per-clip-slot cache: the decoded signal values at the two
-// stored frames around the last sample time, and which coefficient lanes the
-// last joint mask selects. Sampling again between the same two frames only
+// stored frames around the last sample time, which coefficient lanes the
+// last joint mask selects, and for a resident clip the block being played. Sampling again between the same two frames only
 // interpolates; a step of one frame shifts the cache and decodes one frame; any
 // other jump (a seek) decodes the interpolated value directly, in one pass
 // with the two frames' weights blended, and caches no frame; the next sample
@@ -69,6 +69,12 @@ class SamplingContext {
   std::vector<std::uint8_t> selected_;  // per animated signal: its joint (or foot chain) is sampled
   std::vector<Run> runs_;               // the selected lanes of each lane size, one size after another
   std::uint32_t class_runs_[wclip::kLaneSizeCount][2] = {};  // [first, end) into runs_
+  // A resident clip's cursor: the block last decoded whole (its keys and
+  // residuals, resident_decode.h), for playback within it; -1 none. A block
+  // is decoded whole when playback enters it from the one before or after
+  // (or sampling stays in it); a seek elsewhere decodes its two frames alone.
+  int block_ = -1, last_block_ = -2;
+  std::vector<std::int32_t> block_values_;  // base, delta (per signal), then the residuals (per interior frame and signal)
 };
 
 struct SamplingJob {
