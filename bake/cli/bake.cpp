@@ -147,6 +147,10 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["ep_cm"] = r.error.positional_distortion_cm;
   j["max_joint_error_cm"] = r.error.max_joint_error_cm;
   j["max_vv_error_cm"] = r.error.max_virtual_vertex_error_cm;
+  nlohmann::ordered_json lods = nlohmann::ordered_json::array();
+  for (const BakeResult::LevelOfDetail& l : r.levels_of_detail)
+    lods.push_back({{"ep_cm", l.ep_cm}, {"max_vv_error_cm", l.max_vv_error_cm}, {"bytes", l.bytes}});
+  j["levels_of_detail"] = lods;
   j["tolerance_cm"] = r.tolerance_cm;
   j["evaluations"] = r.evaluations;
   j["bake_ms"] = r.bake_ms;

@@ -51,7 +51,8 @@ void PrefetchResidentFrames(const WaveletClip& clip, int frame, bool keys_only) 
   PrefetchRange(payload + table[b], table[b + 1] - table[b]);
 }
 
-void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t* selected, bool keys_only, float* v0, float* v1) {
+void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t* selected, bool keys_only, std::int32_t* scratch, float* v0,
+                          float* v1) {
   const ResidentLayout& l = clip.resident_layout();
   const std::uint8_t* payload = clip.payload();
   const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
@@ -78,36 +79,37 @@ void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t
   // Which residual of a signal's run each frame reads (-1: none, a key).
   const int r0 = j0 > 0 && j0 < len ? j0 - 1 : -1, r1 = v1 != nullptr && j1 < len ? j1 - 1 : -1;
   const bool residuals = !keys_only && (r0 >= 0 || r1 >= 0);
-  // The residuals of the last kMaxResidentReference + 1 signals, for the
-  // predictions of those after them: every signal's residual is decoded, a
-  // selected one may predict from one the mask leaves out.
-  constexpr int kRing = 64;
-  static_assert(kRing > kMaxResidentReference);
-  std::int32_t e0[kRing], e1[kRing];
-  std::uint64_t bit = std::uint64_t{WidthCodeBytes(static_cast<std::uint32_t>(signals))} * 8;
-  for (int a = 0; a < signals; ++a) {
-    const ResidentSignal& r = records[a];
-    std::int32_t res0 = 0, res1 = 0;
-    if (residuals) {
-      const int width = r.width_base + WidthCode(block, a);
-      if (r0 >= 0) res0 = ReadSignedBits(block, bit + std::uint64_t(r0) * static_cast<std::uint32_t>(width), width);
-      if (r1 >= 0) res1 = ReadSignedBits(block, bit + std::uint64_t(r1) * static_cast<std::uint32_t>(width), width);
-      if (r.reference) {
-        const int from = (a - r.reference) & (kRing - 1);
-        res0 += ResidualPrediction(r.weight, e0[from]);
-        res1 += ResidualPrediction(r.weight, e1[from]);
-      }
-      e0[a & (kRing - 1)] = res0;
-      e1[a & (kRing - 1)] = res1;
+  // Every signal's residuals first (independent reads), then the
+  // predictions in signal order (short chains: a reference is at most
+  // kMaxResidentReference back), then keys and values.
+  std::int32_t* f0 = scratch;
+  std::int32_t* f1 = scratch + signals;
+  if (residuals) {
+    std::uint64_t bit = std::uint64_t{WidthCodeBytes(static_cast<std::uint32_t>(signals))} * 8;
+    for (int a = 0; a < signals; ++a) {
+      const int width = records[a].width_base + WidthCode(block, a);
+      f0[a] = r0 >= 0 ? ReadSignedBits(block, bit + std::uint64_t(r0) * static_cast<std::uint32_t>(width), width) : 0;
+      f1[a] = r1 >= 0 ? ReadSignedBits(block, bit + std::uint64_t(r1) * static_cast<std::uint32_t>(width), width) : 0;
       bit += static_cast<std::uint64_t>(interior) * static_cast<std::uint32_t>(width);
     }
+    for (int a = 0; a < signals; ++a) {
+      const ResidentSignal& r = records[a];
+      if (r.reference == 0) continue;
+      f0[a] += ResidualPrediction(r.weight, f0[a - r.reference]);
+      f1[a] += ResidualPrediction(r.weight, f1[a - r.reference]);
+    }
+  } else {
+    std::fill(f0, f0 + 2 * signals, 0);
+  }
+  for (int a = 0; a < signals; ++a) {
     if (!selected[a]) continue;
+    const ResidentSignal& r = records[a];
     // 32-bit integers suffice: keys and their differences below 2^25, 2 d j below 2^29, residuals below 2^26.
     const std::int32_t k0 = static_cast<std::int32_t>(ReadUnsignedBits(keys, row0 + r.key_bit, r.key_width));
     const std::int32_t k1 = static_cast<std::int32_t>(ReadUnsignedBits(keys, row1 + r.key_bit, r.key_width));
     const std::int32_t d = k1 - k0, base = r.key_minimum + k0;
-    v0[a] = r.scale * static_cast<float>(base + Prediction32(d, j0, len) + res0);
-    if (v1) v1[a] = r.scale * static_cast<float>(base + Prediction32(d, j1, len) + res1);
+    v0[a] = r.scale * static_cast<float>(base + Prediction32(d, j0, len) + f0[a]);
+    if (v1) v1[a] = r.scale * static_cast<float>(base + Prediction32(d, j1, len) + f1[a]);
   }
 }
 

@@ -12,7 +12,9 @@ namespace wavanim::detail {
 // stored frame `frame` into v0[a] and, when v1 is not null, at frame + 1 into
 // v1[a] (frame + 1 < frame count then). keys_only: the residuals are taken as
 // 0, the coarse level of detail; the residual blocks are then not read.
-void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t* selected, bool keys_only, float* v0, float* v1);
+// `scratch` holds 2 x the animated signal count.
+void DecodeResidentFrames(const WaveletClip& clip, int frame, const std::uint8_t* selected, bool keys_only, std::int32_t* scratch, float* v0,
+                          float* v1);
 
 // A decoded block, the cursor a character playing the clip keeps
 // (SamplingContext): per signal its first key (with the key minimum) and the

@@ -302,7 +302,8 @@ void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) 
     detail::ResidentFramesFromBlock(*clip, block, frame, ctx.selected_.data(), cursor, v0, v1);
   } else {
     detail::PrefetchResidentFrames(*clip, frame, keys_only);
-    detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, v0, v1);
+    ctx.block_ = -1;  // its buffer is the seek's scratch
+    detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, ctx.block_values_.data(), v0, v1);
   }
   if (blend >= 0.0f) {
     const std::size_t animated = clip->animated_count();

@@ -17,3 +17,8 @@ endif()
 add_executable(wavanim-sample-timing sample_timing.cpp)
 target_link_libraries(wavanim-sample-timing PRIVATE wavanim::runtime)
 wavanim_warnings(wavanim-sample-timing)
+
+# The bytes of the resident layouts compared in docs/runtime.md#resident-layout.
+add_executable(wavanim-resident-study resident_layout_study.cpp)
+target_link_libraries(wavanim-resident-study PRIVATE wavanim::runtime)
+wavanim_warnings(wavanim-resident-study)

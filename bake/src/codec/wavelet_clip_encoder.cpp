@@ -465,6 +465,19 @@ class TargetSearch {
     WaveletClipFile loaded;
     (void)loaded.Assign({reinterpret_cast<const std::byte*>(result_.bytes.data()), result_.bytes.size()}, "baked clip");
     result_.runtime_bytes = loaded.clip().size_bytes();
+    for (int lod = 0; lod <= loaded.clip().detail_levels(); ++lod) {
+      BakeResult::LevelOfDetail level;
+      level.bytes = LevelOfDetailBytes(loaded.clip(), lod);
+      if (lod == 0) {
+        level.ep_cm = result_.error.positional_distortion_cm, level.max_vv_error_cm = result_.error.max_virtual_vertex_error_cm;
+      } else {
+        Clip coarse = DecodeWaveletClip(loaded.clip(), in_.clip->skeleton, nullptr, lod);
+        ApplyFootCorrection(loaded.clip(), &coarse);
+        const ErrorReport e = in_.measurer->Measure(coarse);
+        level.ep_cm = e.positional_distortion_cm, level.max_vv_error_cm = e.max_virtual_vertex_error_cm;
+      }
+      result_.levels_of_detail.push_back(level);
+    }
     for (const wclip::SignalEntry& s : file.clip().signals()) ++((s.flags & wclip::kAnimated) ? result_.animated_signals : result_.constant_signals);
     result_.levels = file.clip().levels();
     for (int j = 0; j < file.clip().joint_count(); ++j)

@@ -108,6 +108,13 @@ struct BakeResult {
   // Footskate on the contact frames of the feet (the corrected ones, or the
   // detected ones when not correcting), measured on the decoded result.
   FootContactReport foot_contact;
+  // Per level of detail of the loaded asset (SamplingJob::level_of_detail,
+  // 0 first): its error and the bytes a sample at it reads.
+  struct LevelOfDetail {
+    double ep_cm = 0, max_vv_error_cm = 0;
+    std::size_t bytes = 0;
+  };
+  std::vector<LevelOfDetail> levels_of_detail;
 };
 
 // Throws wavanim::Error on an invalid clip or settings.
