@@ -2,8 +2,11 @@
 // form, sampled like it, its level of detail, and its validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
+#include <thread>
 
 #include "codec_support.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
@@ -220,6 +223,116 @@ TEST(ResidentClip, NamesTheFieldOfACorruptPayloadBehindAValidChecksum) {
   EXPECT_NE(error(payload + good.clip().header().payload_size - 1, &one, 1).find("padding"), std::string::npos);
   const std::uint8_t levels = 1;
   EXPECT_NE(error(46, &levels, 1).find("no wavelet levels"), std::string::npos);
+}
+
+
+// A 16-byte aligned buffer of `size` zero bytes.
+struct AlignedBuffer {
+  struct alignas(16) Block { std::byte bytes[16]; };
+  explicit AlignedBuffer(std::size_t bytes) : blocks((bytes + 15) / 16), size(bytes) {}
+  std::byte* data() { return reinterpret_cast<std::byte*>(blocks.data()); }
+  std::span<const std::byte> view() { return {data(), size}; }
+  std::vector<Block> blocks;
+  std::size_t size;
+};
+
+// What an engine does: the coarse part first (asking for more until it has
+// enough), then LoadStreaming.
+void LoadCoarse(const std::string& file, AlignedBuffer* buffer, WaveletClip* clip) {
+  std::size_t have = 64;
+  for (std::size_t want; (want = WaveletClip::StreamingCoarseBytes({reinterpret_cast<const std::byte*>(file.data()), have})) > have;) have = want;
+  ASSERT_GT(have, 64u);
+  std::memcpy(buffer->data(), file.data(), have);
+  ASSERT_EQ(WaveletClip::LoadStreaming(buffer->view(), clip), "");
+}
+
+// Poses at every half frame of `clip` (its own context).
+std::vector<Transform> PosesAt(const WaveletClip& clip, const Skeleton& skeleton, int lod) {
+  SamplingContext context(clip);
+  std::vector<Transform> all, pose(skeleton.joint_count());
+  SamplingJob job;
+  job.clip = &clip, job.skeleton = &skeleton, job.context = &context, job.output = pose, job.level_of_detail = lod;
+  for (int k = 0; k < 2 * clip.frame_count(); ++k) {
+    job.time = static_cast<float>(k / (2.0 * clip.sample_rate()));
+    EXPECT_TRUE(job.Run());
+    all.insert(all.end(), pose.begin(), pose.end());
+  }
+  return all;
+}
+
+bool SameBits(const std::vector<Transform>& a, const std::vector<Transform>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transform)) == 0;
+}
+
+TEST(ResidentStreaming, SamplesKeysFirstThenEachPartAsItArrivesInAnyOrder) {
+  const ImportedClip walk = Walk(2400);
+  BakeSettings s;
+  s.fixed_tolerance_cm = 0.002;
+  const std::string file = BakeWaveletClip(walk.clip, s).bytes;
+  WaveletClipFile whole = LoadBaked(file);
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  AlignedBuffer buffer(file.size());
+  WaveletClip streamed;
+  LoadCoarse(file, &buffer, &streamed);
+  const int parts = streamed.streaming_part_count();
+  ASSERT_GE(parts, 3);
+  const std::vector<Transform> full = PosesAt(whole.clip(), skeleton, 0), coarse = PosesAt(whole.clip(), skeleton, 1);
+  EXPECT_TRUE(SameBits(PosesAt(streamed, skeleton, 0), coarse));  // nothing but keys yet
+  // Registering a part before its bytes are there, or with a byte corrupted, fails and changes nothing.
+  EXPECT_NE(streamed.RegisterStreamingPart(0).find("checksum"), std::string::npos);
+  std::vector<int> order(parts);
+  for (int p = 0; p < parts; ++p) order[p] = p;
+  std::shuffle(order.begin(), order.end(), std::mt19937(5));
+  for (const int p : order) {
+    const auto [begin, end] = streamed.StreamingPartRange(p);
+    ASSERT_LT(begin, end);
+    std::memcpy(buffer.data() + begin, file.data() + begin, end - begin);
+    buffer.data()[begin + 3] ^= std::byte{0x10};
+    EXPECT_NE(streamed.RegisterStreamingPart(p), "");
+    buffer.data()[begin + 3] ^= std::byte{0x10};
+    ASSERT_EQ(streamed.RegisterStreamingPart(p), "");
+  }
+  EXPECT_TRUE(SameBits(PosesAt(streamed, skeleton, 0), full));
+}
+
+// Characters sample on several threads while the parts arrive (the
+// ThreadSanitizer build runs the same through wavanim-crowd --stream).
+TEST(ResidentStreaming, ThreadsSampleWhilePartsArrive) {
+  const ImportedClip walk = Walk(2400);
+  BakeSettings s;
+  s.fixed_tolerance_cm = 0.002;
+  const std::string file = BakeWaveletClip(walk.clip, s).bytes;
+  const Skeleton& skeleton = *walk.clip.skeleton;
+  AlignedBuffer buffer(file.size());
+  WaveletClip streamed;
+  LoadCoarse(file, &buffer, &streamed);
+  std::atomic<bool> done{false};
+  std::vector<std::thread> threads;
+  std::atomic<int> bad{0};
+  for (int t = 0; t < 3; ++t)
+    threads.emplace_back([&, t] {
+      SamplingContext context(streamed);
+      std::vector<Transform> pose(skeleton.joint_count());
+      SamplingJob job;
+      job.clip = &streamed, job.skeleton = &skeleton, job.context = &context, job.output = pose, job.loop = true;
+      for (int k = 0; !done.load() || k < 2000; ++k) {
+        job.time = t == 0 ? k / 60.0f : std::fmod(k * 0.377f, streamed.duration());  // one plays, two seek
+        if (!job.Run() || !std::isfinite(pose[1].rotation.w)) ++bad;
+      }
+    });
+  std::vector<int> order(streamed.streaming_part_count());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = static_cast<int>(p);
+  std::shuffle(order.begin(), order.end(), std::mt19937(11));
+  for (const int p : order) {
+    const auto [begin, end] = streamed.StreamingPartRange(p);
+    std::memcpy(buffer.data() + begin, file.data() + begin, end - begin);
+    EXPECT_EQ(streamed.RegisterStreamingPart(p), "");
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  done = true;
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(bad.load(), 0);
+  for (int b = 0; b < static_cast<int>(streamed.resident_layout().block_count); ++b) EXPECT_TRUE(streamed.BlockPresent(b));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "wavanim/runtime/resident_clip_builder.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 #include "wavanim/runtime/packed_clip_builder.h"
@@ -74,7 +75,9 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
     r.key_width = static_cast<std::uint8_t>(key_width);
     key_row_bits += key_width;
   }
-  if (!ComputeResidentLayout(n, A, key_row_bits, &layout_)) return "the key rows exceed the format's 4 GiB";
+  // (Parts of one block for now: the block lengths are what is needed until
+  // the block sizes are known and the parts chosen, below.)
+  if (!ComputeResidentLayout(n, A, key_row_bits, 1, &layout_)) return "the key rows exceed the format's 4 GiB";
 
   // Every signal's residuals (0 at the keys), then its prediction from an
   // earlier signal's, then the widths per block and the width base (the codes
@@ -154,9 +157,11 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
   }
   codes_.resize(widths.size());
   block_offset_.resize(std::size_t{blocks} + 1);
-  std::uint64_t at = layout_.blocks_offset;
+  // Block sizes, then the streaming parts (about kResidentPartBytes each, at
+  // most kMaxResidentParts), then the layout with its part table.
+  std::vector<std::uint64_t> block_bytes(blocks);
+  std::uint64_t all_blocks = 0;
   for (std::uint32_t b = 0; b < blocks; ++b) {
-    block_offset_[b] = static_cast<std::uint32_t>(at);
     const int interior = ResidentBlockLength(layout_, static_cast<int>(b), n) - 1;
     std::uint64_t bits = 0;
     for (std::uint32_t a = 0; a < A; ++a) {
@@ -165,8 +170,23 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
       codes_[i] = static_cast<std::uint8_t>(w - signals_[a].width_base);
       bits += static_cast<std::uint64_t>(w) * interior;
     }
-    at += WidthCodeBytes(A) + (bits + 7) / 8;
-    if (at > 0x1FFFFFFFull) return "clip payload exceeds 512 MiB";
+    block_bytes[b] = WidthCodeBytes(A) + (bits + 7) / 8;
+    all_blocks += block_bytes[b];
+    if (all_blocks > 0x1FFFFFFFull) return "clip payload exceeds 512 MiB";
+  }
+  std::uint32_t blocks_per_part = 0;
+  if (blocks > 0) {
+    const std::uint64_t by_size = (blocks * std::uint64_t{kResidentPartBytes} + all_blocks - 1) / std::max<std::uint64_t>(all_blocks, 1);
+    blocks_per_part = static_cast<std::uint32_t>(std::clamp<std::uint64_t>(by_size, (blocks + kMaxResidentParts - 1) / kMaxResidentParts, blocks));
+  }
+  if (!ComputeResidentLayout(n, A, key_row_bits, blocks_per_part, &layout_)) return "the key rows exceed the format's 4 GiB";
+  std::uint64_t at = layout_.blocks_offset;
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    block_offset_[b] = static_cast<std::uint32_t>(at);
+    at += block_bytes[b];
+    // A part ends with padding, as the payload does: a sampler's 8-byte reads
+    // of its last block never touch the next part (which may be arriving).
+    if (b + 1 < blocks && PartOfBlock(layout_, b + 1) != PartOfBlock(layout_, b)) at += kPayloadPadding;
   }
   block_offset_[blocks] = static_cast<std::uint32_t>(at);
   payload_size_ = static_cast<std::uint32_t>(at + kPayloadPadding);
@@ -215,7 +235,7 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
   const std::uint32_t A = static_cast<std::uint32_t>(signals_.size());
 
   std::uint8_t* payload = file + h.payload_offset;
-  const ResidentHeader rh{layout_.block_frames, layout_.key_row_bits, layout_.key_count, layout_.block_count};
+  const ResidentHeader rh{layout_.block_frames, layout_.key_row_bits, layout_.key_count, layout_.block_count, layout_.blocks_per_part, layout_.part_count, 0, 0};
   std::memcpy(payload, &rh, sizeof rh);
   for (std::uint32_t a = 0; a < A; ++a) {
     const auto position = static_cast<std::uint16_t>(a);
@@ -239,6 +259,13 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
       for (int j = 1; j < len; ++j, bit += w) PutBits(block, bit, w, static_cast<std::uint64_t>(static_cast<std::int64_t>(stored_[a][first + j])));
     }
   }
+  // The streaming checksums (the parts, then the coarse part, which holds the part table), then the file's.
+  for (std::uint32_t p = 0; p < layout_.part_count; ++p) {
+    const std::uint32_t crc = ResidentPartCrc(payload, payload_size_, layout_, p);
+    std::memcpy(payload + layout_.part_table_offset + 4 * p, &crc, 4);
+  }
+  const std::uint32_t coarse = ResidentCoarseCrc(file, h.payload_offset, layout_);
+  std::memcpy(payload + offsetof(ResidentHeader, coarse_crc), &coarse, 4);
   SealPackedClip(file);
 }
 

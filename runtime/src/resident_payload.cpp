@@ -1,6 +1,9 @@
 #include "wavanim/runtime/resident_payload.h"
 
+#include "wavanim/runtime/crc32.h"
+
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace wavanim::wclip {
@@ -13,12 +16,14 @@ std::string Where(std::uint64_t offset, const std::string& what) { return "paylo
 
 }  // namespace
 
-bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_bits, ResidentLayout* out) {
+bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_bits, std::uint32_t blocks_per_part, ResidentLayout* out) {
   ResidentLayout l;
   l.signals = signals;
   l.block_frames = kResidentBlockFrames;
   l.key_count = static_cast<std::uint32_t>(ResidentKeyCount(n, kResidentBlockFrames));
   l.block_count = l.key_count - 1;
+  l.blocks_per_part = blocks_per_part;
+  l.part_count = l.block_count == 0 || blocks_per_part == 0 ? 0 : (l.block_count + blocks_per_part - 1) / blocks_per_part;
   if (key_row_bits > 0xFFFFFFFFull) return false;
   l.key_row_bits = static_cast<std::uint32_t>(key_row_bits);
   std::uint64_t at = Align(sizeof(ResidentHeader));
@@ -28,6 +33,8 @@ bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_b
   at = Align(at + sizeof(ResidentSignal) * std::uint64_t{signals});
   l.block_table_offset = static_cast<std::uint32_t>(at);
   at = Align(at + std::uint64_t{4} * (l.block_count + 1));
+  l.part_table_offset = static_cast<std::uint32_t>(at);
+  at = Align(at + std::uint64_t{4} * l.part_count);
   l.key_offset = static_cast<std::uint32_t>(at);
   const std::uint64_t key_bytes = (std::uint64_t{l.key_count} * key_row_bits + 7) / 8;
   at = Align(at + key_bytes);
@@ -38,17 +45,20 @@ bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_b
   return true;
 }
 
-std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::uint32_t A, double max_magnitude,
-                                 ResidentLayout* layout) {
+std::string CheckResidentCoarse(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::uint32_t A, ResidentLayout* layout) {
   if (payload_size < sizeof(ResidentHeader) + kPayloadPadding) return Where(0, "shorter than the resident header and padding");
   ResidentHeader h;
   std::memcpy(&h, payload, sizeof h);
   if (h.block_frames != static_cast<std::uint32_t>(kResidentBlockFrames))
     return Where(0, "block length " + std::to_string(h.block_frames) + ", this runtime reads " + std::to_string(kResidentBlockFrames));
   ResidentLayout l;
-  if (!ComputeResidentLayout(n, A, h.key_row_bits, &l)) return Where(4, "the key rows exceed the format's 4 GiB");
+  if (!ComputeResidentLayout(n, A, h.key_row_bits, h.blocks_per_part, &l)) return Where(4, "the key rows exceed the format's 4 GiB");
   if (h.key_count != l.key_count || h.block_count != l.block_count)
     return Where(8, "key and block counts do not match the " + std::to_string(n) + "-frame clip");
+  if ((l.block_count == 0) != (h.blocks_per_part == 0) || h.part_count != l.part_count || l.part_count > kMaxResidentParts)
+    return Where(16, "streaming parts: " + std::to_string(h.part_count) + " of " + std::to_string(h.blocks_per_part) + " blocks do not cover the " +
+                         std::to_string(l.block_count) + " blocks in at most " + std::to_string(kMaxResidentParts));
+  if (h.reserved != 0) return Where(28, "reserved field is not 0");
   if (std::uint64_t{l.blocks_offset} + kPayloadPadding > payload_size) return Where(l.blocks_offset, "the payload ends before its blocks");
 
   const auto* positions = reinterpret_cast<const std::uint16_t*>(payload + l.position_offset);
@@ -69,49 +79,71 @@ std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payl
     key_bit += r.key_width;
   }
   if (key_bit != h.key_row_bits) return Where(4, "key rows of " + std::to_string(h.key_row_bits) + " bits, the key widths add up to " + std::to_string(key_bit));
-
-  // Blocks: each one's size follows from its width codes.
-  std::vector<std::uint8_t> widest(A, 0);
+  // The block table: in order, each block at least its width codes, ending where the padding starts.
   if (table[0] != l.blocks_offset) return Where(l.block_table_offset, "the first block does not start after the keys");
   const std::uint32_t code_bytes = WidthCodeBytes(A);
-  const std::uint64_t blocks_end = payload_size - kPayloadPadding;
-  for (std::uint32_t b = 0; b < l.block_count; ++b) {
-    const std::uint64_t where = l.block_table_offset + 4ull * (b + 1);
+  for (std::uint32_t b = 0; b < l.block_count; ++b)
+    if (table[b + 1] < table[b] || table[b + 1] - table[b] < code_bytes || table[b + 1] > payload_size - kPayloadPadding)
+      return Where(l.block_table_offset + 4ull * (b + 1), "block " + std::to_string(b) + " ends at " + std::to_string(table[b + 1]) + ", before its width codes end or past the payload");
+  if (table[l.block_count] != payload_size - kPayloadPadding) return Where(l.block_table_offset + 4ull * l.block_count, "the blocks do not end where the padding starts");
+  *layout = l;
+  return {};
+}
+
+std::string CheckResidentPart(const std::uint8_t* payload, std::uint32_t payload_size, int n, const ResidentLayout& l, std::uint32_t part,
+                              double max_magnitude) {
+  const std::uint32_t A = l.signals;
+  const auto* records = reinterpret_cast<const ResidentSignal*>(payload + l.signal_offset);
+  const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
+  const std::uint32_t code_bytes = WidthCodeBytes(A);
+  std::vector<std::int64_t> residual_bound(A, 0);
+  for (std::uint32_t b = PartFirstBlock(l, part); b < PartFirstBlock(l, part + 1); ++b) {
     const std::uint32_t begin = table[b];
-    if (std::uint64_t{begin} + code_bytes > blocks_end) return Where(where - 4, "block " + std::to_string(b) + " starts past the payload");
     const std::uint8_t* block = payload + begin;
     const int interior = ResidentBlockLength(l, static_cast<int>(b), n) - 1;
     std::uint64_t bits = 0;
     for (std::uint32_t a = 0; a < A; ++a) {
-      const int width = records[a].width_base + WidthCode(block, static_cast<int>(a));
+      const ResidentSignal& r = records[a];
+      const int width = r.width_base + WidthCode(block, static_cast<int>(a));
       if (width > kMaxWidth) return Where(begin + a / 2, "block " + std::to_string(b) + ", animated signal " + std::to_string(a) + ": residual width " + std::to_string(width) + " exceeds " + std::to_string(kMaxWidth));
-      if (interior > 0) widest[a] = std::max<std::uint8_t>(widest[a], static_cast<std::uint8_t>(width));
       bits += static_cast<std::uint64_t>(width) * interior;
+      // Every value is scale * (key minimum + key0 + prediction + residual):
+      // bounded by the key minimum, twice the key range and the block's largest
+      // residual (its width, plus what its reference's adds).
+      std::int64_t bound = interior > 0 && width > 0 ? std::int64_t{1} << (width - 1) : 0;
+      if (r.reference) bound += (std::abs(std::int64_t{r.weight}) * residual_bound[a - r.reference] + 16) / 32 + 1;
+      if (bound >= kMaxResidentResidual) return Where(begin + a / 2, "block " + std::to_string(b) + ", animated signal " + std::to_string(a) + ": residuals can exceed 2^26");
+      residual_bound[a] = bound;
+      const double largest = static_cast<double>(r.scale) *
+                             (std::abs(static_cast<double>(r.key_minimum)) + std::ldexp(2.0, r.key_width) + static_cast<double>(bound));
+      if (!(largest <= max_magnitude)) return Where(begin + a / 2, "block " + std::to_string(b) + ", animated signal " + std::to_string(a) + ": values exceed the decodable magnitude");
     }
-    const std::uint64_t end = std::uint64_t{begin} + code_bytes + (bits + 7) / 8;
+    const bool ends_part = b + 1 < l.block_count && PartOfBlock(l, b + 1) != part;  // then kPayloadPadding zero bytes follow
+    const std::uint64_t data_end = std::uint64_t{begin} + code_bytes + (bits + 7) / 8, end = data_end + (ends_part ? kPayloadPadding : 0);
     if (table[b + 1] != end)
-      return Where(where, "block " + std::to_string(b) + " ends at " + std::to_string(table[b + 1]) + ", its width codes say " + std::to_string(end));
+      return Where(l.block_table_offset + 4ull * (b + 1), "block " + std::to_string(b) + " ends at " + std::to_string(table[b + 1]) + ", its width codes say " + std::to_string(end));
+    for (std::uint64_t i = data_end; i < end; ++i)
+      if (payload[i] != 0) return Where(i, "padding after streaming part " + std::to_string(part) + " is not zero");
   }
-  if (table[l.block_count] != blocks_end) return Where(l.block_table_offset + 4ull * l.block_count, "the blocks do not end where the padding starts");
-  for (std::uint64_t i = blocks_end; i < payload_size; ++i)
-    if (payload[i] != 0) return Where(i, "padding is not zero");
-
-  // Every value is scale * (key minimum + key0 + prediction + residual):
-  // bounded by the key minimum, twice the key range and the largest residual
-  // (its stored width, plus what its reference's adds, in signal order).
-  std::vector<std::int64_t> residual_bound(A, 0);
-  for (std::uint32_t a = 0; a < A; ++a) {
-    const ResidentSignal& r = records[a];
-    std::int64_t bound = widest[a] ? std::int64_t{1} << (widest[a] - 1) : 0;
-    if (r.reference) bound += (std::abs(std::int64_t{r.weight}) * residual_bound[a - r.reference] + 16) / 32 + 1;
-    if (bound >= kMaxResidentResidual) return Where(l.signal_offset + sizeof(ResidentSignal) * a, "animated signal " + std::to_string(a) + ": its residuals can exceed 2^26");
-    residual_bound[a] = bound;
-    const double largest = static_cast<double>(r.scale) *
-                           (std::abs(static_cast<double>(r.key_minimum)) + std::ldexp(2.0, r.key_width) + static_cast<double>(bound));
-    if (!(largest <= max_magnitude)) return Where(l.signal_offset + sizeof(ResidentSignal) * a, "animated signal " + std::to_string(a) + ": values exceed the decodable magnitude");
-  }
-  *layout = l;
+  if (part + 1 == l.part_count)
+    for (std::uint64_t i = payload_size - kPayloadPadding; i < payload_size; ++i)
+      if (payload[i] != 0) return Where(i, "padding is not zero");
   return {};
+}
+
+std::uint32_t ResidentPartCrc(const std::uint8_t* payload, std::uint32_t payload_size, const ResidentLayout& l, std::uint32_t part) {
+  const auto* table = reinterpret_cast<const std::uint32_t*>(payload + l.block_table_offset);
+  const std::uint32_t begin = table[PartFirstBlock(l, part)];
+  const std::uint32_t end = part + 1 == l.part_count ? payload_size : table[PartFirstBlock(l, part + 1)];
+  return Crc32(payload + begin, end - begin);
+}
+
+std::uint32_t ResidentCoarseCrc(const std::uint8_t* file, std::uint32_t payload_offset, const ResidentLayout& l) {
+  const std::size_t field = payload_offset + offsetof(ResidentHeader, coarse_crc);
+  const std::uint8_t zero[4] = {};
+  std::uint32_t crc = Crc32(file + 32, field - 32);
+  crc = Crc32(zero, 4, crc);
+  return Crc32(file + field + 4, payload_offset + l.blocks_offset - (field + 4), crc);
 }
 
 void ReadResidentSignal(const ResidentLayout& l, const std::uint8_t* payload, int n, int a, std::int32_t* q) {

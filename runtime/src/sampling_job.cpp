@@ -286,19 +286,21 @@ int SamplingJob::DroppedLevels() const { return std::clamp(level_of_detail, 0, c
 // signal after another (resident_decode.h).
 void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) const {
   SamplingContext& ctx = *context;
-  const bool keys_only = DroppedLevels() > 0;
   float* v0 = ctx.values_[first].data();
   float* v1 = frames == 2 ? ctx.values_[1].data() : nullptr;
   const int block = detail::ResidentBlockOf(*clip, frame);
+  // A streamed clip whose block has not arrived samples its keys alone.
+  const bool keys_only = DroppedLevels() > 0 || !clip->BlockPresent(block);
   const std::size_t signals = clip->animated_count();
   const detail::ResidentBlockView cursor{ctx.block_values_.data(), ctx.block_values_.data() + signals, ctx.block_values_.data() + 2 * signals};
   const bool playing = ctx.last_block_ >= block - 1 && ctx.last_block_ <= block + 1;
   ctx.last_block_ = block;
-  if (ctx.block_ != block && playing) {
+  if ((ctx.block_ != block || ctx.block_keys_only_ != keys_only) && playing) {
     detail::DecodeResidentBlock(*clip, block, keys_only, cursor);
     ctx.block_ = block;
+    ctx.block_keys_only_ = keys_only;
   }
-  if (ctx.block_ == block) {
+  if (ctx.block_ == block && ctx.block_keys_only_ == keys_only) {
     detail::ResidentFramesFromBlock(*clip, block, frame, ctx.selected_.data(), cursor, v0, v1);
   } else {
     detail::PrefetchResidentFrames(*clip, frame, keys_only);

@@ -17,6 +17,8 @@ namespace {
 
 using namespace wclip;
 
+std::uint64_t AllParts(const ResidentLayout& l) { return l.part_count >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << l.part_count) - 1; }
+
 std::string Where(std::size_t offset, const std::string& what) { return "byte " + std::to_string(offset) + ": " + what; }
 
 // A table [offset, offset + count * entry) must be aligned and inside the file.
@@ -39,6 +41,21 @@ constexpr double kMaxMagnitude = 1.0e6;
 
 }  // namespace
 
+WaveletClip::WaveletClip(const WaveletClip& o)
+    : base_(o.base_), header_(o.header_), hot_(o.hot_), planes_(o.planes_), resident_(o.resident_), resident_layout_(o.resident_layout_),
+      position_offset_(o.position_offset_), present_parts_(o.present_parts_.load(std::memory_order_acquire)) {
+  std::memcpy(segment_begin_, o.segment_begin_, sizeof segment_begin_);
+}
+
+WaveletClip& WaveletClip::operator=(const WaveletClip& o) {
+  if (this == &o) return *this;
+  base_ = o.base_, header_ = o.header_, hot_ = o.hot_, planes_ = o.planes_, resident_ = o.resident_, resident_layout_ = o.resident_layout_;
+  position_offset_ = o.position_offset_;
+  present_parts_.store(o.present_parts_.load(std::memory_order_acquire), std::memory_order_release);
+  std::memcpy(segment_begin_, o.segment_begin_, sizeof segment_begin_);
+  return *this;
+}
+
 void WaveletClip::CacheHeader() {
   const Header& h = *header_;
   hot_.frame_count = static_cast<int>(h.frame_count);
@@ -56,7 +73,49 @@ void WaveletClip::CacheHeader() {
   hot_.payload = base_ + h.payload_offset;
 }
 
-std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out) {
+std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out) { return Load(bytes, out, false); }
+
+std::string WaveletClip::LoadStreaming(std::span<const std::byte> buffer, WaveletClip* out) { return Load(buffer, out, true); }
+
+std::size_t WaveletClip::StreamingCoarseBytes(std::span<const std::byte> first) {
+  if (first.size() < sizeof(Header)) return sizeof(Header);
+  Header h;
+  std::memcpy(&h, first.data(), sizeof h);
+  if (std::memcmp(h.magic, kMagic, 4) != 0 || (h.flags & kResident) == 0 || h.payload_offset < sizeof(Header) || h.payload_offset > h.total_size ||
+      h.total_size - h.payload_offset < sizeof(ResidentHeader))
+    return 0;
+  if (first.size() < std::size_t{h.payload_offset} + sizeof(ResidentHeader)) return std::size_t{h.payload_offset} + sizeof(ResidentHeader);
+  ResidentHeader r;
+  std::memcpy(&r, first.data() + h.payload_offset, sizeof r);
+  ResidentLayout l;
+  if (h.frame_count < 1 || h.frame_count > (1u << 24) || r.block_frames != static_cast<std::uint32_t>(kResidentBlockFrames) ||
+      !ComputeResidentLayout(static_cast<int>(h.frame_count), h.animated_count, r.key_row_bits, r.blocks_per_part, &l))
+    return 0;
+  const std::uint64_t coarse = std::uint64_t{h.payload_offset} + l.blocks_offset;
+  return coarse <= h.total_size ? static_cast<std::size_t>(coarse) : 0;
+}
+
+std::pair<std::size_t, std::size_t> WaveletClip::StreamingPartRange(int part) const {
+  const auto* table = reinterpret_cast<const std::uint32_t*>(payload() + resident_layout_.block_table_offset);
+  const std::size_t at = header_->payload_offset;
+  const auto p = static_cast<std::uint32_t>(part);
+  const std::size_t end = p + 1 == resident_layout_.part_count ? header_->payload_size : table[PartFirstBlock(resident_layout_, p + 1)];
+  return {at + table[PartFirstBlock(resident_layout_, p)], at + end};
+}
+
+std::string WaveletClip::RegisterStreamingPart(int part) const {
+  if (!resident_ || part < 0 || static_cast<std::uint32_t>(part) >= resident_layout_.part_count) return "no streaming part " + std::to_string(part);
+  const auto p = static_cast<std::uint32_t>(part);
+  std::uint32_t stored;
+  std::memcpy(&stored, payload() + resident_layout_.part_table_offset + 4 * p, 4);
+  if (ResidentPartCrc(payload(), header_->payload_size, resident_layout_, p) != stored) return "part " + std::to_string(part) + ": checksum mismatch (it is corrupt or not all there)";
+  if (std::string e = CheckResidentPart(payload(), header_->payload_size, frame_count(), resident_layout_, p, kMaxMagnitude); !e.empty())
+    return "part " + std::to_string(part) + ": " + Where(header_->payload_offset, e);
+  present_parts_.fetch_or(std::uint64_t{1} << p, std::memory_order_release);
+  return {};
+}
+
+std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out, bool streaming) {
   *out = WaveletClip();
   const auto* base = reinterpret_cast<const std::uint8_t*>(bytes.data());
   if (IsCompactClip(bytes)) return Where(0, "a compact (range-coded) .wclip: expand it first (WaveletClipFile, or CompactClipReader)");
@@ -68,8 +127,8 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   if (h.version != kVersion) return Where(4, "format version " + std::to_string(h.version) + ", this runtime reads " + std::to_string(kVersion));
   if (h.total_size != bytes.size())
     return Where(8, "header says " + std::to_string(h.total_size) + " bytes, the buffer holds " + std::to_string(bytes.size()) + " (truncated or padded)");
-  const std::uint32_t crc = Crc32(base + 16, h.total_size - 16);
-  if (crc != h.checksum) return Where(12, "checksum mismatch (file is corrupt)");
+  if (streaming && (h.flags & kResident) == 0) return Where(47, "only resident clips stream");
+  if (!streaming && Crc32(base + 16, h.total_size - 16) != h.checksum) return Where(12, "checksum mismatch (file is corrupt)");
   if (h.frame_count < 1 || h.frame_count > (1u << 24)) return Where(32, "frame count " + std::to_string(h.frame_count) + " is not in [1, 2^24]");
   if (!std::isfinite(h.sample_rate) || h.sample_rate <= 0.0f || h.sample_rate > 1.0e5f) return Where(36, "sample rate is not a positive finite number");
   if (h.joint_count < 1) return Where(40, "no joints");
@@ -168,9 +227,19 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (e.reserved[0] != 0 || e.reserved[1] != 0) return Where(where + 8, "animated signal " + std::to_string(a) + ": reserved fields are not 0");
   }
   if (h.flags & kResident) {
-    if (std::string e = CheckResidentPayload(clip.payload(), h.payload_size, n, h.animated_count, kMaxMagnitude, &clip.resident_layout_);
-        !e.empty())
+    if (std::string e = CheckResidentCoarse(clip.payload(), h.payload_size, n, h.animated_count, &clip.resident_layout_); !e.empty())
       return Where(h.payload_offset, e);
+    if (streaming) {
+      std::uint32_t stored;
+      std::memcpy(&stored, clip.payload() + offsetof(ResidentHeader, coarse_crc), 4);
+      if (ResidentCoarseCrc(base, h.payload_offset, clip.resident_layout_) != stored)
+        return Where(h.payload_offset + offsetof(ResidentHeader, coarse_crc), "checksum of the coarse part mismatch (it is corrupt)");
+    } else {
+      for (std::uint32_t p = 0; p < clip.resident_layout_.part_count; ++p)
+        if (std::string e = CheckResidentPart(clip.payload(), h.payload_size, n, clip.resident_layout_, p, kMaxMagnitude); !e.empty())
+          return Where(h.payload_offset, e);
+      clip.present_parts_ = AllParts(clip.resident_layout_);
+    }
     clip.position_offset_ = clip.resident_layout_.position_offset;
   } else {
     clip.planes_ = ComputePlaneLayout(clip.animated(), L, clip.segment_begin_);
@@ -189,7 +258,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
       return Where(where + 4, "foot " + std::to_string(f) + ": correction signals out of range");
   }
   wavelet::PrepareSynthesisTables();
-  *out = clip;
+  *out = std::move(clip);
   return {};
 }
 

@@ -26,11 +26,13 @@
 //   signals      ResidentSignal per animated signal
 //   block table  u32 per block + 1: the byte offset (from the payload start)
 //                of each block's data; the last entry is the end of the blocks
+//   part table   u32 per streaming part: the CRC-32 of its bytes
 //   keys         key rows, bit-packed, LSB first
 //   blocks       per block: one 4-bit width code per signal (two a byte, low
 //                nibble first), then the residuals of each signal in turn
 //                (len - 1 values of its width), bit-packed, LSB first; each
-//                block starts on a byte
+//                block starts on a byte; kPayloadPadding zero bytes after the
+//                last block of each streaming part but the last
 //   kPayloadPadding zero bytes (fixed-width reads load 8 bytes)
 #pragma once
 
@@ -56,13 +58,25 @@ inline constexpr std::int64_t kMaxResidentResidual = std::int64_t{1} << 26;
 // The prediction of a residual from its reference's: floor((weight * r_ref + 16) / 32).
 inline std::int32_t ResidualPrediction(std::int32_t weight, std::int32_t reference_residual) { return (weight * reference_residual + 16) >> 5; }
 
-struct ResidentHeader {  // 16 bytes
+struct ResidentHeader {  // 32 bytes
   std::uint32_t block_frames;  // K, kResidentBlockFrames
   std::uint32_t key_row_bits;  // R = sum of the key widths
   std::uint32_t key_count;     // ResidentKeyCount(n, K)
   std::uint32_t block_count;   // key_count - 1
+  // Streaming (docs/runtime.md#streaming): the blocks come in parts of
+  // blocks_per_part consecutive blocks (the last part fewer, and the padding
+  // with it), each with its CRC-32 in the part table; the coarse part — every
+  // byte of the file from 32 to the first block — has this CRC-32 (computed
+  // with this field 0).
+  std::uint32_t blocks_per_part;  // >= 1 (0 when there are no blocks)
+  std::uint32_t part_count;       // ceil(block_count / blocks_per_part) <= kMaxResidentParts
+  std::uint32_t coarse_crc;
+  std::uint32_t reserved;  // 0
 };
-static_assert(sizeof(ResidentHeader) == 16);
+static_assert(sizeof(ResidentHeader) == 32);
+inline constexpr std::uint32_t kMaxResidentParts = 64;
+// The bytes of the parts a bake aims at (an engine's streaming unit is a few KB).
+inline constexpr std::uint32_t kResidentPartBytes = 4096;
 
 struct ResidentSignal {  // 16 bytes; a resident clip has no animated table
   float scale;              // the value of one quantisation step (> 0): q_t is worth scale * q_t
@@ -116,26 +130,42 @@ inline std::uint32_t WidthCodeBytes(std::uint32_t signals) { return (signals + 1
 // follow from the frame count, the signal count and the key widths.
 struct ResidentLayout {
   std::uint32_t signals = 0, block_frames = 0, key_row_bits = 0, key_count = 0, block_count = 0;
-  std::uint32_t position_offset = 0, signal_offset = 0, block_table_offset = 0, key_offset = 0, key_bytes = 0, blocks_offset = 0;
+  std::uint32_t blocks_per_part = 0, part_count = 0;
+  std::uint32_t position_offset = 0, signal_offset = 0, block_table_offset = 0, part_table_offset = 0, key_offset = 0, key_bytes = 0, blocks_offset = 0;
 };
 
 // The fixed part of the layout (everything before the blocks) for n frames,
-// `signals` animated signals and key rows of R bits; false when a size does
-// not fit 32 bits.
-bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_bits, ResidentLayout* out);
+// `signals` animated signals, key rows of R bits and parts of
+// `blocks_per_part` blocks; false when a size does not fit 32 bits.
+bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_bits, std::uint32_t blocks_per_part, ResidentLayout* out);
+
+// The blocks [first, end) of streaming part p, and the part of block b.
+inline std::uint32_t PartFirstBlock(const ResidentLayout& l, std::uint32_t p) { return std::min(l.block_count, p * l.blocks_per_part); }
+inline std::uint32_t PartOfBlock(const ResidentLayout& l, std::uint32_t b) { return b / l.blocks_per_part; }
 
 // The frames of block b: keys b and b + 1 at frames first and first + len.
 inline int ResidentBlockLength(const ResidentLayout& l, int b, int n) {
   return ResidentKeyFrame(b + 1, n, static_cast<int>(l.block_frames)) - ResidentKeyFrame(b, n, static_cast<int>(l.block_frames));
 }
 
-// Validates the resident payload of a clip of n frames and `signals`
-// animated signals (docs/format.md#resident): header, positions, signal
-// records, every block's width codes and size, the padding, and that no
-// value the samplers can form exceeds `max_magnitude`. Empty on success, else
-// "payload byte N: what".
-std::string CheckResidentPayload(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::uint32_t signals, double max_magnitude,
-                                 ResidentLayout* layout);
+// Validates what a resident payload holds before its blocks, for a clip of n
+// frames and `signals` animated signals (docs/format.md#resident): header,
+// positions, signal records, the block and part tables (in order, inside the
+// payload). Empty on success, else "payload byte N: what".
+std::string CheckResidentCoarse(const std::uint8_t* payload, std::uint32_t payload_size, int n, std::uint32_t signals, ResidentLayout* layout);
+
+// Validates streaming part p's blocks (after CheckResidentCoarse): each
+// one's width codes and size, that no value the samplers can form from it
+// exceeds `max_magnitude`, and with the last part the padding.
+std::string CheckResidentPart(const std::uint8_t* payload, std::uint32_t payload_size, int n, const ResidentLayout& layout, std::uint32_t part,
+                              double max_magnitude);
+
+// The CRC-32 of streaming part p's bytes (its blocks; the last part with the padding).
+std::uint32_t ResidentPartCrc(const std::uint8_t* payload, std::uint32_t payload_size, const ResidentLayout& layout, std::uint32_t part);
+
+// The CRC-32 of a resident clip's coarse part: file bytes [32, payload offset
+// + blocks offset), the coarse_crc field read as 0.
+std::uint32_t ResidentCoarseCrc(const std::uint8_t* file, std::uint32_t payload_offset, const ResidentLayout& layout);
 
 // The quantised samples q[0..n) of animated signal a (for tools and the
 // reference decoder).

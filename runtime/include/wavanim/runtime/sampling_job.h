@@ -74,6 +74,7 @@ class SamplingContext {
   // is decoded whole when playback enters it from the one before or after
   // (or sampling stays in it); a seek elsewhere decodes its two frames alone.
   int block_ = -1, last_block_ = -2;
+  bool block_keys_only_ = false;
   std::vector<std::int32_t> block_values_;  // base, delta (per signal), then the residuals (per interior frame and signal)
 };
 

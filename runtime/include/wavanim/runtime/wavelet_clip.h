@@ -5,11 +5,13 @@
 // may be shared by any number of threads and characters.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wavanim/runtime/coefficient_planes.h"
@@ -26,6 +28,31 @@ class WaveletClip {
   // success, otherwise what is wrong and where (byte offset); *out is then
   // left empty.
   static std::string Load(std::span<const std::byte> bytes, WaveletClip* out);
+
+  // Streaming a resident clip (docs/runtime.md#streaming): an engine reads
+  // StreamingCoarseBytes (call it with the first bytes read, again until the
+  // answer is no larger than what it has; 0: not a resident clip) into a
+  // 16-byte aligned buffer of the whole file's size and calls LoadStreaming,
+  // which validates that coarse part (its own checksum) and views the buffer:
+  // the clip samples at once, its keys alone. Each streaming part
+  // (StreamingPartRange: file bytes [first, second)) that arrives is copied to
+  // its place and registered: RegisterStreamingPart validates it (checksum,
+  // widths, sizes, value bounds) and from then on samplers use its blocks'
+  // residuals. Parts arrive in any order, while other threads sample; a part
+  // is written before it is registered and never after. The skeleton section
+  // is not covered (tools load whole files).
+  WaveletClip() = default;
+  WaveletClip(const WaveletClip& other);
+  WaveletClip& operator=(const WaveletClip& other);
+  static std::size_t StreamingCoarseBytes(std::span<const std::byte> first_bytes);
+  static std::string LoadStreaming(std::span<const std::byte> buffer, WaveletClip* out);
+  int streaming_part_count() const { return static_cast<int>(resident_layout_.part_count); }
+  std::pair<std::size_t, std::size_t> StreamingPartRange(int part) const;
+  std::string RegisterStreamingPart(int part) const;
+  // Whether a resident clip's block b has its residuals (its part registered, or the clip loaded whole).
+  bool BlockPresent(int block) const {
+    return resident_layout_.blocks_per_part == 0 || (present_parts_.load(std::memory_order_acquire) >> wclip::PartOfBlock(resident_layout_, static_cast<std::uint32_t>(block))) & 1;
+  }
 
   bool empty() const { return header_ == nullptr; }
   const wclip::Header& header() const { return *header_; }
@@ -106,6 +133,7 @@ class WaveletClip {
 
   // Copies the header's fields into hot_ (after the header is checked).
   void CacheHeader();
+  static std::string Load(std::span<const std::byte> bytes, WaveletClip* out, bool streaming);
 
   const std::uint8_t* base_ = nullptr;
   const wclip::Header* header_ = nullptr;
@@ -127,6 +155,7 @@ class WaveletClip {
   bool resident_ = false;
   wclip::ResidentLayout resident_layout_;
   std::uint32_t position_offset_ = 0;  // of the value positions in the payload
+  mutable std::atomic<std::uint64_t> present_parts_{0};  // bit p: streaming part p is present
 };
 
 // The skeleton section of a clip baked with one (for tools: export, inspect),
