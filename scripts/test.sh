@@ -4,7 +4,7 @@
 #      tests (real mocap files: fast optimised), ctest
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build with clang (-Werror),
 #      also instrumented for libFuzzer: the core tests, the examples, ctest
-#   3. ThreadSanitizer build of the runtime and the crowd example (clang), run on 4 threads
+#   3. ThreadSanitizer build of the runtime and the crowd example (clang), run on 4 threads, and streamed
 #   4. every libFuzzer target from the sanitizer build, WAVANIM_FUZZ_SECONDS each (default 6)
 # Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
 set -euo pipefail
@@ -37,6 +37,9 @@ mkdir -p build/tsan/clips
 build/release/examples/crowd/wavanim-crowd --write-clips build/tsan/clips --characters 1 --frames 1 --quiet >/dev/null
 TSAN_OPTIONS=halt_on_error=1:abort_on_error=1 build/tsan/examples/crowd/wavanim-crowd \
   --clips build/tsan/clips/walk.wclip,build/tsan/clips/run.wclip --characters 64 --frames 30 --threads 4
+# Streamed: the parts arrive in a shuffled order while the characters sample.
+TSAN_OPTIONS=halt_on_error=1:abort_on_error=1 build/tsan/examples/crowd/wavanim-crowd \
+  --clips build/tsan/clips/walk.wclip,build/tsan/clips/run.wclip --characters 64 --frames 60 --threads 3 --stream
 
 stage "Fuzzers"
 bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-6}" build/sanitize

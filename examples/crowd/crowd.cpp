@@ -5,9 +5,15 @@
 // with it, to generate the two default clips).
 //
 //   wavanim-crowd [--characters N] [--frames F] [--threads T] [--clips A.wclip,B.wclip]
-//                 [--write-clips DIR] [--quiet]
+//                 [--write-clips DIR] [--stream] [--quiet]
+//
+// --stream: the clips are streamed as an engine streams from disk
+// (docs/runtime.md#streaming): the characters start on each clip's coarse
+// part (its keys) while a loader thread brings the residual parts in a
+// shuffled order, registering each as it lands.
 #include <algorithm>
 #include <barrier>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -38,12 +44,13 @@ struct Options {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string clips;
   std::string write_clips;
+  bool stream = false;
   bool quiet = false;
 };
 
 [[noreturn]] void Usage(const char* why) {
   std::fprintf(stderr, "wavanim-crowd: %s\nusage: wavanim-crowd [--characters N] [--frames F] [--threads T] "
-                       "[--clips A.wclip,B.wclip] [--write-clips DIR] [--quiet]\n", why);
+                       "[--clips A.wclip,B.wclip] [--write-clips DIR] [--stream] [--quiet]\n", why);
   std::exit(2);
 }
 
@@ -67,6 +74,7 @@ Options Parse(int argc, char** argv) {
     else if (a == "--threads") o.threads = number(1, 256);
     else if (a == "--clips") o.clips = next();
     else if (a == "--write-clips") o.write_clips = next();
+    else if (a == "--stream") o.stream = true;
     else if (a == "--quiet") o.quiet = true;
     else Usage(("unknown option " + a).c_str());
   }
@@ -110,6 +118,32 @@ std::vector<std::string> ClipBytes(const Options& o) {
 #endif
 }
 
+// A clip streamed into a buffer of its file's size: the coarse part now,
+// the rest part by part (Stream).
+struct StreamedClip {
+  struct alignas(16) Block { std::byte bytes[16]; };
+  std::vector<Block> storage;
+  WaveletClip clip;
+  std::byte* data() { return reinterpret_cast<std::byte*>(storage.data()); }
+
+  std::string Begin(const std::string& file) {
+    storage.assign((file.size() + 15) / 16, Block{});
+    std::size_t have = std::min<std::size_t>(file.size(), 256);
+    for (std::size_t want; (want = WaveletClip::StreamingCoarseBytes({reinterpret_cast<const std::byte*>(file.data()), have})) > have;)
+      have = std::min(want, file.size());
+    if (have == 0 || WaveletClip::StreamingCoarseBytes({reinterpret_cast<const std::byte*>(file.data()), have}) == 0)
+      return "not a resident clip (bake it with the default --coding resident)";
+    std::memcpy(data(), file.data(), have);
+    return WaveletClip::LoadStreaming({data(), file.size()}, &clip);
+  }
+  // Copies part p into place and registers it.
+  std::string Arrive(const std::string& file, int part) {
+    const auto [begin, end] = clip.StreamingPartRange(part);
+    std::memcpy(data() + begin, file.data() + begin, end - begin);
+    return clip.RegisterStreamingPart(part);
+  }
+};
+
 struct Character {
   float time[2] = {0, 0};
   float speed[2] = {1, 1};
@@ -131,6 +165,18 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  // Streaming: the characters sample the streamed clips; the whole file of
+  // clip 0 is kept for its skeleton section (tools' data, not streamed).
+  StreamedClip streamed[2];
+  const WaveletClip* clips[2] = {&files[0].clip(), &files[1].clip()};
+  if (o.stream)
+    for (int c = 0; c < 2; ++c) {
+      if (std::string e = streamed[c].Begin(bytes[c]); !e.empty()) {
+        std::fprintf(stderr, "wavanim-crowd: clip %d: %s\n", c, e.c_str());
+        return 1;
+      }
+      clips[c] = &streamed[c].clip;
+    }
   Skeleton skeleton;
   if (std::string e = ReadEmbeddedSkeleton(files[0].clip(), &skeleton); !e.empty()) {
     std::fprintf(stderr, "wavanim-crowd: clip 0: %s\n", e.c_str());
@@ -140,7 +186,7 @@ int main(int argc, char** argv) {
   // fits the skeleton), shared by every character.
   ClipBasePose base_poses[2];
   for (int c = 0; c < 2; ++c) {
-    if (std::string e = base_poses[c].Build(files[c].clip(), skeleton); !e.empty()) {
+    if (std::string e = base_poses[c].Build(*clips[c], skeleton); !e.empty()) {
       std::fprintf(stderr, "wavanim-crowd: clip %d: %s\n", c, e.c_str());
       return 1;
     }
@@ -163,9 +209,9 @@ int main(int argc, char** argv) {
   auto random = [&seed]() { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0f; };
   for (Character& ch : crowd) {
     for (int c = 0; c < 2; ++c) {
-      ch.context[c].Reserve(files[c].clip());
+      ch.context[c].Reserve(*clips[c]);
       ch.sampled[c].assign(n, Transform{});
-      ch.time[c] = random() * files[c].clip().duration();
+      ch.time[c] = random() * clips[c]->duration();
       ch.speed[c] = 0.8f + 0.4f * random();
     }
     ch.blended.assign(n, Transform{});
@@ -198,7 +244,7 @@ int main(int argc, char** argv) {
         Character& ch = crowd[i];
         for (int c = 0; c < 2; ++c) {
           ch.time[c] += dt * ch.speed[c];
-          sample.clip = &files[c].clip();
+          sample.clip = clips[c];
           sample.base_pose = &base_poses[c];
           sample.time = ch.time[c];
           sample.joint_mask = mask[c];
@@ -219,8 +265,28 @@ int main(int argc, char** argv) {
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  // The loader: every part of both clips in a shuffled order, while the characters play.
+  std::string stream_error;
+  std::thread loader;
+  if (o.stream)
+    loader = std::thread([&] {
+      std::vector<std::pair<int, int>> parts;
+      for (int c = 0; c < 2; ++c)
+        for (int p = 0; p < streamed[c].clip.streaming_part_count(); ++p) parts.emplace_back(c, p);
+      std::uint32_t state = 777;
+      for (std::size_t i = parts.size(); i > 1; --i) std::swap(parts[i - 1], parts[(state = state * 1664525u + 1013904223u) % i]);
+      for (const auto& [c, p] : parts) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        if (std::string e = streamed[c].Arrive(bytes[c], p); !e.empty() && stream_error.empty()) stream_error = e;
+      }
+    });
   worker(0);
   for (auto& th : pool) th.join();
+  if (loader.joinable()) loader.join();
+  if (!stream_error.empty()) {
+    std::fprintf(stderr, "wavanim-crowd: streaming: %s\n", stream_error.c_str());
+    return 1;
+  }
 
   std::vector<double> sorted = frame_us;
   std::sort(sorted.begin(), sorted.end());

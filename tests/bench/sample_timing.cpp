@@ -1,14 +1,16 @@
 // wavanim-sample-timing: times SamplingJob::Run on one .wclip, for A/B runs
 // of two builds (docs/benchmarks.md#runtime: the per-change rows).
 //
-//   wavanim-sample-timing CLIP.wclip [CALLS]
+//   wavanim-sample-timing CLIP.wclip [CALLS] [--planes]
 //
 // Prints, in ns per call: forward playback at 60 Hz, random times (1 024
 // uniform), the median of 2 000 clip-flushed cold seeks at 100 evenly spaced
 // times (ACL's protocol, as BM_SamplePoseColdClip), and the random / forward
 // ratio measured as 40 alternating bursts of 2 000 calls of each (the median
 // of the per-round ratios cancels the VM's drift between minutes).
-// The clip must embed its skeleton (not baked with --strip-skeleton).
+// Then the clip's form, its bytes in memory and the context's. The clip
+// must embed its skeleton (not baked with --strip-skeleton); a compact file
+// is expanded as WaveletClipFile does (0 levels: resident).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,13 +39,16 @@ double Median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   using namespace wavanim;
+  // --planes: a compact file expands into the coefficient planes (the baseline), not the resident form.
+  const bool planes = argc >= 2 && std::string(argv[argc - 1]) == "--planes";
+  if (planes) --argc;
   if (argc < 2 || argc > 3) {
-    std::fprintf(stderr, "usage: wavanim-sample-timing CLIP.wclip [CALLS (default 20000)]\n");
+    std::fprintf(stderr, "usage: wavanim-sample-timing CLIP.wclip [CALLS (default 20000)] [--planes]\n");
     return 2;
   }
   const int calls = argc == 3 ? std::max(1, std::atoi(argv[2])) : 20000;
   WaveletClipFile file;
-  if (std::string e = file.Open(argv[1]); !e.empty()) {
+  if (std::string e = file.Open(argv[1], planes ? WaveletClipFile::Expansion::kPacked : WaveletClipFile::Expansion::kResident); !e.empty()) {
     std::fprintf(stderr, "%s\n", e.c_str());
     return 1;
   }
@@ -115,7 +120,8 @@ int main(int argc, char** argv) {
     const auto t2 = Clock::now();
     ratio.push_back(Nanoseconds(t1, t2) / Nanoseconds(t0, t1));
   }
-  std::printf("%s: forward %.0f ns, random %.0f ns, cold (clip flushed, median) %.0f ns, random / forward %.2f (median of 40 rounds)\n",
-              argv[1], forward_ns, random_ns, Median(cold), Median(ratio));
+  std::printf("%s: forward %.0f ns, random %.0f ns, cold (clip flushed, median) %.0f ns, random / forward %.2f (median of 40 rounds); "
+              "%s, %zu bytes in memory, context %zu bytes\n",
+              argv[1], forward_ns, random_ns, Median(cold), Median(ratio), clip.resident() ? "resident" : "packed", clip.size_bytes(), context.size_bytes());
   return 0;
 }
