@@ -335,5 +335,20 @@ TEST(ResidentStreaming, ThreadsSampleWhilePartsArrive) {
   for (int b = 0; b < static_cast<int>(streamed.resident_layout().block_count); ++b) EXPECT_TRUE(streamed.BlockPresent(b));
 }
 
+// --effort fast: one coarsening pass, the target still met, far fewer evaluations.
+TEST(BakeEffort, FastMeetsTheTargetWithAFractionOfTheEvaluations) {
+  const ImportedClip walk = Walk(240);
+  BakeSettings s;
+  s.value = 0.02;
+  const BakeResult full = BakeWaveletClip(walk.clip, s);
+  s.effort = Effort::kFast;
+  const BakeResult fast = BakeWaveletClip(walk.clip, s);
+  ASSERT_TRUE(full.target_met);
+  ASSERT_TRUE(fast.target_met);
+  EXPECT_LE(fast.error.max_virtual_vertex_error_cm, 0.02);
+  EXPECT_LT(2 * fast.evaluations, full.evaluations);
+  EXPECT_LE(full.bytes.size(), fast.bytes.size());
+}
+
 }  // namespace
 }  // namespace wavanim

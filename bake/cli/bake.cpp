@@ -36,6 +36,7 @@ const char* kBakeHelp =
     "  --ratio R        compression ratio against frames x channels x 4 bytes\n"
     "Options:\n"
     "  --selection standard|optimized   one global tolerance, or then per-signal coarsening (default)\n"
+    "  --effort default|fast  four coarsening passes, or one (about 10x quicker, a few % larger)\n"
     "  --shell CM        shell distance of the virtual vertices (default 3; ACL clips: their vertex_distance)\n"
     "  --levels N|race|auto  wavelet levels, at most 7; race: 0 to 3 searched side by side, the smallest\n"
     "                    after two coarsening passes finishing (default for --max-error; --ep / --ratio: 3);\n"
@@ -77,6 +78,9 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   if (targets > 1) throw UsageError("give one of --max-error, --ep, --ratio");
   if (targets == 0 && clip.source.acl_error_threshold_cm) s.value = *clip.source.acl_error_threshold_cm;
   if (!(s.value > 0)) throw UsageError("the target must be positive");
+  const std::string effort = args.value("effort").value_or("default");
+  if (effort == "fast") s.effort = Effort::kFast;
+  else if (effort != "default") throw UsageError("--effort must be default or fast");
   const std::string selection = args.value("selection").value_or("optimized");
   if (selection == "standard") s.selection = Selection::kStandard;
   else if (selection != "optimized") throw UsageError("--selection must be standard or optimized");
@@ -264,7 +268,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
 
 int Bake(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations"}) valued.insert(v);
+  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "effort", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations"}) valued.insert(v);
   const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik"});
   if (args.help()) {
     std::printf("%s\n%s", kBakeHelp, kImportOptionsHelp);

@@ -241,7 +241,7 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
     const auto position = static_cast<std::uint16_t>(a);
     std::memcpy(payload + layout_.position_offset + 2 * a, &position, 2);
   }
-  std::memcpy(payload + layout_.signal_offset, signals_.data(), sizeof(ResidentSignal) * A);
+  if (A > 0) std::memcpy(payload + layout_.signal_offset, signals_.data(), sizeof(ResidentSignal) * A);
   std::memcpy(payload + layout_.block_table_offset, block_offset_.data(), 4 * block_offset_.size());
   std::uint8_t* keys = payload + layout_.key_offset;
   for (std::uint32_t k = 0; k < layout_.key_count; ++k)

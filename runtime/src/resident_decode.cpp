@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "prefetch.h"
+
 namespace wavanim::detail {
 
 namespace {
@@ -18,19 +20,6 @@ inline std::int32_t Prediction32(std::int32_t d, int j, int len) {
 // The block holding frame f and f's place in it (j = len only for the last frame).
 inline int BlockOf(const ResidentLayout& l, int frame) {
   return std::min(frame / static_cast<int>(l.block_frames), static_cast<int>(l.block_count) - 1);
-}
-
-inline void Prefetch(const void* p) {
-#if defined(__GNUC__) || defined(__clang__)
-  __builtin_prefetch(p);
-#else
-  (void)p;
-#endif
-}
-
-inline void PrefetchRange(const void* p, std::size_t bytes) {
-  const auto* c = static_cast<const char*>(p);
-  for (std::size_t b = 0; b < bytes; b += 64) Prefetch(c + b);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "prefetch.h"
 #include "resident_decode.h"
 #include "wavanim/runtime/signal_pose.h"
 #include "wavanim/runtime/two_bone_ik.h"
@@ -89,19 +90,8 @@ void ClipFrameAt(const WaveletClip& clip, float time, bool loop, int* frame, flo
 
 namespace {
 
-inline void Prefetch(const void* p) {
-#if defined(__GNUC__) || defined(__clang__)
-  __builtin_prefetch(p);
-#else
-  (void)p;
-#endif
-}
-
-// Prefetches every cache line of [p, p + bytes).
-inline void PrefetchRange(const void* p, std::size_t bytes) {
-  const auto* c = static_cast<const char*>(p);
-  for (std::size_t b = 0; b < bytes; b += 64) Prefetch(c + b);
-}
+using detail::Prefetch;
+using detail::PrefetchRange;
 
 bool Masked(std::span<const std::uint8_t> mask, int joint) { return !mask.empty() && mask[joint] == 0; }
 

@@ -602,6 +602,8 @@ class TargetSearch {
 
 // Step 3's multipliers, one pass each.
 constexpr double kCoarsening[] = {4.0, 2.0, 1.41421356, 1.18920712};
+// --effort fast's one pass.
+constexpr double kFastCoarsening = 2.0;
 
 }  // namespace
 
@@ -717,7 +719,11 @@ BakeResult BakeWaveletClip(const Clip& clip, const BakeSettings& settings) {
     searches = std::move(kept);
   }
   TargetSearch& winner = *searches[smallest_search()];
-  for (; pass < std::size(kCoarsening); ++pass) winner.CoarsenSignals(kCoarsening[pass]);
+  if (settings.effort == Effort::kFast) {
+    if (pass == 0) winner.CoarsenSignals(kFastCoarsening);
+  } else {
+    for (; pass < std::size(kCoarsening); ++pass) winner.CoarsenSignals(kCoarsening[pass]);
+  }
   BakeResult result = winner.Finish();
   result.evaluations += dropped_evaluations;
   result.bake_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -36,6 +36,12 @@ enum class Selection {
   kOptimized,  // then per-signal coarsening while the target holds
 };
 
+// How long the optimized selection searches (docs/compression.md#bake-time).
+enum class Effort {
+  kDefault,  // four coarsening passes (x4, x2, x1.41, x1.19)
+  kFast,     // one pass (x2): about a tenth of the evaluations
+};
+
 // How joints with Euler channels are coded (docs/compression.md#signals).
 enum class RotationSignals {
   kSource,          // as their Euler angles
@@ -71,6 +77,7 @@ struct BakeSettings {
   BakeTarget target = BakeTarget::kMaxVirtualVertexError;
   double value = 0.01;  // cm, or the ratio
   Selection selection = Selection::kOptimized;
+  Effort effort = Effort::kDefault;
   double shell_cm = 3.0;
   std::vector<double> per_joint_shell_cm;  // optional (ACL's vertex_distance)
   // Joint name -> multiplier of the error target for that joint and its
