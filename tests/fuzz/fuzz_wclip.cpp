@@ -3,7 +3,10 @@
 // up over the mutated bytes first, so mutations reach the field validation; a
 // clip that loads is then sampled (with its embedded skeleton) at every
 // stored frame (the first 512), between frames and at odd times, at every
-// level of detail, with and without its base pose.
+// level of detail, with and without its base pose. Every input is also
+// offered to the streaming loader; a resident clip that loads whole is then
+// streamed (its coarse and part checksums fixed up), every part registered,
+// and must sample to the same bits.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +25,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::memcpy(bytes.data() + 8, &total, 4);
     const std::uint32_t crc = wavanim::Crc32(bytes.data() + 16, bytes.size() - 16);
     std::memcpy(bytes.data() + 12, &crc, 4);
+  }
+  struct alignas(16) Block { std::byte b[16]; };
+  std::vector<Block> aligned((bytes.size() + 15) / 16);
+  if (!bytes.empty()) std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  const std::span<const std::byte> view(reinterpret_cast<const std::byte*>(aligned.data()), bytes.size());
+  {
+    wavanim::WaveletClip streamed;
+    if (wavanim::WaveletClip::LoadStreaming(view, &streamed).empty())
+      for (int p = 0; p < streamed.streaming_part_count(); ++p) (void)streamed.RegisterStreamingPart(p);
   }
   wavanim::WaveletClipFile file;
   if (!file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "fuzz.wclip").empty()) return 0;
@@ -44,10 +56,37 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (int lod = 0; lod <= clip.detail_levels(); ++lod) {
     job.level_of_detail = lod;
-    for (const float t : times) {
-      job.time = t;
-      job.base_pose = (static_cast<int>(t * 7.0f) & 1) ? &base : nullptr;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      job.time = times[i];
+      job.base_pose = (i & 1) ? &base : nullptr;  // both paths, alternately
       if (!job.Run()) __builtin_trap();
+    }
+  }
+  // (A compact input was expanded: only a resident input is the loaded clip byte for byte.)
+  if (clip.resident() && clip.size_bytes() == bytes.size() && std::memcmp(&clip.header(), aligned.data(), bytes.size()) == 0) {
+    // The same file streamed: fix its streaming checksums, load the coarse part, register every part.
+    auto* raw = reinterpret_cast<std::uint8_t*>(aligned.data());
+    const wavanim::wclip::ResidentLayout& l = clip.resident_layout();
+    const std::uint32_t payload_offset = clip.header().payload_offset, payload_size = clip.header().payload_size;
+    for (std::uint32_t p = 0; p < l.part_count; ++p) {
+      const std::uint32_t crc = wavanim::wclip::ResidentPartCrc(raw + payload_offset, payload_size, l, p);
+      std::memcpy(raw + payload_offset + l.part_table_offset + 4 * p, &crc, 4);
+    }
+    const std::uint32_t coarse = wavanim::wclip::ResidentCoarseCrc(raw, payload_offset, l);
+    std::memcpy(raw + payload_offset + offsetof(wavanim::wclip::ResidentHeader, coarse_crc), &coarse, 4);
+    wavanim::WaveletClip streamed;
+    if (!wavanim::WaveletClip::LoadStreaming(view, &streamed).empty()) __builtin_trap();
+    for (int p = 0; p < streamed.streaming_part_count(); ++p)
+      if (!streamed.RegisterStreamingPart(p).empty()) __builtin_trap();
+    wavanim::SamplingContext whole_context(clip), streamed_context(streamed);
+    std::vector<wavanim::Transform> whole_pose(skeleton.joint_count()), streamed_pose(skeleton.joint_count());
+    wavanim::SamplingJob a, b;
+    a.clip = &clip, a.skeleton = &skeleton, a.context = &whole_context, a.output = whole_pose;
+    b.clip = &streamed, b.skeleton = &skeleton, b.context = &streamed_context, b.output = streamed_pose;
+    for (const float t : times) {
+      a.time = b.time = t;
+      if (!a.Run() || !b.Run()) __builtin_trap();
+      if (std::memcmp(whole_pose.data(), streamed_pose.data(), whole_pose.size() * sizeof(wavanim::Transform)) != 0) __builtin_trap();
     }
   }
   return 0;
