@@ -34,7 +34,8 @@ res, rng = json.load(open(rj)), json.load(open(pj))
 num = lambda s, k: float(re.search(k + r" (\d+)", s).group(1))
 ctx = lambda s: int(re.search(r"context (\d+) bytes", s).group(1))
 mem = lambda s: int(re.search(r"(\d+) bytes in memory", s).group(1))
-print(f"| {clip} | {acl} | {res['compressed_bytes']:,} | {mem(p):,} ({rng['compressed_bytes']:,}) | {ctx(r):,} / {ctx(p):,} | "
+skeleton = mem(r) - res['compressed_bytes']  # the timed files embed the skeleton section; the counted ones do not
+print(f"| {clip} | {acl} | {res['compressed_bytes']:,} | {mem(p) - skeleton:,} ({rng['compressed_bytes']:,}) | {ctx(r):,} / {ctx(p):,} | "
       f"{num(r,'forward')/1000:.2f} / {num(p,'forward')/1000:.2f} µs | {num(r,'random')/1000:.2f} / {num(p,'random')/1000:.2f} µs | "
       f"{num(r,'median[)]')/1000:.2f} / {num(p,'median[)]')/1000:.2f} µs |")
 PY
