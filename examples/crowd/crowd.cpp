@@ -164,6 +164,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "wavanim-crowd: %s\n", e.c_str());
       return 1;
     }
+    // A game holds the resident form (a range-coded file with 0 levels becomes it on load).
+    if (!files[c].clip().resident()) {
+      std::fprintf(stderr, "wavanim-crowd: clip %d is in the packed form (coefficient planes, %d wavelet levels), not resident: bake it with the default --coding resident\n",
+                   c, files[c].clip().levels());
+      return 1;
+    }
   }
   // Streaming: the characters sample the streamed clips; the whole file of
   // clip 0 is kept for its skeleton section (tools' data, not streamed).
