@@ -300,8 +300,9 @@ WaveletClipContents Quantise(const Prepared& p, const Plan& plan, bool embed_ske
 }
 
 struct Evaluation {
-  std::string bytes;
-  std::string packed;  // the packed form of a compact `bytes`, which the error was measured on
+  std::string bytes;   // the asset (a resident search keeps only its size: Finish writes the kept one)
+  std::size_t size = 0;
+  std::string packed;  // the packed form of a compact or resident asset, which the error was measured on
   ErrorReport error;
   double score = 0;  // the target's measure (cm or ratio)
   bool met = false;
@@ -351,7 +352,7 @@ class TargetSearch {
     return have_best_ && settings_.selection == Selection::kOptimized && settings_.target != BakeTarget::kRatio;
   }
   bool met() const { return have_best_; }
-  std::size_t size() const { return best_.bytes.size(); }
+  std::size_t size() const { return best_.size; }
   int evaluations() const { return result_.evaluations; }
 
   // 1. Global tolerance: bracket, then bisect in log space. Larger tau = smaller file.
@@ -539,9 +540,10 @@ class TargetSearch {
       // The search ranks candidates without residual predictions (choosing
       // them costs more than the rest of a candidate); the kept asset gets
       // them in Finish.
-      e.bytes = ResidentFromPacked(e.packed, false);
+      e.size = ResidentSizeFromPacked(e.packed);
     } else {
       e.bytes = WriteWaveletClip(contents, &writer_cache_);
+      e.size = e.bytes.size();
       if (contents.coding == ClipCoding::kRange) {
         contents.coding = ClipCoding::kPacked;
         e.packed = WriteWaveletClip(contents);
@@ -563,7 +565,7 @@ class TargetSearch {
         e.met = e.score <= settings_.value;
         break;
       case BakeTarget::kRatio:
-        e.score = in_.raw / static_cast<double>(e.bytes.size());
+        e.score = in_.raw / static_cast<double>(e.size);
         e.met = e.score >= settings_.value;
         break;
     }
@@ -576,7 +578,7 @@ class TargetSearch {
     const bool met = e.met;
     // Error targets: the smallest asset that meets them; ratio targets: the most precise one that does.
     const bool better = !have_best_ || (settings_.target == BakeTarget::kRatio ? candidate.tau < result_.tolerance_cm / 100.0
-                                                                                : e.bytes.size() < best_.bytes.size());
+                                                                                : e.size < best_.size);
     if (met && better) {
       best_ = std::move(e);
       have_best_ = true;

@@ -84,6 +84,8 @@ std::string WriteWaveletClip(const WaveletClipContents& contents, CompactWriterC
 // residual predictions: quicker, larger). Throws wavanim::Error when they do
 // not load or have wavelet levels.
 std::string ResidentFromPacked(const std::string& packed, bool predict_residuals = true);
+// Its size without residual predictions, not writing it (what a search ranks).
+std::size_t ResidentSizeFromPacked(const std::string& packed);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
 std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres);
