@@ -1,14 +1,16 @@
 // Samples a wavelet clip at a time into local joint transforms
 // (docs/runtime.md#sampling).
 //
-// Per animated signal the value at a stored frame f is  sum_k w_k(f) * c_k,
-// the synthesis row of f (wavelet_synthesis.h, shared by every signal of the
-// clip) against the signal's dequantised coefficients: O(levels) reads, no
-// whole-signal decode. The payload is position-major (coefficient_planes.h),
-// so each term of the row is one weight times a contiguous run of lanes, for
-// all signals at once. Between stored frames values are interpolated
-// linearly (angles are unwrapped signals, so this never crosses a wrap), then
-// converted to rotations per joint.
+// A resident clip (the default, resident_payload.h) stores each value at a
+// stored frame as its keys, the line between them and a fixed-width
+// residual: a few reads per signal at any frame, or, during playback, a
+// block decoded once into the context. A packed clip evaluates per signal
+// sum_k w_k(f) * c_k, the synthesis row of f (wavelet_synthesis.h, shared by
+// every signal of the clip), against its position-major coefficient planes
+// (coefficient_planes.h): each term is one weight times a contiguous run of
+// lanes, for all signals at once. Between stored frames values are
+// interpolated linearly (angles are unwrapped signals, so this never crosses
+// a wrap), then converted to rotations per joint.
 //
 // Output is AoS (one Transform per joint): the skeletons are small (30-70
 // joints), the blending and local-to-model jobs read a joint's whole transform
