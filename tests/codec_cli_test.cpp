@@ -57,6 +57,24 @@ TEST_F(CodecCli, BakeExportEvalRoundTrip) {
   EXPECT_LE(nlohmann::json::parse(compare.out)["max_virtual_vertex_error_cm"].get<double>(), 0.051);
 }
 
+// inspect tells how a .wclip is stored and what the runtime holds once it is loaded.
+TEST_F(CodecCli, InspectReportsTheAssetsFormAndBytesInMemory) {
+  ASSERT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("r.wclip") + " --selection standard --quiet").exit_code, 0);
+  ASSERT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("c.wclip") + " --selection standard --coding range --levels 2 --quiet").exit_code, 0);
+  const auto resident = nlohmann::json::parse(RunTool("inspect " + P("r.wclip")).out)["asset"];
+  EXPECT_EQ(resident["file_coding"], "resident");
+  EXPECT_EQ(resident["loaded_form"], "resident");
+  EXPECT_EQ(resident["bytes_in_memory"], resident["file_bytes"]);
+  EXPECT_EQ(resident["file_bytes"].get<std::size_t>(), fs::file_size(P("r.wclip")));
+  EXPECT_EQ(resident["levels_of_detail"], 2);
+  const auto compact = nlohmann::json::parse(RunTool("inspect " + P("c.wclip")).out)["asset"];
+  EXPECT_EQ(compact["file_coding"], "range");
+  EXPECT_EQ(compact["loaded_form"], "packed");  // 2 levels: coefficient planes
+  EXPECT_EQ(compact["wavelet_levels"], 2);
+  EXPECT_EQ(compact["levels_of_detail"], 3);
+  EXPECT_GT(compact["bytes_in_memory"].get<std::size_t>(), compact["file_bytes"].get<std::size_t>());
+}
+
 TEST_F(CodecCli, StrippedSkeletonNeedsSkeletonFrom) {
   ASSERT_EQ(RunTool("bake " + P("in/walk0.bvh") + " -o " + P("s.wclip") + " --strip-skeleton --selection standard --quiet").exit_code, 0);
   const Result fail = RunTool("export " + P("s.wclip") + " -o " + P("x.bvh"));

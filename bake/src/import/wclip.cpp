@@ -8,6 +8,7 @@
 #include "wavanim/bake/input_limits.h"
 #include "wavanim/bake/text_scanner.h"
 #include "wavanim/bake/import/import.h"
+#include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/wavelet_clip.h"
 
 namespace wavanim {
@@ -23,6 +24,16 @@ ImportedClip ImportWclipFile(const std::string& path, const ImportOptions& optio
   ImportedClip out;
   out.source.format = SourceFormat::kWaveletClip;
   out.source.path = path;
+  SourceInfo::WclipAsset asset;
+  const WaveletClip& loaded = file.clip();
+  asset.file_coding = IsCompactClip({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}) ? "range" : loaded.resident() ? "resident" : "packed";
+  asset.loaded_form = loaded.resident() ? "resident" : "packed";
+  asset.file_bytes = bytes.size();
+  asset.loaded_bytes = loaded.size_bytes();
+  asset.levels = loaded.levels();
+  asset.levels_of_detail = loaded.detail_levels() + 1;
+  asset.streaming_parts = loaded.streaming_part_count();
+  out.source.wclip = asset;
   std::shared_ptr<Skeleton> skeleton = std::make_shared<Skeleton>();
   if (!options.wclip_skeleton_path.empty()) {
     ImportOptions inner = options;

@@ -34,6 +34,14 @@ struct SourceInfo {
   // ACL clips: their error threshold (cm) and per-bone shell distances (cm).
   std::optional<double> acl_error_threshold_cm;
   std::vector<double> acl_vertex_distance_cm;
+  // .wclip: how it is stored and what the runtime holds once it is loaded.
+  struct WclipAsset {
+    std::string file_coding;  // "resident", "packed" or "range"
+    std::string loaded_form;  // "resident" or "packed"
+    std::size_t file_bytes = 0, loaded_bytes = 0;
+    int levels = 0, levels_of_detail = 0, streaming_parts = 0;
+  };
+  std::optional<WclipAsset> wclip;
 };
 
 struct ImportedClip {
