@@ -280,6 +280,9 @@ TEST(ResidentStreaming, SamplesKeysFirstThenEachPartAsItArrivesInAnyOrder) {
   EXPECT_TRUE(SameBits(PosesAt(streamed, skeleton, 0), coarse));  // nothing but keys yet
   // Registering a part before its bytes are there, or with a byte corrupted, fails and changes nothing.
   EXPECT_NE(streamed.RegisterStreamingPart(0).find("checksum"), std::string::npos);
+  EXPECT_NE(streamed.RegisterStreamingPart(parts), "");  // no such part
+  EXPECT_EQ(streamed.StreamingPartRange(parts), (std::pair<std::size_t, std::size_t>{0, 0}));
+  EXPECT_EQ(streamed.StreamingPartRange(-1), (std::pair<std::size_t, std::size_t>{0, 0}));
   std::vector<int> order(parts);
   for (int p = 0; p < parts; ++p) order[p] = p;
   std::shuffle(order.begin(), order.end(), std::mt19937(5));

@@ -96,6 +96,7 @@ std::size_t WaveletClip::StreamingCoarseBytes(std::span<const std::byte> first) 
 }
 
 std::pair<std::size_t, std::size_t> WaveletClip::StreamingPartRange(int part) const {
+  if (!resident_ || part < 0 || static_cast<std::uint32_t>(part) >= resident_layout_.part_count) return {0, 0};
   const auto* table = reinterpret_cast<const std::uint32_t*>(payload() + resident_layout_.block_table_offset);
   const std::size_t at = header_->payload_offset;
   const auto p = static_cast<std::uint32_t>(part);

@@ -47,7 +47,7 @@ class WaveletClip {
   static std::size_t StreamingCoarseBytes(std::span<const std::byte> first_bytes);
   static std::string LoadStreaming(std::span<const std::byte> buffer, WaveletClip* out);
   int streaming_part_count() const { return static_cast<int>(resident_layout_.part_count); }
-  std::pair<std::size_t, std::size_t> StreamingPartRange(int part) const;
+  std::pair<std::size_t, std::size_t> StreamingPartRange(int part) const;  // {0, 0} for no such part
   std::string RegisterStreamingPart(int part) const;
   // Whether a resident clip's block b has its residuals (its part registered, or the clip loaded whole).
   bool BlockPresent(int block) const {
