@@ -20,6 +20,7 @@ add_library(wavanim_runtime
   src/blending_job.cpp
   src/joint_mask.cpp
   src/two_bone_ik.cpp
+  src/aim_ik_job.cpp
 )
 add_library(wavanim::runtime ALIAS wavanim_runtime)
 set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)

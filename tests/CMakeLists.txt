@@ -13,6 +13,7 @@ add_executable(wavanim_tests
   closed_loop_rounding_test.cpp
   compact_clip_test.cpp
   resident_clip_test.cpp
+  aim_ik_test.cpp
   paper_baseline_test.cpp
   coefficient_planes_test.cpp
   codec_cli_test.cpp

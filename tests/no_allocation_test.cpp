@@ -3,6 +3,7 @@
 // loop over forward playback, random seeks, masks and foot correction must
 // leave the count unchanged. Own executable: the replacement is global.
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
@@ -11,6 +12,7 @@
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/runtime/aim_ik_job.h"
 #include "wavanim/runtime/blending_job.h"
 #include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_to_model.h"
@@ -76,6 +78,15 @@ int main() {
   blend.override_layers = {&overlay, 1};
   blend.rest_pose = rest;
   blend.output = blended;
+  // A look-at of the head, neck and spine (the walk's names).
+  const int chain[] = {skeleton.FindJoint("Head"), skeleton.FindJoint("Neck"), skeleton.FindJoint("Spine")};
+  const float aim_weights[] = {0.4f, 0.4f, 1.0f};
+  AimIkJob aim;
+  aim.skeleton = &skeleton;
+  aim.chain = chain;
+  aim.weights = aim_weights;
+  aim.local = blended;
+  aim.model = model;
   const long before = g_allocations.load();
   unsigned seed = 1;
   for (int frame = 0; frame < 2000; ++frame) {
@@ -85,6 +96,8 @@ int main() {
     if (!sa.Run() || !sb.Run() || !blend.Run()) return 3;
     LocalToModel<float>(skeleton, blended, model);
     LocalToModelFrom<float>(skeleton, 3, blended, model);
+    aim.target = glm::vec3(std::sin(frame * 0.01f), 1.6f, 2.0f);
+    if (!aim.Run()) return 3;
   }
   const long made = g_allocations.load() - before;
   std::printf("per-frame path: %ld heap allocations over 2000 frames\n", made);

@@ -20,11 +20,13 @@
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/synthetic_walk.h"
+#include "wavanim/runtime/aim_ik_job.h"
 #include "wavanim/runtime/blending_job.h"
 #include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 #include "wavanim/runtime/sampling_job.h"
+#include "wavanim/runtime/two_bone_ik.h"
 
 namespace wavanim::bench {
 
@@ -282,6 +284,77 @@ void Blend2Masked(benchmark::State& state, const BakedClip* clip) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The first joint named one of `names` (CMU's and ACL's spellings), or -1.
+int JointNamed(const Skeleton& sk, std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (const int j = sk.FindJoint(name); j >= 0) return j;
+  return -1;
+}
+
+// Aim IK of the head, its parent and grandparent at a target that moves each
+// call, from the pose the last call left (the clip's pose at 0.5 s first).
+void AimIkBench(benchmark::State& state, const BakedClip* clip) {
+  const Skeleton& sk = *clip->source.clip.skeleton;
+  const int head = JointNamed(sk, {"Head", "head"});
+  if (head < 0 || sk.joints[head].parent < 0 || sk.joints[sk.joints[head].parent].parent < 0) {
+    state.SkipWithError("no head with two ancestors");
+    return;
+  }
+  const int chain[] = {head, sk.joints[head].parent, sk.joints[sk.joints[head].parent].parent};
+  const float weights[] = {0.5f, 0.5f, 1.0f};
+  Sampler s(*clip);
+  s.job.time = 0.5f;
+  s.job.Run();
+  std::vector<Transform> local = s.out;
+  std::vector<glm::mat4> model(sk.joint_count());
+  LocalToModel<float>(sk, local, model);
+  const glm::vec3 ahead = Position(model[head]);
+  AimIkJob job;
+  job.skeleton = &sk;
+  job.chain = chain;
+  job.weights = weights;
+  job.local = local;
+  job.model = model;
+  float t = 0;
+  for (auto _ : state) {
+    job.target = ahead + glm::vec3(std::sin(t), 0.2f * std::cos(3 * t), 1.0f) * 2.0f;
+    t += 0.01f;
+    job.Run();
+    benchmark::DoNotOptimize(model.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// TwoBoneIk of a foot's hip and knee, the baseline beside AimIkBench.
+void TwoBoneIkBench(benchmark::State& state, const BakedClip* clip) {
+  const Skeleton& sk = *clip->source.clip.skeleton;
+  const int foot = JointNamed(sk, {"LeftFoot", "lFoot"});
+  if (foot < 0 || sk.joints[foot].parent < 0 || sk.joints[sk.joints[foot].parent].parent < 0) {
+    state.SkipWithError("no foot with a knee and hip");
+    return;
+  }
+  const int knee = sk.joints[foot].parent, hip = sk.joints[knee].parent;
+  Sampler s(*clip);
+  s.job.time = 0.5f;
+  s.job.Run();
+  std::vector<glm::mat4> model(sk.joint_count());
+  LocalToModel<float>(sk, s.out, model);
+  Transform parent;
+  const glm::mat4& pm = sk.joints[hip].parent >= 0 ? model[sk.joints[hip].parent] : glm::mat4(1.0f);
+  parent.translation = Position(pm);
+  parent.rotation = glm::normalize(glm::quat_cast(glm::mat3(pm)));
+  const glm::vec3 foot_position = Position(model[foot]);
+  float t = 0;
+  for (auto _ : state) {
+    Transform h = s.out[hip], k = s.out[knee];
+    TwoBoneIk<float>(parent, &h, &k, s.out[foot], foot_position + glm::vec3(0.05f * std::sin(t), 0.05f, 0.0f));
+    t += 0.01f;
+    benchmark::DoNotOptimize(h);
+    benchmark::DoNotOptimize(k);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 void LocalToModelBench(benchmark::State& state, const BakedClip* clip) {
   const Skeleton& sk = *clip->source.clip.skeleton;
   Sampler s(*clip);
@@ -345,6 +418,8 @@ void RegisterRuntimeBenchmarks() {
     benchmark::RegisterBenchmark(("BM_SampleMasked/" + c.name).c_str(), SampleMasked, &c);
     benchmark::RegisterBenchmark(("BM_Blend2Masked/" + c.name).c_str(), Blend2Masked, &c);
     benchmark::RegisterBenchmark(("BM_LocalToModel/" + c.name).c_str(), LocalToModelBench, &c);
+    benchmark::RegisterBenchmark(("BM_AimIk/" + c.name).c_str(), AimIkBench, &c);
+    benchmark::RegisterBenchmark(("BM_TwoBoneIk/" + c.name).c_str(), TwoBoneIkBench, &c);
     benchmark::RegisterBenchmark(("BM_Pipeline/" + c.name).c_str(), Pipeline, &c)->Arg(1)->Arg(1000)->Arg(4000);
     benchmark::RegisterBenchmark(("BM_RawSamplePose/" + c.name).c_str(), RawSamplePose, &c);
   }
