@@ -3,8 +3,33 @@
 #include "codec_support.h"
 
 #include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/packed_clip_builder.h"
 
 namespace wavanim::testing {
+
+std::string PackedClipWith(const WaveletClip& wc, std::span<const wclip::AnimatedEntry> animated, const std::vector<std::vector<std::int32_t>>& q) {
+  wclip::PackedClipTables t;
+  t.skeleton_hash = wc.skeleton_hash();
+  t.frame_count = static_cast<std::uint32_t>(wc.frame_count());
+  t.sample_rate = wc.sample_rate();
+  t.levels = wc.levels();
+  for (int s = 0; s < wclip::kMaxSegments; ++s) t.segment_gain[s] = wc.header().segment_gain[s];
+  t.joints.assign(wc.joints().begin(), wc.joints().end());
+  t.signals.assign(wc.signals().begin(), wc.signals().end());
+  t.constants.assign(wc.constants().begin(), wc.constants().end());
+  t.animated.assign(animated.begin(), animated.end());
+  t.feet.assign(wc.feet().begin(), wc.feet().end());
+  t.skeleton_section = wc.skeleton_section();
+  wclip::PackedClipLayout layout;
+  EXPECT_EQ(wclip::LayOutPackedClip(t, &layout), "");
+  std::string bytes(layout.header.total_size, '\0');
+  auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
+  wclip::WritePackedClipTables(t, layout, file);
+  for (std::size_t a = 0; a < t.animated.size(); ++a)
+    EXPECT_TRUE(wclip::WriteSignalLanes(layout.planes, t.animated, static_cast<int>(a), layout.segment_begin, q[a].data(), layout.payload(file))) << a;
+  wclip::SealPackedClip(file);
+  return bytes;
+}
 
 ImportedClip QuaternionWalk(int frames) {
   SyntheticWalkOptions options;

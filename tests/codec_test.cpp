@@ -26,12 +26,7 @@ namespace wavanim {
 namespace {
 
 using testing::LoadBaked;
-
-ImportedClip Walk(int frames) {
-  SyntheticWalkOptions options;
-  options.frames = frames;
-  return MakeSyntheticWalk(options);
-}
+using testing::Walk;
 
 TEST(ClipSignals, RoundTripThroughSignalsIsExactForEulerAndQuaternionClips) {
   for (const ImportedClip& clip : {Walk(300), testing::QuaternionWalk(300)}) {
@@ -377,33 +372,16 @@ void ExpectSamplerMatchesReference(const ImportedClip& clip, BakeSettings settin
 // the lanes in value order. The baker marks such a signal constant, but a
 // valid file may hold one and the sampler must play it.
 std::string WithFlatSignal(const WaveletClip& wc, int flat) {
-  wclip::PackedClipTables t;
-  t.skeleton_hash = wc.skeleton_hash();
-  t.frame_count = static_cast<std::uint32_t>(wc.frame_count());
-  t.sample_rate = wc.sample_rate();
-  t.levels = wc.levels();
-  for (int s = 0; s < wclip::kMaxSegments; ++s) t.segment_gain[s] = wc.header().segment_gain[s];
-  t.joints.assign(wc.joints().begin(), wc.joints().end());
-  t.signals.assign(wc.signals().begin(), wc.signals().end());
-  t.constants.assign(wc.constants().begin(), wc.constants().end());
-  t.animated.assign(wc.animated().begin(), wc.animated().end());
-  t.feet.assign(wc.feet().begin(), wc.feet().end());
-  t.skeleton_section = wc.skeleton_section();
-  for (std::uint8_t& w : t.animated[flat].width) w = 0;
-  wclip::PackedClipLayout layout;
-  EXPECT_EQ(wclip::LayOutPackedClip(t, &layout), "");
-  std::string bytes(layout.header.total_size, '\0');
-  auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
-  wclip::WritePackedClipTables(t, layout, file);
-  std::vector<std::int32_t> q(static_cast<std::size_t>(wc.frame_count()));
-  for (int a = 0; a < static_cast<int>(t.animated.size()); ++a) {
-    wc.ReadQuantised(a, q.data());
+  std::vector<wclip::AnimatedEntry> animated(wc.animated().begin(), wc.animated().end());
+  for (std::uint8_t& w : animated[flat].width) w = 0;
+  std::vector<std::vector<std::int32_t>> q;
+  for (int a = 0; a < static_cast<int>(animated.size()); ++a) {
+    q.emplace_back(static_cast<std::size_t>(wc.frame_count()));
+    wc.ReadQuantised(a, q.back().data());
     if (a == flat)
-      for (int i = 0; i < wc.frame_count(); ++i) q[i] = i < wc.SegmentLength(0) ? t.animated[a].approximation_bias : 0;
-    EXPECT_TRUE(wclip::WriteSignalLanes(layout.planes, t.animated, a, layout.segment_begin, q.data(), layout.payload(file))) << a;
+      for (int i = 0; i < wc.frame_count(); ++i) q[a][i] = i < wc.SegmentLength(0) ? animated[a].approximation_bias : 0;
   }
-  wclip::SealPackedClip(file);
-  return bytes;
+  return testing::PackedClipWith(wc, animated, q);
 }
 
 // The reference decoder's cache (kept by the bake's search) never changes a

@@ -21,11 +21,7 @@
 namespace wavanim {
 namespace {
 
-ImportedClip Walk(int frames) {
-  SyntheticWalkOptions options;
-  options.frames = frames;
-  return MakeSyntheticWalk(options);
-}
+using testing::Walk;
 
 TEST(RangeCoding, FloatsRoundTripExactlyAndCoarseOnesAreCheap) {
   std::mt19937 rng(7);

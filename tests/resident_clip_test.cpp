@@ -20,11 +20,7 @@ namespace {
 
 using testing::LoadBaked;
 
-ImportedClip Walk(int frames) {
-  SyntheticWalkOptions options;
-  options.frames = frames;
-  return MakeSyntheticWalk(options);
-}
+using testing::Walk;
 
 std::string PackedBake(const ImportedClip& walk, double tolerance_cm = 0.01) {
   BakeSettings s;
@@ -40,35 +36,24 @@ std::vector<std::int32_t> Quantised(const WaveletClip& clip, int a) {
   return q;
 }
 
-// The packed clip `wc` with animated signal a's samples replaced by q[a].
+// The packed clip `wc` (0 levels) with animated signal a's samples replaced by q[a].
 std::string PackedWithSamples(const WaveletClip& wc, const std::vector<std::vector<std::int32_t>>& q) {
-  wclip::PackedClipTables t;
-  t.skeleton_hash = wc.skeleton_hash();
-  t.frame_count = static_cast<std::uint32_t>(wc.frame_count());
-  t.sample_rate = wc.sample_rate();
-  for (int s = 0; s < wclip::kMaxSegments; ++s) t.segment_gain[s] = wc.header().segment_gain[s];
-  t.joints.assign(wc.joints().begin(), wc.joints().end());
-  t.signals.assign(wc.signals().begin(), wc.signals().end());
-  t.constants.assign(wc.constants().begin(), wc.constants().end());
-  t.animated.assign(wc.animated().begin(), wc.animated().end());
-  t.feet.assign(wc.feet().begin(), wc.feet().end());
-  t.skeleton_section = wc.skeleton_section();
-  for (std::size_t a = 0; a < t.animated.size(); ++a) {  // widths for the new samples (0 levels: unsigned from the bias)
+  std::vector<wclip::AnimatedEntry> animated(wc.animated().begin(), wc.animated().end());
+  for (std::size_t a = 0; a < animated.size(); ++a) {  // widths for the new samples (0 levels: unsigned from the bias)
     const auto [lo, hi] = std::minmax_element(q[a].begin(), q[a].end());
-    t.animated[a].approximation_bias = *lo;
+    animated[a].approximation_bias = *lo;
     int w = 0;
     while ((std::int64_t{1} << w) <= std::int64_t{*hi} - *lo) ++w;
-    t.animated[a].width[0] = static_cast<std::uint8_t>(w);
+    animated[a].width[0] = static_cast<std::uint8_t>(w);
   }
-  wclip::PackedClipLayout layout;
-  EXPECT_EQ(wclip::LayOutPackedClip(t, &layout), "");
-  std::string bytes(layout.header.total_size, '\0');
-  auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
-  wclip::WritePackedClipTables(t, layout, file);
-  for (std::size_t a = 0; a < t.animated.size(); ++a)
-    EXPECT_TRUE(wclip::WriteSignalLanes(layout.planes, t.animated, static_cast<int>(a), layout.segment_begin, q[a].data(), layout.payload(file)));
-  wclip::SealPackedClip(file);
-  return bytes;
+  return testing::PackedClipWith(wc, animated, q);
+}
+
+// The resident form of a loaded packed clip, loaded.
+WaveletClipFile ResidentOf(const WaveletClip& packed) {
+  std::string resident;
+  EXPECT_EQ(BuildResidentClip(packed, &resident), "");
+  return LoadBaked(resident);
 }
 
 // Max over joints and times of the rotation and translation differences of two clips' poses.
@@ -123,18 +108,14 @@ TEST(ResidentClip, HoldsThePackedIntegersAtEveryFrameCount) {
 TEST(ResidentClip, SamplesAsThePackedFormDoes) {
   const ImportedClip walk = Walk(203);
   WaveletClipFile packed = LoadBaked(PackedBake(walk));
-  std::string resident;
-  ASSERT_EQ(BuildResidentClip(packed.clip(), &resident), "");
-  WaveletClipFile file = LoadBaked(resident);
+  WaveletClipFile file = ResidentOf(packed.clip());
   EXPECT_LT(MaxPoseDifference(file.clip(), 0, packed.clip(), 0, *walk.clip.skeleton), 2e-6);
 }
 
 TEST(ResidentClip, ItsKeysAloneAreTheCoarseLevelOfDetail) {
   const ImportedClip walk = Walk(203);
   WaveletClipFile packed = LoadBaked(PackedBake(walk));
-  std::string resident;
-  ASSERT_EQ(BuildResidentClip(packed.clip(), &resident), "");
-  WaveletClipFile file = LoadBaked(resident);
+  WaveletClipFile file = ResidentOf(packed.clip());
   ASSERT_EQ(file.clip().detail_levels(), 1);
   // The reference: every residual zeroed, i.e. each frame the rounded linear
   // prediction from the keys around it.
@@ -174,17 +155,7 @@ TEST(LevelOfDetail, DroppingWaveletLevelsZeroesTheFinestDetails) {
       for (int i = clip.SegmentBegin(clip.levels() + 1 - lod); i < clip.frame_count(); ++i) q[i] = 0;
       zeroed.push_back(q);
     }
-    // Same tables, widths kept: write the zeroed coefficients into a copy of the planes.
-    std::string bytes(reinterpret_cast<const char*>(&clip.header()), clip.size_bytes());
-    auto* file = reinterpret_cast<std::uint8_t*>(bytes.data());
-    wclip::PackedClipLayout layout;
-    layout.header = clip.header();
-    layout.planes = clip.planes();
-    for (int seg = 0; seg <= wclip::kMaxSegments; ++seg) layout.segment_begin[seg] = seg <= clip.levels() + 1 ? clip.SegmentBegin(std::min(seg, clip.levels() + 1)) : 0;
-    for (int a = 0; a < static_cast<int>(clip.animated_count()); ++a)
-      ASSERT_TRUE(wclip::WriteSignalLanes(clip.planes(), clip.animated(), a, layout.segment_begin, zeroed[a].data(), layout.payload(file)));
-    wclip::SealPackedClip(file);
-    WaveletClipFile reference = LoadBaked(bytes);
+    WaveletClipFile reference = LoadBaked(testing::PackedClipWith(clip, clip.animated(), zeroed));  // same tables and widths
     const double same = MaxPoseDifference(clip, lod, reference.clip(), 0, *walk.clip.skeleton);
     const double dropped = MaxPoseDifference(clip, 0, reference.clip(), 0, *walk.clip.skeleton);
     EXPECT_LT(same, 3e-7) << lod;
