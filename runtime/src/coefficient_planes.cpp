@@ -9,8 +9,6 @@ namespace wavanim::wclip {
 
 namespace {
 
-std::uint64_t Align16(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
-
 // The lane of signal a in the planes of its lane size (every segment's):
 // the signals of that size before it come first. -1 when it stores nothing.
 int LaneOf(const PlaneLayout& layout, std::span<const AnimatedEntry> animated, int a) {
@@ -125,18 +123,18 @@ PlaneLayout ComputePlaneLayout(std::span<const AnimatedEntry> animated, int leve
       p.lanes = lanes[c];
       p.first_lane = first_lane[c];
     }
-  std::uint64_t at = Align16(std::uint64_t{2} * layout.lane_count);
+  std::uint64_t at = AlignSection(std::uint64_t{2} * layout.lane_count);
   layout.position_offset = static_cast<std::uint32_t>(at);
-  at = Align16(at + std::uint64_t{2} * animated.size());
+  at = AlignSection(at + std::uint64_t{2} * animated.size());
   layout.lane_scale_offset = static_cast<std::uint32_t>(at);
-  at = Align16(at + std::uint64_t{4} * layout.lane_count);
+  at = AlignSection(at + std::uint64_t{4} * layout.lane_count);
   layout.base_offset = static_cast<std::uint32_t>(at);
-  at = Align16(at + std::uint64_t{4} * animated.size());
+  at = AlignSection(at + std::uint64_t{4} * animated.size());
   for (int s = 0; s < layout.segments; ++s)
     for (int c = 0; c < kLaneSizeCount; ++c) {
       Plane& p = layout.plane[s][c];
       p.offset = static_cast<std::uint32_t>(at);
-      at = Align16(at + std::uint64_t{p.lanes} * p.lane_bytes * static_cast<std::uint64_t>(segment_begin[s + 1] - segment_begin[s]));
+      at = AlignSection(at + std::uint64_t{p.lanes} * p.lane_bytes * static_cast<std::uint64_t>(segment_begin[s + 1] - segment_begin[s]));
     }
   layout.payload_size = at + kPayloadPadding;
   return layout;

@@ -7,12 +7,6 @@
 
 namespace wavanim::wclip {
 
-namespace {
-
-std::uint64_t Align(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
-
-}  // namespace
-
 std::string LayOutPackedClip(const PackedClipTables& t, PackedClipLayout* out) {
   *out = PackedClipLayout();
   if (t.joints.size() > 0xFFFF || t.signals.size() > 0xFFFF || t.animated.size() > 0xFFFF)
@@ -37,7 +31,7 @@ std::string LayOutPackedClip(const PackedClipTables& t, PackedClipLayout* out) {
   std::uint64_t at = sizeof(Header);
   auto section = [&at](std::uint64_t bytes, std::uint32_t* offset) {
     *offset = bytes == 0 ? 0 : static_cast<std::uint32_t>(at);
-    at = Align(at + bytes);
+    at = AlignSection(at + bytes);
   };
   section(sizeof(JointEntry) * t.joints.size(), &h.joint_table_offset);
   section(sizeof(SignalEntry) * t.signals.size(), &h.signal_table_offset);
@@ -48,7 +42,7 @@ std::string LayOutPackedClip(const PackedClipTables& t, PackedClipLayout* out) {
   section(sizeof(FootEntry) * t.feet.size(), &h.foot_table_offset);
   h.payload_offset = static_cast<std::uint32_t>(at);
   h.payload_size = static_cast<std::uint32_t>(out->planes.payload_size);
-  at = Align(at + h.payload_size);
+  at = AlignSection(at + h.payload_size);
   if (!t.skeleton_section.empty()) {
     h.skeleton_size = static_cast<std::uint32_t>(t.skeleton_section.size());
     section(t.skeleton_section.size(), &h.skeleton_offset);

@@ -12,23 +12,6 @@ namespace {
 
 using namespace wclip;
 
-std::uint64_t Align(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
-
-// Bits of the smallest unsigned width holding [0, range].
-int UnsignedWidth(std::int64_t range) {
-  int w = 0;
-  while (w < 63 && (std::int64_t{1} << w) <= range) ++w;
-  return w;
-}
-
-// Bits of the smallest two's-complement width holding every value of [lo, hi] (0 when both are 0).
-int SignedWidth(std::int64_t lo, std::int64_t hi) {
-  if (lo == 0 && hi == 0) return 0;
-  int w = 1;
-  while (w < 63 && !(lo >= -(std::int64_t{1} << (w - 1)) && hi < (std::int64_t{1} << (w - 1)))) ++w;
-  return w;
-}
-
 // ORs the low `width` bits of v into `data` at `bit` (LSB first); the bytes
 // must be zero there and readable 8 bytes on.
 void PutBits(std::uint8_t* data, std::uint64_t bit, int width, std::uint64_t v) {
@@ -53,7 +36,6 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
   const std::uint32_t A = static_cast<std::uint32_t>(packed.animated_count());
   const int key_count = ResidentKeyCount(n, K);
   q_.resize(A);
-  minimum_.resize(A);
   signals_.resize(A);
   std::uint64_t key_row_bits = 0;
   const double gain0 = packed.segment_gain(0);
@@ -65,12 +47,11 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
       const std::int64_t v = q_[a][ResidentKeyFrame(k, n, K)];
       lo = std::min(lo, v), hi = std::max(hi, v);
     }
-    const int key_width = UnsignedWidth(hi - lo);
+    const int key_width = UnsignedBitWidth(hi - lo);
     if (key_width > kMaxWidth) return "animated signal " + std::to_string(a) + ": its keys span more than " + std::to_string(kMaxWidth) + " bits";
-    minimum_[a] = static_cast<std::int32_t>(lo);
     ResidentSignal& r = signals_[a];
     r.scale = static_cast<float>(static_cast<double>(packed.animated()[a].step) * gain0);
-    r.key_minimum = minimum_[a];
+    r.key_minimum = static_cast<std::int32_t>(lo);
     r.key_bit = static_cast<std::uint32_t>(key_row_bits);
     r.key_width = static_cast<std::uint8_t>(key_width);
     key_row_bits += key_width;
@@ -83,7 +64,7 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
   // earlier signal's, then the widths per block and the width base (the codes
   // reach 15 above it).
   const std::uint32_t blocks = layout_.block_count;
-  residual_.assign(A, std::vector<std::int32_t>(static_cast<std::size_t>(n), 0));
+  std::vector<std::vector<std::int32_t>> residual(A, std::vector<std::int32_t>(static_cast<std::size_t>(n), 0));
   for (std::uint32_t a = 0; a < A; ++a)
     for (std::uint32_t b = 0; b < blocks; ++b) {
       const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);
@@ -91,14 +72,14 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
       for (int j = 1; j < len; ++j) {
         const std::int64_t r = q_[a][first + j] - (k0 + ResidentPrediction(d, j, len));
         if (r <= -kMaxResidentResidual / 2 || r >= kMaxResidentResidual / 2) return "animated signal " + std::to_string(a) + ": a residual exceeds 2^25";
-        residual_[a][first + j] = static_cast<std::int32_t>(r);
+        residual[a][first + j] = static_cast<std::int32_t>(r);
       }
     }
   // The stored residuals of signal a with a given prediction, and their bits.
   auto stored = [&](std::uint32_t a, int reference, int weight, std::vector<std::int32_t>* out) {
     out->resize(static_cast<std::size_t>(n));
     for (int t = 0; t < n; ++t)
-      (*out)[t] = residual_[a][t] - (reference ? ResidualPrediction(weight, residual_[a - reference][t]) : 0);
+      (*out)[t] = residual[a][t] - (reference ? ResidualPrediction(weight, residual[a - reference][t]) : 0);
   };
   auto block_widths = [&](const std::vector<std::int32_t>& r, std::uint8_t* widths_of_blocks) {
     std::uint64_t bits = 0;
@@ -106,24 +87,24 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
       const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);
       std::int64_t lo = 0, hi = 0;
       for (int j = 1; j < len; ++j) lo = std::min<std::int64_t>(lo, r[first + j]), hi = std::max<std::int64_t>(hi, r[first + j]);
-      const int w = SignedWidth(lo, hi);
+      const int w = SignedBitWidth(lo, hi);
       if (widths_of_blocks) widths_of_blocks[b] = static_cast<std::uint8_t>(std::min(w, 255));
       bits += static_cast<std::uint64_t>(w) * (len - 1);
     }
     return bits;
   };
   std::vector<std::uint8_t> widths(std::size_t{blocks} * A, 0), row(blocks);
-  std::vector<std::int64_t> bound(A, 0);  // as CheckResidentPayload bounds the residuals
+  std::vector<std::int64_t> bound(A, 0);  // as CheckResidentPart bounds the residuals
   stored_.resize(A);
   std::vector<std::int32_t> trial;
   for (std::uint32_t a = 0; a < A; ++a) {
     int best_reference = 0, best_weight = 0;
-    std::uint64_t best_bits = block_widths(residual_[a], nullptr);
+    std::uint64_t best_bits = block_widths(residual[a], nullptr);
     if (options_.predict_residuals) {
       for (int reference = 1; reference <= static_cast<int>(std::min<std::uint32_t>(a, kMaxResidentReference)); ++reference) {
-        const std::vector<std::int32_t>& x = residual_[a - reference];
+        const std::vector<std::int32_t>& x = residual[a - reference];
         double xy = 0, xx = 0;
-        for (int t = 0; t < n; ++t) xy += double(x[t]) * residual_[a][t], xx += double(x[t]) * x[t];
+        for (int t = 0; t < n; ++t) xy += double(x[t]) * residual[a][t], xx += double(x[t]) * x[t];
         if (xx <= 0) continue;
         const long centre = std::lround(std::clamp(32.0 * xy / xx, -128.0, 127.0));
         for (long weight = std::max(-128L, centre - 1); weight <= std::min(127L, centre + 1); ++weight) {
@@ -134,19 +115,21 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
         }
       }
     }
-    stored(a, best_reference, best_weight, &stored_[a]);
-    block_widths(stored_[a], row.data());
+    // The stored residuals with a prediction, their widths per block into
+    // `row`, the widest, and the bound CheckResidentPart will put on them.
     int widest = 0;
-    for (std::uint32_t b = 0; b < blocks; ++b) widest = std::max<int>(widest, row[b]);
-    std::int64_t limit = widest ? std::int64_t{1} << (widest - 1) : 0;
-    if (best_reference) limit += (std::abs(std::int64_t{best_weight}) * bound[a - best_reference] + 16) / 32 + 1;
+    std::int64_t limit = 0;
+    auto store = [&](int reference, int weight) {
+      stored(a, reference, weight, &stored_[a]);
+      block_widths(stored_[a], row.data());
+      widest = blocks ? *std::max_element(row.begin(), row.end()) : 0;
+      limit = widest ? std::int64_t{1} << (widest - 1) : 0;
+      if (reference) limit += (std::abs(std::int64_t{weight}) * bound[a - reference] + 16) / 32 + 1;
+    };
+    store(best_reference, best_weight);
     if (widest > kMaxWidth || limit >= kMaxResidentResidual) {  // no prediction then
       best_reference = 0, best_weight = 0;
-      stored(a, 0, 0, &stored_[a]);
-      block_widths(stored_[a], row.data());
-      widest = 0;
-      for (std::uint32_t b = 0; b < blocks; ++b) widest = std::max<int>(widest, row[b]);
-      limit = widest ? std::int64_t{1} << (widest - 1) : 0;
+      store(0, 0);
       if (widest > kMaxWidth) return "animated signal " + std::to_string(a) + ": a residual needs more than " + std::to_string(kMaxWidth) + " bits";
     }
     bound[a] = limit;
@@ -196,7 +179,7 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
   std::uint64_t end = sizeof(Header);
   auto section = [&end](std::uint64_t bytes, std::uint32_t* offset) {
     *offset = bytes == 0 ? 0 : static_cast<std::uint32_t>(end);
-    end = Align(end + bytes);
+    end = AlignSection(end + bytes);
   };
   section(sizeof(JointEntry) * h.joint_count, &header_.joint_table_offset);
   section(sizeof(SignalEntry) * h.signal_count, &header_.signal_table_offset);
@@ -247,7 +230,7 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
   for (std::uint32_t k = 0; k < layout_.key_count; ++k)
     for (std::uint32_t a = 0; a < A; ++a)
       PutBits(keys, std::uint64_t{k} * layout_.key_row_bits + signals_[a].key_bit, signals_[a].key_width,
-              static_cast<std::uint64_t>(q_[a][ResidentKeyFrame(static_cast<int>(k), n, K)] - minimum_[a]));
+              static_cast<std::uint64_t>(q_[a][ResidentKeyFrame(static_cast<int>(k), n, K)] - signals_[a].key_minimum));
   for (std::uint32_t b = 0; b < layout_.block_count; ++b) {
     std::uint8_t* block = payload + block_offset_[b];
     const int first = ResidentKeyFrame(static_cast<int>(b), n, K), len = ResidentBlockLength(layout_, static_cast<int>(b), n);

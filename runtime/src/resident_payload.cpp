@@ -10,8 +10,6 @@ namespace wavanim::wclip {
 
 namespace {
 
-std::uint64_t Align(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
-
 std::string Where(std::uint64_t offset, const std::string& what) { return "payload byte " + std::to_string(offset) + ": " + what; }
 
 }  // namespace
@@ -26,18 +24,18 @@ bool ComputeResidentLayout(int n, std::uint32_t signals, std::uint64_t key_row_b
   l.part_count = l.block_count == 0 || blocks_per_part == 0 ? 0 : (l.block_count + blocks_per_part - 1) / blocks_per_part;
   if (key_row_bits > 0xFFFFFFFFull) return false;
   l.key_row_bits = static_cast<std::uint32_t>(key_row_bits);
-  std::uint64_t at = Align(sizeof(ResidentHeader));
+  std::uint64_t at = AlignSection(sizeof(ResidentHeader));
   l.position_offset = static_cast<std::uint32_t>(at);
-  at = Align(at + std::uint64_t{2} * signals);
+  at = AlignSection(at + std::uint64_t{2} * signals);
   l.signal_offset = static_cast<std::uint32_t>(at);
-  at = Align(at + sizeof(ResidentSignal) * std::uint64_t{signals});
+  at = AlignSection(at + sizeof(ResidentSignal) * std::uint64_t{signals});
   l.block_table_offset = static_cast<std::uint32_t>(at);
-  at = Align(at + std::uint64_t{4} * (l.block_count + 1));
+  at = AlignSection(at + std::uint64_t{4} * (l.block_count + 1));
   l.part_table_offset = static_cast<std::uint32_t>(at);
-  at = Align(at + std::uint64_t{4} * l.part_count);
+  at = AlignSection(at + std::uint64_t{4} * l.part_count);
   l.key_offset = static_cast<std::uint32_t>(at);
   const std::uint64_t key_bytes = (std::uint64_t{l.key_count} * key_row_bits + 7) / 8;
-  at = Align(at + key_bytes);
+  at = AlignSection(at + key_bytes);
   if (at > 0xFFFFFFF0ull) return false;
   l.key_bytes = static_cast<std::uint32_t>(key_bytes);
   l.blocks_offset = static_cast<std::uint32_t>(at);

@@ -90,7 +90,6 @@ void ClipFrameAt(const WaveletClip& clip, float time, bool loop, int* frame, flo
 
 namespace {
 
-using detail::Prefetch;
 using detail::PrefetchRange;
 
 bool Masked(std::span<const std::uint8_t> mask, int joint) { return !mask.empty() && mask[joint] == 0; }
@@ -265,15 +264,10 @@ void SamplingJob::SelectLanes() const {
   ctx.have_selection_ = true;
 }
 
-// Decodes the selected signals at `frame` into values_[first] and, when
-// `frames` is 2, at frame + 1 into values_[1] (first is then 0), in one pass.
-// With `blend` >= 0 (frames 2), decodes instead the blend (1 - blend) x_f +
-// blend x_f+1 into values_[0] alone: the two rows' weights blended, one
-// accumulator (the sampler's path for a seek, where no frame is reused).
 int SamplingJob::DroppedLevels() const { return std::clamp(level_of_detail, 0, clip->detail_levels()); }
 
-// DecodeFrames for a resident clip: each value is read where it lies, one
-// signal after another (resident_decode.h).
+// DecodeFrames for a resident clip (resident_decode.h): from the block the
+// context keeps while playback stays in or next to it, else read directly.
 void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) const {
   SamplingContext& ctx = *context;
   float* v0 = ctx.values_[first].data();
@@ -297,12 +291,15 @@ void SamplingJob::DecodeResident(int frame, int frames, int first, float blend) 
     ctx.block_ = -1;  // its buffer is the seek's scratch
     detail::DecodeResidentFrames(*clip, frame, ctx.selected_.data(), keys_only, ctx.block_values_.data(), v0, v1);
   }
-  if (blend >= 0.0f) {
-    const std::size_t animated = clip->animated_count();
-    for (std::size_t a = 0; a < animated; ++a) v0[a] += blend * (v1[a] - v0[a]);
-  }
+  if (blend >= 0.0f)
+    for (std::size_t a = 0; a < signals; ++a) v0[a] += blend * (v1[a] - v0[a]);
 }
 
+// Decodes the selected signals at `frame` into values_[first] and, when
+// `frames` is 2, at frame + 1 into values_[1] (first is then 0), in one pass.
+// With `blend` >= 0 (frames 2), decodes instead the blend (1 - blend) x_f +
+// blend x_f+1 into values_[0] alone: the two rows' weights blended, one
+// accumulator (the sampler's path for a seek, where no frame is reused).
 void SamplingJob::DecodeFrames(int frame, int frames, int first, float blend) const {
   if (clip->resident()) return DecodeResident(frame, frames, first, blend);
   SamplingContext& ctx = *context;

@@ -41,21 +41,6 @@ constexpr double kMaxMagnitude = 1.0e6;
 
 }  // namespace
 
-WaveletClip::WaveletClip(const WaveletClip& o)
-    : base_(o.base_), header_(o.header_), hot_(o.hot_), planes_(o.planes_), resident_(o.resident_), resident_layout_(o.resident_layout_),
-      position_offset_(o.position_offset_), present_parts_(o.present_parts_.load(std::memory_order_acquire)) {
-  std::memcpy(segment_begin_, o.segment_begin_, sizeof segment_begin_);
-}
-
-WaveletClip& WaveletClip::operator=(const WaveletClip& o) {
-  if (this == &o) return *this;
-  base_ = o.base_, header_ = o.header_, hot_ = o.hot_, planes_ = o.planes_, resident_ = o.resident_, resident_layout_ = o.resident_layout_;
-  position_offset_ = o.position_offset_;
-  present_parts_.store(o.present_parts_.load(std::memory_order_acquire), std::memory_order_release);
-  std::memcpy(segment_begin_, o.segment_begin_, sizeof segment_begin_);
-  return *this;
-}
-
 void WaveletClip::CacheHeader() {
   const Header& h = *header_;
   hot_.frame_count = static_cast<int>(h.frame_count);
@@ -112,7 +97,7 @@ std::string WaveletClip::RegisterStreamingPart(int part) const {
   if (ResidentPartCrc(payload(), header_->payload_size, resident_layout_, p) != stored) return "part " + std::to_string(part) + ": checksum mismatch (it is corrupt or not all there)";
   if (std::string e = CheckResidentPart(payload(), header_->payload_size, frame_count(), resident_layout_, p, kMaxMagnitude); !e.empty())
     return "part " + std::to_string(part) + ": " + Where(header_->payload_offset, e);
-  present_parts_.fetch_or(std::uint64_t{1} << p, std::memory_order_release);
+  present_parts_.bits.fetch_or(std::uint64_t{1} << p, std::memory_order_release);
   return {};
 }
 
@@ -239,7 +224,7 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
       for (std::uint32_t p = 0; p < clip.resident_layout_.part_count; ++p)
         if (std::string e = CheckResidentPart(clip.payload(), h.payload_size, n, clip.resident_layout_, p, kMaxMagnitude); !e.empty())
           return Where(h.payload_offset, e);
-      clip.present_parts_ = AllParts(clip.resident_layout_);
+      clip.present_parts_.bits.store(AllParts(clip.resident_layout_), std::memory_order_relaxed);
     }
     clip.position_offset_ = clip.resident_layout_.position_offset;
   } else {

@@ -41,10 +41,9 @@ class ResidentClipBuilder {
   wclip::Header header_{};
   wclip::ResidentLayout layout_;
   std::vector<wclip::ResidentSignal> signals_;
-  std::vector<std::int32_t> minimum_;
   Options options_;
   std::vector<std::vector<std::int32_t>> q_;   // per signal, its samples
-  std::vector<std::vector<std::int32_t>> residual_, stored_;  // per signal and frame: residual, and as stored (less its prediction)
+  std::vector<std::vector<std::int32_t>> stored_;  // per signal and frame: the residual as stored (less its prediction)
   std::vector<std::uint8_t> codes_;            // per block, per signal: width code
   std::vector<std::uint32_t> block_offset_;    // block table
   std::uint32_t payload_size_ = 0;

@@ -106,6 +106,21 @@ inline std::int64_t FloorDiv(std::int64_t a, std::int64_t b) {
 // the runtime agree bit for bit.
 inline std::int64_t ResidentPrediction(std::int64_t d, int j, int len) { return FloorDiv(2 * d * j + len, 2 * static_cast<std::int64_t>(len)); }
 
+// The fewest bits that hold every value of [0, range] unsigned, and of
+// [lo, hi] in two's complement (0 when both are 0): a key's and a block's
+// residual width.
+inline int UnsignedBitWidth(std::int64_t range) {
+  int w = 0;
+  while (w < 63 && (std::int64_t{1} << w) <= range) ++w;
+  return w;
+}
+inline int SignedBitWidth(std::int64_t lo, std::int64_t hi) {
+  if (lo == 0 && hi == 0) return 0;
+  int w = 1;
+  while (w < 63 && !(lo >= -(std::int64_t{1} << (w - 1)) && hi < (std::int64_t{1} << (w - 1)))) ++w;
+  return w;
+}
+
 // Fixed-width reads, LSB first; the buffer must be readable 8 bytes past the
 // byte holding `bit` (the payload padding guarantees it).
 inline std::uint64_t LoadBits(const std::uint8_t* data, std::uint64_t bit) {

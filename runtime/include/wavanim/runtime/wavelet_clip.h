@@ -41,9 +41,6 @@ class WaveletClip {
   // residuals. Parts arrive in any order, while other threads sample; a part
   // is written before it is registered and never after. The skeleton section
   // is not covered (tools load whole files).
-  WaveletClip() = default;
-  WaveletClip(const WaveletClip& other);
-  WaveletClip& operator=(const WaveletClip& other);
   static std::size_t StreamingCoarseBytes(std::span<const std::byte> first_bytes);
   static std::string LoadStreaming(std::span<const std::byte> buffer, WaveletClip* out);
   int streaming_part_count() const { return static_cast<int>(resident_layout_.part_count); }
@@ -51,7 +48,7 @@ class WaveletClip {
   std::string RegisterStreamingPart(int part) const;
   // Whether a resident clip's block b has its residuals (its part registered, or the clip loaded whole).
   bool BlockPresent(int block) const {
-    return resident_layout_.blocks_per_part == 0 || (present_parts_.load(std::memory_order_acquire) >> wclip::PartOfBlock(resident_layout_, static_cast<std::uint32_t>(block))) & 1;
+    return resident_layout_.blocks_per_part == 0 || (present_parts_.bits.load(std::memory_order_acquire) >> wclip::PartOfBlock(resident_layout_, static_cast<std::uint32_t>(block))) & 1;
   }
 
   bool empty() const { return header_ == nullptr; }
@@ -155,7 +152,18 @@ class WaveletClip {
   bool resident_ = false;
   wclip::ResidentLayout resident_layout_;
   std::uint32_t position_offset_ = 0;  // of the value positions in the payload
-  mutable std::atomic<std::uint64_t> present_parts_{0};  // bit p: streaming part p is present
+  // Bit p: streaming part p is present. Copied with the view (a view is a
+  // value), published with release when a part is registered.
+  struct PartMask {
+    std::atomic<std::uint64_t> bits{0};
+    PartMask() = default;
+    PartMask(const PartMask& o) : bits(o.bits.load(std::memory_order_acquire)) {}
+    PartMask& operator=(const PartMask& o) {
+      bits.store(o.bits.load(std::memory_order_acquire), std::memory_order_release);
+      return *this;
+    }
+  };
+  mutable PartMask present_parts_;
 };
 
 // The skeleton section of a clip baked with one (for tools: export, inspect),

@@ -12,6 +12,8 @@ inline constexpr char kMagic[4] = {'W', 'C', 'L', 'P'};
 inline constexpr std::uint16_t kVersion = 3;  // 2: coefficient planes; 3: one lane size per signal in every segment
 inline constexpr std::uint16_t kByteOrderMark = 0xFEFF;  // bytes FF FE on disk
 inline constexpr std::uint32_t kAlignment = 16;
+// x rounded up to the next section boundary.
+constexpr std::uint64_t AlignSection(std::uint64_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
 inline constexpr int kMaxSegments = 8;  // approximation + up to 7 detail levels
 inline constexpr int kMaxWidth = 24;    // bits per quantised coefficient
 // The payload ends with this many zero bytes (the range decoder may read
