@@ -12,6 +12,7 @@
 #include "wavanim/bake/codec/coefficient_prediction.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/reference_decoder.h"
+#include "wavanim/runtime/resident_clip_builder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/coefficient_planes.h"
@@ -495,13 +496,21 @@ class TargetSearch {
     return q;
   }
 
+  static void Load(const std::string& bytes, WaveletClipFile* file) {
+    if (std::string why = file->Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
+      throw Error("internal: the baked clip does not load: " + why);
+  }
+
+  Clip Decode(const WaveletClip& clip) {
+    Clip decoded = DecodeWaveletClip(clip, in_.clip->skeleton, &decode_cache_);
+    ApplyFootCorrection(clip, &decoded);
+    return decoded;
+  }
+
   Clip Decode(const std::string& bytes) {
     WaveletClipFile file;
-    if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "baked clip"); !why.empty())
-      throw Error("internal: the baked clip does not load: " + why);
-    Clip decoded = DecodeWaveletClip(file.clip(), in_.clip->skeleton, &decode_cache_);
-    ApplyFootCorrection(file.clip(), &decoded);
-    return decoded;
+    Load(bytes, &file);
+    return Decode(file.clip());
   }
 
   // Encodes, decodes and measures a plan. The foot-correction signals of a
@@ -537,10 +546,6 @@ class TargetSearch {
     if (contents.coding == ClipCoding::kResident) {
       contents.coding = ClipCoding::kPacked;
       e.packed = WriteWaveletClip(contents);
-      // The search ranks candidates without residual predictions (choosing
-      // them costs more than the rest of a candidate); the kept asset gets
-      // them in Finish.
-      e.size = ResidentSizeFromPacked(e.packed);
     } else {
       e.bytes = WriteWaveletClip(contents, &writer_cache_);
       e.size = e.bytes.size();
@@ -549,7 +554,19 @@ class TargetSearch {
         e.packed = WriteWaveletClip(contents);
       }
     }
-    const Clip decoded = Decode(e.packed.empty() ? e.bytes : e.packed);
+    WaveletClipFile measured;
+    Load(e.packed.empty() ? e.bytes : e.packed, &measured);
+    if (p_.coding == ClipCoding::kResident) {
+      // The search ranks candidates by the resident size without residual
+      // predictions (choosing them costs more than the rest of a candidate);
+      // the kept asset gets them in Finish.
+      ResidentClipBuilder builder;
+      ResidentClipBuilder::Options options;
+      options.predict_residuals = false;
+      if (std::string why = builder.Prepare(measured.clip(), options); !why.empty()) throw Error("cannot bake: " + why);
+      e.size = builder.size();
+    }
+    const Clip decoded = Decode(measured.clip());
     e.error = kept_ ? in_.measurer->Measure(decoded, kept_) : in_.measurer->Measure(decoded);
     switch (settings_.target) {
       case BakeTarget::kMaxVirtualVertexError: {

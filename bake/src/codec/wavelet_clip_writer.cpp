@@ -260,25 +260,12 @@ std::string WriteWaveletClip(const WaveletClipContents& c, CompactWriterCache* c
   return WritePackedClip(c, tables);
 }
 
-std::size_t ResidentSizeFromPacked(const std::string& packed) {
-  WaveletClipFile file;
-  if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(packed.data()), packed.size()}, "packed clip"); !why.empty())
-    throw Error("wavelet clip writer: " + why);
-  ResidentClipBuilder builder;
-  ResidentClipBuilder::Options options;
-  options.predict_residuals = false;
-  if (std::string why = builder.Prepare(file.clip(), options); !why.empty()) throw Error("wavelet clip writer: " + why);
-  return builder.size();
-}
-
-std::string ResidentFromPacked(const std::string& packed, bool predict_residuals) {
+std::string ResidentFromPacked(const std::string& packed) {
   WaveletClipFile file;
   if (std::string why = file.Assign({reinterpret_cast<const std::byte*>(packed.data()), packed.size()}, "packed clip"); !why.empty())
     throw Error("wavelet clip writer: " + why);
   std::string out;
-  ResidentClipBuilder::Options options;
-  options.predict_residuals = predict_residuals;
-  if (std::string why = BuildResidentClip(file.clip(), &out, options); !why.empty()) throw Error("wavelet clip writer: " + why);
+  if (std::string why = BuildResidentClip(file.clip(), &out); !why.empty()) throw Error("wavelet clip writer: " + why);
   return out;
 }
 

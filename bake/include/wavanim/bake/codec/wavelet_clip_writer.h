@@ -80,12 +80,9 @@ struct CompactWriterCache {
 // limit, or when the resident form is asked for a clip with wavelet levels.
 std::string WriteWaveletClip(const WaveletClipContents& contents, CompactWriterCache* cache = nullptr);
 
-// The resident form of packed asset bytes (resident_clip_builder.h; without
-// residual predictions: quicker, larger). Throws wavanim::Error when they do
-// not load or have wavelet levels.
-std::string ResidentFromPacked(const std::string& packed, bool predict_residuals = true);
-// Its size without residual predictions, not writing it (what a search ranks).
-std::size_t ResidentSizeFromPacked(const std::string& packed);
+// The resident form of packed asset bytes (resident_clip_builder.h). Throws
+// wavanim::Error when they do not load or have wavelet levels.
+std::string ResidentFromPacked(const std::string& packed);
 
 // The skeleton section alone (docs/format.md#skeleton-section).
 std::string WriteSkeletonSection(const Skeleton& skeleton, double source_unit_in_metres);
