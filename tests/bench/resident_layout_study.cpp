@@ -5,16 +5,18 @@
 //
 // For each layout, the coefficient bytes summed over the clips (tables and
 // headers left out: they are the same for every layout): per-block ranges of
-// the samples (ACL's segments), keys every K frames with linearly predicted
-// residuals per block (K = 4, 8, 16), and K = 8 with each signal's residuals
-// predicted from an earlier signal's (what the resident form stores). Widths
-// are per signal and block, as 4-bit codes (0.5 byte per signal and block).
+// the samples (ACL's segments) and keys every K frames with linearly
+// predicted residuals per block (K = 4, 8, 16), both as bit counts, widths
+// per signal and block as 4-bit codes; then the keys and blocks of the
+// resident form as ResidentClipBuilder writes it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "wavanim/runtime/resident_clip_builder.h"
 #include "wavanim/runtime/resident_payload.h"
 #include "wavanim/runtime/wavelet_clip.h"
 
@@ -22,18 +24,7 @@ namespace {
 
 using namespace wavanim;
 
-int UnsignedWidth(std::int64_t range) {
-  int w = 0;
-  while ((std::int64_t{1} << w) <= range) ++w;
-  return w;
-}
-
-int SignedWidth(std::int64_t lo, std::int64_t hi) {
-  if (lo == 0 && hi == 0) return 0;
-  int w = 1;
-  while (!(lo >= -(std::int64_t{1} << (w - 1)) && hi < (std::int64_t{1} << (w - 1)))) ++w;
-  return w;
-}
+struct alignas(16) Block { std::byte bytes[16]; };
 
 struct Signals {
   int n = 0;
@@ -45,11 +36,11 @@ double RangeBits(const Signals& s, int K) {
   double bits = 0;
   for (const auto& q : s.q) {
     const auto [lo, hi] = std::minmax_element(q.begin(), q.end());
-    const int full = UnsignedWidth(std::int64_t{*hi} - *lo);
+    const int full = wclip::UnsignedBitWidth(std::int64_t{*hi} - *lo);
     for (int b = 0; b < s.n; b += K) {
       const int e = std::min(s.n, b + K);
       const auto [l, h] = std::minmax_element(q.begin() + b, q.begin() + e);
-      bits += 4 + full + UnsignedWidth(std::int64_t{*h} - *l) * (e - b);
+      bits += 4 + full + wclip::UnsignedBitWidth(std::int64_t{*h} - *l) * (e - b);
     }
   }
   return bits;
@@ -73,7 +64,7 @@ double ResidualBits(const std::vector<std::int32_t>& r, int n, int K) {
     const int len = std::min(K, n - 1 - first);
     std::int64_t lo = 0, hi = 0;
     for (int j = 1; j < len; ++j) lo = std::min<std::int64_t>(lo, r[first + j]), hi = std::max<std::int64_t>(hi, r[first + j]);
-    bits += 4 + SignedWidth(lo, hi) * (len - 1);
+    bits += 4 + wclip::SignedBitWidth(lo, hi) * (len - 1);
   }
   return bits;
 }
@@ -84,33 +75,33 @@ double KeyBits(const Signals& s, int K) {
   for (const auto& q : s.q) {
     std::int64_t lo = q[0], hi = q[0];
     for (int k = 0; k < keys; ++k) lo = std::min<std::int64_t>(lo, q[wclip::ResidentKeyFrame(k, s.n, K)]), hi = std::max<std::int64_t>(hi, q[wclip::ResidentKeyFrame(k, s.n, K)]);
-    bits += UnsignedWidth(hi - lo) * keys;
+    bits += wclip::UnsignedBitWidth(hi - lo) * keys;
   }
   return bits;
 }
 
-double KeyedBits(const Signals& s, int K, bool predicted) {
-  const auto r = Residuals(s, K);
+double KeyedBits(const Signals& s, int K) {
   double bits = KeyBits(s, K);
-  std::vector<char> is_predicted(r.size(), 0);
-  for (std::size_t a = 0; a < r.size(); ++a) {
-    double best = ResidualBits(r[a], s.n, K);
-    if (predicted)
-      for (int d = 1; d <= std::min<int>(static_cast<int>(a), wclip::kMaxResidentReference); ++d) {
-        double xy = 0, xx = 0;
-        for (int t = 0; t < s.n; ++t) xy += double(r[a - d][t]) * r[a][t], xx += double(r[a - d][t]) * r[a - d][t];
-        if (xx <= 0) continue;
-        const long centre = std::lround(std::clamp(32.0 * xy / xx, -128.0, 127.0));
-        for (long w = centre - 1; w <= centre + 1; ++w) {
-          if (w == 0 || w < -128 || w > 127) continue;
-          std::vector<std::int32_t> e(s.n);
-          for (int t = 0; t < s.n; ++t) e[t] = r[a][t] - wclip::ResidualPrediction(static_cast<std::int32_t>(w), r[a - d][t]);
-          best = std::min(best, ResidualBits(e, s.n, K));
-        }
-      }
-    bits += best;
-  }
+  for (const auto& r : Residuals(s, K)) bits += ResidualBits(r, s.n, K);
   return bits;
+}
+
+// The resident form as the runtime's builder writes it: keys and blocks
+// (width codes, residuals predicted from earlier signals, byte rounding,
+// streaming-part padding).
+double ResidentBytes(const WaveletClip& packed) {
+  ResidentClipBuilder builder;
+  if (std::string e = builder.Prepare(packed); !e.empty()) {
+    std::fprintf(stderr, "%s\n", e.c_str());
+    std::exit(1);
+  }
+  std::vector<Block> storage((builder.size() + 15) / 16);
+  builder.Write({reinterpret_cast<std::byte*>(storage.data()), builder.size()});
+  WaveletClip clip;
+  if (std::string e = WaveletClip::Load({reinterpret_cast<const std::byte*>(storage.data()), builder.size()}, &clip); !e.empty()) std::exit(1);
+  const wclip::ResidentLayout& l = clip.resident_layout();
+  const auto* table = reinterpret_cast<const std::uint32_t*>(clip.payload() + l.block_table_offset);
+  return static_cast<double>(l.key_bytes) + (table[l.block_count] - table[0]);
 }
 
 }  // namespace
@@ -140,13 +131,13 @@ int main(int argc, char** argv) {
     }
     if (!clip.resident()) planes += static_cast<double>(clip.planes().payload_size);
     range8 += RangeBits(s, 8) / 8, range16 += RangeBits(s, 16) / 8;
-    keyed4 += KeyedBits(s, 4, false) / 8, keyed8 += KeyedBits(s, 8, false) / 8, keyed16 += KeyedBits(s, 16, false) / 8;
-    predicted8 += KeyedBits(s, 8, true) / 8;
+    keyed4 += KeyedBits(s, 4) / 8, keyed8 += KeyedBits(s, 8) / 8, keyed16 += KeyedBits(s, 16) / 8;
+    predicted8 += ResidentBytes(clip);
   }
   std::printf("| layout | coefficient bytes |\n|---|---|\n");
   if (planes > 0) std::printf("| coefficient planes (packed, 8/16/32-bit lanes) | %.0f |\n", planes);
   std::printf("| per-block ranges of the samples, blocks of 8 | %.0f |\n| per-block ranges, blocks of 16 | %.0f |\n", range8, range16);
   std::printf("| keys every 4 + linear residuals | %.0f |\n| keys every 8 + linear residuals | %.0f |\n| keys every 16 + linear residuals | %.0f |\n", keyed4, keyed8, keyed16);
-  std::printf("| keys every 8 + residuals predicted from an earlier signal's (resident) | %.0f |\n", predicted8);
+  std::printf("| the resident form as built: keys every 8, residuals predicted from an earlier signal's | %.0f |\n", predicted8);
   return 0;
 }
