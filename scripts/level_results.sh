@@ -25,7 +25,7 @@ row() {
     local name; name=$(basename "${path%%.*}")
     local sizes=()
     for levels in 0 1 2 3 race; do
-      "$tool" bake "$data/$path" -o "$out/$name-$levels.wclip" --max-error "$err" --strip-skeleton --levels "$levels" --quiet
+      "$tool" bake "$data/$path" -o "$out/$name-$levels.wclip" --max-error "$err" --strip-skeleton --levels "$levels" --coding range --quiet
       sizes+=("$(stat -c %s "$out/$name-$levels.wclip")")
     done
     local best=${sizes[0]} best_l=0
