@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(cmake ninja-build make g++ pkg-config
           libeigen3-dev libspectra-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+          libnanoflann-dev libpng-dev libjpeg-dev libdraco-dev
           googletest libgtest-dev libbenchmark-dev
           clang libclang-rt-14-dev)   # clang + its runtime: the libFuzzer targets
 # --bench: also what the benchmarks use beyond the tests (the poser's Ceres baseline).

@@ -28,5 +28,8 @@ int TrainSynth(const std::vector<std::string>& args);
 int Synthesize(const std::vector<std::string>& args);
 int EvalSynth(const std::vector<std::string>& args);
 int CheckSensorModel(const std::vector<std::string>& args);
+int SynthCloud(const std::vector<std::string>& args);
+int TrackCloud(const std::vector<std::string>& args);
+int EvalCloud(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

@@ -37,6 +37,9 @@ const char* kUsage =
     "  synthesize   full-body motion from a sensor CSV through a .wsynth model\n"
     "  eval-synth   every synthesis method on held-out subjects (docs/synthesis.md)\n"
     "  check-sensor-model  the accelerometer model against IMUs recorded with optical mocap\n"
+    "  synth-cloud  synthetic depth-camera point clouds of a clip, with its ground truth\n"
+    "  track-cloud  track a skeleton through a folder of point-cloud frames (ARTICP) into a BVH\n"
+    "  eval-cloud   tracking error and speed on synthetic captures of held-out clips (docs/capture.md)\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -64,6 +67,9 @@ int main(int argc, char** argv) {
       {"synthesize", wavanim::cli::Synthesize},
       {"eval-synth", wavanim::cli::EvalSynth},
       {"check-sensor-model", wavanim::cli::CheckSensorModel},
+      {"synth-cloud", wavanim::cli::SynthCloud},
+      {"track-cloud", wavanim::cli::TrackCloud},
+      {"eval-cloud", wavanim::cli::EvalCloud},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

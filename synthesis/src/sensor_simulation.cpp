@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "random_normal.h"
+#include "wavanim/bake/random_normal.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
@@ -11,8 +11,6 @@
 namespace wavanim {
 
 namespace {
-
-using synthesis_detail::RandomNormal;
 
 enum Purpose : std::uint64_t { kMounting = 1, kSession = 2, kPackets = 3 };
 

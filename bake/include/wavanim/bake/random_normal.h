@@ -1,4 +1,4 @@
-// A small deterministic generator for the simulations: SplitMix64 and a
+// A small deterministic generator for the simulations (sensors, point clouds): SplitMix64 and a
 // Box-Muller normal, so that a seed gives the same numbers on every standard
 // library (std::normal_distribution's algorithm is not specified).
 #pragma once
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <numbers>
 
-namespace wavanim::synthesis_detail {
+namespace wavanim {
 
 class RandomNormal {
  public:
@@ -36,4 +36,4 @@ class RandomNormal {
   std::uint64_t state_;
 };
 
-}  // namespace wavanim::synthesis_detail
+}  // namespace wavanim

@@ -1,0 +1,200 @@
+// wavanim synth-cloud and track-cloud: synthetic depth-camera captures of a
+// clip, and a skeleton tracked through a folder of point-cloud frames
+// (docs/capture.md).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "arguments.h"
+#include "commands.h"
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/export/bvh.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/text_scanner.h"
+#include "wavanim/bake/metrics.h"
+#include "wavanim/capture/articulated_icp.h"
+#include "wavanim/capture/cloud_files.h"
+#include "wavanim/capture/cloud_synthesis.h"
+#include "wavanim/capture/ply_io.h"
+#include "wavanim/capture/pose_clip.h"
+#include "wavanim/runtime/local_pose.h"
+
+namespace wavanim::cli {
+
+namespace {
+
+int PositiveInt(const Arguments& args, const std::string& name, int fallback, int max) {
+  const double v = args.number(name, fallback);
+  if (!(v >= 1 && v <= max) || v != std::floor(v)) throw UsageError("--" + name + " must be an integer in [1, " + std::to_string(max) + "]");
+  return static_cast<int>(v);
+}
+
+std::string FrameName(int f) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.ply", f);
+  return name;
+}
+
+}  // namespace
+
+int SynthCloud(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"output", "points", "cameras", "noise", "drop", "holes", "seed", "fps", "frames", "first"});
+  const Arguments args(argv, valued, {});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim synth-cloud CLIP -o FRAMES/ [--points 10000] [--drop 0.75] [--noise 0] [--cameras 10]\n"
+        "                           [--holes 0.02] [--fps 30] [--first 0] [--frames N] [--seed 1]\n\n"
+        "Point clouds of the clip's skeleton dressed in capsules around its bones, seen by depth cameras on a ring\n"
+        "around the subject (docs/capture.md#synthetic-captures): --points visible surface points per frame, of\n"
+        "which --drop are removed at random (the paper: 10 000 and 75 %%), depth noise --noise CM along each camera\n"
+        "ray, --holes of each camera's image tiles lost. Writes FRAMES/frame_NNNNN.ply (x y z nx ny nz red green\n"
+        "blue), FRAMES/truth.bvh (the clip at --fps: the ground truth) and FRAMES/cameras.json.\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected exactly one CLIP");
+  const auto output = args.value("output");
+  if (!output) throw UsageError("missing -o FRAMES/");
+  capture::CloudSynthesisOptions options;
+  options.points = PositiveInt(args, "points", options.points, 10'000'000);
+  options.cameras = PositiveInt(args, "cameras", options.cameras, 64);
+  options.noise_cm = args.number("noise", options.noise_cm);
+  options.drop = args.number("drop", options.drop);
+  options.holes = args.number("holes", options.holes);
+  options.seed = static_cast<std::uint64_t>(args.number("seed", 1));
+  if (!(options.noise_cm >= 0 && options.noise_cm <= 100)) throw UsageError("--noise must be in [0, 100] cm");
+  if (!(options.drop >= 0 && options.drop < 1)) throw UsageError("--drop must be in [0, 1)");
+  if (!(options.holes >= 0 && options.holes < 1)) throw UsageError("--holes must be in [0, 1)");
+  const double fps = args.number("fps", 30.0);
+  if (!(fps > 0 && fps <= 1000)) throw UsageError("--fps must be in (0, 1000]");
+
+  ImportedClip source = ImportClip(args.positional()[0], ImportOptionsFrom(args));
+  Clip clip = capture::SubsampleClip(source.clip, fps);
+  const int first = static_cast<int>(args.number("first", 0));
+  if (first < 0 || first >= clip.frame_count) throw UsageError("--first must be a frame of the clip at --fps (0.." + std::to_string(clip.frame_count - 1) + ")");
+  const int frames = args.value("frames") ? PositiveInt(args, "frames", 1, clip.frame_count - first) : clip.frame_count - first;
+  if (first > 0 || frames < clip.frame_count) {
+    Clip cut;
+    cut.skeleton = clip.skeleton;
+    cut.sample_rate = clip.sample_rate;
+    cut.Allocate(frames);
+    for (int c = 0; c < clip.channel_count(); ++c)
+      for (int f = 0; f < frames; ++f) cut.channel(c)[f] = clip.value(c, first + f);
+    clip = std::move(cut);
+  }
+  const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(*clip.skeleton);
+  // The cameras stand around the subject's mean position, on its floor.
+  const std::vector<glm::dvec3> joints = ComputeClipJointPositions(clip);
+  glm::dvec3 center(0.0);
+  double floor_y = 1e30;
+  for (const glm::dvec3& p : joints) center += p, floor_y = std::min(floor_y, p.y);
+  center /= static_cast<double>(joints.size());
+  const std::vector<capture::DepthCamera> cameras = capture::RingOfCameras(center, body.height(), floor_y, options.cameras, options.camera_distance);
+
+  std::filesystem::create_directories(*output);
+  OutputSet outputs;
+  std::vector<glm::dmat4> model(static_cast<std::size_t>(clip.skeleton->joint_count()));
+  std::size_t points = 0;
+  for (int f = 0; f < clip.frame_count; ++f) {
+    ComputeModelMatrices(clip, f, model);
+    const capture::PointCloud cloud = capture::SynthesizeCloud(body, model, cameras, options, static_cast<std::uint64_t>(f));
+    points += cloud.size();
+    outputs.Add((std::filesystem::path(*output) / FrameName(f)).string(), capture::PlyBytes(cloud));
+  }
+  ImportedClip truth = source;
+  truth.clip = clip;
+  outputs.Add((std::filesystem::path(*output) / "truth.bvh").string(), ExportBvh(truth));
+  outputs.Add((std::filesystem::path(*output) / "cameras.json").string(), capture::CamerasJson(cameras, clip.sample_rate, options));
+  outputs.Commit();
+  std::fprintf(stderr, "%d frames at %.4g Hz, %.0f points per frame on %zu links, %d cameras -> %s\n", clip.frame_count, clip.sample_rate,
+               static_cast<double>(points) / clip.frame_count, body.links().size(), options.cameras, output->c_str());
+  return 0;
+}
+
+int TrackCloud(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"output", "skeleton", "first-pose", "method", "fps", "iterations", "threshold"});
+  const Arguments args(argv, valued, {"no-global", "quiet"});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim track-cloud FRAMES/ --skeleton S -o motion.bvh [--first-pose P] [--method articulated|rigid]\n"
+        "                           [--no-global] [--fps 30] [--iterations 10] [--threshold 0.35] [--quiet]\n\n"
+        "Tracks the skeleton of S (a clip file: BVH, ASF/AMC, glTF, ...) through the .ply/.pcd frames of FRAMES/ in\n"
+        "name order with ARTICP (docs/capture.md#tracking): the first frame is segmented into the skeleton's links at\n"
+        "the first pose (frame 0 of P, or else S's rest pose fitted to the cloud), then every frame is fitted link by\n"
+        "link from the root out, with the global second-moment check unless --no-global. --method rigid fits the\n"
+        "whole body as one rigid ICP (the baseline). Frames are processed as they are read; the cost of each is\n"
+        "printed. --fps: the rate of the motion written (default: cameras.json's in FRAMES/, else 30).\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected exactly one FRAMES/ folder");
+  const auto output = args.value("output");
+  const auto skeleton_path = args.value("skeleton");
+  if (!output) throw UsageError("missing -o motion.bvh");
+  if (!skeleton_path) throw UsageError("missing --skeleton S");
+  capture::TrackerOptions options;
+  if (const auto m = args.value("method")) {
+    if (*m == "articulated") options.method = capture::TrackingMethod::kArticulated;
+    else if (*m == "rigid") options.method = capture::TrackingMethod::kRigid;
+    else throw UsageError("--method must be articulated or rigid");
+  }
+  options.global_fit = !args.flag("no-global");
+  options.iterations = PositiveInt(args, "iterations", options.iterations, 1000);
+  options.global_threshold = args.number("threshold", options.global_threshold);
+  if (!(options.global_threshold > 0)) throw UsageError("--threshold must be positive");
+
+  const ImportOptions import = ImportOptionsFrom(args);
+  ImportedClip skeleton = ImportClip(*skeleton_path, import);
+  const std::vector<std::filesystem::path> frames = capture::CloudFrames(args.positional()[0]);
+  double fps = 30.0;
+  if (const std::filesystem::path cameras = std::filesystem::path(args.positional()[0]) / "cameras.json"; std::filesystem::exists(cameras)) {
+    const std::string text = ReadFileBytes(cameras.string(), 1 << 20);
+    if (const auto at = text.find("\"rate\":"); at != std::string::npos) fps = std::atof(text.c_str() + at + 7);
+    if (!(fps > 0 && fps <= 1000)) fps = 30.0;
+  }
+  fps = args.number("fps", fps);
+  if (!(fps > 0 && fps <= 1000)) throw UsageError("--fps must be in (0, 1000]");
+
+  const Skeleton& s = *skeleton.clip.skeleton;
+  const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(s);
+  const capture::PointCloud first = capture::ReadCloudFile(frames[0].string());
+  std::vector<TransformT<double>> pose(static_cast<std::size_t>(s.joint_count()));
+  if (const auto p = args.value("first-pose")) {
+    const ImportedClip given = ImportClip(*p, import);
+    if (given.clip.skeleton->LayoutHash() != s.LayoutHash()) throw UsageError("--first-pose " + *p + " is not on the skeleton of " + *skeleton_path);
+    ClipFrameLocalPose<double>(given.clip, 0, pose);
+  } else {
+    pose = capture::FitFirstPose(s, body, first);
+  }
+  capture::ArticulatedTracker tracker(s, body, pose, first, options);
+  Clip motion;
+  motion.skeleton = skeleton.clip.skeleton;
+  motion.sample_rate = fps;
+  motion.Allocate(static_cast<int>(frames.size()));
+  capture::PoseClipWriter writer(&motion);
+  tracker.LocalPose(pose);
+  writer.Store(0, pose);
+  double total_ms = 0.0;
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    const capture::PointCloud cloud = capture::ReadCloudFile(frames[f].string());
+    tracker.Track(cloud);
+    tracker.LocalPose(pose);
+    writer.Store(static_cast<int>(f), pose);
+    total_ms += tracker.stats().milliseconds;
+    if (!args.flag("quiet"))
+      std::fprintf(stderr, "%s: %zu points, %.2f ms, %d links re-fitted, mean distance %.2f cm\n", frames[f].filename().string().c_str(), cloud.size(),
+                   tracker.stats().milliseconds, tracker.stats().refitted_links, 100.0 * tracker.stats().mean_distance);
+  }
+  ImportedClip out = skeleton;
+  out.clip = std::move(motion);
+  WriteFileAtomically(*output, ExportBvh(out));
+  const double tracked = static_cast<double>(frames.size() - 1);
+  std::fprintf(stderr, "%zu frames tracked on %zu links: %.2f ms per frame (%.0f fps) -> %s\n", frames.size(), body.links().size(),
+               tracked > 0 ? total_ms / tracked : 0.0, total_ms > 0 ? 1000.0 * tracked / total_ms : 0.0, output->c_str());
+  return 0;
+}
+
+}  // namespace wavanim::cli

@@ -1,0 +1,147 @@
+// wavanim eval-cloud: the capture module on synthetic captures of held-out
+// clips (docs/capture.md): tracking error and speed per method and noise.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "arguments.h"
+#include "commands.h"
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/metrics.h"
+#include "wavanim/capture/articulated_icp.h"
+#include "wavanim/capture/capture_metrics.h"
+#include "wavanim/capture/cloud_synthesis.h"
+#include "wavanim/capture/pose_clip.h"
+#include "wavanim/runtime/local_pose.h"
+
+namespace wavanim::cli {
+
+namespace {
+
+std::vector<double> NumberList(const std::string& text, const char* what) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v)) throw UsageError(std::string(what) + ": '" + item + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+struct Method {
+  std::string name;
+  capture::TrackerOptions options;
+};
+
+}  // namespace
+
+int EvalCloud(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"noise", "frames", "first", "fps", "points", "drop", "methods", "json", "seed"});
+  const Arguments args(argv, valued, {});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim eval-cloud CLIPS... [--noise 0,0.5,1] [--frames 90] [--first 0] [--fps 30] [--points 10000]\n"
+        "                          [--drop 0.75] [--methods articulated,no-global,rigid] [--json R.json]\n\n"
+        "Synthesizes depth-camera clouds of each clip (as synth-cloud), tracks them from the true first pose with\n"
+        "each method (articulated: ARTICP; no-global: without the second-moment check; rigid: one rigid ICP of the\n"
+        "whole body) and prints mean joint position error, the paper's normalised joint error and frames per\n"
+        "second of tracking on one core (docs/capture.md).\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().empty()) throw UsageError("expected one or more CLIPS");
+  const std::vector<double> noises = NumberList(args.value("noise").value_or("0,0.5,1"), "--noise");
+  const int frames_wanted = static_cast<int>(args.number("frames", 90));
+  const int first = static_cast<int>(args.number("first", 0));
+  const double fps = args.number("fps", 30.0);
+  capture::CloudSynthesisOptions synth;
+  synth.points = static_cast<int>(args.number("points", synth.points));
+  synth.drop = args.number("drop", synth.drop);
+  synth.seed = static_cast<std::uint64_t>(args.number("seed", 1));
+  if (frames_wanted < 2 || first < 0 || !(fps > 0) || synth.points < 100 || !(synth.drop >= 0 && synth.drop < 1))
+    throw UsageError("bad --frames, --first, --fps, --points or --drop");
+  std::vector<Method> methods;
+  std::stringstream list(args.value("methods").value_or("articulated,no-global,rigid"));
+  for (std::string name; std::getline(list, name, ',');) {
+    Method m{name, {}};
+    if (name == "no-global") m.options.global_fit = false;
+    else if (name == "rigid") m.options.method = capture::TrackingMethod::kRigid;
+    else if (name != "articulated") throw UsageError("--methods: unknown method '" + name + "'");
+    methods.push_back(m);
+  }
+  nlohmann::ordered_json report = nlohmann::ordered_json::array();
+  std::printf("| clip | frames | noise cm | method | joint error cm | normalised | fps |\n|---|---|---|---|---|---|---|\n");
+  for (const std::string& path : args.positional()) {
+    const ImportedClip source = ImportClip(path, ImportOptionsFrom(args));
+    const Clip all = capture::SubsampleClip(source.clip, fps);
+    const int frames = std::min(frames_wanted, all.frame_count - first);
+    if (frames < 2) throw UsageError(path + ": fewer than 2 frames after --first at --fps");
+    Clip truth;
+    truth.skeleton = all.skeleton;
+    truth.sample_rate = all.sample_rate;
+    truth.Allocate(frames);
+    for (int c = 0; c < all.channel_count(); ++c)
+      for (int f = 0; f < frames; ++f) truth.channel(c)[f] = all.value(c, first + f);
+    const Skeleton& s = *truth.skeleton;
+    const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(s);
+    const std::vector<glm::dvec3> joints = ComputeClipJointPositions(truth);
+    glm::dvec3 center(0.0);
+    double floor_y = 1e30;
+    for (const glm::dvec3& p : joints) center += p, floor_y = std::min(floor_y, p.y);
+    center /= static_cast<double>(joints.size());
+    const auto cameras = capture::RingOfCameras(center, body.height(), floor_y, synth.cameras, synth.camera_distance);
+    std::vector<TransformT<double>> first_pose(static_cast<std::size_t>(s.joint_count()));
+    ClipFrameLocalPose<double>(truth, 0, first_pose);
+    for (const double noise : noises) {
+      capture::CloudSynthesisOptions o = synth;
+      o.noise_cm = noise;
+      std::vector<capture::PointCloud> clouds;
+      std::vector<glm::dmat4> model(static_cast<std::size_t>(s.joint_count()));
+      double radius = 0.0;
+      for (int f = 0; f < frames; ++f) {
+        ComputeModelMatrices(truth, f, model);
+        clouds.push_back(capture::SynthesizeCloud(body, model, cameras, o, static_cast<std::uint64_t>(f)));
+        radius += capture::BoundingBall(clouds.back().positions).radius;
+      }
+      radius /= frames;
+      for (const Method& m : methods) {
+        capture::ArticulatedTracker tracker(s, body, first_pose, clouds[0], m.options);
+        Clip tracked;
+        tracked.skeleton = truth.skeleton;
+        tracked.sample_rate = truth.sample_rate;
+        tracked.Allocate(frames);
+        capture::PoseClipWriter writer(&tracked);
+        std::vector<TransformT<double>> pose(first_pose.size());
+        tracker.LocalPose(pose);
+        writer.Store(0, pose);
+        double ms = 0.0;
+        for (int f = 1; f < frames; ++f) {
+          tracker.Track(clouds[static_cast<std::size_t>(f)]);
+          ms += tracker.stats().milliseconds;
+          tracker.LocalPose(pose);
+          writer.Store(f, pose);
+        }
+        const double error = capture::MeanJointError(truth, tracked);
+        const double rate = ms > 0 ? 1000.0 * (frames - 1) / ms : 0.0;
+        std::printf("| %s | %d | %.3g | %s | %.2f | %.4f | %.0f |\n", std::filesystem::path(path).stem().string().c_str(), frames, noise, m.name.c_str(),
+                    100.0 * error, error / radius, rate);
+        std::fflush(stdout);
+        report.push_back({{"clip", path}, {"frames", frames}, {"points", clouds[1].size()}, {"noise_cm", noise}, {"method", m.name},
+                          {"joint_error_cm", 100.0 * error}, {"normalised_joint_error", error / radius}, {"fps", rate}});
+      }
+    }
+  }
+  if (const auto json = args.value("json")) WriteFileAtomically(*json, report.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace wavanim::cli

@@ -1,0 +1,55 @@
+// Synthetic captures with ground truth, the paper's protocol (seed 000 §5.1):
+// the surface of an articulated body (capsules around the bones of any
+// skeleton, articulated_body.h) posed by mocap, seen by calibrated depth
+// cameras on a ring around the subject: only what a camera sees is kept
+// (a z-buffer per camera), each point moved along its camera ray by the
+// depth noise, tiles of a camera's image lost (stereo holes), then a
+// fraction of the points removed at random. Deterministic for a seed.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "wavanim/capture/articulated_body.h"
+#include "wavanim/capture/point_cloud.h"
+#include "wavanim/runtime/clip.h"
+
+namespace wavanim::capture {
+
+struct DepthCamera {
+  glm::dvec3 position{0.0}, target{0.0};
+  double fov_degrees = 60.0;
+  int resolution = 176;  // square image: pixels on a side
+};
+
+struct CloudSynthesisOptions {
+  int points = 10000;         // visible surface points per frame, before the drop
+  double drop = 0.75;         // fraction of them removed at random (the paper: 75 %)
+  double noise_cm = 0.0;      // depth noise (standard deviation along the camera ray)
+  double holes = 0.02;        // fraction of each camera's 8x8-pixel tiles that return nothing
+  int cameras = 10;
+  double camera_distance = 3.0;  // metres from the subject's mean root position
+  std::uint64_t seed = 1;
+};
+
+// `count` cameras evenly spaced on a horizontal ring around `center` at
+// `distance`, at 1.2 x the body's height above its lowest rest point's
+// level, looking at `center`.
+std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_height, double floor_y, int count, double distance);
+
+// One frame: the body posed by `model` (model matrices of every joint).
+PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dmat4> model, std::span<const DepthCamera> cameras,
+                           const CloudSynthesisOptions& options, std::uint64_t frame_index);
+
+// The clip at `rate`: the source frame nearest each output time (no
+// interpolation, so the truth is the mocap itself). Rates above the
+// source's keep the source rate.
+Clip SubsampleClip(const Clip& clip, double rate);
+
+std::string CamerasJson(std::span<const DepthCamera> cameras, double rate, const CloudSynthesisOptions& options);
+
+}  // namespace wavanim::capture

@@ -1,0 +1,363 @@
+#include "wavanim/capture/articulated_icp.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "wavanim/bake/error.h"
+#include "wavanim/runtime/local_pose.h"
+
+namespace wavanim::capture {
+
+namespace {
+
+Eigen::Vector3d E(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+// Sums for the best rigid motion taking points x onto points q.
+struct PairSums {
+  Eigen::Vector3d sx = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sxq = Eigen::Matrix3d::Zero();
+  int n = 0;
+  double distance = 0.0;
+  void Add(const glm::dvec3& x, const glm::dvec3& q) {
+    const Eigen::Vector3d ex = E(x), eq = E(q);
+    sx += ex, sq += eq, sxq += ex * eq.transpose(), ++n;
+    distance += glm::length(q - x);
+  }
+};
+
+// Kabsch: the rotation R minimising sum |R a_i - b_i|^2 from H = sum a b^T.
+Eigen::Matrix3d Rotation(const Eigen::Matrix3d& h) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixV() * d * svd.matrixU().transpose();
+}
+
+// The rigid motion (world) best taking x onto q: about `pivot` when given
+// (the articulation constraint: the pivot is the joint and stays fixed),
+// else the full motion about the centroids.
+glm::dmat4 RigidFit(const PairSums& s, const glm::dvec3* pivot) {
+  Eigen::Vector3d cx, cq;
+  if (pivot) cx = cq = E(*pivot);
+  else cx = s.sx / s.n, cq = s.sq / s.n;
+  // sum (x - cx)(q - cq)^T expanded from the sums.
+  const Eigen::Matrix3d h = s.sxq - cx * s.sq.transpose() - s.sx * cq.transpose() + s.n * cx * cq.transpose();
+  const Eigen::Matrix3d r = Rotation(h);
+  const Eigen::Vector3d t = cq - r * cx;
+  glm::dmat4 m(1.0);
+  for (int c = 0; c < 3; ++c) {
+    for (int row = 0; row < 3; ++row) m[c][row] = r(row, c);
+    m[3][c] = t(c);
+  }
+  return m;
+}
+
+double DeltaSize(const glm::dmat4& d, double reach) {
+  const double trace = d[0][0] + d[1][1] + d[2][2];
+  const double angle = std::acos(std::clamp(0.5 * (trace - 1.0), -1.0, 1.0));
+  return angle * reach + glm::length(glm::dvec3(d[3]));
+}
+
+std::vector<glm::dmat4> ModelFromLocal(const Skeleton& s, std::span<const TransformT<double>> local) {
+  std::vector<glm::dmat4> model(static_cast<std::size_t>(s.joint_count()));
+  for (int j = 0; j < s.joint_count(); ++j) model[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : model[s.joints[j].parent]) * ToMatrix(local[j]);
+  return model;
+}
+
+// Per link: the joints its motion moves (those whose link is it or below it).
+std::vector<std::vector<int>> Subtrees(const ArticulatedBody& body) {
+  std::vector<std::vector<int>> out(body.links().size());
+  for (int j = 0; j < body.joint_count(); ++j)
+    for (int l = body.link_of_joint(j); l >= 0; l = body.links()[static_cast<std::size_t>(l)].parent) out[static_cast<std::size_t>(l)].push_back(j);
+  return out;
+}
+
+std::vector<int> BreadthFirst(const ArticulatedBody& body) {
+  std::vector<int> order;
+  for (std::size_t l = 0; l < body.links().size(); ++l)
+    if (body.links()[l].parent < 0) order.push_back(static_cast<int>(l));
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (const int c : body.links()[static_cast<std::size_t>(order[i])].children) order.push_back(c);
+  return order;
+}
+
+void ApplyToJoints(std::vector<glm::dmat4>* model, std::span<const int> joints, const glm::dmat4& delta) {
+  for (const int j : joints) (*model)[static_cast<std::size_t>(j)] = delta * (*model)[static_cast<std::size_t>(j)];
+}
+
+void LocalFromModel(const Skeleton& s, std::span<const glm::dmat4> model, std::span<TransformT<double>> out) {
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const glm::dmat4 local = s.joints[j].parent < 0 ? model[j] : glm::inverse(model[s.joints[j].parent]) * model[j];
+    glm::dmat3 r(local);
+    for (int c = 0; c < 3; ++c) r[c] = glm::normalize(r[c]);
+    out[j].translation = glm::dvec3(local[3]);
+    out[j].rotation = glm::normalize(glm::quat_cast(r));
+    out[j].scale = glm::dvec3(s.joints[j].rest.scale);
+  }
+}
+
+glm::dvec3 Position(const glm::dmat4& m) { return glm::dvec3(m[3]); }
+
+}  // namespace
+
+struct ArticulatedTracker::Scratch {
+  ClusteredKdTree tree, remainder_tree;
+  std::vector<int> segment;
+  std::vector<float> distance;
+  std::vector<std::uint8_t> keep;
+};
+
+ArticulatedTracker::ArticulatedTracker(const Skeleton& skeleton, const ArticulatedBody& body, std::span<const TransformT<double>> first_pose,
+                                       const PointCloud& first_cloud, const TrackerOptions& options)
+    : skeleton_(skeleton), body_(body), options_(options), scratch_(std::make_unique<Scratch>()) {
+  if (!first_cloud.has_normals()) throw Error("the first cloud has no normals (estimate them first)");
+  if (first_cloud.size() < body.links().size()) throw Error("the first cloud has fewer points than the body has links");
+  model_ = ModelFromLocal(skeleton, first_pose);
+  const std::vector<int> segment = body.Segment(first_cloud.positions, model_);
+  const std::size_t links = body.links().size();
+  link_models_.assign(links, PointCloud{});
+  for (std::size_t i = 0; i < first_cloud.size(); ++i) {
+    const glm::dvec3 p(first_cloud.positions[i]);
+    const int l = segment[i];
+    if (std::abs(body.SurfaceDistance(l, p, model_)) > options.max_distance) continue;  // not the subject
+    const glm::dmat4 to_link = glm::inverse(model_[static_cast<std::size_t>(body.links()[static_cast<std::size_t>(l)].joint)]);
+    PointCloud& m = link_models_[static_cast<std::size_t>(l)];
+    m.positions.emplace_back(glm::dvec3(to_link * glm::dvec4(p, 1.0)));
+    m.normals.emplace_back(glm::normalize(glm::dvec3(to_link * glm::dvec4(glm::dvec3(first_cloud.normals[i]), 0.0))));
+    m.colors.push_back(first_cloud.has_colors() ? first_cloud.colors[i] : Rgb{128, 128, 128});
+  }
+  subtree_ = Subtrees(body);
+  order_ = BreadthFirst(body);
+  if (options.method == TrackingMethod::kRigid) {
+    // One link: every model point in the root link's frame, moving every joint.
+    const int root = order_[0];
+    const glm::dmat4 to_root = glm::inverse(model_[static_cast<std::size_t>(body.links()[static_cast<std::size_t>(root)].joint)]);
+    PointCloud all;
+    for (std::size_t l = 0; l < links; ++l) {
+      const glm::dmat4 m = to_root * model_[static_cast<std::size_t>(body.links()[l].joint)];
+      for (std::size_t i = 0; i < link_models_[l].size(); ++i) {
+        all.positions.emplace_back(glm::dvec3(m * glm::dvec4(glm::dvec3(link_models_[l].positions[i]), 1.0)));
+        all.normals.emplace_back(glm::dvec3(m * glm::dvec4(glm::dvec3(link_models_[l].normals[i]), 0.0)));
+        all.colors.push_back(link_models_[l].colors[i]);
+      }
+    }
+    link_models_[static_cast<std::size_t>(root)] = std::move(all);
+    for (std::size_t l = 0; l < links; ++l)
+      if (static_cast<int>(l) != root) link_models_[l] = PointCloud{};
+    subtree_[static_cast<std::size_t>(root)].clear();
+    for (int j = 0; j < skeleton.joint_count(); ++j) subtree_[static_cast<std::size_t>(root)].push_back(j);
+    order_ = {root};
+    options_.global_fit = false;
+  }
+  icp_subset_.assign(links, {});
+  const int per_link = options.method == TrackingMethod::kRigid ? options.model_points_per_link * static_cast<int>(links) : options.model_points_per_link;
+  for (std::size_t l = 0; l < links; ++l) {
+    const std::size_t n = link_models_[l].size();
+    const std::size_t want = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(per_link, 3)));
+    for (std::size_t k = 0; k < want; ++k) icp_subset_[l].push_back(static_cast<std::uint32_t>(k * n / want));  // evenly through the model
+  }
+}
+
+ArticulatedTracker::~ArticulatedTracker() = default;
+
+void ArticulatedTracker::Apply(int l, const glm::dmat4& delta) { ApplyToJoints(&model_, subtree_[static_cast<std::size_t>(l)], delta); }
+
+double ArticulatedTracker::FitLink(int l, const ClusteredKdTree& tree) {
+  const PointCloud& p = link_models_[static_cast<std::size_t>(l)];
+  const std::vector<std::uint32_t>& subset = icp_subset_[static_cast<std::size_t>(l)];
+  const BodyLink& link = body_.links()[static_cast<std::size_t>(l)];
+  const bool constrained = options_.method == TrackingMethod::kArticulated && link.parent >= 0;
+  const float max_d2 = static_cast<float>(options_.max_distance * options_.max_distance);
+  double reach = 0.0;
+  for (const Capsule& c : link.capsules) reach = std::max({reach, glm::length(c.a), glm::length(c.b)});
+  if (options_.method == TrackingMethod::kRigid) reach = body_.height();
+  double mean = 0.0;
+  for (int it = 0; it < options_.iterations; ++it) {
+    const glm::dmat4& m = model_[static_cast<std::size_t>(link.joint)];
+    PairSums sums;
+    for (const std::uint32_t i : subset) {
+      const glm::dvec3 x(m * glm::dvec4(glm::dvec3(p.positions[i]), 1.0));
+      const glm::vec3 n(glm::dvec3(m * glm::dvec4(glm::dvec3(p.normals[i]), 0.0)));
+      std::uint32_t k;
+      float d2;
+      if (!tree.Nearest(glm::vec3(x), tree.ClusterOf(n, p.colors[i]), max_d2, &k, &d2)) continue;
+      sums.Add(x, glm::dvec3(cloud_->positions[k]));
+    }
+    if (sums.n < 3) break;
+    mean = sums.distance / sums.n;
+    const glm::dvec3 pivot = Position(m);
+    const glm::dmat4 delta = RigidFit(sums, constrained ? &pivot : nullptr);
+    Apply(l, delta);
+    if (DeltaSize(delta, reach) < 2e-4) break;  // 0.2 mm at the link's reach
+  }
+  return mean;
+}
+
+void ArticulatedTracker::FitLinks(std::span<const int> links, const ClusteredKdTree& tree) {
+  double total = 0.0;
+  int fitted = 0;
+  for (const int l : links) {
+    if (icp_subset_[static_cast<std::size_t>(l)].empty()) continue;
+    total += FitLink(l, tree);
+    ++fitted;
+  }
+  stats_.mean_distance = fitted ? total / fitted : 0.0;
+}
+
+std::vector<double> ArticulatedTracker::LinkErrors(const PointCloud& cloud, std::vector<int>* segment) const {
+  // The paper's F_s: the cloud segmented among the links at the current pose;
+  // each link's error compares the centroid and second moment of its model
+  // points (posed) with those of the cloud points it got, relative to its size.
+  std::vector<float>& distance = scratch_->distance;
+  *segment = body_.Segment(cloud.positions, model_, &distance);
+  const std::size_t links = body_.links().size();
+  std::vector<Eigen::Vector3d> q_sum(links, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Matrix3d> q_sq(links, Eigen::Matrix3d::Zero());
+  std::vector<int> q_n(links, 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const int l = (*segment)[i];
+    const glm::dvec3 p(cloud.positions[i]);
+    if (distance[i] > options_.max_distance) {
+      (*segment)[i] = -1;  // claimed by no link
+      continue;
+    }
+    q_sum[static_cast<std::size_t>(l)] += E(p), q_sq[static_cast<std::size_t>(l)] += E(p) * E(p).transpose(), ++q_n[static_cast<std::size_t>(l)];
+  }
+  std::vector<double> error(links, 0.0);
+  for (std::size_t l = 0; l < links; ++l) {
+    const PointCloud& p = link_models_[l];
+    if (q_n[l] < 8 || p.size() < 8) continue;  // occluded: nothing to compare
+    const glm::dmat4& m = model_[static_cast<std::size_t>(body_.links()[l].joint)];
+    Eigen::Vector3d p_sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d p_sq = Eigen::Matrix3d::Zero();
+    for (const glm::vec3& x : p.positions) {
+      const Eigen::Vector3d w = E(glm::dvec3(m * glm::dvec4(glm::dvec3(x), 1.0)));
+      p_sum += w, p_sq += w * w.transpose();
+    }
+    const Eigen::Vector3d mp = p_sum / static_cast<double>(p.size()), mq = q_sum[l] / q_n[l];
+    const Eigen::Matrix3d cp = p_sq / static_cast<double>(p.size()) - mp * mp.transpose(), cq = q_sq[l] / q_n[l] - mq * mq.transpose();
+    const double size2 = std::max(cp.trace(), 1e-4);
+    error[l] = (mp - mq).norm() / std::sqrt(size2) + (cp - cq).norm() / size2;
+  }
+  return error;
+}
+
+void ArticulatedTracker::Track(const PointCloud& cloud) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!cloud.has_normals()) throw Error("a cloud has no normals (estimate them first)");
+  cloud_ = &cloud;
+  stats_.refitted_links = 0;
+  scratch_->tree.Build(cloud, options_.clustering);
+  FitLinks(order_, scratch_->tree);
+  if (options_.global_fit) {
+    std::vector<double> error = LinkErrors(cloud, &scratch_->segment);
+    for (int pass = 0; pass < options_.global_passes; ++pass) {
+      std::vector<int> bad;
+      double before = 0.0;
+      for (const int l : order_)
+        if (error[static_cast<std::size_t>(l)] > options_.global_threshold) bad.push_back(l), before += error[static_cast<std::size_t>(l)];
+      if (bad.empty()) break;
+      // Q-: the points of the badly fitted links and those no link claims.
+      scratch_->keep.assign(cloud.size(), 0);
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const int l = scratch_->segment[i];
+        scratch_->keep[i] = l < 0 || error[static_cast<std::size_t>(l)] > options_.global_threshold;
+      }
+      scratch_->remainder_tree.Build(cloud, options_.clustering, scratch_->keep);
+      const std::vector<glm::dmat4> saved = model_;
+      FitLinks(bad, scratch_->remainder_tree);
+      std::vector<int> segment;
+      const std::vector<double> after = LinkErrors(cloud, &segment);
+      double now = 0.0;
+      for (const int l : bad) now += after[static_cast<std::size_t>(l)];
+      if (now >= before) {
+        model_ = saved;  // no improvement: stop
+        break;
+      }
+      stats_.refitted_links += static_cast<int>(bad.size());
+      error = after;
+      scratch_->segment = std::move(segment);
+    }
+  }
+  cloud_ = nullptr;
+  stats_.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void ArticulatedTracker::LocalPose(std::span<TransformT<double>> out) const { LocalFromModel(skeleton_, model_, out); }
+
+std::vector<TransformT<double>> FitFirstPose(const Skeleton& skeleton, const ArticulatedBody& body, const PointCloud& cloud, int iterations) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(skeleton.joint_count()));
+  RestLocalPose<double>(skeleton, local);
+  if (cloud.size() == 0) return local;
+  glm::dvec3 centroid(0.0);
+  for (const glm::vec3& p : cloud.positions) centroid += glm::dvec3(p);
+  centroid /= static_cast<double>(cloud.size());
+  auto score = [&](const std::vector<glm::dmat4>& model) {
+    double sum = 0.0;
+    const std::size_t step = std::max<std::size_t>(1, cloud.size() / 500);
+    for (std::size_t i = 0; i < cloud.size(); i += step) {
+      double best = 1e30;
+      for (std::size_t l = 0; l < body.links().size(); ++l)
+        best = std::min(best, std::abs(body.SurfaceDistance(static_cast<int>(l), glm::dvec3(cloud.positions[i]), model)));
+      sum += best;
+    }
+    return sum;
+  };
+  // Heading and placement: the rest pose's joint centroid on the cloud's.
+  const TransformT<double> rest_root = local[0];
+  double best_score = 1e300;
+  TransformT<double> best_root = rest_root;
+  for (int h = 0; h < 12; ++h) {
+    local[0] = rest_root;
+    local[0].rotation = glm::angleAxis(2.0 * std::numbers::pi * h / 12.0, glm::dvec3(0, 1, 0)) * rest_root.rotation;
+    std::vector<glm::dmat4> model = ModelFromLocal(skeleton, local);
+    glm::dvec3 joints(0.0);
+    for (const glm::dmat4& m : model) joints += Position(m);
+    joints /= static_cast<double>(model.size());
+    local[0].translation += centroid - joints;
+    model = ModelFromLocal(skeleton, local);
+    if (const double s = score(model); s < best_score) best_score = s, best_root = local[0];
+  }
+  local[0] = best_root;
+  std::vector<glm::dmat4> model = ModelFromLocal(skeleton, local);
+  const std::vector<std::vector<int>> subtree = Subtrees(body);
+  const std::vector<int> order = BreadthFirst(body);
+  for (int it = 0; it < iterations; ++it) {
+    const std::vector<int> segment = body.Segment(cloud.positions, model);
+    for (const int l : order) {
+      const BodyLink& link = body.links()[static_cast<std::size_t>(l)];
+      const glm::dmat4& m = model[static_cast<std::size_t>(link.joint)];
+      PairSums sums;
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (segment[i] != l) continue;
+        const glm::dvec3 q(cloud.positions[i]);
+        // The nearest point of the link's capsule surfaces to q.
+        double best = 1e30;
+        glm::dvec3 s(0.0);
+        for (const Capsule& c : link.capsules) {
+          const glm::dvec3 a(m * glm::dvec4(c.a, 1.0)), b(m * glm::dvec4(c.b, 1.0));
+          const glm::dvec3 ab = b - a;
+          const double t = glm::dot(ab, ab) > 0 ? std::clamp(glm::dot(q - a, ab) / glm::dot(ab, ab), 0.0, 1.0) : 0.0;
+          const glm::dvec3 axis = a + t * ab, radial = q - axis;
+          const double r = glm::length(radial);
+          const double d = std::abs(r - c.radius);
+          if (d < best) best = d, s = axis + (r > 1e-9 ? c.radius / r : 0.0) * radial;
+        }
+        if (best < 0.25) sums.Add(s, q);
+      }
+      if (sums.n < 3) continue;
+      const glm::dvec3 pivot = Position(m);
+      ApplyToJoints(&model, subtree[static_cast<std::size_t>(l)], RigidFit(sums, link.parent >= 0 ? &pivot : nullptr));
+    }
+  }
+  LocalFromModel(skeleton, model, local);
+  return local;
+}
+
+}  // namespace wavanim::capture

@@ -1,0 +1,51 @@
+#include "wavanim/capture/cloud_files.h"
+
+#include <algorithm>
+
+#include "wavanim/bake/atomic_file.h"
+#include "wavanim/bake/error.h"
+#include "wavanim/capture/normal_estimation.h"
+#include "wavanim/capture/pcd_io.h"
+#include "wavanim/capture/ply_io.h"
+
+namespace wavanim::capture {
+
+namespace {
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+}  // namespace
+
+PointCloud ReadCloudFile(const std::string& path, bool estimate_normals) {
+  const std::string ext = Lower(std::filesystem::path(path).extension().string());
+  PointCloud cloud;
+  NormalEstimationOptions normals;
+  if (ext == ".ply") {
+    cloud = ReadPlyFile(path);
+  } else if (ext == ".pcd") {
+    PcdCloud pcd = ReadPcdFile(path);
+    normals.viewpoint = pcd.viewpoint;
+    cloud = std::move(pcd.cloud);
+  } else {
+    throw Error(path + ": not a point-cloud file (expected .ply or .pcd)");
+  }
+  if (estimate_normals && !cloud.has_normals()) EstimateNormals(&cloud, normals);
+  return cloud;
+}
+
+std::vector<std::filesystem::path> CloudFrames(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> frames;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string ext = Lower(entry.path().extension().string());
+    if (entry.is_regular_file() && (ext == ".ply" || ext == ".pcd") && !IsOutputTemporary(entry.path().filename().string()))
+      frames.push_back(entry.path());
+  }
+  if (ec) throw Error(folder.string() + ": " + ec.message());
+  if (frames.empty()) throw Error(folder.string() + ": no .ply or .pcd frames");
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+}  // namespace wavanim::capture
