@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "arguments.h"
+#include "capture_inputs.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/export/bvh.h"
@@ -115,19 +116,20 @@ int SynthCloud(const std::vector<std::string>& argv) {
 
 int TrackCloud(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "skeleton", "first-pose", "method", "fps", "iterations", "threshold"});
+  valued.insert({"output", "skeleton", "first-pose", "method", "fps"});
+  valued.insert(kTrackerOptionNames.begin(), kTrackerOptionNames.end());
   const Arguments args(argv, valued, {"no-global", "quiet"});
   if (args.help()) {
     std::printf(
         "usage: wavanim track-cloud FRAMES/ --skeleton S -o motion.bvh [--first-pose P] [--method articulated|rigid]\n"
-        "                           [--no-global] [--fps 30] [--iterations 10] [--threshold 0.35] [--quiet]\n\n"
+        "                           [--no-global] [--fps 30] [--quiet] [tracker options]\n\n"
         "Tracks the skeleton of S (a clip file: BVH, ASF/AMC, glTF, ...) through the .ply/.pcd frames of FRAMES/ in\n"
         "name order with ARTICP (docs/capture.md#tracking): the first frame is segmented into the skeleton's links at\n"
         "the first pose (frame 0 of P, or else S's rest pose fitted to the cloud), then every frame is fitted link by\n"
         "link from the root out, with the global second-moment check unless --no-global. --method rigid fits the\n"
         "whole body as one rigid ICP (the baseline). Frames are processed as they are read; the cost of each is\n"
-        "printed. --fps: the rate of the motion written (default: cameras.json's in FRAMES/, else 30).\n\n%s",
-        kImportOptionsHelp);
+        "printed. --fps: the rate of the motion written (default: cameras.json's in FRAMES/, else 30).\n\n%s\n%s",
+        kTrackerOptionsHelp, kImportOptionsHelp);
     return 0;
   }
   if (args.positional().size() != 1) throw UsageError("expected exactly one FRAMES/ folder");
@@ -135,16 +137,13 @@ int TrackCloud(const std::vector<std::string>& argv) {
   const auto skeleton_path = args.value("skeleton");
   if (!output) throw UsageError("missing -o motion.bvh");
   if (!skeleton_path) throw UsageError("missing --skeleton S");
-  capture::TrackerOptions options;
+  capture::TrackerOptions options = TrackerOptionsFrom(args);
   if (const auto m = args.value("method")) {
     if (*m == "articulated") options.method = capture::TrackingMethod::kArticulated;
     else if (*m == "rigid") options.method = capture::TrackingMethod::kRigid;
     else throw UsageError("--method must be articulated or rigid");
   }
   options.global_fit = !args.flag("no-global");
-  options.iterations = PositiveInt(args, "iterations", options.iterations, 1000);
-  options.global_threshold = args.number("threshold", options.global_threshold);
-  if (!(options.global_threshold > 0)) throw UsageError("--threshold must be positive");
 
   const ImportOptions import = ImportOptionsFrom(args);
   ImportedClip skeleton = ImportClip(*skeleton_path, import);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "arguments.h"
+#include "capture_inputs.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/import/import.h"
@@ -46,6 +47,7 @@ struct Method {
 int EvalCloud(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"noise", "frames", "first", "fps", "points", "drop", "methods", "json", "seed"});
+  valued.insert(kTrackerOptionNames.begin(), kTrackerOptionNames.end());
   const Arguments args(argv, valued, {});
   if (args.help()) {
     std::printf(
@@ -54,8 +56,8 @@ int EvalCloud(const std::vector<std::string>& argv) {
         "Synthesizes depth-camera clouds of each clip (as synth-cloud), tracks them from the true first pose with\n"
         "each method (articulated: ARTICP; no-global: without the second-moment check; rigid: one rigid ICP of the\n"
         "whole body) and prints mean joint position error, the paper's normalised joint error and frames per\n"
-        "second of tracking on one core (docs/capture.md).\n\n%s",
-        kImportOptionsHelp);
+        "second of tracking on one core (docs/capture.md).\n\n%s\n%s",
+        kTrackerOptionsHelp, kImportOptionsHelp);
     return 0;
   }
   if (args.positional().empty()) throw UsageError("expected one or more CLIPS");
@@ -72,7 +74,7 @@ int EvalCloud(const std::vector<std::string>& argv) {
   std::vector<Method> methods;
   std::stringstream list(args.value("methods").value_or("articulated,no-global,rigid"));
   for (std::string name; std::getline(list, name, ',');) {
-    Method m{name, {}};
+    Method m{name, TrackerOptionsFrom(args)};
     if (name == "no-global") m.options.global_fit = false;
     else if (name == "rigid") m.options.method = capture::TrackingMethod::kRigid;
     else if (name != "articulated") throw UsageError("--methods: unknown method '" + name + "'");
@@ -131,6 +133,18 @@ int EvalCloud(const std::vector<std::string>& argv) {
           writer.Store(f, pose);
         }
         const double error = capture::MeanJointError(truth, tracked);
+        if (std::getenv("WAVANIM_EVAL_CLOUD_FRAMES")) {
+          for (int f = 0; f < frames; f += 5) {
+            const auto a = capture::FrameJointPositions(truth, f), b = capture::FrameJointPositions(tracked, f);
+            std::fprintf(stderr, "f%d:", f);
+            double worst = 0; int wj = 0; double sum = 0;
+            for (std::size_t j = 0; j < a.size(); ++j) { const double d = glm::distance(a[j], b[j]); sum += d; if (d > worst) worst = d, wj = static_cast<int>(j); }
+            std::fprintf(stderr, " mean %.1f worst %s %.1f", 100 * sum / a.size(), s.joints[wj].name.c_str(), 100 * worst);
+            for (const char* name : {"hip", "chest", "head", "rShldr", "rForeArm", "rHand", "lForeArm", "lHand", "rShin", "rFoot"})
+              if (const int j = s.FindJoint(name); j >= 0) std::fprintf(stderr, " %s %.1f", name, 100 * glm::distance(a[j], b[j]));
+            std::fprintf(stderr, "\n");
+          }
+        }
         const double rate = ms > 0 ? 1000.0 * (frames - 1) / ms : 0.0;
         std::printf("| %s | %d | %.3g | %s | %.2f | %.4f | %.0f |\n", std::filesystem::path(path).stem().string().c_str(), frames, noise, m.name.c_str(),
                     100.0 * error, error / radius, rate);

@@ -22,11 +22,16 @@ Eigen::Vector3d E(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 struct PairSums {
   Eigen::Vector3d sx = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sxq = Eigen::Matrix3d::Zero();
-  int n = 0;
+  double weight = 0.0;
+  int n = 0;  // correspondences added
   double distance = 0.0;
-  void Add(const glm::dvec3& x, const glm::dvec3& q) {
+  void Add(const glm::dvec3& x, const glm::dvec3& q, double w = 1.0) {
     const Eigen::Vector3d ex = E(x), eq = E(q);
-    sx += ex, sq += eq, sxq += ex * eq.transpose(), ++n;
+    sx += w * ex, sq += w * eq, sxq += w * ex * eq.transpose(), weight += w;
+  }
+  void AddCorrespondence(const glm::dvec3& x, const glm::dvec3& q) {
+    Add(x, q);
+    ++n;
     distance += glm::length(q - x);
   }
 };
@@ -45,9 +50,9 @@ Eigen::Matrix3d Rotation(const Eigen::Matrix3d& h) {
 glm::dmat4 RigidFit(const PairSums& s, const glm::dvec3* pivot) {
   Eigen::Vector3d cx, cq;
   if (pivot) cx = cq = E(*pivot);
-  else cx = s.sx / s.n, cq = s.sq / s.n;
+  else cx = s.sx / s.weight, cq = s.sq / s.weight;
   // sum (x - cx)(q - cq)^T expanded from the sums.
-  const Eigen::Matrix3d h = s.sxq - cx * s.sq.transpose() - s.sx * cq.transpose() + s.n * cx * cq.transpose();
+  const Eigen::Matrix3d h = s.sxq - cx * s.sq.transpose() - s.sx * cq.transpose() + s.weight * cx * cq.transpose();
   const Eigen::Matrix3d r = Rotation(h);
   const Eigen::Vector3d t = cq - r * cx;
   glm::dmat4 m(1.0);
@@ -162,6 +167,71 @@ ArticulatedTracker::ArticulatedTracker(const Skeleton& skeleton, const Articulat
     const std::size_t want = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(per_link, 3)));
     for (std::size_t k = 0; k < want; ++k) icp_subset_[l].push_back(static_cast<std::uint32_t>(k * n / want));  // evenly through the model
   }
+  // What each link's ICP fits: its own sample, then (options_.fit_subtree)
+  // an even sample of the links below it, which move with it.
+  fit_points_.assign(links, {});
+  for (const int l : order_) {
+    std::vector<FitPoint>& out = fit_points_[static_cast<std::size_t>(l)];
+    for (const std::uint32_t i : icp_subset_[static_cast<std::size_t>(l)]) out.push_back({l, i});
+    if (!options_.fit_subtree || body.links()[static_cast<std::size_t>(l)].parent < 0) continue;  // the root: the body fit does it
+    std::vector<FitPoint> below;
+    std::vector<int> stack(body.links()[static_cast<std::size_t>(l)].children);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      for (const std::uint32_t i : icp_subset_[static_cast<std::size_t>(c)]) below.push_back({c, i});
+      for (const int g : body.links()[static_cast<std::size_t>(c)].children) stack.push_back(g);
+    }
+    const std::size_t want = std::min<std::size_t>(below.size(), static_cast<std::size_t>(options_.model_points_per_link));
+    for (std::size_t k = 0; k < want; ++k) out.push_back(below[k * below.size() / want]);
+  }
+  links_below_.assign(links, {});
+  for (std::size_t l = 0; l < links; ++l)
+    for (int k = static_cast<int>(l); k >= 0; k = body.links()[static_cast<std::size_t>(k)].parent) links_below_[static_cast<std::size_t>(k)].push_back(static_cast<int>(l));
+  link_model_trees_.resize(links);
+  for (std::size_t l = 0; l < links; ++l) link_model_trees_[l].Build(link_models_[l].positions);
+  cloud_of_link_.assign(links, {});
+  // The whole-body sample for the rigid start, in the root link's frame.
+  std::size_t total = 0;
+  for (const PointCloud& m : link_models_) total += m.size();
+  const int root = order_[0];
+  const glm::dmat4 to_root = glm::inverse(model_[static_cast<std::size_t>(body.links()[static_cast<std::size_t>(root)].joint)]);
+  if (options_.method == TrackingMethod::kArticulated && options_.body_points > 0 && total > 0) {
+    const std::size_t want = std::min<std::size_t>(total, static_cast<std::size_t>(options_.body_points));
+    std::size_t next = 0, seen = 0;
+    for (std::size_t l = 0; l < links; ++l) {
+      const glm::dmat4 m = to_root * model_[static_cast<std::size_t>(body.links()[l].joint)];
+      for (std::size_t i = 0; i < link_models_[l].size(); ++i, ++seen) {
+        if (seen != next * total / want) continue;
+        ++next;
+        body_model_.positions.emplace_back(glm::dvec3(m * glm::dvec4(glm::dvec3(link_models_[l].positions[i]), 1.0)));
+        body_model_.normals.emplace_back(glm::dvec3(m * glm::dvec4(glm::dvec3(link_models_[l].normals[i]), 0.0)));
+        body_model_.colors.push_back(link_models_[l].colors[i]);
+      }
+    }
+  }
+}
+
+void ArticulatedTracker::FitBody(const ClusteredKdTree& tree) {
+  if (body_model_.size() < 3) return;
+  const int root = order_[0];
+  const int joint = body_.links()[static_cast<std::size_t>(root)].joint;
+  const float max_d2 = static_cast<float>(options_.max_distance * options_.max_distance);
+  for (int it = 0; it < options_.iterations; ++it) {
+    const glm::dmat4& m = model_[static_cast<std::size_t>(joint)];
+    PairSums sums;
+    for (std::size_t i = 0; i < body_model_.size(); ++i) {
+      const glm::dvec3 x(m * glm::dvec4(glm::dvec3(body_model_.positions[i]), 1.0));
+      const glm::vec3 nrm(glm::dvec3(m * glm::dvec4(glm::dvec3(body_model_.normals[i]), 0.0)));
+      std::uint32_t k;
+      float d2;
+      if (tree.Nearest(glm::vec3(x), tree.ClusterOf(nrm, body_model_.colors[i]), max_d2, &k, &d2)) sums.AddCorrespondence(x, glm::dvec3(cloud_->positions[k]));
+    }
+    if (sums.n < 3) break;
+    const glm::dmat4 delta = RigidFit(sums, nullptr);
+    for (glm::dmat4& x : model_) x = delta * x;
+    if (DeltaSize(delta, body_.height()) < 2e-4) break;
+  }
 }
 
 ArticulatedTracker::~ArticulatedTracker() = default;
@@ -169,26 +239,45 @@ ArticulatedTracker::~ArticulatedTracker() = default;
 void ArticulatedTracker::Apply(int l, const glm::dmat4& delta) { ApplyToJoints(&model_, subtree_[static_cast<std::size_t>(l)], delta); }
 
 double ArticulatedTracker::FitLink(int l, const ClusteredKdTree& tree) {
-  const PointCloud& p = link_models_[static_cast<std::size_t>(l)];
-  const std::vector<std::uint32_t>& subset = icp_subset_[static_cast<std::size_t>(l)];
+  const std::vector<FitPoint>& points = fit_points_[static_cast<std::size_t>(l)];
   const BodyLink& link = body_.links()[static_cast<std::size_t>(l)];
   const bool constrained = options_.method == TrackingMethod::kArticulated && link.parent >= 0;
   const float max_d2 = static_cast<float>(options_.max_distance * options_.max_distance);
   double reach = 0.0;
   for (const Capsule& c : link.capsules) reach = std::max({reach, glm::length(c.a), glm::length(c.b)});
-  if (options_.method == TrackingMethod::kRigid) reach = body_.height();
+  if (options_.method == TrackingMethod::kRigid || link.parent < 0) reach = body_.height();
   double mean = 0.0;
   for (int it = 0; it < options_.iterations; ++it) {
-    const glm::dmat4& m = model_[static_cast<std::size_t>(link.joint)];
     PairSums sums;
-    for (const std::uint32_t i : subset) {
-      const glm::dvec3 x(m * glm::dvec4(glm::dvec3(p.positions[i]), 1.0));
-      const glm::vec3 n(glm::dvec3(m * glm::dvec4(glm::dvec3(p.normals[i]), 0.0)));
+    for (const FitPoint& f : points) {
+      const PointCloud& p = link_models_[static_cast<std::size_t>(f.link)];
+      const glm::dmat4& m = model_[static_cast<std::size_t>(body_.links()[static_cast<std::size_t>(f.link)].joint)];
+      const glm::dvec3 x(m * glm::dvec4(glm::dvec3(p.positions[f.index]), 1.0));
+      const glm::vec3 n(glm::dvec3(m * glm::dvec4(glm::dvec3(p.normals[f.index]), 0.0)));
       std::uint32_t k;
       float d2;
-      if (!tree.Nearest(glm::vec3(x), tree.ClusterOf(n, p.colors[i]), max_d2, &k, &d2)) continue;
-      sums.Add(x, glm::dvec3(cloud_->positions[k]));
+      if (!tree.Nearest(glm::vec3(x), tree.ClusterOf(n, p.colors[f.index]), max_d2, &k, &d2)) continue;
+      sums.AddCorrespondence(x, glm::dvec3(cloud_->positions[k]));
     }
+    if (options_.symmetric) {
+      // Cloud points of this link (and those below, when fitted with it) to
+      // their nearest model point, an even sample of each link's.
+      for (const int b : links_below_[static_cast<std::size_t>(l)]) {
+        const std::vector<std::uint32_t>& mine = cloud_of_link_[static_cast<std::size_t>(b)];
+        if (mine.empty() || (b != l && !options_.fit_subtree)) continue;
+        const glm::dmat4& mb = model_[static_cast<std::size_t>(body_.links()[static_cast<std::size_t>(b)].joint)];
+        const glm::dmat4 to_link = glm::inverse(mb);
+        const std::size_t want = std::min<std::size_t>(mine.size(), static_cast<std::size_t>(b == l ? options_.model_points_per_link : options_.model_points_per_link / 4 + 1));
+        for (std::size_t k = 0; k < want; ++k) {
+          const glm::dvec3 q(cloud_->positions[mine[k * mine.size() / want]]);
+          std::uint32_t i;
+          float d2;
+          if (!link_model_trees_[static_cast<std::size_t>(b)].Nearest(glm::vec3(glm::dvec3(to_link * glm::dvec4(q, 1.0))), &i, &d2, max_d2)) continue;
+          sums.AddCorrespondence(glm::dvec3(mb * glm::dvec4(glm::dvec3(link_models_[static_cast<std::size_t>(b)].positions[i]), 1.0)), q);
+        }
+      }
+    }
+    const glm::dmat4& m = model_[static_cast<std::size_t>(link.joint)];
     if (sums.n < 3) break;
     mean = sums.distance / sums.n;
     const glm::dvec3 pivot = Position(m);
@@ -203,7 +292,7 @@ void ArticulatedTracker::FitLinks(std::span<const int> links, const ClusteredKdT
   double total = 0.0;
   int fitted = 0;
   for (const int l : links) {
-    if (icp_subset_[static_cast<std::size_t>(l)].empty()) continue;
+    if (fit_points_[static_cast<std::size_t>(l)].empty()) continue;
     total += FitLink(l, tree);
     ++fitted;
   }
@@ -254,6 +343,13 @@ void ArticulatedTracker::Track(const PointCloud& cloud) {
   cloud_ = &cloud;
   stats_.refitted_links = 0;
   scratch_->tree.Build(cloud, options_.clustering);
+  FitBody(scratch_->tree);
+  if (options_.symmetric) {
+    const std::vector<int> segment = body_.Segment(cloud.positions, model_, &scratch_->distance);
+    for (auto& list : cloud_of_link_) list.clear();
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (scratch_->distance[i] <= options_.max_distance) cloud_of_link_[static_cast<std::size_t>(segment[i])].push_back(static_cast<std::uint32_t>(i));
+  }
   FitLinks(order_, scratch_->tree);
   if (options_.global_fit) {
     std::vector<double> error = LinkErrors(cloud, &scratch_->segment);
@@ -349,7 +445,7 @@ std::vector<TransformT<double>> FitFirstPose(const Skeleton& skeleton, const Art
           const double d = std::abs(r - c.radius);
           if (d < best) best = d, s = axis + (r > 1e-9 ? c.radius / r : 0.0) * radial;
         }
-        if (best < 0.25) sums.Add(s, q);
+        if (best < 0.25) sums.AddCorrespondence(s, q);
       }
       if (sums.n < 3) continue;
       const glm::dvec3 pivot = Position(m);

@@ -25,6 +25,7 @@
 #include "wavanim/capture/articulated_body.h"
 #include "wavanim/capture/clustered_kd_tree.h"
 #include "wavanim/capture/point_cloud.h"
+#include "wavanim/capture/point_kd_tree.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/transform.h"
 
@@ -41,8 +42,20 @@ struct TrackerOptions {
   int iterations = 10;                // ICP iterations per link per pass, at most
   int model_points_per_link = 150;    // model points a link's ICP uses, at most
   double max_distance = 0.10;         // correspondences farther than this (m) are ignored
-  double global_threshold = 0.35;     // link error (see docs/capture.md) above which it is re-fitted
+  double global_threshold = 0.7;      // link error (see docs/capture.md) above which it is re-fitted
   int global_passes = 2;
+  // Before the links, the whole body is fitted as one rigid ICP on a sample
+  // of this many model points (0: off), so the root does not slide on its
+  // own few points.
+  int body_points = 300;
+  // A link's ICP also fits a sample of the links below it (rotating them
+  // with it), so a fast limb moves as a whole before its parts are refined.
+  bool fit_subtree = true;
+  // Correspondences both ways: besides each model point's nearest cloud
+  // point, each cloud point segmented to the link (at the pose after the
+  // body fit) pulls its nearest model point. The cloud has only what the
+  // cameras see now, so this side is blind to model points gone out of view.
+  bool symmetric = true;
   ClusteringOptions clustering;
 };
 
@@ -76,6 +89,7 @@ class ArticulatedTracker {
   struct Scratch;
   void FitLinks(std::span<const int> links, const ClusteredKdTree& tree);
   double FitLink(int l, const ClusteredKdTree& tree);  // returns the mean correspondence distance
+  void FitBody(const ClusteredKdTree& tree);
   void Apply(int l, const glm::dmat4& delta);
   std::vector<double> LinkErrors(const PointCloud& cloud, std::vector<int>* segment) const;
 
@@ -83,9 +97,18 @@ class ArticulatedTracker {
   const ArticulatedBody& body_;
   TrackerOptions options_;
   std::vector<glm::dmat4> model_;
+  PointCloud body_model_;                   // the body_points sample, in the root link's frame
   std::vector<std::vector<int>> subtree_;  // per link: the joints it moves
   std::vector<PointCloud> link_models_;    // per link, in its joint's frame
-  std::vector<std::vector<std::uint32_t>> icp_subset_;  // per link: the model points its ICP uses
+  std::vector<std::vector<std::uint32_t>> icp_subset_;  // per link: a sample of its own model points
+  struct FitPoint {
+    int link;
+    std::uint32_t index;
+  };
+  std::vector<std::vector<FitPoint>> fit_points_;  // per link: the model points its ICP fits
+  std::vector<std::vector<int>> links_below_;       // per link: itself and every link below it
+  std::vector<PointKdTree> link_model_trees_;      // per link, over its model points (link frame)
+  std::vector<std::vector<std::uint32_t>> cloud_of_link_;  // this frame: cloud points segmented to each link
   std::vector<int> order_;                 // links root first (breadth first)
   const PointCloud* cloud_ = nullptr;
   TrackingStats stats_;
