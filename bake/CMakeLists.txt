@@ -46,8 +46,8 @@ wavanim_fuzz_coverage(wavanim_bake)
 add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
   cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp
   cli/simulate_sensors.cpp cli/synthesis_commands.cpp cli/synthesis_inputs.cpp cli/eval_synth.cpp cli/check_sensor_model.cpp
-  cli/capture_commands.cpp cli/capture_inputs.cpp cli/eval_cloud.cpp)
-target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture nlohmann_json::nlohmann_json)
+  cli/capture_commands.cpp cli/capture_inputs.cpp cli/draco_baseline.cpp cli/eval_cloud.cpp)
+target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture draco::draco nlohmann_json::nlohmann_json)
 wavanim_warnings(wavanim)
 wavanim_unoptimised_under_sanitizers(wavanim)
 target_precompile_headers(wavanim PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <glm/glm.hpp> <string> <vector>)

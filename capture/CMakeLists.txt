@@ -10,8 +10,10 @@ add_library(wavanim_capture
   src/articulated_icp.cpp
   src/capture_metrics.cpp
   src/cloud_files.cpp
+  src/cloud_stream.cpp
   src/cloud_synthesis.cpp
   src/clustered_kd_tree.cpp
+  src/image_codec.cpp
   src/lzf_decompress.cpp
   src/normal_estimation.cpp
   src/pcd_io.cpp

@@ -16,6 +16,7 @@
 #include "wavanim/bake/metrics.h"
 #include "wavanim/capture/articulated_icp.h"
 #include "wavanim/capture/cloud_files.h"
+#include "wavanim/capture/cloud_stream.h"
 #include "wavanim/capture/cloud_synthesis.h"
 #include "wavanim/capture/ply_io.h"
 #include "wavanim/capture/pose_clip.h"
@@ -193,6 +194,88 @@ int TrackCloud(const std::vector<std::string>& argv) {
   const double tracked = static_cast<double>(frames.size() - 1);
   std::fprintf(stderr, "%zu frames tracked on %zu links: %.2f ms per frame (%.0f fps) -> %s\n", frames.size(), body.links().size(),
                tracked > 0 ? total_ms / tracked : 0.0, total_ms > 0 ? 1000.0 * tracked / total_ms : 0.0, output->c_str());
+  return 0;
+}
+
+}  // namespace wavanim::cli
+
+namespace wavanim::cli {
+
+int CompressCloud(const std::vector<std::string>& argv) {
+  std::set<std::string> valued = kImportOptionNames;
+  valued.insert({"output", "motion", "residuals", "depth-step", "jpeg-quality", "motion-error"});
+  const Arguments args(argv, valued, {});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim compress-cloud FRAMES/ --motion motion.bvh -o S.wpcs [--residuals 100] [--depth-step 0.2]\n"
+        "                              [--jpeg-quality 85] [--motion-error 0.05]\n\n"
+        "Codes the .ply/.pcd frames of FRAMES/ as a .wpcs stream (docs/format.md#wpcs): the first frame segmented into\n"
+        "the links of the motion's skeleton at its first pose (the model), the motion baked by the wavelet codec\n"
+        "(--motion-error CM, max virtual-vertex error), and per frame the residuals against the posed model on grids of\n"
+        "--residuals %% of the model's cells (0: motion only; up to 400), radius in steps of --depth-step CM (8-bit PNG)\n"
+        "and colour as JPEG at --jpeg-quality. The motion is what track-cloud wrote for these frames.\n\n%s",
+        kImportOptionsHelp);
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected exactly one FRAMES/ folder");
+  const auto output = args.value("output");
+  const auto motion_path = args.value("motion");
+  if (!output) throw UsageError("missing -o S.wpcs");
+  if (!motion_path) throw UsageError("missing --motion motion.bvh");
+  capture::CloudStreamOptions options;
+  options.residual_percent = static_cast<int>(args.number("residuals", options.residual_percent));
+  if (options.residual_percent < 0 || options.residual_percent > 400) throw UsageError("--residuals must be in [0, 400]");
+  options.depth_step = args.number("depth-step", 100.0 * options.depth_step) / 100.0;
+  if (!(options.depth_step >= 1e-5 && options.depth_step <= 0.1)) throw UsageError("--depth-step must be in [0.001, 10] cm");
+  options.jpeg_quality = static_cast<int>(args.number("jpeg-quality", options.jpeg_quality));
+  if (options.jpeg_quality < 1 || options.jpeg_quality > 100) throw UsageError("--jpeg-quality must be in [1, 100]");
+  options.motion_error_cm = args.number("motion-error", options.motion_error_cm);
+  if (!(options.motion_error_cm > 0 && options.motion_error_cm <= 100)) throw UsageError("--motion-error must be in (0, 100] cm");
+  const ImportedClip motion = ImportClip(*motion_path, ImportOptionsFrom(args));
+  const std::vector<std::filesystem::path> paths = capture::CloudFrames(args.positional()[0]);
+  if (static_cast<int>(paths.size()) != motion.clip.frame_count)
+    throw UsageError(*motion_path + " has " + std::to_string(motion.clip.frame_count) + " frames for " + std::to_string(paths.size()) + " clouds");
+  std::vector<capture::PointCloud> frames;
+  for (const auto& p : paths) frames.push_back(capture::ReadCloudFile(p.string()));
+  const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(*motion.clip.skeleton);
+  std::vector<glm::dmat4> model(static_cast<std::size_t>(motion.clip.skeleton->joint_count()));
+  ComputeModelMatrices(motion.clip, 0, model);
+  const std::vector<capture::PointCloud> links = body.LinkModels(frames[0], model, capture::TrackerOptions{}.max_distance);
+  capture::CloudStreamReport report;
+  const std::string bytes = capture::EncodeCloudStream(body, links, motion.clip, frames, options, &report);
+  WriteFileAtomically(*output, bytes);
+  std::fprintf(stderr, "%zu frames: %zu bytes (model %zu, motion %zu, residual radii %zu, residual colours %zu), %.0f bytes per frame, %.1f:1 against raw -> %s\n",
+               frames.size(), report.bytes, report.model_bytes, report.motion_bytes, report.residual_depth_bytes, report.residual_colour_bytes,
+               static_cast<double>(report.bytes) / frames.size(), report.ratio(), output->c_str());
+  return 0;
+}
+
+int DecompressCloud(const std::vector<std::string>& argv) {
+  const Arguments args(argv, {"output"}, {"no-residuals"});
+  if (args.help()) {
+    std::printf(
+        "usage: wavanim decompress-cloud S.wpcs -o FRAMES/ [--no-residuals]\n\n"
+        "Decodes a .wpcs stream into one binary PLY per frame (frame_NNNNN.ply) and the motion (motion.bvh);\n"
+        "--no-residuals: the posed model alone, as a stream without residuals would give.\n");
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected exactly one S.wpcs");
+  const auto output = args.value("output");
+  if (!output) throw UsageError("missing -o FRAMES/");
+  const std::string& path = args.positional()[0];
+  const capture::CloudStreamReader reader(ReadFileBytes(path), path);
+  std::filesystem::create_directories(*output);
+  OutputSet outputs;
+  for (int f = 0; f < reader.frame_count(); ++f) {
+    const capture::PointCloud cloud = args.flag("no-residuals") ? reader.DecodeFrameWithoutResiduals(f) : reader.DecodeFrame(f);
+    outputs.Add((std::filesystem::path(*output) / FrameName(f)).string(), capture::PlyBytes(cloud));
+  }
+  ImportedClip motion;
+  motion.clip = reader.motion();
+  motion.source.unit_in_metres = 0.01, motion.source.unit_name = "cm";
+  outputs.Add((std::filesystem::path(*output) / "motion.bvh").string(), ExportBvh(motion));
+  outputs.Commit();
+  std::fprintf(stderr, "%d frames -> %s\n", reader.frame_count(), output->c_str());
   return 0;
 }
 

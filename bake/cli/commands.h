@@ -31,5 +31,7 @@ int CheckSensorModel(const std::vector<std::string>& args);
 int SynthCloud(const std::vector<std::string>& args);
 int TrackCloud(const std::vector<std::string>& args);
 int EvalCloud(const std::vector<std::string>& args);
+int CompressCloud(const std::vector<std::string>& args);
+int DecompressCloud(const std::vector<std::string>& args);
 
 }  // namespace wavanim::cli

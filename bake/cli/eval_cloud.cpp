@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <filesystem>
 #include <sstream>
 
@@ -11,11 +12,13 @@
 #include "arguments.h"
 #include "capture_inputs.h"
 #include "commands.h"
+#include "draco_baseline.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/capture/articulated_icp.h"
 #include "wavanim/capture/capture_metrics.h"
+#include "wavanim/capture/cloud_stream.h"
 #include "wavanim/capture/cloud_synthesis.h"
 #include "wavanim/capture/pose_clip.h"
 #include "wavanim/runtime/local_pose.h"
@@ -46,7 +49,7 @@ struct Method {
 
 int EvalCloud(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"noise", "frames", "first", "fps", "points", "drop", "methods", "json", "seed"});
+  valued.insert({"noise", "frames", "first", "fps", "points", "drop", "methods", "json", "seed", "residuals"});
   valued.insert(kTrackerOptionNames.begin(), kTrackerOptionNames.end());
   const Arguments args(argv, valued, {});
   if (args.help()) {
@@ -81,6 +84,16 @@ int EvalCloud(const std::vector<std::string>& argv) {
     methods.push_back(m);
   }
   nlohmann::ordered_json report = nlohmann::ordered_json::array();
+  const std::vector<double> residual_levels = NumberList(args.value("residuals").value_or("0,25,100"), "--residuals");
+  std::vector<std::unique_ptr<capture::ArticulatedBody>> bodies;  // outlive the compression runs
+  struct Compression {
+    std::string clip;
+    double noise;
+    Clip motion;
+    std::vector<capture::PointCloud> link_models, frames;
+    const capture::ArticulatedBody* body;
+  };
+  std::vector<Compression> compression;
   std::printf("| clip | frames | noise cm | method | joint error cm | normalised | fps |\n|---|---|---|---|---|---|---|\n");
   for (const std::string& path : args.positional()) {
     const ImportedClip source = ImportClip(path, ImportOptionsFrom(args));
@@ -94,7 +107,8 @@ int EvalCloud(const std::vector<std::string>& argv) {
     for (int c = 0; c < all.channel_count(); ++c)
       for (int f = 0; f < frames; ++f) truth.channel(c)[f] = all.value(c, first + f);
     const Skeleton& s = *truth.skeleton;
-    const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(s);
+    bodies.push_back(std::make_unique<capture::ArticulatedBody>(capture::ArticulatedBody::FromSkeleton(s)));
+    const capture::ArticulatedBody& body = *bodies.back();
     const std::vector<glm::dvec3> joints = ComputeClipJointPositions(truth);
     glm::dvec3 center(0.0);
     double floor_y = 1e30;
@@ -151,10 +165,52 @@ int EvalCloud(const std::vector<std::string>& argv) {
         std::fflush(stdout);
         report.push_back({{"clip", path}, {"frames", frames}, {"points", clouds[1].size()}, {"noise_cm", noise}, {"method", m.name},
                           {"joint_error_cm", 100.0 * error}, {"normalised_joint_error", error / radius}, {"fps", rate}});
+        if (m.name == "articulated") {
+          std::vector<capture::PointCloud> models;
+          for (std::size_t l = 0; l < body.links().size(); ++l) models.push_back(tracker.link_model(static_cast<int>(l)));
+          compression.push_back(Compression{std::filesystem::path(path).stem().string(), noise, std::move(tracked), std::move(models), clouds, &body});
+        }
       }
     }
   }
-  if (const auto json = args.value("json")) WriteFileAtomically(*json, report.dump(2) + "\n");
+  // Compression of the tracked sequences (the articulated method's motion).
+  nlohmann::ordered_json streams = nlohmann::ordered_json::array();
+  if (!compression.empty() && !residual_levels.empty()) {
+    std::printf("\n| clip | noise cm | residuals %% | bytes/frame | ratio | D1 dB | D2 dB | views dB | Draco bytes/frame at D1 | Draco / ours |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const Compression& c : compression) {
+      for (const double level : residual_levels) {
+        capture::CloudStreamOptions options;
+        options.residual_percent = static_cast<int>(level);
+        capture::CloudStreamReport sizes;
+        const std::string bytes = capture::EncodeCloudStream(*c.body, c.link_models, c.motion, c.frames, options, &sizes);
+        const capture::CloudStreamReader reader(bytes, c.clip + ".wpcs");
+        double d1 = 0, d2 = 0, views = 0, draco_bytes = 0;
+        int measured = 0, draco_frames = 0;
+        for (int f = 0; f < reader.frame_count(); ++f) {
+          const capture::PointCloud decoded = reader.DecodeFrame(f);
+          const capture::GeometryPsnr psnr = capture::MeasureGeometryPsnr(c.frames[static_cast<std::size_t>(f)], decoded);
+          d1 += psnr.d1_db, d2 += psnr.d2_db, ++measured;
+          if (f % 5 == 0) {
+            views += capture::RenderedViewPsnr(c.frames[static_cast<std::size_t>(f)], decoded);
+            draco_bytes += static_cast<double>(DracoAtD1(c.frames[static_cast<std::size_t>(f)], psnr.d1_db).bytes);
+            ++draco_frames;
+          }
+        }
+        d1 /= measured, d2 /= measured, views /= draco_frames, draco_bytes /= draco_frames;
+        const double per_frame = static_cast<double>(sizes.bytes) / reader.frame_count();
+        std::printf("| %s | %.3g | %.0f | %.0f | %.0f:1 | %.1f | %.1f | %.1f | %.0f | %.1f |\n", c.clip.c_str(), c.noise, level, per_frame, sizes.ratio(), d1, d2,
+                    views, draco_bytes, draco_bytes / per_frame);
+        std::fflush(stdout);
+        streams.push_back({{"clip", c.clip}, {"noise_cm", c.noise}, {"residual_percent", level}, {"bytes", sizes.bytes}, {"model_bytes", sizes.model_bytes},
+                           {"motion_bytes", sizes.motion_bytes}, {"residual_depth_bytes", sizes.residual_depth_bytes},
+                           {"residual_colour_bytes", sizes.residual_colour_bytes}, {"raw_bytes", sizes.raw_bytes}, {"ratio", sizes.ratio()},
+                           {"d1_db", d1}, {"d2_db", d2}, {"view_psnr_db", views}, {"draco_bytes_per_frame", draco_bytes}});
+      }
+    }
+  }
+  if (const auto json = args.value("json"))
+    WriteFileAtomically(*json, nlohmann::ordered_json{{"tracking", report}, {"compression", streams}}.dump(2) + "\n");
   return 0;
 }
 

@@ -39,7 +39,9 @@ const char* kUsage =
     "  check-sensor-model  the accelerometer model against IMUs recorded with optical mocap\n"
     "  synth-cloud  synthetic depth-camera point clouds of a clip, with its ground truth\n"
     "  track-cloud  track a skeleton through a folder of point-cloud frames (ARTICP) into a BVH\n"
-    "  eval-cloud   tracking error and speed on synthetic captures of held-out clips (docs/capture.md)\n"
+    "  compress-cloud    code a tracked point-cloud sequence as motion plus residual images (.wpcs)\n"
+    "  decompress-cloud  decode a .wpcs stream into PLY frames\n"
+    "  eval-cloud   tracking and compression on synthetic captures of held-out clips (docs/capture.md)\n"
     "\n"
     "Run 'wavanim COMMAND --help' for a command's options.\n";
 
@@ -70,6 +72,8 @@ int main(int argc, char** argv) {
       {"synth-cloud", wavanim::cli::SynthCloud},
       {"track-cloud", wavanim::cli::TrackCloud},
       {"eval-cloud", wavanim::cli::EvalCloud},
+      {"compress-cloud", wavanim::cli::CompressCloud},
+      {"decompress-cloud", wavanim::cli::DecompressCloud},
   };
   if (argc < 2) {
     std::fputs(kUsage, stderr);

@@ -168,4 +168,21 @@ std::vector<int> ArticulatedBody::Segment(std::span<const glm::vec3> points, std
   return out;
 }
 
+std::vector<PointCloud> ArticulatedBody::LinkModels(const PointCloud& cloud, std::span<const glm::dmat4> model, double max_distance) const {
+  std::vector<float> distance;
+  const std::vector<int> segment = Segment(cloud.positions, model, &distance);
+  std::vector<PointCloud> out(links_.size());
+  std::vector<glm::dmat4> to_link(links_.size());
+  for (std::size_t l = 0; l < links_.size(); ++l) to_link[l] = glm::inverse(model[static_cast<std::size_t>(links_[l].joint)]);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (distance[i] > max_distance) continue;
+    const std::size_t l = static_cast<std::size_t>(segment[i]);
+    PointCloud& m = out[l];
+    m.positions.emplace_back(glm::dvec3(to_link[l] * glm::dvec4(glm::dvec3(cloud.positions[i]), 1.0)));
+    m.normals.emplace_back(glm::normalize(glm::dvec3(to_link[l] * glm::dvec4(glm::dvec3(cloud.normals[i]), 0.0))));
+    m.colors.push_back(cloud.has_colors() ? cloud.colors[i] : Rgb{128, 128, 128});
+  }
+  return out;
+}
+
 }  // namespace wavanim::capture

@@ -124,19 +124,8 @@ ArticulatedTracker::ArticulatedTracker(const Skeleton& skeleton, const Articulat
   if (!first_cloud.has_normals()) throw Error("the first cloud has no normals (estimate them first)");
   if (first_cloud.size() < body.links().size()) throw Error("the first cloud has fewer points than the body has links");
   model_ = ModelFromLocal(skeleton, first_pose);
-  const std::vector<int> segment = body.Segment(first_cloud.positions, model_);
+  link_models_ = body.LinkModels(first_cloud, model_, options.max_distance);
   const std::size_t links = body.links().size();
-  link_models_.assign(links, PointCloud{});
-  for (std::size_t i = 0; i < first_cloud.size(); ++i) {
-    const glm::dvec3 p(first_cloud.positions[i]);
-    const int l = segment[i];
-    if (std::abs(body.SurfaceDistance(l, p, model_)) > options.max_distance) continue;  // not the subject
-    const glm::dmat4 to_link = glm::inverse(model_[static_cast<std::size_t>(body.links()[static_cast<std::size_t>(l)].joint)]);
-    PointCloud& m = link_models_[static_cast<std::size_t>(l)];
-    m.positions.emplace_back(glm::dvec3(to_link * glm::dvec4(p, 1.0)));
-    m.normals.emplace_back(glm::normalize(glm::dvec3(to_link * glm::dvec4(glm::dvec3(first_cloud.normals[i]), 0.0))));
-    m.colors.push_back(first_cloud.has_colors() ? first_cloud.colors[i] : Rgb{128, 128, 128});
-  }
   subtree_ = Subtrees(body);
   order_ = BreadthFirst(body);
   if (options.method == TrackingMethod::kRigid) {

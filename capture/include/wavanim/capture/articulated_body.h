@@ -56,6 +56,11 @@ class ArticulatedBody {
   // The link whose surface is nearest to each point (segmentation), and,
   // when `distance` is given, the distance to that surface.
   std::vector<int> Segment(std::span<const glm::vec3> points, std::span<const glm::dmat4> model, std::vector<float>* distance = nullptr) const;
+  // A cloud split among the links at a pose: each link's points (within
+  // `max_distance` of its surface; the rest is not the subject) in its
+  // joint's frame, with normals (the cloud needs them) and colours (grey
+  // without). The tracker's model and the stream's.
+  std::vector<PointCloud> LinkModels(const PointCloud& cloud, std::span<const glm::dmat4> model, double max_distance) const;
 
  private:
   std::vector<BodyLink> links_;

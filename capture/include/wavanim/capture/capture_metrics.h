@@ -27,4 +27,10 @@ struct GeometryPsnr {
 // `decoded`'s for the other (a cloud without them counts point-to-point).
 GeometryPsnr MeasureGeometryPsnr(const PointCloud& reference, const PointCloud& decoded);
 
+// The paper's quality: both clouds rendered (each point a 2 x 2 pixel splat
+// of its colour, z-buffered, on black) from `views` cameras 60 degrees
+// apart on a ring around the reference at 3 m, and 20 log10(255 / RMSE)
+// over every pixel of every view.
+double RenderedViewPsnr(const PointCloud& reference, const PointCloud& decoded, int views = 6, int resolution = 256);
+
 }  // namespace wavanim::capture
