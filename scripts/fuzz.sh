@@ -14,8 +14,8 @@ if [ "${1:-}" = "--runs" ]; then mode=runs; shift; fi
 amount=${1:-60}
 build=${2:-}
 # Slowest first, so that the parallel runs end together.
-targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_hierarchy fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset fuzz_wsynth
-         fuzz_sensor_csv)
+targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_hierarchy fuzz_wpcs fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset
+         fuzz_wsynth fuzz_sensor_csv fuzz_ply fuzz_pcd)
 # WAVANIM_FUZZ_TARGETS="fuzz_bvh fuzz_gltf" runs only those.
 if [ -n "${WAVANIM_FUZZ_TARGETS:-}" ]; then read -r -a targets <<<"$WAVANIM_FUZZ_TARGETS"; fi
 if [ -z "$build" ]; then
@@ -41,6 +41,9 @@ for m in linear knn lle; do
   "$tool" train-synth "$build"/demo240/walk.bvh -o "$build"/demo/arm-$m.wsynth --layout "$build"/demo/arm.json --method $m \
     --clusters 2 --k 2 --dimensions 2 --database 60
 done
+# Capture seeds: a few tiny synthetic frames (PLY) and their stream.
+"$tool" synth-cloud "$build"/demo240/walk.bvh -o "$build"/demo/cloud --points 120 --cameras 4 --frames 3 --fps 30 2>/dev/null
+"$tool" compress-cloud "$build"/demo/cloud --motion "$build"/demo/cloud/truth.bvh -o "$build"/demo/cloud.wpcs --motion-error 1 2>/dev/null
 # One target: corpus seeded, run, its summary in $build/fuzz-$t.log and a line of $build/fuzz-summary-$t.tsv.
 run_target() {
   local t=$1 corpus=$build/corpus/$1 seeds=${1#fuzz_} dict=""
@@ -54,6 +57,8 @@ run_target() {
     fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$build"/demo/walk-range.wclip "$corpus"/ ;;
     fuzz_wsynth) cp -n "$build"/demo/arm-*.wsynth "$corpus"/ ;;
     fuzz_sensor_csv) head -c 1000 "$build"/demo/arm.csv >"$corpus"/arm.csv; cp -n "$build"/demo/arm.json "$corpus"/ ;;
+    fuzz_ply) cp -n "$build"/demo/cloud/frame_00000.ply "$corpus"/ ;;
+    fuzz_wpcs) cp -n "$build"/demo/cloud.wpcs "$corpus"/ ;;
   esac
   [ -f tests/fuzz/dict/"$seeds".dict ] && dict=-dict=tests/fuzz/dict/"$seeds".dict
   local limit=-max_total_time="$amount"
@@ -66,6 +71,8 @@ run_target() {
   local max_len=1024
   [ "$t" = fuzz_wclip ] && max_len=16384  # an asset is larger than 1 KiB: truncated, none would load
   [ "$t" = fuzz_wsynth ] && max_len=131072  # the seed models are 10-70 KB
+  [ "$t" = fuzz_wpcs ] && max_len=65536     # the seed stream is ~10 KB
+  [ "$t" = fuzz_ply ] && max_len=4096       # the seed frame: 30 points
   if [ "$t" = fuzz_hierarchy ]; then
     max_len=128
     [ "$mode" = runs ] && limit=-max_total_time="${WAVANIM_FUZZ_HIERARCHY_SECONDS:-900}"

@@ -7,6 +7,7 @@ add_executable(wavanim_tests
   acl_sjson_test.cpp
   asf_amc_test.cpp
   bvh_test.cpp
+  capture_test.cpp
   cli_test.cpp
   codec_support.cpp
   codec_test.cpp
@@ -32,7 +33,7 @@ add_executable(wavanim_tests
   synthesis_test.cpp
   wavelet_test.cpp
 )
-target_link_libraries(wavanim_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim::synthesis GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim::synthesis wavanim::capture GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(wavanim_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
 add_dependencies(wavanim_tests wavanim)
 wavanim_warnings(wavanim_tests)
@@ -101,6 +102,11 @@ set_tests_properties(example_crowd PROPERTIES PASS_REGULAR_EXPRESSION "20 frames
 if(TARGET wavanim-puppet)
   add_test(NAME example_puppet COMMAND wavanim-puppet --frames 30 --quiet)
   set_tests_properties(example_puppet PROPERTIES PASS_REGULAR_EXPRESSION "30 frames done")
+endif()
+# The capture example tracks and codes a few synthetic point-cloud frames.
+if(TARGET wavanim-capture)
+  add_test(NAME example_capture COMMAND wavanim-capture --frames 8 --points 3000 --quiet)
+  set_tests_properties(example_capture PROPERTIES PASS_REGULAR_EXPRESSION "8 frames done")
 endif()
 
 if(WAVANIM_CORE_TESTS)

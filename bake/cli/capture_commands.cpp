@@ -185,8 +185,8 @@ int TrackCloud(const std::vector<std::string>& argv) {
     writer.Store(static_cast<int>(f), pose);
     total_ms += tracker.stats().milliseconds;
     if (!args.flag("quiet"))
-      std::fprintf(stderr, "%s: %zu points, %.2f ms, %d links re-fitted, mean distance %.2f cm\n", frames[f].filename().string().c_str(), cloud.size(),
-                   tracker.stats().milliseconds, tracker.stats().refitted_links, 100.0 * tracker.stats().mean_distance);
+      std::fprintf(stderr, "%s: %zu points, %.2f ms, %d ICP iterations, %d links re-fitted, mean distance %.2f cm\n", frames[f].filename().string().c_str(),
+                   cloud.size(), tracker.stats().milliseconds, tracker.stats().iterations, tracker.stats().refitted_links, 100.0 * tracker.stats().mean_distance);
   }
   ImportedClip out = skeleton;
   out.clip = std::move(motion);

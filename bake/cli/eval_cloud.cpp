@@ -55,11 +55,14 @@ int EvalCloud(const std::vector<std::string>& argv) {
   if (args.help()) {
     std::printf(
         "usage: wavanim eval-cloud CLIPS... [--noise 0,0.5,1] [--frames 90] [--first 0] [--fps 30] [--points 10000]\n"
-        "                          [--drop 0.75] [--methods articulated,no-global,rigid] [--json R.json]\n\n"
+        "                          [--drop 0.75] [--methods articulated,no-global,rigid] [--residuals 0,25,100]\n"
+        "                          [--json R.json] [tracker options]\n\n"
         "Synthesizes depth-camera clouds of each clip (as synth-cloud), tracks them from the true first pose with\n"
         "each method (articulated: ARTICP; no-global: without the second-moment check; rigid: one rigid ICP of the\n"
         "whole body) and prints mean joint position error, the paper's normalised joint error and frames per\n"
-        "second of tracking on one core (docs/capture.md).\n\n%s\n%s",
+        "second of tracking on one core. Then codes the articulated method's result as .wpcs streams at each\n"
+        "--residuals level (default 0,25,100; empty: none) and prints bytes per frame, the ratio against raw\n"
+        "points, D1/D2 PSNR, the PSNR of six rendered views and Draco's bytes at the same D1 (docs/capture.md).\n\n%s\n%s",
         kTrackerOptionsHelp, kImportOptionsHelp);
     return 0;
   }
@@ -85,6 +88,8 @@ int EvalCloud(const std::vector<std::string>& argv) {
   }
   nlohmann::ordered_json report = nlohmann::ordered_json::array();
   const std::vector<double> residual_levels = NumberList(args.value("residuals").value_or("0,25,100"), "--residuals");
+  for (const double r : residual_levels)
+    if (!(r >= 0 && r <= 400) || r != std::floor(r)) throw UsageError("--residuals: each level must be an integer percent in [0, 400]");
   std::vector<std::unique_ptr<capture::ArticulatedBody>> bodies;  // outlive the compression runs
   struct Compression {
     std::string clip;
@@ -147,18 +152,6 @@ int EvalCloud(const std::vector<std::string>& argv) {
           writer.Store(f, pose);
         }
         const double error = capture::MeanJointError(truth, tracked);
-        if (std::getenv("WAVANIM_EVAL_CLOUD_FRAMES")) {
-          for (int f = 0; f < frames; f += 5) {
-            const auto a = capture::FrameJointPositions(truth, f), b = capture::FrameJointPositions(tracked, f);
-            std::fprintf(stderr, "f%d:", f);
-            double worst = 0; int wj = 0; double sum = 0;
-            for (std::size_t j = 0; j < a.size(); ++j) { const double d = glm::distance(a[j], b[j]); sum += d; if (d > worst) worst = d, wj = static_cast<int>(j); }
-            std::fprintf(stderr, " mean %.1f worst %s %.1f", 100 * sum / a.size(), s.joints[wj].name.c_str(), 100 * worst);
-            for (const char* name : {"hip", "chest", "head", "rShldr", "rForeArm", "rHand", "lForeArm", "lHand", "rShin", "rFoot"})
-              if (const int j = s.FindJoint(name); j >= 0) std::fprintf(stderr, " %s %.1f", name, 100 * glm::distance(a[j], b[j]));
-            std::fprintf(stderr, "\n");
-          }
-        }
         const double rate = ms > 0 ? 1000.0 * (frames - 1) / ms : 0.0;
         std::printf("| %s | %d | %.3g | %s | %.2f | %.4f | %.0f |\n", std::filesystem::path(path).stem().string().c_str(), frames, noise, m.name.c_str(),
                     100.0 * error, error / radius, rate);

@@ -19,22 +19,57 @@ namespace {
 Eigen::Vector3d E(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 // Sums for the best rigid motion taking points x onto points q.
+// Also, for the point-to-plane objective, the normal equations of the
+// motion linearised about `pivot`: a rotation vector w about the pivot and
+// a translation t, residual (x - q).n + w.(d x n) + t.n with d = x - pivot,
+// plus kPointWeight of the point-to-point residual (x - q) + w x d + t, which
+// keeps directions the planes leave free (sliding along a limb) in place.
+constexpr double kPointWeight = 0.05;
 struct PairSums {
+  explicit PairSums(const glm::dvec3& p) : pivot(E(p)) {}
+  Eigen::Vector3d pivot;
   Eigen::Vector3d sx = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sxq = Eigen::Matrix3d::Zero();
-  double weight = 0.0;
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
   int n = 0;  // correspondences added
   double distance = 0.0;
-  void Add(const glm::dvec3& x, const glm::dvec3& q, double w = 1.0) {
-    const Eigen::Vector3d ex = E(x), eq = E(q);
-    sx += w * ex, sq += w * eq, sxq += w * ex * eq.transpose(), weight += w;
-  }
-  void AddCorrespondence(const glm::dvec3& x, const glm::dvec3& q) {
-    Add(x, q);
+  void Add(const glm::dvec3& x, const glm::dvec3& q, const glm::dvec3& normal) {
+    const Eigen::Vector3d ex = E(x), eq = E(q), nn = E(normal), d = ex - pivot, e = ex - eq;
+    sx += ex, sq += eq, sxq += ex * eq.transpose();
+    Eigen::Matrix<double, 6, 1> j;
+    j << d.cross(nn), nn;
+    a += j * j.transpose();
+    b -= j * e.dot(nn);
+    const Eigen::Matrix3d cross = (Eigen::Matrix3d() << 0, -d.z(), d.y(), d.z(), 0, -d.x(), -d.y(), d.x(), 0).finished();
+    a.topLeftCorner<3, 3>() += kPointWeight * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    a.topRightCorner<3, 3>() += kPointWeight * cross;
+    a.bottomLeftCorner<3, 3>() -= kPointWeight * cross;
+    a.bottomRightCorner<3, 3>() += kPointWeight * Eigen::Matrix3d::Identity();
+    b.head<3>() -= kPointWeight * d.cross(e);
+    b.tail<3>() -= kPointWeight * e;
     ++n;
     distance += glm::length(q - x);
   }
 };
+
+// The point-to-plane step: rotation about the pivot (and, unless
+// constrained, a translation) solving the linearised normal equations.
+glm::dmat4 PlaneFit(const PairSums& s, bool constrained) {
+  Eigen::Vector3d w, t = Eigen::Vector3d::Zero();
+  if (constrained) {
+    w = (s.a.topLeftCorner<3, 3>() + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(s.b.head<3>());
+  } else {
+    const Eigen::Matrix<double, 6, 1> x = (s.a + 1e-9 * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(s.b);
+    w = x.head<3>(), t = x.tail<3>();
+  }
+  const double angle = w.norm();
+  const glm::dquat r = angle > 1e-12 ? glm::angleAxis(angle, glm::dvec3(w.x() / angle, w.y() / angle, w.z() / angle)) : glm::dquat(1, 0, 0, 0);
+  const glm::dvec3 p(s.pivot.x(), s.pivot.y(), s.pivot.z());
+  glm::dmat4 m = glm::mat4_cast(r);
+  m[3] = glm::dvec4(p - glm::dvec3(m * glm::dvec4(p, 0.0)) + glm::dvec3(t.x(), t.y(), t.z()), 1.0);
+  return m;
+}
 
 // Kabsch: the rotation R minimising sum |R a_i - b_i|^2 from H = sum a b^T.
 Eigen::Matrix3d Rotation(const Eigen::Matrix3d& h) {
@@ -50,9 +85,9 @@ Eigen::Matrix3d Rotation(const Eigen::Matrix3d& h) {
 glm::dmat4 RigidFit(const PairSums& s, const glm::dvec3* pivot) {
   Eigen::Vector3d cx, cq;
   if (pivot) cx = cq = E(*pivot);
-  else cx = s.sx / s.weight, cq = s.sq / s.weight;
+  else cx = s.sx / s.n, cq = s.sq / s.n;
   // sum (x - cx)(q - cq)^T expanded from the sums.
-  const Eigen::Matrix3d h = s.sxq - cx * s.sq.transpose() - s.sx * cq.transpose() + s.weight * cx * cq.transpose();
+  const Eigen::Matrix3d h = s.sxq - cx * s.sq.transpose() - s.sx * cq.transpose() + s.n * cx * cq.transpose();
   const Eigen::Matrix3d r = Rotation(h);
   const Eigen::Vector3d t = cq - r * cx;
   glm::dmat4 m(1.0);
@@ -208,16 +243,17 @@ void ArticulatedTracker::FitBody(const ClusteredKdTree& tree) {
   const float max_d2 = static_cast<float>(options_.max_distance * options_.max_distance);
   for (int it = 0; it < options_.iterations; ++it) {
     const glm::dmat4& m = model_[static_cast<std::size_t>(joint)];
-    PairSums sums;
+    PairSums sums(Position(m));
     for (std::size_t i = 0; i < body_model_.size(); ++i) {
       const glm::dvec3 x(m * glm::dvec4(glm::dvec3(body_model_.positions[i]), 1.0));
       const glm::vec3 nrm(glm::dvec3(m * glm::dvec4(glm::dvec3(body_model_.normals[i]), 0.0)));
       std::uint32_t k;
       float d2;
-      if (tree.Nearest(glm::vec3(x), tree.ClusterOf(nrm, body_model_.colors[i]), max_d2, &k, &d2)) sums.AddCorrespondence(x, glm::dvec3(cloud_->positions[k]));
+      if (tree.Nearest(glm::vec3(x), tree.ClusterOf(nrm, body_model_.colors[i]), max_d2, &k, &d2))
+        sums.Add(x, glm::dvec3(cloud_->positions[k]), glm::dvec3(cloud_->normals[k]));
     }
     if (sums.n < 3) break;
-    const glm::dmat4 delta = RigidFit(sums, nullptr);
+    const glm::dmat4 delta = options_.objective == IcpObjective::kPointToPlane ? PlaneFit(sums, false) : RigidFit(sums, nullptr);
     for (glm::dmat4& x : model_) x = delta * x;
     if (DeltaSize(delta, body_.height()) < 2e-4) break;
   }
@@ -237,7 +273,7 @@ double ArticulatedTracker::FitLink(int l, const ClusteredKdTree& tree) {
   if (options_.method == TrackingMethod::kRigid || link.parent < 0) reach = body_.height();
   double mean = 0.0;
   for (int it = 0; it < options_.iterations; ++it) {
-    PairSums sums;
+    PairSums sums(Position(model_[static_cast<std::size_t>(link.joint)]));
     for (const FitPoint& f : points) {
       const PointCloud& p = link_models_[static_cast<std::size_t>(f.link)];
       const glm::dmat4& m = model_[static_cast<std::size_t>(body_.links()[static_cast<std::size_t>(f.link)].joint)];
@@ -246,7 +282,7 @@ double ArticulatedTracker::FitLink(int l, const ClusteredKdTree& tree) {
       std::uint32_t k;
       float d2;
       if (!tree.Nearest(glm::vec3(x), tree.ClusterOf(n, p.colors[f.index]), max_d2, &k, &d2)) continue;
-      sums.AddCorrespondence(x, glm::dvec3(cloud_->positions[k]));
+      sums.Add(x, glm::dvec3(cloud_->positions[k]), glm::dvec3(cloud_->normals[k]));
     }
     if (options_.symmetric) {
       // Cloud points of this link (and those below, when fitted with it) to
@@ -262,7 +298,8 @@ double ArticulatedTracker::FitLink(int l, const ClusteredKdTree& tree) {
           std::uint32_t i;
           float d2;
           if (!link_model_trees_[static_cast<std::size_t>(b)].Nearest(glm::vec3(glm::dvec3(to_link * glm::dvec4(q, 1.0))), &i, &d2, max_d2)) continue;
-          sums.AddCorrespondence(glm::dvec3(mb * glm::dvec4(glm::dvec3(link_models_[static_cast<std::size_t>(b)].positions[i]), 1.0)), q);
+          const PointCloud& pb = link_models_[static_cast<std::size_t>(b)];
+          sums.Add(glm::dvec3(mb * glm::dvec4(glm::dvec3(pb.positions[i]), 1.0)), q, glm::dvec3(mb * glm::dvec4(glm::dvec3(pb.normals[i]), 0.0)));
         }
       }
     }
@@ -270,8 +307,9 @@ double ArticulatedTracker::FitLink(int l, const ClusteredKdTree& tree) {
     if (sums.n < 3) break;
     mean = sums.distance / sums.n;
     const glm::dvec3 pivot = Position(m);
-    const glm::dmat4 delta = RigidFit(sums, constrained ? &pivot : nullptr);
+    const glm::dmat4 delta = options_.objective == IcpObjective::kPointToPlane ? PlaneFit(sums, constrained) : RigidFit(sums, constrained ? &pivot : nullptr);
     Apply(l, delta);
+    ++stats_.iterations;
     if (DeltaSize(delta, reach) < 2e-4) break;  // 0.2 mm at the link's reach
   }
   return mean;
@@ -331,6 +369,7 @@ void ArticulatedTracker::Track(const PointCloud& cloud) {
   if (!cloud.has_normals()) throw Error("a cloud has no normals (estimate them first)");
   cloud_ = &cloud;
   stats_.refitted_links = 0;
+  stats_.iterations = 0;
   scratch_->tree.Build(cloud, options_.clustering);
   FitBody(scratch_->tree);
   if (options_.symmetric) {
@@ -418,7 +457,7 @@ std::vector<TransformT<double>> FitFirstPose(const Skeleton& skeleton, const Art
     for (const int l : order) {
       const BodyLink& link = body.links()[static_cast<std::size_t>(l)];
       const glm::dmat4& m = model[static_cast<std::size_t>(link.joint)];
-      PairSums sums;
+      PairSums sums(Position(m));
       for (std::size_t i = 0; i < cloud.size(); ++i) {
         if (segment[i] != l) continue;
         const glm::dvec3 q(cloud.positions[i]);
@@ -434,7 +473,7 @@ std::vector<TransformT<double>> FitFirstPose(const Skeleton& skeleton, const Art
           const double d = std::abs(r - c.radius);
           if (d < best) best = d, s = axis + (r > 1e-9 ? c.radius / r : 0.0) * radial;
         }
-        if (best < 0.25) sums.AddCorrespondence(s, q);
+        if (best < 0.25) sums.Add(s, q, glm::dvec3(0.0));
       }
       if (sums.n < 3) continue;
       const glm::dvec3 pivot = Position(m);

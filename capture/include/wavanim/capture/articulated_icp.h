@@ -36,10 +36,16 @@ enum class TrackingMethod {
   kRigid,        // the whole body as one rigid ICP: the baseline
 };
 
+enum class IcpObjective {
+  kPointToPoint,  // the paper's (Besl-McKay): Kabsch on the correspondences
+  kPointToPlane,  // distances along the cloud's normals, a little point-to-point
+};
+
 struct TrackerOptions {
   TrackingMethod method = TrackingMethod::kArticulated;
+  IcpObjective objective = IcpObjective::kPointToPlane;
   bool global_fit = true;             // the second-moment check and re-fit
-  int iterations = 10;                // ICP iterations per link per pass, at most
+  int iterations = 4;                 // ICP iterations per link per pass, at most
   int model_points_per_link = 150;    // model points a link's ICP uses, at most
   double max_distance = 0.10;         // correspondences farther than this (m) are ignored
   double global_threshold = 0.7;      // link error (see docs/capture.md) above which it is re-fitted
@@ -62,6 +68,7 @@ struct TrackerOptions {
 struct TrackingStats {
   double milliseconds = 0.0;  // wall time of the frame
   int refitted_links = 0;     // by the global check
+  int iterations = 0;         // link ICP iterations, all links together
   double mean_distance = 0.0; // of the model points to their correspondences (m)
 };
 
