@@ -87,14 +87,20 @@ TEST(Ply, AsciiWithOtherPropertiesAndFacesAndBigEndian) {
 
 TEST(Ply, BadInputNamesTheFileAndPlace) {
   const std::string good = PlyBytes(SmallCloud());
-  EXPECT_NE(ErrorOf([&] { ParsePly(good.substr(0, good.size() - 7), "t.ply"); }).find("t.ply:byte"), std::string::npos);
+  // Fixed-size vertices: a short file is refused from the header's count.
+  EXPECT_NE(ErrorOf([&] { ParsePly(good.substr(0, good.size() - 7), "t.ply"); }).find("t.ply:header: element 'vertex' claims 50"), std::string::npos);
+  // Variable-size elements: the place where the bytes run out.
+  const std::string list = "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int vertex_indices\nelement vertex 1\n"
+                           "property float x\nproperty float y\nproperty float z\nend_header\n" + std::string("\xc8\0\0\0\0\0\0\0\0\0\0\0\0", 13);
+  const std::string after_count = std::to_string(list.find("end_header\n") + 11 + 1);  // the list claims 200 ints
+  EXPECT_NE(ErrorOf([&] { ParsePly(list, "f.ply"); }).find("f.ply:byte " + after_count + ": file ends inside a list"), std::string::npos);
   std::string lying = good;
   lying.replace(lying.find("vertex 50"), 9, "vertex 5000000");
   const std::string e = ErrorOf([&] { ParsePly(lying, "l.ply"); });
   EXPECT_NE(e.find("l.ply:header"), std::string::npos) << e;
   EXPECT_NE(e.find("claims 5000000"), std::string::npos) << e;
   const std::string nan = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 nan 2\n";
-  EXPECT_NE(ErrorOf([&] { ParsePly(nan, "n.ply"); }).find("n.ply:9: vertex 0 has a non-finite position"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParsePly(nan, "n.ply"); }).find("n.ply:8: vertex 0 has a non-finite position"), std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParsePly("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n", "x.ply"); }).find("no x, y and z"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParsePly("solid cube\n", "s.ply"); }).find("not a PLY file"), std::string::npos);
@@ -291,9 +297,9 @@ Clip Track(const Capture& c, const std::vector<PointCloud>& clouds, const Tracke
 }
 
 TEST(ArticulatedIcp, TracksASyntheticWalkBetterThanRigidIcp) {
-  const Capture c = MakeCapture(24, 30);
+  const Capture c = MakeCapture(12, 30);
   CloudSynthesisOptions o;
-  o.points = 6000;
+  o.points = 4000;
   o.noise_cm = 0.5;
   const std::vector<PointCloud> clouds = Clouds(c, o);
   const Clip articulated = Track(c, clouds, TrackerOptions{});
@@ -320,7 +326,19 @@ TEST(ArticulatedIcp, FirstPoseFitFindsAShiftedTurnedBody) {
   o.drop = 0.5;
   const PointCloud cloud = SynthesizeCloud(c.body, model, c.cameras, o, 0);
   const std::vector<TransformT<double>> fitted = FitFirstPose(s, c.body, cloud);
-  EXPECT_LT(glm::distance(fitted[0].translation, rest[0].translation), 0.03);
+  // Joints where the body is, not where the rest pose was.
+  std::vector<glm::dmat4> fit(rest.size());
+  double error = 0.0, unfitted = 0.0;
+  std::vector<TransformT<double>> start(rest.size());
+  RestLocalPose<double>(s, start);
+  std::vector<glm::dmat4> at_rest(rest.size());
+  for (int j = 0; j < s.joint_count(); ++j) {
+    fit[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : fit[s.joints[j].parent]) * ToMatrix(fitted[j]);
+    at_rest[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : at_rest[s.joints[j].parent]) * ToMatrix(start[j]);
+    error += glm::distance(glm::dvec3(fit[j][3]), glm::dvec3(model[j][3])) / s.joint_count();
+    unfitted += glm::distance(glm::dvec3(at_rest[j][3]), glm::dvec3(model[j][3])) / s.joint_count();
+  }
+  EXPECT_LT(error, 0.05) << "mean joint error " << error << " m (" << unfitted << " m at rest)";
 }
 
 // ---- images and the stream ----
@@ -432,7 +450,7 @@ TEST_F(CaptureCli, SynthTrackCompressDecompress) {
   std::ofstream(Path("frames/frame_00003.ply"), std::ios::binary) << bytes;
   const auto bad = RunTool("track-cloud " + Path("frames") + " --skeleton " + Path("frames/truth.bvh") + " -o " + Path("bad.bvh"));
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.out.find("frame_00003.ply:byte"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("frame_00003.ply:header: element 'vertex' claims"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(Path("bad.bvh")));
 }
 

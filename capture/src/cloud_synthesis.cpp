@@ -181,7 +181,7 @@ PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dma
 
 Clip SubsampleClip(const Clip& clip, double rate) {
   if (!(rate > 0.0) || rate >= clip.sample_rate || clip.frame_count < 2) return clip;
-  const int frames = static_cast<int>(std::floor(clip.duration() * rate + 1e-9)) + 1;
+  const int frames = static_cast<int>(std::floor(clip.duration() * rate + 1e-6)) + 1;  // 0.4 s x 30 Hz is 11.99999...
   Clip out;
   out.skeleton = clip.skeleton;
   out.sample_rate = rate;
