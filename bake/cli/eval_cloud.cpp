@@ -99,7 +99,7 @@ int EvalCloud(const std::vector<std::string>& argv) {
     const capture::ArticulatedBody* body;
   };
   std::vector<Compression> compression;
-  std::printf("| clip | frames | noise cm | method | joint error cm | normalised | fps |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| clip | frames | noise cm | method | joint error cm | normalised | link joints cm | fps |\n|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : args.positional()) {
     const ImportedClip source = ImportClip(path, ImportOptionsFrom(args));
     const Clip all = capture::SubsampleClip(source.clip, fps);
@@ -152,12 +152,16 @@ int EvalCloud(const std::vector<std::string>& argv) {
           writer.Store(f, pose);
         }
         const double error = capture::MeanJointError(truth, tracked);
+        std::vector<int> link_joints;
+        for (const capture::BodyLink& link : body.links()) link_joints.push_back(link.joint);
+        const double link_error = capture::MeanJointError(truth, tracked, link_joints);
         const double rate = ms > 0 ? 1000.0 * (frames - 1) / ms : 0.0;
-        std::printf("| %s | %d | %.3g | %s | %.2f | %.4f | %.0f |\n", std::filesystem::path(path).stem().string().c_str(), frames, noise, m.name.c_str(),
-                    100.0 * error, error / radius, rate);
+        std::printf("| %s | %d | %.3g | %s | %.2f | %.4f | %.2f | %.0f |\n", std::filesystem::path(path).stem().string().c_str(), frames, noise,
+                    m.name.c_str(), 100.0 * error, error / radius, 100.0 * link_error, rate);
         std::fflush(stdout);
         report.push_back({{"clip", path}, {"frames", frames}, {"points", clouds[1].size()}, {"noise_cm", noise}, {"method", m.name},
-                          {"joint_error_cm", 100.0 * error}, {"normalised_joint_error", error / radius}, {"fps", rate}});
+                          {"joint_error_cm", 100.0 * error}, {"normalised_joint_error", error / radius},
+                          {"link_joint_error_cm", 100.0 * link_error}, {"fps", rate}});
         if (m.name == "articulated") {
           std::vector<capture::PointCloud> models;
           for (std::size_t l = 0; l < body.links().size(); ++l) models.push_back(tracker.link_model(static_cast<int>(l)));

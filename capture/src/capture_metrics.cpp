@@ -13,7 +13,7 @@
 
 namespace wavanim::capture {
 
-double MeanJointError(const Clip& truth, const Clip& tracked) {
+double MeanJointError(const Clip& truth, const Clip& tracked, std::span<const int> joints) {
   if (!truth.skeleton || !tracked.skeleton || truth.skeleton->joint_count() != tracked.skeleton->joint_count())
     throw Error("joint error: the clips are not of one skeleton");
   const int frames = std::min(truth.frame_count, tracked.frame_count);
@@ -21,7 +21,11 @@ double MeanJointError(const Clip& truth, const Clip& tracked) {
   long long n = 0;
   for (int f = 0; f < frames; ++f) {
     const std::vector<glm::dvec3> a = FrameJointPositions(truth, f), b = FrameJointPositions(tracked, f);
-    for (std::size_t j = 0; j < a.size(); ++j) sum += glm::distance(a[j], b[j]), ++n;
+    if (joints.empty()) {
+      for (std::size_t j = 0; j < a.size(); ++j) sum += glm::distance(a[j], b[j]), ++n;
+    } else {
+      for (const int j : joints) sum += glm::distance(a[static_cast<std::size_t>(j)], b[static_cast<std::size_t>(j)]), ++n;
+    }
   }
   return n ? sum / static_cast<double>(n) : 0.0;
 }

@@ -9,14 +9,17 @@
 //    reference's bounding-box diagonal.
 #pragma once
 
+#include <span>
+
 #include "wavanim/capture/point_cloud.h"
 #include "wavanim/runtime/clip.h"
 
 namespace wavanim::capture {
 
 // Mean joint position error (metres) of `tracked` against `truth`: clips of
-// one skeleton, compared over their common frames.
-double MeanJointError(const Clip& truth, const Clip& tracked);
+// one skeleton, compared over their common frames; over `joints` only when
+// given (e.g. the joints that carry a link, leaving out fingers).
+double MeanJointError(const Clip& truth, const Clip& tracked, std::span<const int> joints = {});
 
 struct GeometryPsnr {
   double d1_db = 0.0, d2_db = 0.0;
