@@ -62,13 +62,14 @@ if(WAVANIM_DATA_TESTS)
 # Data tests: use ../shared/data (or $WAVANIM_DATA) and skip without it.
 add_executable(wavanim_data_tests
   data_asf_amc_vs_bvh_test.cpp
+  data_capture_test.cpp
   data_codec_test.cpp
   data_import_test.cpp
   data_pose_prior_test.cpp
   data_retarget_test.cpp
   data_synthesis_test.cpp
 )
-target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::synthesis GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::synthesis wavanim::capture GTest::gtest_main nlohmann_json::nlohmann_json)
 # The same tinygltf configuration as bake/ (the tests read files with tinygltf directly).
 target_compile_definitions(wavanim_data_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

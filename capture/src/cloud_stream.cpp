@@ -155,7 +155,9 @@ int AtlasWidth(const std::vector<LinkLayout>& links, bool model) {
 // link's frame, with colours — what both sides bin the residuals against.
 struct LinkModel {
   PointCloud points;
-  Binned reference;  // binned on the residual grid
+  Binned reference;                 // binned on the residual grid
+  std::vector<int> residual_cell;   // per point: its residual cell, or -1 (beyond the link's extent)
+  std::vector<float> radius;        // per point
 };
 
 void DecodeModel(const std::vector<LinkLayout>& links, const GreyImage& depth, const RgbImage& colour, bool residuals, std::vector<LinkModel>* out) {
@@ -172,7 +174,15 @@ void DecodeModel(const std::vector<LinkLayout>& links, const GreyImage& depth, c
         m.points.normals.push_back(n);
         m.points.colors.push_back({colour.pixels[3 * at], colour.pixels[3 * at + 1], colour.pixels[3 * at + 2]});
       }
-    if (residuals) m.reference = Bin(link.cylinder, link.residual, m.points.positions, m.points.colors);
+    if (!residuals) continue;
+    m.reference = Bin(link.cylinder, link.residual, m.points.positions, m.points.colors);
+    for (const glm::vec3& p : m.points.positions) {
+      int u, v;
+      float r;
+      const bool inside = CellOf(link.cylinder, link.residual, p, &u, &v, &r);
+      m.residual_cell.push_back(inside ? v * link.residual.width + u : -1);
+      m.radius.push_back(r);
+    }
   }
 }
 
@@ -463,25 +473,39 @@ PointCloud CloudStreamReader::DecodeFrame(int f) const {
     throw ImportError(s.file, "byte " + std::to_string(colour_at), e);
   const std::vector<glm::dmat4> model = Pose(s.motion, f);
   PointCloud out;
+  auto residual_colour = [&](std::size_t at, int c) { return static_cast<float>(colour.pixels[3 * at + static_cast<std::size_t>(c)]) - 128.0f; };
   for (std::size_t l = 0; l < s.links.size(); ++l) {
     const LinkLayout& link = s.links[l];
-    const Binned& ref = s.model[l].reference;
+    const LinkModel& lm = s.model[l];
     const glm::dmat4& m = model[static_cast<std::size_t>(link.joint)];
-    for (int v = 0; v < link.residual.height; ++v)
-      for (int u = 0; u < link.residual.width; ++u) {
-        const std::size_t at = static_cast<std::size_t>(link.residual.row + v) * s.residual_width + u;
-        if (depth.pixels[at] == 0) continue;
-        const std::size_t k = static_cast<std::size_t>(v) * link.residual.width + u;
-        const float base = ref.count[k] ? ref.radius[k] : link.cylinder.radius;
-        const float r = std::max(0.0f, base + static_cast<float>((static_cast<int>(depth.pixels[at]) - 128) * s.depth_step));
-        glm::vec3 n;
-        const glm::vec3 p = CellPoint(link.cylinder, link.residual, u, v, r, &n);
-        const glm::vec3 base_colour = ref.count[k] ? ref.colour[k] : glm::vec3(128.0f);
-        out.positions.emplace_back(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
-        out.normals.emplace_back(glm::normalize(glm::dvec3(m * glm::dvec4(glm::dvec3(n), 0.0))));
-        out.colors.push_back({Byte(base_colour.x + colour.pixels[3 * at] - 128.0f), Byte(base_colour.y + colour.pixels[3 * at + 1] - 128.0f),
-                              Byte(base_colour.z + colour.pixels[3 * at + 2] - 128.0f)});
-      }
+    auto emit = [&](const glm::vec3& p, const glm::vec3& n, const glm::vec3& rgb) {
+      out.positions.emplace_back(glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)));
+      out.normals.emplace_back(glm::normalize(glm::dvec3(m * glm::dvec4(glm::dvec3(n), 0.0))));
+      out.colors.push_back({Byte(rgb.x), Byte(rgb.y), Byte(rgb.z)});
+    };
+    auto atlas = [&](int k) { return static_cast<std::size_t>(link.residual.row + k / link.residual.width) * s.residual_width + static_cast<std::size_t>(k % link.residual.width); };
+    // Model points whose residual cell has points now, moved by its radius
+    // and colour residuals (at every resolution the model's density is kept).
+    for (std::size_t i = 0; i < lm.points.size(); ++i) {
+      const int k = lm.residual_cell[i];
+      if (k < 0) continue;
+      const std::size_t at = atlas(k);
+      if (depth.pixels[at] == 0) continue;
+      const float dr = static_cast<float>((static_cast<int>(depth.pixels[at]) - 128) * s.depth_step);
+      const glm::vec3 radial = lm.points.normals[i];  // the cylinder's radial direction at the point
+      const glm::vec3 p = lm.points.positions[i] + (std::max(0.0f, lm.radius[i] + dr) - lm.radius[i]) * radial;
+      const Rgb& c = lm.points.colors[i];
+      emit(p, radial, glm::vec3(c[0] + residual_colour(at, 0), c[1] + residual_colour(at, 1), c[2] + residual_colour(at, 2)));
+    }
+    // Cells with points now where the model has none: one point at the cell.
+    for (int k = 0; k < static_cast<int>(link.residual.cells()); ++k) {
+      const std::size_t at = atlas(k);
+      if (depth.pixels[at] == 0 || lm.reference.count[static_cast<std::size_t>(k)]) continue;
+      const float r = std::max(0.0f, link.cylinder.radius + static_cast<float>((static_cast<int>(depth.pixels[at]) - 128) * s.depth_step));
+      glm::vec3 n;
+      const glm::vec3 p = CellPoint(link.cylinder, link.residual, k % link.residual.width, k / link.residual.width, r, &n);
+      emit(p, n, glm::vec3(128.0f + residual_colour(at, 0), 128.0f + residual_colour(at, 1), 128.0f + residual_colour(at, 2)));
+    }
   }
   return out;
 }

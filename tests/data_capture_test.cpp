@@ -1,0 +1,86 @@
+// capture/ on real data: the one real RGB-D frame of ../shared/data (PCL's
+// five_people.pcd, binary_compressed) loads with its valid points and
+// colours, normals estimated toward the sensor; a CMU clip is tracked
+// through its synthetic capture within a bound (docs/capture.md).
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/metrics.h"
+#include "wavanim/capture/articulated_icp.h"
+#include "wavanim/capture/capture_metrics.h"
+#include "wavanim/capture/cloud_files.h"
+#include "wavanim/capture/cloud_synthesis.h"
+#include "wavanim/capture/pcd_io.h"
+#include "wavanim/capture/pose_clip.h"
+#include "wavanim/runtime/local_pose.h"
+
+namespace wavanim::capture {
+namespace {
+
+TEST(DataCapture, RealPcdFrameLoads) {
+  WAVANIM_REQUIRE_DATA(data);
+  const std::string path = data + "/pointcloud/pcl/five_people.pcd";
+  const PcdCloud pcd = ReadPcdFile(path);
+  EXPECT_EQ(pcd.width, 640u);
+  EXPECT_EQ(pcd.height, 480u);
+  EXPECT_EQ(pcd.cloud.size(), 239'075u);  // the README's valid points
+  EXPECT_EQ(pcd.missing, 640u * 480u - 239'075u);
+  ASSERT_TRUE(pcd.cloud.has_colors());
+  EXPECT_EQ(pcd.cloud.Validate(), "");
+  // Colours vary (not all one value) and depths are in front of the sensor.
+  std::set<std::uint32_t> colours;
+  for (std::size_t i = 0; i < pcd.cloud.size(); i += 97) colours.insert(pcd.cloud.colors[i][0] << 16 | pcd.cloud.colors[i][1] << 8 | pcd.cloud.colors[i][2]);
+  EXPECT_GT(colours.size(), 100u);
+  for (std::size_t i = 0; i < pcd.cloud.size(); i += 101) EXPECT_GT(pcd.cloud.positions[i].z, 0.0f);
+  const PointCloud with_normals = ReadCloudFile(path);
+  ASSERT_TRUE(with_normals.has_normals());
+  int facing = 0, counted = 0;
+  for (std::size_t i = 0; i < with_normals.size(); i += 101, ++counted) facing += glm::dot(with_normals.normals[i], -with_normals.positions[i]) >= 0.0f;
+  EXPECT_EQ(facing, counted);  // toward the viewpoint (the origin)
+}
+
+TEST(DataCapture, HeldOutCmuClipTrackedWithinBound) {
+  WAVANIM_REQUIRE_DATA(data);
+  const ImportedClip source = ImportClip(data + "/cmu/daz/06/06_01.bvh");
+  const Clip all = SubsampleClip(source.clip, 30.0);
+  Clip truth;
+  truth.skeleton = all.skeleton;
+  truth.sample_rate = 30.0;
+  truth.Allocate(60);
+  for (int c = 0; c < all.channel_count(); ++c)
+    for (int f = 0; f < 60; ++f) truth.channel(c)[f] = all.value(c, 5 + f);
+  const Skeleton& s = *truth.skeleton;
+  const ArticulatedBody body = ArticulatedBody::FromSkeleton(s);
+  const std::vector<glm::dvec3> joints = ComputeClipJointPositions(truth);
+  glm::dvec3 center(0.0);
+  double floor = 1e30;
+  for (const glm::dvec3& p : joints) center += p, floor = std::min(floor, p.y);
+  center /= static_cast<double>(joints.size());
+  const std::vector<DepthCamera> cameras = RingOfCameras(center, body.height(), floor, 10, 3.0);
+  CloudSynthesisOptions o;
+  o.noise_cm = 1.0;
+  std::vector<glm::dmat4> model(static_cast<std::size_t>(s.joint_count()));
+  std::vector<TransformT<double>> pose(model.size());
+  ClipFrameLocalPose<double>(truth, 0, pose);
+  ComputeModelMatrices(truth, 0, model);
+  ArticulatedTracker tracker(s, body, pose, SynthesizeCloud(body, model, cameras, o, 0));
+  Clip tracked;
+  tracked.skeleton = truth.skeleton;
+  tracked.sample_rate = 30.0;
+  tracked.Allocate(60);
+  PoseClipWriter writer(&tracked);
+  writer.Store(0, pose);
+  for (int f = 1; f < 60; ++f) {
+    ComputeModelMatrices(truth, f, model);
+    tracker.Track(SynthesizeCloud(body, model, cameras, o, static_cast<std::uint64_t>(f)));
+    tracker.LocalPose(pose);
+    writer.Store(f, pose);
+  }
+  EXPECT_LT(MeanJointError(truth, tracked), 0.03);  // measured 1.5 cm (docs/capture.md)
+}
+
+}  // namespace
+}  // namespace wavanim::capture
