@@ -41,7 +41,7 @@ struct SurfacePoint {
 
 std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_height, double floor_y, int count, double distance) {
   std::vector<DepthCamera> cameras(static_cast<std::size_t>(std::max(count, 0)));
-  const double y = floor_y + 1.2 * body_height * 0.6;
+  const double y = floor_y + 0.72 * body_height;
   for (int i = 0; i < count; ++i) {
     const double a = 2.0 * std::numbers::pi * i / count;
     cameras[i].position = glm::dvec3(center.x + distance * std::sin(a), y, center.z + distance * std::cos(a));

@@ -1,5 +1,6 @@
 #include "wavanim/capture/pcd_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <climits>
 #include <cstdint>
@@ -165,7 +166,7 @@ PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t
   PcdCloud out;
   out.width = width, out.height = height, out.viewpoint = viewpoint;
   PointCloud& cloud = out.cloud;
-  cloud.positions.reserve(static_cast<std::size_t>(points));
+  cloud.positions.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(points, body.size() / 8)));  // a hint, never more than the file could hold
   auto add = [&](auto&& value, auto&& colour, std::uint64_t i, const std::string& at) {
     const glm::vec3 p(static_cast<float>(value(ix)), static_cast<float>(value(iy)), static_cast<float>(value(iz)));
     if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) { ++out.missing; return; }
@@ -181,6 +182,8 @@ PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t
     if (irgb >= 0) cloud.colors.push_back(colour());
   };
   if (data == "ascii") {
+    if (points > body.size() / (2 * fields.size()) + 1)
+      throw ImportError(file, where, std::to_string(points) + " points of " + std::to_string(fields.size()) + " values cannot fit in the " + std::to_string(body.size()) + " bytes of data");
     std::size_t p = 0;
     int l = line;
     for (std::uint64_t i = 0; i < points; ++i) {

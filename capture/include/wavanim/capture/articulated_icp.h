@@ -11,8 +11,12 @@
 // threshold are fitted again against the points no well-fitted link
 // claims, kept where that lowers their error.
 //
-// Streaming: Track() takes one cloud at a time and allocates only while
-// a cloud is larger than any before.
+// Before the links, the whole body is fitted as one rigid ICP; a link's ICP
+// may also fit the links below it and take correspondences both ways
+// (TrackerOptions; docs/capture.md#tracking says what each measured).
+//
+// Streaming: Track() takes one cloud at a time (it allocates per frame: an
+// offline and editor-side tracker, not a game's per-frame path).
 #pragma once
 
 #include <memory>

@@ -37,8 +37,8 @@ struct CloudSynthesisOptions {
 };
 
 // `count` cameras evenly spaced on a horizontal ring around `center` at
-// `distance`, at 1.2 x the body's height above its lowest rest point's
-// level, looking at `center`.
+// `distance`, at 0.72 of the body's height above `floor_y` (about the
+// shoulders), looking at the middle of the body's height above `center`.
 std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_height, double floor_y, int count, double distance);
 
 // One frame: the body posed by `model` (model matrices of every joint).
