@@ -22,6 +22,7 @@ add_library(wavanim_bake
   src/import/asf_amc.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp
+  src/import/gltf_mesh.cpp
   src/import/wclip.cpp
   src/export/bvh.cpp
   src/export/export.cpp

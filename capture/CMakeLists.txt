@@ -21,6 +21,7 @@ add_library(wavanim_capture
   src/point_cloud.cpp
   src/point_kd_tree.cpp
   src/pose_clip.cpp
+  src/skinned_surface.cpp
 )
 add_library(wavanim::capture ALIAS wavanim_capture)
 target_include_directories(wavanim_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,6 +7,7 @@
 
 #include "test_support.h"
 #include "wavanim/bake/export/bvh.h"
+#include "wavanim/bake/import/gltf_mesh.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/capture/articulated_icp.h"
@@ -339,6 +340,12 @@ TEST(ArticulatedIcp, FirstPoseFitFindsAShiftedTurnedBody) {
     unfitted += glm::distance(glm::dvec3(at_rest[j][3]), glm::dvec3(model[j][3])) / s.joint_count();
   }
   EXPECT_LT(error, 0.05) << "mean joint error " << error << " m (" << unfitted << " m at rest)";
+}
+
+TEST(SkinnedSurface, AClipWithoutAMeshIsRefused) {
+  const Capture c = MakeCapture(2, 30);
+  ImportedClip walk = c.walk;
+  EXPECT_NE(ErrorOf([&] { ReadGltfSkinnedMeshes(walk); }).find("not a glTF clip"), std::string::npos);
 }
 
 // ---- images and the stream ----

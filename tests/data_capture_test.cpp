@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
+#include "wavanim/bake/import/gltf_mesh.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/capture/articulated_icp.h"
@@ -15,6 +16,7 @@
 #include "wavanim/capture/cloud_synthesis.h"
 #include "wavanim/capture/pcd_io.h"
 #include "wavanim/capture/pose_clip.h"
+#include "wavanim/capture/skinned_surface.h"
 #include "wavanim/runtime/local_pose.h"
 
 namespace wavanim::capture {
@@ -80,6 +82,30 @@ TEST(DataCapture, HeldOutCmuClipTrackedWithinBound) {
     writer.Store(f, pose);
   }
   EXPECT_LT(MeanJointError(truth, tracked), 0.03);  // measured 1.5 cm (docs/capture.md)
+}
+
+TEST(DataCapture, SkinnedGltfCharacterSurface) {
+  WAVANIM_REQUIRE_DATA(data);
+  const std::string path = data + "/gltf/CesiumMan/CesiumMan.glb";
+  const ImportedClip character = ImportClip(path);
+  const SkinnedSurface surface(ReadGltfSkinnedMeshes(character), path);
+  std::vector<glm::dmat4> model(static_cast<std::size_t>(character.clip.skeleton->joint_count()));
+  ComputeModelMatrices(character.clip, 0, model);
+  const std::vector<SurfacePoint> points = surface.Sample(model, 5000, 1, 0);
+  ASSERT_EQ(points.size(), 5000u);
+  // Standing, Y up, about 1.4 m tall (the character as any glTF viewer shows it).
+  glm::dvec3 low(1e30), high(-1e30);
+  std::set<int> colours;
+  for (const SurfacePoint& p : points) {
+    low = glm::min(low, p.position), high = glm::max(high, p.position);
+    colours.insert(p.colour[0] << 16 | p.colour[1] << 8 | p.colour[2]);
+    EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-6);
+  }
+  EXPECT_NEAR(high.y - low.y, 1.44, 0.1);
+  EXPECT_GT(colours.size(), 200u);  // from the texture, not one base colour
+  // Posed differently at another frame.
+  ComputeModelMatrices(character.clip, 12, model);
+  EXPECT_NE(surface.Sample(model, 10, 1, 0)[0].position, points[0].position);
 }
 
 }  // namespace

@@ -5,13 +5,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "arguments.h"
 #include "capture_inputs.h"
 #include "commands.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/export/bvh.h"
+#include "wavanim/bake/import/gltf_mesh.h"
 #include "wavanim/bake/import/import.h"
+#include "wavanim/bake/retarget.h"
 #include "wavanim/bake/text_scanner.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/capture/articulated_icp.h"
@@ -19,6 +24,7 @@
 #include "wavanim/capture/cloud_stream.h"
 #include "wavanim/capture/cloud_synthesis.h"
 #include "wavanim/capture/ply_io.h"
+#include "wavanim/capture/skinned_surface.h"
 #include "wavanim/capture/pose_clip.h"
 #include "wavanim/runtime/local_pose.h"
 
@@ -42,13 +48,14 @@ std::string FrameName(int f) {
 
 int SynthCloud(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "points", "cameras", "noise", "drop", "holes", "seed", "fps", "frames", "first"});
+  valued.insert({"output", "points", "cameras", "noise", "drop", "holes", "seed", "fps", "frames", "first", "mesh"});
   const Arguments args(argv, valued, {});
   if (args.help()) {
     std::printf(
-        "usage: wavanim synth-cloud CLIP -o FRAMES/ [--points 10000] [--drop 0.75] [--noise 0] [--cameras 10]\n"
-        "                           [--holes 0.02] [--fps 30] [--first 0] [--frames N] [--seed 1]\n\n"
-        "Point clouds of the clip's skeleton dressed in capsules around its bones, seen by depth cameras on a ring\n"
+        "usage: wavanim synth-cloud CLIP -o FRAMES/ [--mesh M.glb] [--points 10000] [--drop 0.75] [--noise 0]\n"
+        "                           [--cameras 10] [--holes 0.02] [--fps 30] [--first 0] [--frames N] [--seed 1]\n\n"
+        "Point clouds of the clip's skeleton dressed in capsules around its bones (or, with --mesh, of a skinned glTF\n"
+        "character, the clip retargeted onto its skeleton when it is another one), seen by depth cameras on a ring\n"
         "around the subject (docs/capture.md#synthetic-captures): --points visible surface points per frame, of\n"
         "which --drop are removed at random (the paper: 10 000 and 75 %%), depth noise --noise CM along each camera\n"
         "ray, --holes of each camera's image tiles lost. Writes FRAMES/frame_NNNNN.ply (x y z nx ny nz red green\n"
@@ -73,6 +80,25 @@ int SynthCloud(const std::vector<std::string>& argv) {
   if (!(fps > 0 && fps <= 1000)) throw UsageError("--fps must be in (0, 1000]");
 
   ImportedClip source = ImportClip(args.positional()[0], ImportOptionsFrom(args));
+  std::optional<capture::SkinnedSurface> mesh;
+  if (const auto mesh_path = args.value("mesh")) {
+    ImportOptions mesh_options = ImportOptionsFrom(args);
+    mesh_options.gltf_animation.clear();
+    const ImportedClip character = ImportClip(*mesh_path, mesh_options);
+    mesh.emplace(ReadGltfSkinnedMeshes(character), *mesh_path);
+    if (character.clip.skeleton->LayoutHash() != source.clip.skeleton->LayoutHash()) {
+      RetargetMap map;
+      try {
+        map = FindRetargetMap(*source.clip.skeleton, *character.clip.skeleton);
+      } catch (const Error& e) {
+        throw Error(std::string(e.what()) + "; retarget the clip first: wavanim retarget " + args.positional()[0] + " --onto " + *mesh_path +
+                    " --map T=S,... -o CLIP_ON_MESH.bvh");
+      }
+      source.clip = RetargetClip(source.clip, character.clip.skeleton, map);
+      std::fprintf(stderr, "retargeted %s onto the skeleton of %s\n", args.positional()[0].c_str(), mesh_path->c_str());
+    }
+    source.source = character.source;  // the truth is written on the character's skeleton, in its unit
+  }
   Clip clip = capture::SubsampleClip(source.clip, fps);
   const int first = static_cast<int>(args.number("first", 0));
   if (first < 0 || first >= clip.frame_count) throw UsageError("--first must be a frame of the clip at --fps (0.." + std::to_string(clip.frame_count - 1) + ")");
@@ -101,7 +127,10 @@ int SynthCloud(const std::vector<std::string>& argv) {
   std::size_t points = 0;
   for (int f = 0; f < clip.frame_count; ++f) {
     ComputeModelMatrices(clip, f, model);
-    const capture::PointCloud cloud = capture::SynthesizeCloud(body, model, cameras, options, static_cast<std::uint64_t>(f));
+    const capture::PointCloud cloud =
+        mesh ? capture::SeenByCameras(mesh->Sample(model, std::max(3 * options.points, 1000), options.seed, static_cast<std::uint64_t>(f)), cameras, options,
+                                      static_cast<std::uint64_t>(f))
+             : capture::SynthesizeCloud(body, model, cameras, options, static_cast<std::uint64_t>(f));
     points += cloud.size();
     outputs.Add((std::filesystem::path(*output) / FrameName(f)).string(), capture::PlyBytes(cloud));
   }
@@ -110,8 +139,9 @@ int SynthCloud(const std::vector<std::string>& argv) {
   outputs.Add((std::filesystem::path(*output) / "truth.bvh").string(), ExportBvh(truth));
   outputs.Add((std::filesystem::path(*output) / "cameras.json").string(), capture::CamerasJson(cameras, clip.sample_rate, options));
   outputs.Commit();
-  std::fprintf(stderr, "%d frames at %.4g Hz, %.0f points per frame on %zu links, %d cameras -> %s\n", clip.frame_count, clip.sample_rate,
-               static_cast<double>(points) / clip.frame_count, body.links().size(), options.cameras, output->c_str());
+  std::fprintf(stderr, "%d frames at %.4g Hz, %.0f points per frame of %s, %d cameras -> %s\n", clip.frame_count, clip.sample_rate,
+               static_cast<double>(points) / clip.frame_count, mesh ? "the skinned mesh" : (std::to_string(body.links().size()) + " capsule links").c_str(),
+               options.cameras, output->c_str());
   return 0;
 }
 
@@ -151,9 +181,14 @@ int TrackCloud(const std::vector<std::string>& argv) {
   const std::vector<std::filesystem::path> frames = capture::CloudFrames(args.positional()[0]);
   double fps = 30.0;
   if (const std::filesystem::path cameras = std::filesystem::path(args.positional()[0]) / "cameras.json"; std::filesystem::exists(cameras)) {
-    const std::string text = ReadFileBytes(cameras.string(), 1 << 20);
-    if (const auto at = text.find("\"rate\":"); at != std::string::npos) fps = std::atof(text.c_str() + at + 7);
-    if (!(fps > 0 && fps <= 1000)) fps = 30.0;
+    // synth-cloud's record of the frames: their rate.
+    const nlohmann::json j = nlohmann::json::parse(ReadFileBytes(cameras.string(), 1 << 20), nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw ImportError(cameras.string(), "", "not a JSON object");
+    if (j.contains("rate")) {
+      if (!j["rate"].is_number() || !(j["rate"].get<double>() > 0 && j["rate"].get<double>() <= 1000))
+        throw ImportError(cameras.string(), "rate", "not a rate in (0, 1000] Hz");
+      fps = j["rate"].get<double>();
+    }
   }
   fps = args.number("fps", fps);
   if (!(fps > 0 && fps <= 1000)) throw UsageError("--fps must be in (0, 1000]");

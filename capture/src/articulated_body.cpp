@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 
@@ -47,14 +48,17 @@ ArticulatedBody ArticulatedBody::FromSkeleton(const Skeleton& s, const BodyOptio
   RestLocalPose<double>(s, local);
   std::vector<glm::dmat4> model(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) model[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : model[s.joints[j].parent]) * ToMatrix(local[j]);
-  double low = 1e30, high = -1e30;
-  for (int j = 0; j < n; ++j) low = std::min(low, model[j][3][1]), high = std::max(high, model[j][3][1]);
-  for (const EndSite& e : s.end_sites) {
-    const double y = (model[e.parent] * glm::dvec4(glm::dvec3(e.offset), 1.0)).y;
-    low = std::min(low, y), high = std::max(high, y);
-  }
+  // The body's size: the largest extent of the rest pose along any axis (a
+  // rest pose need not stand along Y: a glTF's Z-up root exported to BVH
+  // rests lying down; a T-pose's arm span is about its height).
+  glm::dvec3 low(1e30), high(-1e30);
+  auto extend = [&](const glm::dvec3& p) { low = glm::min(low, p), high = glm::max(high, p); };
+  for (int j = 0; j < n; ++j) extend(glm::dvec3(model[j][3]));
+  for (const EndSite& e : s.end_sites) extend(glm::dvec3(model[e.parent] * glm::dvec4(glm::dvec3(e.offset), 1.0)));
   ArticulatedBody body;
-  body.height_ = high > low ? high - low : 1.0;
+  const glm::dvec3 extent = high - low;
+  body.height_ = std::max({extent.x, extent.y, extent.z});
+  if (!(body.height_ > 0)) body.height_ = 1.0;
   const double scale = std::clamp(body.height_ / 1.75, 0.3, 3.0);
 
   // Carrier: the joint itself when it rotates (or is the root), else its parent's carrier.

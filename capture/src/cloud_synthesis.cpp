@@ -32,15 +32,11 @@ Rgb Texture(const Capsule& c, double angle, double along) {
   return out;
 }
 
-struct SurfacePoint {
-  glm::dvec3 position, normal;
-  Rgb colour;
-};
-
 }  // namespace
 
 std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_height, double floor_y, int count, double distance) {
   std::vector<DepthCamera> cameras(static_cast<std::size_t>(std::max(count, 0)));
+  distance = std::max(distance, 1.7 * body_height);  // the whole body inside the 60 degree view
   const double y = floor_y + 0.72 * body_height;
   for (int i = 0; i < count; ++i) {
     const double a = 2.0 * std::numbers::pi * i / count;
@@ -50,8 +46,8 @@ std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_hei
   return cameras;
 }
 
-PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dmat4> model, std::span<const DepthCamera> cameras,
-                           const CloudSynthesisOptions& options, std::uint64_t frame_index) {
+std::vector<SurfacePoint> SampleCapsuleSurface(const ArticulatedBody& body, std::span<const glm::dmat4> model, int count, std::uint64_t seed,
+                                               std::uint64_t frame_index) {
   // World capsules and their areas.
   struct WorldCapsule {
     glm::dvec3 a, b, u, w;
@@ -85,12 +81,11 @@ PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dma
       capsules.push_back(wc);
     }
   }
-  // Dense candidates on the union of the capsules' surfaces.
-  RandomNormal rng = RandomNormal::Stream(options.seed, kSurface, frame_index);
-  const int candidates = std::max(3 * options.points, 1000);
+  // Candidates on the union of the capsules' surfaces.
+  RandomNormal rng = RandomNormal::Stream(seed, kSurface, frame_index);
   std::vector<SurfacePoint> surface;
-  surface.reserve(static_cast<std::size_t>(candidates));
-  for (int i = 0; i < candidates; ++i) {
+  surface.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
     const double pick = rng.Uniform() * area;
     const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::lower_bound(cumulative_area.begin(), cumulative_area.end(), pick) - cumulative_area.begin()), capsules.size() - 1);
     const WorldCapsule& c = capsules[k];
@@ -116,6 +111,11 @@ PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dma
       inside = o != k && SegmentDistance(p.position, capsules[o].a, capsules[o].b) < capsules[o].radius - 1e-4;
     if (!inside) surface.push_back(p);
   }
+  return surface;
+}
+
+PointCloud SeenByCameras(std::span<const SurfacePoint> surface, std::span<const DepthCamera> cameras, const CloudSynthesisOptions& options,
+                         std::uint64_t frame_index) {
   // Visibility: per camera, the nearest candidate depth in each pixel; a
   // point facing the camera and within `tolerance` of it is seen.
   constexpr double kTolerance = 0.015;
@@ -177,6 +177,12 @@ PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dma
     cloud.colors.push_back(p.colour);
   }
   return cloud;
+}
+
+PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dmat4> model, std::span<const DepthCamera> cameras,
+                           const CloudSynthesisOptions& options, std::uint64_t frame_index) {
+  const std::vector<SurfacePoint> surface = SampleCapsuleSurface(body, model, std::max(3 * options.points, 1000), options.seed, frame_index);
+  return SeenByCameras(surface, cameras, options, frame_index);
 }
 
 Clip SubsampleClip(const Clip& clip, double rate) {

@@ -79,6 +79,51 @@ void Silent(j_common_ptr, int) {}
 
 }  // namespace
 
+std::string DecodeRgbImage(std::string_view bytes, std::uint64_t max_pixels, RgbImage* out) {
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0) {
+    png_image png;
+    std::memset(&png, 0, sizeof png);
+    png.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) return std::string("PNG: ") + png.message;
+    if (static_cast<std::uint64_t>(png.width) * png.height > max_pixels) {
+      png_image_free(&png);
+      return "PNG of " + std::to_string(png.width) + " x " + std::to_string(png.height) + " pixels is too large";
+    }
+    png.format = PNG_FORMAT_RGB;
+    out->width = static_cast<int>(png.width), out->height = static_cast<int>(png.height);
+    out->pixels.assign(static_cast<std::size_t>(png.width) * png.height * 3, 0);
+    if (!png_image_finish_read(&png, nullptr, out->pixels.data(), 0, nullptr)) return std::string("PNG: ") + png.message;
+    return {};
+  }
+  if (bytes.size() < 4 || static_cast<unsigned char>(bytes[0]) != 0xff || static_cast<unsigned char>(bytes[1]) != 0xd8) return "neither PNG nor JPEG";
+  jpeg_decompress_struct d;
+  ErrorManager error;
+  d.err = jpeg_std_error(&error.base);
+  error.base.error_exit = ErrorExit;
+  error.base.emit_message = Silent;
+  if (setjmp(error.jump)) {
+    jpeg_destroy_decompress(&d);
+    return std::string("JPEG: ") + error.message;
+  }
+  jpeg_create_decompress(&d);
+  jpeg_mem_src(&d, reinterpret_cast<const unsigned char*>(bytes.data()), static_cast<unsigned long>(bytes.size()));
+  if (jpeg_read_header(&d, TRUE) != JPEG_HEADER_OK || static_cast<std::uint64_t>(d.image_width) * d.image_height > max_pixels) {
+    jpeg_destroy_decompress(&d);
+    return "JPEG: no image, or too large";
+  }
+  d.out_color_space = JCS_RGB;
+  jpeg_start_decompress(&d);
+  out->width = static_cast<int>(d.output_width), out->height = static_cast<int>(d.output_height);
+  out->pixels.assign(static_cast<std::size_t>(d.output_width) * d.output_height * 3, 0);
+  while (d.output_scanline < d.output_height) {
+    JSAMPROW row = out->pixels.data() + static_cast<std::size_t>(d.output_scanline) * d.output_width * 3;
+    jpeg_read_scanlines(&d, &row, 1);
+  }
+  jpeg_finish_decompress(&d);
+  jpeg_destroy_decompress(&d);
+  return {};
+}
+
 struct JpegEncoder::State {
   jpeg_compress_struct info;
   ErrorManager error;

@@ -48,7 +48,7 @@ class ArticulatedBody {
   // The link whose motion moves joint j (its own or its nearest ancestor's).
   int link_of_joint(int j) const { return link_of_joint_[static_cast<std::size_t>(j)]; }
   int joint_count() const { return static_cast<int>(link_of_joint_.size()); }
-  double height() const { return height_; }
+  double height() const { return height_; }  // the rest pose's largest extent (m)
 
   // Distance from `p` (world) to the surface of link l's capsules, negative
   // inside, given the carrying joints' model matrices.

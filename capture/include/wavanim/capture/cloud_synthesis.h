@@ -37,11 +37,31 @@ struct CloudSynthesisOptions {
 };
 
 // `count` cameras evenly spaced on a horizontal ring around `center` at
-// `distance`, at 0.72 of the body's height above `floor_y` (about the
+// `distance` (at least 1.7 body heights, so that the body fills no more than
+// the view), at 0.72 of the body's height above `floor_y` (about the
 // shoulders), looking at the middle of the body's height above `center`.
 std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_height, double floor_y, int count, double distance);
 
-// One frame: the body posed by `model` (model matrices of every joint).
+// A point of a subject's surface, before the cameras.
+struct SurfacePoint {
+  glm::dvec3 position{0.0}, normal{0.0, 1.0, 0.0};
+  Rgb colour{128, 128, 128};
+};
+
+// `count` random candidates on the union of the capsules' surfaces (those
+// inside another capsule left out), posed by `model` (model matrices of
+// every joint), coloured by the capsules' striped texture.
+std::vector<SurfacePoint> SampleCapsuleSurface(const ArticulatedBody& body, std::span<const glm::dmat4> model, int count, std::uint64_t seed,
+                                               std::uint64_t frame_index);
+
+// What the cameras make of a surface: the visible candidates (z-buffer per
+// camera, holes), `options.points` of them, the drop, the depth noise.
+// Needs candidates well beyond `options.points` (three times is enough).
+PointCloud SeenByCameras(std::span<const SurfacePoint> surface, std::span<const DepthCamera> cameras, const CloudSynthesisOptions& options,
+                         std::uint64_t frame_index);
+
+// One frame of the capsule body: SampleCapsuleSurface with three candidates
+// a wanted point, then SeenByCameras.
 PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dmat4> model, std::span<const DepthCamera> cameras,
                            const CloudSynthesisOptions& options, std::uint64_t frame_index);
 

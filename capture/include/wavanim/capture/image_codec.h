@@ -29,6 +29,10 @@ std::string EncodePng(const GreyImage& image, int bits);
 // allocation before decoding.
 std::string DecodePng(std::string_view bytes, std::uint64_t max_pixels, GreyImage* out);
 
+// A whole PNG or JPEG (a mesh's texture) as RGB, by its signature; an empty
+// string on success, else what is wrong. `max_pixels` bounds the allocation.
+std::string DecodeRgbImage(std::string_view bytes, std::uint64_t max_pixels, RgbImage* out);
+
 class JpegEncoder {
  public:
   explicit JpegEncoder(int quality);
