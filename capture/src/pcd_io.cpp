@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lzf_decompress.h"
+#include "line_words.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/text_scanner.h"
 
@@ -25,17 +26,6 @@ struct Field {
   std::size_t offset = 0;  // in a binary (AoS) point
 };
 
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
 
 template <typename T>
 T Number(std::string_view w, const std::string& file, int line, const char* what) {
@@ -86,7 +76,7 @@ PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t
     const std::size_t end = bytes.find('\n', pos);
     if (end == std::string_view::npos || end > (1u << 16))
       throw ImportError(file, std::to_string(line + 1), "no DATA line within the first 64 KiB (not a PCD file, or truncated)");
-    const auto w = Words(bytes.substr(pos, end - pos));
+    const auto w = LineWords(bytes.substr(pos, end - pos));
     pos = end + 1;
     ++line;
     if (w.empty() || w[0][0] == '#') continue;
@@ -191,7 +181,7 @@ PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t
       while (w.empty()) {
         if (p >= body.size()) throw ImportError(file, std::to_string(l), "file ends after " + std::to_string(i) + " of " + std::to_string(points) + " points");
         const std::size_t e = body.find('\n', p);
-        w = Words(body.substr(p, e == std::string_view::npos ? std::string_view::npos : e - p));
+        w = LineWords(body.substr(p, e == std::string_view::npos ? std::string_view::npos : e - p));
         p = e == std::string_view::npos ? body.size() : e + 1;
         ++l;
       }

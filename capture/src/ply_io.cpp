@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "line_words.h"
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/text_scanner.h"
 
@@ -77,17 +78,6 @@ int RoleOf(std::string_view name) {
   return kOther;
 }
 
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
 
 class BinaryCursor {
  public:
@@ -140,7 +130,7 @@ class AsciiCursor {
       line_text_ = bytes_.substr(pos_, end == std::string_view::npos ? std::string_view::npos : end - pos_);
       pos_ = end == std::string_view::npos ? bytes_.size() : end + 1;
       ++line_;
-      words_ = Words(line_text_);
+      words_ = LineWords(line_text_);
       next_ = 0;
       if (!words_.empty()) return;
     }
@@ -189,7 +179,7 @@ PointCloud ParsePly(std::string_view bytes, const std::string& file, const PlyRe
   std::vector<Element> elements;
   for (;;) {
     const std::string_view l = next_line();
-    const auto w = Words(l);
+    const auto w = LineWords(l);
     const std::string where = std::to_string(line_number);
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "end_header") break;
