@@ -27,6 +27,7 @@ constexpr double kModelRadiusUnit = 0.0005;  // metres per unit of the model's 1
 constexpr double kLinkReach = 0.10;          // frame points farther from every link are not the subject
 constexpr std::uint32_t kMaxLinks = 4096, kMaxFrames = 1'000'000;
 constexpr std::uint64_t kMaxGridCells = 1u << 22, kMaxAtlasPixels = 1u << 24;
+constexpr float kMaxExtent = 1e4f;  // metres: any cylinder value beyond it is refused
 
 // A link's cylinder, in its joint's frame: points are (angle, along, radius).
 struct Cylinder {
@@ -395,9 +396,13 @@ CloudStreamReader::CloudStreamReader(std::string bytes, const std::string& file)
     }
     l.cylinder.origin = {v[0], v[1], v[2]}, l.cylinder.axis = {v[3], v[4], v[5]}, l.cylinder.reference = {v[6], v[7], v[8]};
     l.cylinder.v_min = v[9], l.cylinder.v_max = v[10], l.cylinder.radius = v[11];
-    if (std::abs(glm::length(l.cylinder.axis) - 1.0f) > 1e-3f || std::abs(glm::length(l.cylinder.reference) - 1.0f) > 1e-3f ||
-        !(l.cylinder.v_max > l.cylinder.v_min) || !(l.cylinder.radius > 0))
-      r.Fail(at, "a link cylinder is degenerate");
+    // Unit, perpendicular axes and extents a body can have (|x| <= 10 km), so
+    // that no decoded point overflows a float.
+    bool sane = std::abs(glm::length(l.cylinder.axis) - 1.0f) <= 1e-3f && std::abs(glm::length(l.cylinder.reference) - 1.0f) <= 1e-3f &&
+                std::abs(glm::dot(l.cylinder.axis, l.cylinder.reference)) <= 1e-3f && l.cylinder.v_max > l.cylinder.v_min &&
+                l.cylinder.radius > 0 && l.cylinder.radius <= kMaxExtent;
+    for (const float x : v) sane = sane && std::abs(x) <= kMaxExtent;
+    if (!sane) r.Fail(at, "a link cylinder is degenerate or out of range");
     for (Grid* g : {&l.model, &l.residual}) {
       g->width = static_cast<int>(r.U32("grid width"));
       g->height = static_cast<int>(r.U32("grid height"));
@@ -420,6 +425,14 @@ CloudStreamReader::CloudStreamReader(std::string bytes, const std::string& file)
   if (s.motion.frame_count != s.frames) r.Fail(motion_at, "the motion has " + std::to_string(s.motion.frame_count) + " frames, the stream " + std::to_string(s.frames));
   for (const LinkLayout& l : s.links)
     if (l.joint < 0 || l.joint >= s.skeleton->joint_count()) r.Fail(links_at, "a link's joint " + std::to_string(l.joint) + " is not in the skeleton");
+  // The posed joints stay within reach of a body, at every frame (a motion
+  // may be finite and still throw a point to infinity).
+  for (int f = 0; f < s.frames; ++f)
+    for (const glm::dmat4& m : Pose(s.motion, f))
+      for (int c = 0; c < 4; ++c)
+        for (int k = 0; k < 3; ++k)
+          if (!(std::abs(m[c][k]) <= kMaxExtent))
+            r.Fail(motion_at, "the motion moves a joint out of range at frame " + std::to_string(f));
   if (s.residual_percent > 0) {
     for (int f = 0; f < s.frames; ++f) {
       for (auto* list : {&s.depth_images, &s.colour_images}) {
