@@ -381,7 +381,7 @@ CloudStreamReader::CloudStreamReader(std::string bytes, const std::string& file)
   if (!(s.depth_step > 0 && s.depth_step < 1)) r.Fail(r.position() - 8, "depth step out of range");
   const std::size_t links_at = r.position();
   const std::uint32_t links = r.U32("link count");
-  if (links == 0 || links > kMaxLinks || links > r.remaining() / 64) r.Fail(links_at, "link count " + std::to_string(links) + " does not fit");
+  if (links == 0 || links > kMaxLinks || links > r.remaining() / 68) r.Fail(links_at, "link count " + std::to_string(links) + " does not fit");  // 68 bytes a link
   s.links.resize(links);
   int model_width = 1;
   int model_rows = 0;
