@@ -459,6 +459,10 @@ TEST_F(CaptureCli, SynthTrackCompressDecompress) {
   EXPECT_NE(track.out.find("frame_00012.ply: 1000 points"), std::string::npos) << track.out;
   const auto compress = RunTool("compress-cloud " + Path("frames") + " --motion " + Path("motion.bvh") + " -o " + Path("s.wpcs"));
   ASSERT_EQ(compress.exit_code, 0) << compress.out;
+  const auto inspect = RunTool("inspect " + Path("s.wpcs"));
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.out;
+  EXPECT_NE(inspect.out.find("\"frames\": 13"), std::string::npos) << inspect.out;
+  EXPECT_NE(RunTool("inspect " + Path("frames/frame_00000.ply")).out.find("\"points\": 1000"), std::string::npos);
   const auto decompress = RunTool("decompress-cloud " + Path("s.wpcs") + " -o " + Path("out"));
   ASSERT_EQ(decompress.exit_code, 0) << decompress.out;
   EXPECT_GT(ReadPlyFile(Path("out/frame_00012.ply")).size(), 500u);
