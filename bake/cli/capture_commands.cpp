@@ -238,18 +238,18 @@ namespace wavanim::cli {
 
 int CompressCloud(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "motion", "residuals", "depth-step", "jpeg-quality", "motion-error"});
+  valued.insert({"output", "motion", "residuals"});
+  valued.insert(kStreamOptionNames.begin(), kStreamOptionNames.end());
   const Arguments args(argv, valued, {});
   if (args.help()) {
     std::printf(
-        "usage: wavanim compress-cloud FRAMES/ --motion motion.bvh -o S.wpcs [--residuals 100] [--depth-step 0.2]\n"
-        "                              [--jpeg-quality 85] [--motion-error 0.05]\n\n"
+        "usage: wavanim compress-cloud FRAMES/ --motion motion.bvh -o S.wpcs [--residuals 100] [stream options]\n\n"
         "Codes the .ply/.pcd frames of FRAMES/ as a .wpcs stream (docs/format.md#wpcs): the first frame segmented into\n"
         "the links of the motion's skeleton at its first pose (the model), the motion baked by the wavelet codec\n"
         "(--motion-error CM, max virtual-vertex error), and per frame the residuals against the posed model on grids of\n"
         "--residuals %% of the model's cells (0: motion only; up to 400), radius in steps of --depth-step CM (8-bit PNG)\n"
-        "and colour as JPEG at --jpeg-quality. The motion is what track-cloud wrote for these frames.\n\n%s",
-        kImportOptionsHelp);
+        "and colour as JPEG at --jpeg-quality. The motion is what track-cloud wrote for these frames.\n\n%s\n%s",
+        kStreamOptionsHelp, kImportOptionsHelp);
     return 0;
   }
   if (args.positional().size() != 1) throw UsageError("expected exactly one FRAMES/ folder");
@@ -257,15 +257,9 @@ int CompressCloud(const std::vector<std::string>& argv) {
   const auto motion_path = args.value("motion");
   if (!output) throw UsageError("missing -o S.wpcs");
   if (!motion_path) throw UsageError("missing --motion motion.bvh");
-  capture::CloudStreamOptions options;
+  capture::CloudStreamOptions options = StreamOptionsFrom(args);
   options.residual_percent = static_cast<int>(args.number("residuals", options.residual_percent));
   if (options.residual_percent < 0 || options.residual_percent > 400) throw UsageError("--residuals must be in [0, 400]");
-  options.depth_step = args.number("depth-step", 100.0 * options.depth_step) / 100.0;
-  if (!(options.depth_step >= 1e-5 && options.depth_step <= 0.1)) throw UsageError("--depth-step must be in [0.001, 10] cm");
-  options.jpeg_quality = static_cast<int>(args.number("jpeg-quality", options.jpeg_quality));
-  if (options.jpeg_quality < 1 || options.jpeg_quality > 100) throw UsageError("--jpeg-quality must be in [1, 100]");
-  options.motion_error_cm = args.number("motion-error", options.motion_error_cm);
-  if (!(options.motion_error_cm > 0 && options.motion_error_cm <= 100)) throw UsageError("--motion-error must be in (0, 100] cm");
   const ImportedClip motion = ImportClip(*motion_path, ImportOptionsFrom(args));
   const std::vector<std::filesystem::path> paths = capture::CloudFrames(args.positional()[0]);
   if (static_cast<int>(paths.size()) != motion.clip.frame_count)

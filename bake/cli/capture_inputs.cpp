@@ -43,4 +43,24 @@ capture::TrackerOptions TrackerOptionsFrom(const Arguments& args) {
   return o;
 }
 
+const std::set<std::string> kStreamOptionNames = {"depth-step", "jpeg-quality", "motion-error"};
+
+const char* kStreamOptionsHelp =
+    "stream options (docs/capture.md#compression):\n"
+    "  --depth-step CM     radius residual step (0.4)\n"
+    "  --jpeg-quality Q    colour images, 1..100 (85)\n"
+    "  --motion-error CM   the motion's bake target, max virtual-vertex error (0.05)\n";
+
+capture::CloudStreamOptions StreamOptionsFrom(const Arguments& args) {
+  capture::CloudStreamOptions o;
+  o.depth_step = args.number("depth-step", 100.0 * o.depth_step) / 100.0;
+  if (!(o.depth_step >= 1e-5 && o.depth_step <= 0.1)) throw UsageError("--depth-step must be in [0.001, 10] cm");
+  const double q = args.number("jpeg-quality", o.jpeg_quality);
+  if (!(q >= 1 && q <= 100) || q != std::floor(q)) throw UsageError("--jpeg-quality must be an integer in [1, 100]");
+  o.jpeg_quality = static_cast<int>(q);
+  o.motion_error_cm = args.number("motion-error", o.motion_error_cm);
+  if (!(o.motion_error_cm > 0 && o.motion_error_cm <= 100)) throw UsageError("--motion-error must be in (0, 100] cm");
+  return o;
+}
+
 }  // namespace wavanim::cli

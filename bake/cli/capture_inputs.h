@@ -6,6 +6,7 @@
 
 #include "arguments.h"
 #include "wavanim/capture/articulated_icp.h"
+#include "wavanim/capture/cloud_stream.h"
 
 namespace wavanim::cli {
 
@@ -13,5 +14,11 @@ namespace wavanim::cli {
 extern const std::set<std::string> kTrackerOptionNames;
 extern const char* kTrackerOptionsHelp;
 capture::TrackerOptions TrackerOptionsFrom(const Arguments& args);
+
+// --depth-step, --jpeg-quality, --motion-error (the stream's coding; the
+// residual level is each command's own option)
+extern const std::set<std::string> kStreamOptionNames;
+extern const char* kStreamOptionsHelp;
+capture::CloudStreamOptions StreamOptionsFrom(const Arguments& args);
 
 }  // namespace wavanim::cli

@@ -51,19 +51,20 @@ int EvalCloud(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"noise", "frames", "first", "fps", "points", "drop", "methods", "json", "seed", "residuals"});
   valued.insert(kTrackerOptionNames.begin(), kTrackerOptionNames.end());
+  valued.insert(kStreamOptionNames.begin(), kStreamOptionNames.end());
   const Arguments args(argv, valued, {});
   if (args.help()) {
     std::printf(
         "usage: wavanim eval-cloud CLIPS... [--noise 0,0.5,1] [--frames 90] [--first 0] [--fps 30] [--points 10000]\n"
         "                          [--drop 0.75] [--methods articulated,no-global,rigid] [--residuals 0,25,100]\n"
-        "                          [--json R.json] [tracker options]\n\n"
+        "                          [--json R.json] [tracker options] [stream options]\n\n"
         "Synthesizes depth-camera clouds of each clip (as synth-cloud), tracks them from the true first pose with\n"
         "each method (articulated: ARTICP; no-global: without the second-moment check; rigid: one rigid ICP of the\n"
         "whole body) and prints mean joint position error, the paper's normalised joint error and frames per\n"
         "second of tracking on one core. Then codes the articulated method's result as .wpcs streams at each\n"
         "--residuals level (default 0,25,100; empty: none) and prints bytes per frame, the ratio against raw\n"
-        "points, D1/D2 PSNR, the PSNR of six rendered views and Draco's bytes at the same D1 (docs/capture.md).\n\n%s\n%s",
-        kTrackerOptionsHelp, kImportOptionsHelp);
+        "points, D1/D2 PSNR, the PSNR of six rendered views and Draco's bytes at the same D1 (docs/capture.md).\n\n%s\n%s\n%s",
+        kTrackerOptionsHelp, kStreamOptionsHelp, kImportOptionsHelp);
     return 0;
   }
   if (args.positional().empty()) throw UsageError("expected one or more CLIPS");
@@ -177,7 +178,7 @@ int EvalCloud(const std::vector<std::string>& argv) {
                 "|---|---|---|---|---|---|---|---|---|---|\n");
     for (const Compression& c : compression) {
       for (const double level : residual_levels) {
-        capture::CloudStreamOptions options;
+        capture::CloudStreamOptions options = StreamOptionsFrom(args);
         options.residual_percent = static_cast<int>(level);
         capture::CloudStreamReport sizes;
         const std::string bytes = capture::EncodeCloudStream(*c.body, c.link_models, c.motion, c.frames, options, &sizes);

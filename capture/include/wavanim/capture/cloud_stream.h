@@ -29,7 +29,7 @@ namespace wavanim::capture {
 
 struct CloudStreamOptions {
   int residual_percent = 100;  // 0: motion only; 100: a cell per model point; up to 400
-  double depth_step = 0.002;   // metres per residual unit (8 bits: +-25 cm at 2 mm)
+  double depth_step = 0.004;   // metres per residual unit (8 bits: +-50 cm at 4 mm)
   int jpeg_quality = 85;
   double motion_error_cm = 0.05;  // the motion's bake target (max virtual-vertex error)
 };
