@@ -104,6 +104,9 @@ configure_package_config_file(cmake/wavanimConfig.cmake.in
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wavanimConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
+# pkg-config for build systems other than CMake (the runtime only).
+configure_file(cmake/wavanim-runtime.pc.in ${CMAKE_CURRENT_BINARY_DIR}/wavanim-runtime.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wavanim-runtime.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wavanimConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/wavanimConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
