@@ -33,9 +33,9 @@ struct Box {
 };
 Box BoundingBox(const std::vector<glm::vec3>& points);  // zero box when empty
 
-// A small ball containing every point: Ritter's approximation refined by
-// shrinking passes (within ~1 % of the minimum ball on body-shaped clouds):
-// the normaliser of the paper's joint error.
+// A small ball containing every point: Ritter's approximation (up to ~5 %
+// larger than the minimum ball) refined by shrinking passes: the normaliser
+// of the paper's joint error.
 struct Ball {
   glm::vec3 center{0.0f};
   float radius = 0.0f;
