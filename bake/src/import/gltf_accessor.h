@@ -40,23 +40,11 @@ class AccessorReader {
     std::vector<float> out(a.count * static_cast<std::size_t>(components), 0.0f);
     if (a.count == 0) return out;
     if (a.bufferView < 0) return out;  // the specification: all zeros
-    if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))
-      Fail(path + ".bufferView", "index " + std::to_string(a.bufferView) + " out of range");
-    const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
-    const std::string view_path = "bufferViews[" + std::to_string(a.bufferView) + "]";
-    if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
-      Fail(view_path + ".buffer", "index " + std::to_string(view.buffer) + " out of range");
-    const std::vector<unsigned char>& data = model_.buffers[view.buffer].data;
     const std::uint64_t element_size = static_cast<std::uint64_t>(component_size) * components;
-    const std::uint64_t stride = view.byteStride ? view.byteStride : element_size;
-    if (stride < element_size) Fail(view_path + ".byteStride", "smaller than an element");
-    const std::uint64_t view_end = static_cast<std::uint64_t>(view.byteOffset) + view.byteLength;
-    if (view_end > data.size()) Fail(view_path, "extends past the end of its buffer");
-    const std::uint64_t first = static_cast<std::uint64_t>(view.byteOffset) + a.byteOffset;
-    const std::uint64_t last_end = first + stride * (a.count - 1) + element_size;
-    if (last_end > view_end) Fail(path, "extends past the end of its bufferView");
+    const unsigned char* first = Elements(a, path, element_size);
+    const std::uint64_t stride = Stride(a, element_size);
     for (std::size_t e = 0; e < a.count; ++e) {
-      const unsigned char* p = data.data() + first + stride * e;
+      const unsigned char* p = first + stride * e;
       for (int c = 0; c < components; ++c) {
         float v = Component(p + static_cast<std::size_t>(c) * component_size, a.componentType);
         if (!std::isfinite(v)) Fail(path, "element " + std::to_string(e) + " is not finite");
