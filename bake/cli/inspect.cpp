@@ -6,6 +6,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "wavanim/bake/clip_summary.h"
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/text_scanner.h"
 #include "wavanim/capture/cloud_stream.h"
@@ -15,11 +16,6 @@
 namespace wavanim::cli {
 
 namespace {
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // Point clouds and point-cloud streams: what they hold, as JSON.
 nlohmann::ordered_json CloudSummary(const std::string& path, const std::string& ext) {
@@ -70,7 +66,7 @@ int Inspect(const std::vector<std::string>& argv) {
     return 0;
   }
   if (args.positional().size() != 1) throw UsageError("expected exactly one FILE");
-  const std::string ext = Lower(std::filesystem::path(args.positional()[0]).extension().string());
+  const std::string ext = LowerExtension(args.positional()[0]);
   if (ext == ".ply" || ext == ".pcd" || ext == ".wpcs") {
     std::printf("%s\n", CloudSummary(args.positional()[0], ext).dump(2).c_str());
     return 0;

@@ -44,4 +44,10 @@ bool IsClipFileName(const fs::path& path) {
   return false;
 }
 
+std::string LowerExtension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
 }  // namespace wavanim

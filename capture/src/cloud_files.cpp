@@ -4,21 +4,15 @@
 
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/capture/normal_estimation.h"
 #include "wavanim/capture/pcd_io.h"
 #include "wavanim/capture/ply_io.h"
 
 namespace wavanim::capture {
 
-namespace {
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-}  // namespace
-
 PointCloud ReadCloudFile(const std::string& path, bool estimate_normals) {
-  const std::string ext = Lower(std::filesystem::path(path).extension().string());
+  const std::string ext = LowerExtension(path);
   PointCloud cloud;
   NormalEstimationOptions normals;
   if (ext == ".ply") {
@@ -38,7 +32,7 @@ std::vector<std::filesystem::path> CloudFrames(const std::filesystem::path& fold
   std::vector<std::filesystem::path> frames;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    const std::string ext = Lower(entry.path().extension().string());
+    const std::string ext = LowerExtension(entry.path());
     if (entry.is_regular_file() && (ext == ".ply" || ext == ".pcd") && !IsOutputTemporary(entry.path().filename().string()))
       frames.push_back(entry.path());
   }

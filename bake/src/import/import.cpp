@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/acl_sjson.h"
 #include "wavanim/bake/import/asf_amc.h"
 #include "wavanim/bake/import/bvh.h"
@@ -11,14 +12,6 @@
 #include "wavanim/bake/import/wclip.h"
 
 namespace wavanim {
-
-namespace {
-std::string LowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-}  // namespace
 
 ImportedClip ImportClip(const std::string& path, const ImportOptions& options) {
   const std::string ext = LowerExtension(path);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <functional>
 #include <vector>
 
@@ -15,5 +16,8 @@ std::vector<std::filesystem::path> FilesUnder(const std::filesystem::path& folde
 
 // .bvh, .amc, .gltf, .glb, .acl.sjson (any letter case).
 bool IsClipFileName(const std::filesystem::path& path);
+
+// The extension of `path` in lower case, with its dot (".ply"), or empty.
+std::string LowerExtension(const std::filesystem::path& path);
 
 }  // namespace wavanim
