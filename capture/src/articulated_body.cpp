@@ -10,6 +10,7 @@
 #include "wavanim/bake/error.h"
 #include "wavanim/bake/retarget.h"
 #include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
 
 namespace wavanim::capture {
 
@@ -47,7 +48,7 @@ ArticulatedBody ArticulatedBody::FromSkeleton(const Skeleton& s, const BodyOptio
   std::vector<TransformT<double>> local(static_cast<std::size_t>(n));
   RestLocalPose<double>(s, local);
   std::vector<glm::dmat4> model(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) model[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : model[s.joints[j].parent]) * ToMatrix(local[j]);
+  LocalToModel<double>(s, local, model);
   // The body's size: the largest extent of the rest pose along any axis (a
   // rest pose need not stand along Y: a glTF's Z-up root exported to BVH
   // rests lying down; a T-pose's arm span is about its height).

@@ -11,6 +11,7 @@
 
 #include "wavanim/bake/error.h"
 #include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
 
 namespace wavanim::capture {
 
@@ -106,7 +107,7 @@ double DeltaSize(const glm::dmat4& d, double reach) {
 
 std::vector<glm::dmat4> ModelFromLocal(const Skeleton& s, std::span<const TransformT<double>> local) {
   std::vector<glm::dmat4> model(static_cast<std::size_t>(s.joint_count()));
-  for (int j = 0; j < s.joint_count(); ++j) model[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : model[s.joints[j].parent]) * ToMatrix(local[j]);
+  LocalToModel<double>(s, local, model);
   return model;
 }
 

@@ -8,8 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/metrics.h"
 #include "wavanim/capture/point_kd_tree.h"
-#include "wavanim/capture/pose_clip.h"
 
 namespace wavanim::capture {
 
@@ -17,14 +17,16 @@ double MeanJointError(const Clip& truth, const Clip& tracked, std::span<const in
   if (!truth.skeleton || !tracked.skeleton || truth.skeleton->joint_count() != tracked.skeleton->joint_count())
     throw Error("joint error: the clips are not of one skeleton");
   const int frames = std::min(truth.frame_count, tracked.frame_count);
+  const std::size_t joints_per_frame = static_cast<std::size_t>(truth.skeleton->joint_count());
+  const std::vector<glm::dvec3> a = ComputeClipJointPositions(truth), b = ComputeClipJointPositions(tracked);  // frame-major
   double sum = 0.0;
   long long n = 0;
   for (int f = 0; f < frames; ++f) {
-    const std::vector<glm::dvec3> a = FrameJointPositions(truth, f), b = FrameJointPositions(tracked, f);
+    const std::size_t base = static_cast<std::size_t>(f) * joints_per_frame;
     if (joints.empty()) {
-      for (std::size_t j = 0; j < a.size(); ++j) sum += glm::distance(a[j], b[j]), ++n;
+      for (std::size_t j = 0; j < joints_per_frame; ++j) sum += glm::distance(a[base + j], b[base + j]), ++n;
     } else {
-      for (const int j : joints) sum += glm::distance(a[static_cast<std::size_t>(j)], b[static_cast<std::size_t>(j)]), ++n;
+      for (const int j : joints) sum += glm::distance(a[base + static_cast<std::size_t>(j)], b[base + static_cast<std::size_t>(j)]), ++n;
     }
   }
   return n ? sum / static_cast<double>(n) : 0.0;

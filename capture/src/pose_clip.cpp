@@ -34,17 +34,4 @@ void PoseClipWriter::Store(int f, std::span<const TransformT<double>> local) {
   }
 }
 
-std::vector<glm::dvec3> FrameJointPositions(const Clip& clip, int frame) {
-  const Skeleton& s = *clip.skeleton;
-  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
-  ClipFrameLocalPose<double>(clip, frame, local);
-  std::vector<glm::dmat4> model(local.size());
-  std::vector<glm::dvec3> out(local.size());
-  for (int j = 0; j < s.joint_count(); ++j) {
-    model[j] = (s.joints[j].parent < 0 ? glm::dmat4(1.0) : model[s.joints[j].parent]) * ToMatrix(local[j]);
-    out[j] = glm::dvec3(model[j][3]);
-  }
-  return out;
-}
-
 }  // namespace wavanim::capture

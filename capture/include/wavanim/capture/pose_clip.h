@@ -25,7 +25,4 @@ class PoseClipWriter {
   std::vector<glm::dquat> previous_quaternion_;
 };
 
-// Model-space joint positions of one frame of a clip (metres).
-std::vector<glm::dvec3> FrameJointPositions(const Clip& clip, int frame);
-
 }  // namespace wavanim::capture
