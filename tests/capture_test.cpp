@@ -216,12 +216,7 @@ Capture MakeCapture(int frames, double fps) {
   ImportedClip walk = MakeSyntheticWalk(o);
   Clip clip = SubsampleClip(walk.clip, fps);
   ArticulatedBody body = ArticulatedBody::FromSkeleton(*clip.skeleton);
-  const std::vector<glm::dvec3> joints = ComputeClipJointPositions(clip);
-  glm::dvec3 center(0.0);
-  double floor = 1e30;
-  for (const glm::dvec3& p : joints) center += p, floor = std::min(floor, p.y);
-  center /= static_cast<double>(joints.size());
-  std::vector<DepthCamera> cameras = RingOfCameras(center, body.height(), floor, 8, 3.0);
+  std::vector<DepthCamera> cameras = RingOfCamerasAround(clip, body.height(), 8, 3.0);
   return {std::move(walk), std::move(clip), std::move(body), std::move(cameras)};
 }
 

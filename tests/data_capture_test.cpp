@@ -48,20 +48,10 @@ TEST(DataCapture, HeldOutCmuClipTrackedWithinBound) {
   WAVANIM_REQUIRE_DATA(data);
   const ImportedClip source = ImportClip(data + "/cmu/daz/06/06_01.bvh");
   const Clip all = SubsampleClip(source.clip, 30.0);
-  Clip truth;
-  truth.skeleton = all.skeleton;
-  truth.sample_rate = 30.0;
-  truth.Allocate(60);
-  for (int c = 0; c < all.channel_count(); ++c)
-    for (int f = 0; f < 60; ++f) truth.channel(c)[f] = all.value(c, 5 + f);
+  const Clip truth = ClipFrames(all, 5, 60);
   const Skeleton& s = *truth.skeleton;
   const ArticulatedBody body = ArticulatedBody::FromSkeleton(s);
-  const std::vector<glm::dvec3> joints = ComputeClipJointPositions(truth);
-  glm::dvec3 center(0.0);
-  double floor = 1e30;
-  for (const glm::dvec3& p : joints) center += p, floor = std::min(floor, p.y);
-  center /= static_cast<double>(joints.size());
-  const std::vector<DepthCamera> cameras = RingOfCameras(center, body.height(), floor, 10, 3.0);
+  const std::vector<DepthCamera> cameras = RingOfCamerasAround(truth, body.height(), 10, 3.0);
   CloudSynthesisOptions o;
   o.noise_cm = 1.0;
   std::vector<glm::dmat4> model(static_cast<std::size_t>(s.joint_count()));

@@ -103,23 +103,10 @@ int SynthCloud(const std::vector<std::string>& argv) {
   const int first = static_cast<int>(args.number("first", 0));
   if (first < 0 || first >= clip.frame_count) throw UsageError("--first must be a frame of the clip at --fps (0.." + std::to_string(clip.frame_count - 1) + ")");
   const int frames = args.value("frames") ? PositiveInt(args, "frames", 1, clip.frame_count - first) : clip.frame_count - first;
-  if (first > 0 || frames < clip.frame_count) {
-    Clip cut;
-    cut.skeleton = clip.skeleton;
-    cut.sample_rate = clip.sample_rate;
-    cut.Allocate(frames);
-    for (int c = 0; c < clip.channel_count(); ++c)
-      for (int f = 0; f < frames; ++f) cut.channel(c)[f] = clip.value(c, first + f);
-    clip = std::move(cut);
-  }
+  if (first > 0 || frames < clip.frame_count) clip = capture::ClipFrames(clip, first, frames);
   const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(*clip.skeleton);
   // The cameras stand around the subject's mean position, on its floor.
-  const std::vector<glm::dvec3> joints = ComputeClipJointPositions(clip);
-  glm::dvec3 center(0.0);
-  double floor_y = 1e30;
-  for (const glm::dvec3& p : joints) center += p, floor_y = std::min(floor_y, p.y);
-  center /= static_cast<double>(joints.size());
-  const std::vector<capture::DepthCamera> cameras = capture::RingOfCameras(center, body.height(), floor_y, options.cameras, options.camera_distance);
+  const std::vector<capture::DepthCamera> cameras = capture::RingOfCamerasAround(clip, body.height(), options.cameras, options.camera_distance);
 
   std::filesystem::create_directories(*output);
   OutputSet outputs;

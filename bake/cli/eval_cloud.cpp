@@ -106,21 +106,11 @@ int EvalCloud(const std::vector<std::string>& argv) {
     const Clip all = capture::SubsampleClip(source.clip, fps);
     const int frames = std::min(frames_wanted, all.frame_count - first);
     if (frames < 2) throw UsageError(path + ": fewer than 2 frames after --first at --fps");
-    Clip truth;
-    truth.skeleton = all.skeleton;
-    truth.sample_rate = all.sample_rate;
-    truth.Allocate(frames);
-    for (int c = 0; c < all.channel_count(); ++c)
-      for (int f = 0; f < frames; ++f) truth.channel(c)[f] = all.value(c, first + f);
+    const Clip truth = capture::ClipFrames(all, first, frames);
     const Skeleton& s = *truth.skeleton;
     bodies.push_back(std::make_unique<capture::ArticulatedBody>(capture::ArticulatedBody::FromSkeleton(s)));
     const capture::ArticulatedBody& body = *bodies.back();
-    const std::vector<glm::dvec3> joints = ComputeClipJointPositions(truth);
-    glm::dvec3 center(0.0);
-    double floor_y = 1e30;
-    for (const glm::dvec3& p : joints) center += p, floor_y = std::min(floor_y, p.y);
-    center /= static_cast<double>(joints.size());
-    const auto cameras = capture::RingOfCameras(center, body.height(), floor_y, synth.cameras, synth.camera_distance);
+    const auto cameras = capture::RingOfCamerasAround(truth, body.height(), synth.cameras, synth.camera_distance);
     std::vector<TransformT<double>> first_pose(static_cast<std::size_t>(s.joint_count()));
     ClipFrameLocalPose<double>(truth, 0, first_pose);
     for (const double noise : noises) {

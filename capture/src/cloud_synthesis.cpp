@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "wavanim/bake/metrics.h"
 #include "wavanim/bake/random_normal.h"
 
 namespace wavanim::capture {
@@ -179,6 +180,15 @@ PointCloud SeenByCameras(std::span<const SurfacePoint> surface, std::span<const 
   return cloud;
 }
 
+std::vector<DepthCamera> RingOfCamerasAround(const Clip& clip, double body_height, int count, double distance) {
+  const std::vector<glm::dvec3> joints = ComputeClipJointPositions(clip);
+  glm::dvec3 center(0.0);
+  double floor_y = 1e30;
+  for (const glm::dvec3& p : joints) center += p, floor_y = std::min(floor_y, p.y);
+  center /= std::max<double>(1.0, static_cast<double>(joints.size()));
+  return RingOfCameras(center, body_height, joints.empty() ? 0.0 : floor_y, count, distance);
+}
+
 PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dmat4> model, std::span<const DepthCamera> cameras,
                            const CloudSynthesisOptions& options, std::uint64_t frame_index) {
   const std::vector<SurfacePoint> surface = SampleCapsuleSurface(body, model, std::max(3 * options.points, 1000), options.seed, frame_index);
@@ -196,6 +206,18 @@ Clip SubsampleClip(const Clip& clip, double rate) {
     const int source = std::min(clip.frame_count - 1, static_cast<int>(std::lround(f / rate * clip.sample_rate)));
     for (int c = 0; c < clip.channel_count(); ++c) out.channel(c)[f] = clip.value(c, source);
   }
+  return out;
+}
+
+Clip ClipFrames(const Clip& clip, int first, int count) {
+  first = std::clamp(first, 0, clip.frame_count);
+  count = std::clamp(count, 0, clip.frame_count - first);
+  Clip out;
+  out.skeleton = clip.skeleton;
+  out.sample_rate = clip.sample_rate;
+  out.Allocate(count);
+  for (int c = 0; c < clip.channel_count(); ++c)
+    for (int f = 0; f < count; ++f) out.channel(c)[f] = clip.value(c, first + f);
   return out;
 }
 

@@ -59,12 +59,7 @@ int main(int argc, char** argv) {
     const Clip truth = SubsampleClip(MakeSyntheticWalk(walk).clip, 30.0);
     const Skeleton& skeleton = *truth.skeleton;
     const ArticulatedBody body = ArticulatedBody::FromSkeleton(skeleton);
-    const std::vector<glm::dvec3> joints = ComputeClipJointPositions(truth);
-    glm::dvec3 center(0.0);
-    double floor = 1e30;
-    for (const glm::dvec3& p : joints) center += p, floor = std::min(floor, p.y);
-    center /= static_cast<double>(joints.size());
-    const std::vector<DepthCamera> cameras = RingOfCameras(center, body.height(), floor, synth.cameras, synth.camera_distance);
+    const std::vector<DepthCamera> cameras = RingOfCamerasAround(truth, body.height(), synth.cameras, synth.camera_distance);
     std::vector<PointCloud> clouds;
     std::vector<glm::dmat4> model(static_cast<std::size_t>(skeleton.joint_count()));
     for (int f = 0; f < truth.frame_count; ++f) {

@@ -41,6 +41,9 @@ struct CloudSynthesisOptions {
 // the view), at 0.72 of the body's height above `floor_y` (about the
 // shoulders), looking at the middle of the body's height above `center`.
 std::vector<DepthCamera> RingOfCameras(const glm::dvec3& center, double body_height, double floor_y, int count, double distance);
+// The ring around a clip: centred on its joints' mean over every frame, its
+// floor the lowest joint's level.
+std::vector<DepthCamera> RingOfCamerasAround(const Clip& clip, double body_height, int count, double distance);
 
 // A point of a subject's surface, before the cameras.
 struct SurfacePoint {
@@ -69,6 +72,8 @@ PointCloud SynthesizeCloud(const ArticulatedBody& body, std::span<const glm::dma
 // interpolation, so the truth is the mocap itself). Rates above the
 // source's keep the source rate.
 Clip SubsampleClip(const Clip& clip, double rate);
+// Frames [first, first + count) of a clip (clamped to its frames).
+Clip ClipFrames(const Clip& clip, int first, int count);
 
 std::string CamerasJson(std::span<const DepthCamera> cameras, double rate, const CloudSynthesisOptions& options);
 
