@@ -275,22 +275,9 @@ TEST(CloudSynthesis, CountsNoiseAndDeterminism) {
 }
 
 Clip Track(const Capture& c, const std::vector<PointCloud>& clouds, const TrackerOptions& options) {
-  const Skeleton& s = *c.clip.skeleton;
-  std::vector<TransformT<double>> pose(static_cast<std::size_t>(s.joint_count()));
+  std::vector<TransformT<double>> pose(static_cast<std::size_t>(c.clip.skeleton->joint_count()));
   ClipFrameLocalPose<double>(c.clip, 0, pose);
-  ArticulatedTracker tracker(s, c.body, pose, clouds[0], options);
-  Clip out;
-  out.skeleton = c.clip.skeleton;
-  out.sample_rate = c.clip.sample_rate;
-  out.Allocate(c.clip.frame_count);
-  PoseClipWriter writer(&out);
-  writer.Store(0, pose);
-  for (int f = 1; f < c.clip.frame_count; ++f) {
-    tracker.Track(clouds[static_cast<std::size_t>(f)]);
-    tracker.LocalPose(pose);
-    writer.Store(f, pose);
-  }
-  return out;
+  return TrackSequence(c.clip.skeleton, c.body, pose, clouds, c.clip.sample_rate, options).motion;
 }
 
 TEST(ArticulatedIcp, TracksASyntheticWalkBetterThanRigidIcp) {

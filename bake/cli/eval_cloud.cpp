@@ -111,6 +111,8 @@ int EvalCloud(const std::vector<std::string>& argv) {
     bodies.push_back(std::make_unique<capture::ArticulatedBody>(capture::ArticulatedBody::FromSkeleton(s)));
     const capture::ArticulatedBody& body = *bodies.back();
     const auto cameras = capture::RingOfCamerasAround(truth, body.height(), synth.cameras, synth.camera_distance);
+    std::vector<int> link_joints;  // the joints that carry a link: the error without fingers and toes
+    for (const capture::BodyLink& link : body.links()) link_joints.push_back(link.joint);
     std::vector<TransformT<double>> first_pose(static_cast<std::size_t>(s.joint_count()));
     ClipFrameLocalPose<double>(truth, 0, first_pose);
     for (const double noise : noises) {
@@ -126,26 +128,10 @@ int EvalCloud(const std::vector<std::string>& argv) {
       }
       radius /= frames;
       for (const Method& m : methods) {
-        capture::ArticulatedTracker tracker(s, body, first_pose, clouds[0], m.options);
-        Clip tracked;
-        tracked.skeleton = truth.skeleton;
-        tracked.sample_rate = truth.sample_rate;
-        tracked.Allocate(frames);
-        capture::PoseClipWriter writer(&tracked);
-        std::vector<TransformT<double>> pose(first_pose.size());
-        tracker.LocalPose(pose);
-        writer.Store(0, pose);
-        double ms = 0.0;
-        for (int f = 1; f < frames; ++f) {
-          tracker.Track(clouds[static_cast<std::size_t>(f)]);
-          ms += tracker.stats().milliseconds;
-          tracker.LocalPose(pose);
-          writer.Store(f, pose);
-        }
-        const double error = capture::MeanJointError(truth, tracked);
-        std::vector<int> link_joints;
-        for (const capture::BodyLink& link : body.links()) link_joints.push_back(link.joint);
-        const double link_error = capture::MeanJointError(truth, tracked, link_joints);
+        capture::TrackedSequence tracked = capture::TrackSequence(truth.skeleton, body, first_pose, clouds, truth.sample_rate, m.options);
+        const double ms = tracked.milliseconds;
+        const double error = capture::MeanJointError(truth, tracked.motion);
+        const double link_error = capture::MeanJointError(truth, tracked.motion, link_joints);
         const double rate = ms > 0 ? 1000.0 * (frames - 1) / ms : 0.0;
         std::printf("| %s | %d | %.3g | %s | %.2f | %.4f | %.2f | %.0f |\n", std::filesystem::path(path).stem().string().c_str(), frames, noise,
                     m.name.c_str(), 100.0 * error, error / radius, 100.0 * link_error, rate);
@@ -153,11 +139,8 @@ int EvalCloud(const std::vector<std::string>& argv) {
         report.push_back({{"clip", path}, {"frames", frames}, {"points", clouds[1].size()}, {"noise_cm", noise}, {"method", m.name},
                           {"joint_error_cm", 100.0 * error}, {"normalised_joint_error", error / radius},
                           {"link_joint_error_cm", 100.0 * link_error}, {"fps", rate}});
-        if (m.name == "articulated") {
-          std::vector<capture::PointCloud> models;
-          for (std::size_t l = 0; l < body.links().size(); ++l) models.push_back(tracker.link_model(static_cast<int>(l)));
-          compression.push_back(Compression{std::filesystem::path(path).stem().string(), noise, std::move(tracked), std::move(models), clouds, &body});
-        }
+        if (m.name == "articulated")
+          compression.push_back(Compression{std::filesystem::path(path).stem().string(), noise, std::move(tracked.motion), std::move(tracked.link_models), clouds, &body});
       }
     }
   }

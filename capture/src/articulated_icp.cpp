@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/capture/pose_clip.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 
@@ -415,6 +416,28 @@ void ArticulatedTracker::Track(const PointCloud& cloud) {
 }
 
 void ArticulatedTracker::LocalPose(std::span<TransformT<double>> out) const { LocalFromModel(skeleton_, model_, out); }
+
+TrackedSequence TrackSequence(std::shared_ptr<const Skeleton> skeleton, const ArticulatedBody& body, std::span<const TransformT<double>> first_pose,
+                              std::span<const PointCloud> clouds, double rate, const TrackerOptions& options) {
+  if (clouds.empty()) throw Error("no clouds to track");
+  ArticulatedTracker tracker(*skeleton, body, first_pose, clouds[0], options);
+  TrackedSequence out;
+  out.motion.skeleton = skeleton;
+  out.motion.sample_rate = rate;
+  out.motion.Allocate(static_cast<int>(clouds.size()));
+  PoseClipWriter writer(&out.motion);
+  std::vector<TransformT<double>> pose(first_pose.size());
+  tracker.LocalPose(pose);
+  writer.Store(0, pose);
+  for (std::size_t f = 1; f < clouds.size(); ++f) {
+    tracker.Track(clouds[f]);
+    out.milliseconds += tracker.stats().milliseconds;
+    tracker.LocalPose(pose);
+    writer.Store(static_cast<int>(f), pose);
+  }
+  for (std::size_t l = 0; l < body.links().size(); ++l) out.link_models.push_back(tracker.link_model(static_cast<int>(l)));
+  return out;
+}
 
 std::vector<TransformT<double>> FitFirstPose(const Skeleton& skeleton, const ArticulatedBody& body, const PointCloud& cloud, int iterations) {
   std::vector<TransformT<double>> local(static_cast<std::size_t>(skeleton.joint_count()));

@@ -30,6 +30,7 @@
 #include "wavanim/capture/clustered_kd_tree.h"
 #include "wavanim/capture/point_cloud.h"
 #include "wavanim/capture/point_kd_tree.h"
+#include "wavanim/runtime/clip.h"
 #include "wavanim/runtime/skeleton.h"
 #include "wavanim/runtime/transform.h"
 
@@ -125,6 +126,17 @@ class ArticulatedTracker {
   TrackingStats stats_;
   std::unique_ptr<Scratch> scratch_;
 };
+
+// A whole sequence already in memory, tracked from `first_pose` at clouds[0]:
+// the motion as a clip of `skeleton` at `rate` (one frame per cloud), the
+// tracker's link models, and the summed cost of Track() (clouds 1 onward).
+struct TrackedSequence {
+  Clip motion;
+  std::vector<PointCloud> link_models;
+  double milliseconds = 0.0;
+};
+TrackedSequence TrackSequence(std::shared_ptr<const Skeleton> skeleton, const ArticulatedBody& body, std::span<const TransformT<double>> first_pose,
+                              std::span<const PointCloud> clouds, double rate, const TrackerOptions& options = {});
 
 // The first pose without one given: the skeleton's rest pose moved onto the
 // cloud (centroid, the best of 12 headings), then its capsules fitted to
