@@ -20,7 +20,6 @@
 #include "wavanim/capture/capture_metrics.h"
 #include "wavanim/capture/cloud_stream.h"
 #include "wavanim/capture/cloud_synthesis.h"
-#include "wavanim/capture/pose_clip.h"
 #include "wavanim/runtime/local_pose.h"
 
 namespace wavanim::cli {
