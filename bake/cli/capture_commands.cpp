@@ -32,12 +32,6 @@ namespace wavanim::cli {
 
 namespace {
 
-int PositiveInt(const Arguments& args, const std::string& name, int fallback, int max) {
-  const double v = args.number(name, fallback);
-  if (!(v >= 1 && v <= max) || v != std::floor(v)) throw UsageError("--" + name + " must be an integer in [1, " + std::to_string(max) + "]");
-  return static_cast<int>(v);
-}
-
 std::string FrameName(int f) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05d.ply", f);
@@ -67,8 +61,8 @@ int SynthCloud(const std::vector<std::string>& argv) {
   const auto output = args.value("output");
   if (!output) throw UsageError("missing -o FRAMES/");
   capture::CloudSynthesisOptions options;
-  options.points = PositiveInt(args, "points", options.points, 10'000'000);
-  options.cameras = PositiveInt(args, "cameras", options.cameras, 64);
+  options.points = IntegerOption(args, "points", options.points, 1, 10'000'000);
+  options.cameras = IntegerOption(args, "cameras", options.cameras, 1, 64);
   options.noise_cm = args.number("noise", options.noise_cm);
   options.drop = args.number("drop", options.drop);
   options.holes = args.number("holes", options.holes);
@@ -102,7 +96,7 @@ int SynthCloud(const std::vector<std::string>& argv) {
   Clip clip = capture::SubsampleClip(source.clip, fps);
   const int first = static_cast<int>(args.number("first", 0));
   if (first < 0 || first >= clip.frame_count) throw UsageError("--first must be a frame of the clip at --fps (0.." + std::to_string(clip.frame_count - 1) + ")");
-  const int frames = args.value("frames") ? PositiveInt(args, "frames", 1, clip.frame_count - first) : clip.frame_count - first;
+  const int frames = args.value("frames") ? IntegerOption(args, "frames", 1, 1, clip.frame_count - first) : clip.frame_count - first;
   if (first > 0 || frames < clip.frame_count) clip = capture::ClipFrames(clip, first, frames);
   const capture::ArticulatedBody body = capture::ArticulatedBody::FromSkeleton(*clip.skeleton);
   // The cameras stand around the subject's mean position, on its floor.

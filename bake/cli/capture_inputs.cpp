@@ -17,14 +17,16 @@ const char* kTrackerOptionsHelp =
     "  --symmetric 0|1     correspondences from the cloud to the model too (1)\n"
     "  --objective plane|point  ICP distances along the cloud's normals, or point to point as the paper (plane)\n";
 
+int IntegerOption(const Arguments& args, const std::string& name, int fallback, int low, int high) {
+  const double v = args.number(name, fallback);
+  if (!(v >= low && v <= high) || v != std::floor(v))
+    throw UsageError("--" + name + " must be an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
+  return static_cast<int>(v);
+}
+
 capture::TrackerOptions TrackerOptionsFrom(const Arguments& args) {
   capture::TrackerOptions o;
-  auto integer = [&](const char* name, int fallback, int low, int high) {
-    const double v = args.number(name, fallback);
-    if (!(v >= low && v <= high) || v != std::floor(v))
-      throw UsageError(std::string("--") + name + " must be an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
-    return static_cast<int>(v);
-  };
+  auto integer = [&](const char* name, int fallback, int low, int high) { return IntegerOption(args, name, fallback, low, high); };
   o.iterations = integer("iterations", o.iterations, 1, 1000);
   o.model_points_per_link = integer("model-points", o.model_points_per_link, 3, 1'000'000);
   o.body_points = integer("body-points", o.body_points, 0, 1'000'000);

@@ -10,6 +10,9 @@
 
 namespace wavanim::cli {
 
+// --NAME as an integer in [low, high] (fallback when absent); UsageError otherwise.
+int IntegerOption(const Arguments& args, const std::string& name, int fallback, int low, int high);
+
 // --iterations, --threshold, --max-distance, --model-points, --body-points, --subtree
 extern const std::set<std::string> kTrackerOptionNames;
 extern const char* kTrackerOptionsHelp;

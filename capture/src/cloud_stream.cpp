@@ -195,8 +195,6 @@ void Transform(const glm::dmat4& m, const PointCloud& in, PointCloud* out) {
   }
 }
 
-void WriteBlob(ByteWriter* w, std::string_view blob) { w->String(blob); }
-
 Clip DecodeMotion(std::string_view wclip, const std::string& file, std::shared_ptr<Skeleton>* skeleton_out) {
   WaveletClipFile clip_file;
   if (std::string e = clip_file.Assign({reinterpret_cast<const std::byte*>(wclip.data()), wclip.size()}, file); !e.empty())
@@ -282,12 +280,12 @@ std::string EncodeCloudStream(const ArticulatedBody& body, std::span<const Point
     w.U32(static_cast<std::uint32_t>(l.model.width)), w.U32(static_cast<std::uint32_t>(l.model.height));
     w.U32(static_cast<std::uint32_t>(l.residual.width)), w.U32(static_cast<std::uint32_t>(l.residual.height));
   }
-  WriteBlob(&w, jpeg.tables());
+  w.String(jpeg.tables());
   const std::size_t model_start = w.size();
-  WriteBlob(&w, model_depth_png);
-  WriteBlob(&w, model_colour_jpeg);
+  w.String(model_depth_png);
+  w.String(model_colour_jpeg);
   const std::size_t motion_start = w.size();
-  WriteBlob(&w, baked.bytes);
+  w.String(baked.bytes);
   const std::size_t residual_start = w.size();
   std::size_t depth_bytes = 0, colour_bytes = 0;
   if (residuals) {
@@ -325,8 +323,8 @@ std::string EncodeCloudStream(const ArticulatedBody& body, std::span<const Point
           }
       }
       const std::string depth_png = EncodePng(depth, 8), colour_jpeg = jpeg.Encode(colour);
-      WriteBlob(&w, depth_png);
-      WriteBlob(&w, colour_jpeg);
+      w.String(depth_png);
+      w.String(colour_jpeg);
       depth_bytes += depth_png.size() + 4, colour_bytes += colour_jpeg.size() + 4;
     }
   }

@@ -77,6 +77,19 @@ void ErrorExit(j_common_ptr info) {
 
 void Silent(j_common_ptr, int) {}
 
+// After a header is read: the image as RGB into `out` (sized to it).
+void DecompressRgb(jpeg_decompress_struct* d, RgbImage* out) {
+  d->out_color_space = JCS_RGB;
+  jpeg_start_decompress(d);
+  out->width = static_cast<int>(d->output_width), out->height = static_cast<int>(d->output_height);
+  out->pixels.assign(static_cast<std::size_t>(d->output_width) * d->output_height * 3, 0);
+  while (d->output_scanline < d->output_height) {
+    JSAMPROW row = out->pixels.data() + static_cast<std::size_t>(d->output_scanline) * d->output_width * 3;
+    jpeg_read_scanlines(d, &row, 1);
+  }
+  jpeg_finish_decompress(d);
+}
+
 }  // namespace
 
 std::string DecodeRgbImage(std::string_view bytes, std::uint64_t max_pixels, RgbImage* out) {
@@ -111,15 +124,7 @@ std::string DecodeRgbImage(std::string_view bytes, std::uint64_t max_pixels, Rgb
     jpeg_destroy_decompress(&d);
     return "JPEG: no image, or too large";
   }
-  d.out_color_space = JCS_RGB;
-  jpeg_start_decompress(&d);
-  out->width = static_cast<int>(d.output_width), out->height = static_cast<int>(d.output_height);
-  out->pixels.assign(static_cast<std::size_t>(d.output_width) * d.output_height * 3, 0);
-  while (d.output_scanline < d.output_height) {
-    JSAMPROW row = out->pixels.data() + static_cast<std::size_t>(d.output_scanline) * d.output_width * 3;
-    jpeg_read_scanlines(&d, &row, 1);
-  }
-  jpeg_finish_decompress(&d);
+  DecompressRgb(&d, out);
   jpeg_destroy_decompress(&d);
   return {};
 }
@@ -201,8 +206,6 @@ std::string JpegDecoder::LoadTables(std::string_view tables) {
 
 std::string JpegDecoder::Decode(std::string_view bytes, int width, int height, RgbImage* out) {
   jpeg_decompress_struct& d = state_->info;
-  out->width = width, out->height = height;
-  out->pixels.assign(static_cast<std::size_t>(width) * height * 3, 0);
   if (setjmp(state_->error.jump)) {
     jpeg_abort_decompress(&d);
     return std::string("JPEG: ") + state_->error.message;
@@ -217,13 +220,7 @@ std::string JpegDecoder::Decode(std::string_view bytes, int width, int height, R
     return "JPEG: image of " + std::to_string(d.image_width) + " x " + std::to_string(d.image_height) + " where " + std::to_string(width) + " x " +
            std::to_string(height) + " RGB was expected";
   }
-  d.out_color_space = JCS_RGB;
-  jpeg_start_decompress(&d);
-  while (d.output_scanline < d.output_height) {
-    JSAMPROW row = out->pixels.data() + static_cast<std::size_t>(d.output_scanline) * width * 3;
-    jpeg_read_scanlines(&d, &row, 1);
-  }
-  jpeg_finish_decompress(&d);
+  DecompressRgb(&d, out);
   return {};
 }
 

@@ -65,7 +65,6 @@ Rgb UnpackColour(const char* p) {
 
 PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t max_points) {
   std::vector<Field> fields;
-  std::vector<std::size_t> counts;
   std::uint64_t width = 0, height = 1, points = 0;
   bool have_points = false;
   std::string data;
@@ -174,6 +173,10 @@ PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t
   if (data == "ascii") {
     if (points > body.size() / (2 * fields.size()) + 1)
       throw ImportError(file, where, std::to_string(points) + " points of " + std::to_string(fields.size()) + " values cannot fit in the " + std::to_string(body.size()) + " bytes of data");
+    // Where each field's values start on a line, and how many a line has.
+    std::size_t needed = 0;
+    std::vector<std::size_t> first(fields.size());
+    for (std::size_t k = 0; k < fields.size(); ++k) first[k] = needed, needed += fields[k].count;
     std::size_t p = 0;
     int l = line;
     for (std::uint64_t i = 0; i < points; ++i) {
@@ -185,9 +188,6 @@ PcdCloud ParsePcd(std::string_view bytes, const std::string& file, std::uint64_t
         p = e == std::string_view::npos ? body.size() : e + 1;
         ++l;
       }
-      std::size_t needed = 0;
-      std::vector<std::size_t> first(fields.size());
-      for (std::size_t k = 0; k < fields.size(); ++k) first[k] = needed, needed += fields[k].count;
       if (w.size() != needed) throw ImportError(file, std::to_string(l), "expected " + std::to_string(needed) + " values, found " + std::to_string(w.size()));
       auto value = [&](int k) {
         const std::string_view s = w[first[static_cast<std::size_t>(k)]];
