@@ -9,6 +9,7 @@ add_library(wavanim_bake
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
   src/number_format.cpp
+  src/pose_clip_writer.cpp
   src/retarget.cpp
   src/sjson.cpp
   src/svg_plot.cpp

@@ -20,7 +20,6 @@ add_library(wavanim_capture
   src/ply_io.cpp
   src/point_cloud.cpp
   src/point_kd_tree.cpp
-  src/pose_clip.cpp
   src/skinned_surface.cpp
 )
 add_library(wavanim::capture ALIAS wavanim_capture)

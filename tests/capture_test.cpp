@@ -19,7 +19,7 @@
 #include "wavanim/capture/normal_estimation.h"
 #include "wavanim/capture/pcd_io.h"
 #include "wavanim/capture/ply_io.h"
-#include "wavanim/capture/pose_clip.h"
+#include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/local_pose.h"
 

@@ -15,7 +15,7 @@
 #include "wavanim/capture/cloud_files.h"
 #include "wavanim/capture/cloud_synthesis.h"
 #include "wavanim/capture/pcd_io.h"
-#include "wavanim/capture/pose_clip.h"
+#include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/capture/skinned_surface.h"
 #include "wavanim/runtime/local_pose.h"
 

@@ -25,7 +25,7 @@
 #include "wavanim/capture/cloud_synthesis.h"
 #include "wavanim/capture/ply_io.h"
 #include "wavanim/capture/skinned_surface.h"
-#include "wavanim/capture/pose_clip.h"
+#include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/local_pose.h"
 
 namespace wavanim::cli {
@@ -190,7 +190,7 @@ int TrackCloud(const std::vector<std::string>& argv) {
   motion.skeleton = skeleton.clip.skeleton;
   motion.sample_rate = fps;
   motion.Allocate(static_cast<int>(frames.size()));
-  capture::PoseClipWriter writer(&motion);
+  PoseClipWriter writer(&motion);
   tracker.LocalPose(pose);
   writer.Store(0, pose);
   double total_ms = 0.0;

@@ -10,7 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "wavanim/bake/error.h"
-#include "wavanim/capture/pose_clip.h"
+#include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 

@@ -18,7 +18,7 @@
 #include "wavanim/capture/capture_metrics.h"
 #include "wavanim/capture/cloud_stream.h"
 #include "wavanim/capture/cloud_synthesis.h"
-#include "wavanim/capture/pose_clip.h"
+#include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/local_pose.h"
 
 using namespace wavanim;

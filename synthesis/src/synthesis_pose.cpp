@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/rotation.h"
 
@@ -81,33 +82,11 @@ Clip PosesToClip(std::shared_ptr<const Skeleton> skeleton_ptr, const SynthesisPo
   std::vector<TransformT<double>> rest(static_cast<std::size_t>(s.joint_count())), local(rest.size());
   RestLocalPose<double>(s, rest);
   const glm::dquat rest_heading = HeadingOf(rest[0].rotation);
-  std::vector<glm::dvec3> previous_euler(rest.size(), glm::dvec3(0.0));
-  std::vector<glm::dquat> previous_quaternion(rest.size(), glm::dquat(1.0, 0.0, 0.0, 0.0));
+  PoseClipWriter writer(&clip);
   for (int f = 0; f < clip.frame_count; ++f) {
     local = rest;
     layout.ToLocal(poses.col(f).data(), root_translation, rest_heading, local);
-    for (int j = 0; j < s.joint_count(); ++j) {
-      const JointChannelIndices& idx = s.joint_channels(j);
-      for (int a = 0; a < 3; ++a) {
-        if (const int c = idx[static_cast<int>(ChannelType::kTranslationX) + a]; c >= 0)
-          clip.channel(c)[f] = static_cast<float>(j == layout.joints()[0] ? local[j].translation[a] : s.joints[j].rest.translation[a]);
-        if (const int c = idx[static_cast<int>(ChannelType::kScaleX) + a]; c >= 0) clip.channel(c)[f] = s.joints[j].rest.scale[a];
-      }
-      if (s.HasEulerRotation(j)) {
-        const Joint& joint = s.joints[j];
-        const glm::dquat e = glm::conjugate(glm::dquat(joint.pre_rotation)) * local[j].rotation * glm::conjugate(glm::dquat(joint.post_rotation));
-        const glm::dvec3 angles = QuatToEulerNear<double>(joint.rotation_order, e, previous_euler[j]);
-        previous_euler[j] = angles;
-        for (int a = 0; a < 3; ++a)
-          if (const int c = idx[static_cast<int>(ChannelType::kEulerX) + a]; c >= 0) clip.channel(c)[f] = static_cast<float>(angles[a]);
-      } else if (s.HasQuaternionRotation(j)) {
-        glm::dquat q = local[j].rotation;
-        if (glm::dot(q, previous_quaternion[j]) < 0.0) q = -q;
-        previous_quaternion[j] = q;
-        const double v[4] = {q.x, q.y, q.z, q.w};
-        for (int a = 0; a < 4; ++a) clip.channel(idx[static_cast<int>(ChannelType::kQuaternionX) + a])[f] = static_cast<float>(v[a]);
-      }
-    }
+    writer.Store(f, local);
   }
   return clip;
 }

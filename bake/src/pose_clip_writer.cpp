@@ -1,8 +1,8 @@
-#include "wavanim/capture/pose_clip.h"
+#include "wavanim/bake/pose_clip_writer.h"
 
 #include "wavanim/runtime/local_pose.h"
 
-namespace wavanim::capture {
+namespace wavanim {
 
 PoseClipWriter::PoseClipWriter(Clip* clip)
     : clip_(clip),
@@ -34,4 +34,4 @@ void PoseClipWriter::Store(int f, std::span<const TransformT<double>> local) {
   }
 }
 
-}  // namespace wavanim::capture
+}  // namespace wavanim

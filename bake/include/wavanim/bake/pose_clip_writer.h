@@ -1,5 +1,5 @@
-// Tracked poses into a clip of the tracking skeleton: each frame's local
-// transforms written into the skeleton's channels (Euler channels as the
+// Poses into a clip of their skeleton (tracked by capture/, synthesized by
+// synthesis/): each frame's local transforms written into the skeleton's channels (Euler channels as the
 // angles nearest the previous frame's, through the ASF axis frame;
 // quaternion channels with the sign of the previous frame), so the motion
 // can be exported, baked and compared like any imported clip.
@@ -11,7 +11,7 @@
 #include "wavanim/runtime/clip.h"
 #include "wavanim/runtime/transform.h"
 
-namespace wavanim::capture {
+namespace wavanim {
 
 class PoseClipWriter {
  public:
@@ -25,4 +25,4 @@ class PoseClipWriter {
   std::vector<glm::dquat> previous_quaternion_;
 };
 
-}  // namespace wavanim::capture
+}  // namespace wavanim
