@@ -2,6 +2,7 @@
 # docs/synthesis.md): the sensor model, sensor CSV, the models, their training
 # and the .wsynth asset. Eigen, Spectra (LLE's eigenvectors), the pose prior's EM.
 add_library(wavanim_synthesis
+  src/column_table.cpp
   src/embedding.cpp
   src/motion_synthesizer.cpp
   src/sensor_layout.cpp

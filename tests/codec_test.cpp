@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <random>
 
 #include "codec_support.h"
+#include "test_support.h"
 #include "wavanim/bake/codec/clip_signals.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
@@ -716,6 +718,24 @@ TEST(WclipReader, RejectsEveryTruncationAndEveryFlippedByte) {
     bad[i] = static_cast<char>(bad[i] ^ 0x40);
     ASSERT_NE(LoadError(bad), "") << "flipped byte " << i << " went unnoticed";
   }
+}
+
+using WclipFileTest = testing::ScratchDirTest;
+
+TEST_F(WclipFileTest, OpensARegularFileAndRefusesFoldersDevicesAndFilesOverTheCap) {
+  BakeSettings s;
+  s.fixed_tolerance_cm = 0.05;
+  const std::string bytes = BakeWaveletClip(Walk(60).clip, s).bytes;
+  { std::ofstream(Path("walk.wclip"), std::ios::binary) << bytes; }
+  WaveletClipFile file;
+  EXPECT_EQ(file.Open(Path("walk.wclip")), "");
+  EXPECT_EQ(file.clip().frame_count(), 60);
+  const std::string over = file.Open(Path("walk.wclip"), WaveletClipFile::Expansion::kResident, bytes.size() - 1);
+  EXPECT_NE(over.find("exceeds the limit"), std::string::npos) << over;
+  EXPECT_EQ(file.clip().frame_count(), 0) << "a refused open must not keep the previous clip";
+  EXPECT_NE(file.Open(dir_.string()).find("not a regular file"), std::string::npos);
+  EXPECT_NE(file.Open("/dev/zero").find("not a regular file"), std::string::npos);
+  EXPECT_NE(file.Open(Path("missing.wclip")).find("no such file"), std::string::npos);
 }
 
 TEST(WclipReader, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {

@@ -11,6 +11,7 @@
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
+#include "wavanim/synthesis/column_table.h"
 #include "wavanim/synthesis/embedding.h"
 #include "wavanim/synthesis/motion_synthesizer.h"
 #include "wavanim/synthesis/sensor_simulation.h"
@@ -155,6 +156,19 @@ TEST(SensorFiles, CsvRoundTripAndBadInput) {
   ExpectImportError([] { ParseSensorCsv("# only a comment\n", "s.csv"); }, "no header line");
   ExpectImportError([] { ParseSensorCsv("time,a.ax\n0,1e39\n", "s.csv"); }, "out of float range");
   EXPECT_THROW(back.Columns({"l_forearm.ax", "nose.ax"}, "s.csv"), Error);
+}
+
+TEST(SensorFiles, RecordedTrialTablesByColumnNameAndBadInput) {
+  const ColumnTable t = ParseColumnTable("// Vicon export\r\nframe,qRPV_w,LFEP_x\r\n1,0.5,-2e-3\n\n2,1,3\n", "v.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.Column("LFEP_x", "v.csv"), 2);
+  EXPECT_DOUBLE_EQ(t.rows[0][2], -2e-3);
+  EXPECT_DOUBLE_EQ(t.rows[1][1], 1.0);
+  ExpectImportError([&] { t.Column("RFEP_x", "v.csv"); }, "v.csv: no column RFEP_x");
+  ExpectImportError([] { ParseColumnTable("a,b\n1,2\n3\n", "v.csv"); }, "v.csv:3: expected 2 values, found 1");
+  ExpectImportError([] { ParseColumnTable("a,b\n1,inf\n", "v.csv"); }, "v.csv:2: 'inf' is not a finite number");
+  ExpectImportError([] { ParseColumnTable("a,b\n1,2x\n", "v.csv"); }, "'2x' is not a finite number");
+  ExpectImportError([] { ParseColumnTable("// only metadata\na,b\n", "v.csv"); }, "v.csv: no data rows");
 }
 
 TEST(SensorFiles, LayoutErrorsNameThePlace) {

@@ -23,59 +23,12 @@
 #include "json_text.h"
 #include "wavanim/bake/atomic_file.h"
 #include "wavanim/bake/error.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/synthesis/column_table.h"
 #include "wavanim/synthesis/sensor_simulation.h"
 
 namespace wavanim::cli {
 
 namespace {
-
-// A CSV with '//' metadata lines and a header: columns by name.
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  int Column(const std::string& name, const std::string& file) const {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return static_cast<int>(i);
-    throw ImportError(file, "", "no column " + name);
-  }
-};
-
-Table ReadTable(const std::string& path) {
-  const std::string text = ReadFileBytes(path);
-  Table t;
-  std::size_t line = 0;
-  for (std::size_t begin = 0; begin < text.size();) {
-    const std::size_t end = std::min(text.find('\n', begin), text.size());
-    std::string row = text.substr(begin, end - begin);
-    begin = end + 1;
-    ++line;
-    if (!row.empty() && row.back() == '\r') row.pop_back();
-    if (row.empty() || row.starts_with("//")) continue;
-    std::vector<std::string> fields;
-    for (std::size_t b = 0;;) {
-      const std::size_t c = row.find(',', b);
-      fields.push_back(row.substr(b, c == std::string::npos ? std::string::npos : c - b));
-      if (c == std::string::npos) break;
-      b = c + 1;
-    }
-    if (t.names.empty()) {
-      t.names = fields;
-      continue;
-    }
-    if (fields.size() != t.names.size()) throw ImportError(path, std::to_string(line), "expected " + std::to_string(t.names.size()) + " values");
-    std::vector<double> values;
-    for (const std::string& f : fields) {
-      char* stop = nullptr;
-      const double v = std::strtod(f.c_str(), &stop);
-      if (stop == f.c_str() || *stop != '\0' || !std::isfinite(v)) throw ImportError(path, std::to_string(line), "'" + ElideForMessage(f, 40) + "' is not a finite number");
-      values.push_back(v);
-    }
-    t.rows.push_back(std::move(values));
-  }
-  if (t.rows.empty()) throw ImportError(path, "", "no data rows");
-  return t;
-}
 
 struct Mount {
   const char* imu;       // file suffix
@@ -107,7 +60,7 @@ int CheckSensorModel(const std::vector<std::string>& argv) {
   const std::filesystem::path dir = args.positional()[0];
   const std::string trial = args.value("trial").value_or("S02-Trial-Walk-1");
   const std::string vicon_path = (dir / (trial + ".csv")).string();
-  const Table vicon = ReadTable(vicon_path);
+  const ColumnTable vicon = ReadColumnTable(vicon_path);
   const int n = static_cast<int>(vicon.rows.size());
   const double rate = 100.0;  // the data set's rate (its '// fs=100' line)
 
@@ -159,7 +112,7 @@ int CheckSensorModel(const std::vector<std::string>& argv) {
   double pooled_rms = 0.0, pooled_corr = 0.0;
   for (std::size_t s = 0; s < std::size(kMounts); ++s) {
     const std::string imu_path = (dir / (trial + "-" + kMounts[s].imu + ".csv")).string();
-    const Table imu = ReadTable(imu_path);
+    const ColumnTable imu = ReadColumnTable(imu_path);
     if (static_cast<int>(imu.rows.size()) != n) throw ImportError(imu_path, "", std::to_string(imu.rows.size()) + " rows, the Vicon file has " + std::to_string(n));
     const int acc = imu.Column("acc_1", imu_path);
     Eigen::MatrixXd measured(3, n), simulated(3, n);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "wavanim/runtime/compact_clip.h"
@@ -403,11 +404,22 @@ std::string WaveletClipFile::Assign(std::span<const std::byte> bytes, const std:
   return {};
 }
 
-std::string WaveletClipFile::Open(const std::string& path, Expansion expansion) {
+std::string WaveletClipFile::Open(const std::string& path, Expansion expansion, std::uint64_t max_file_bytes) {
+  clip_ = WaveletClip();
+  storage_.clear();
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return path + ": cannot open (no such file)";
+  if (!std::filesystem::is_regular_file(status)) return path + ": not a regular file";
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return path + ": cannot read its size";
+  if (size > max_file_bytes)
+    return path + ": " + std::to_string(size) + " bytes exceeds the limit of " + std::to_string(max_file_bytes) + " bytes for a clip";
   std::ifstream in(path, std::ios::binary);
   if (!in) return path + ": cannot open";
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return path + ": read error";
+  std::vector<char> bytes(static_cast<std::size_t>(size));
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (static_cast<std::uintmax_t>(in.gcount()) != size) return path + ": read error (the file changed while being read?)";
   return Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, path, expansion);
 }
 

@@ -1,12 +1,14 @@
-// libFuzzer: the sensor CSV and sensor layout readers. Every input either
-// loads into a consistent stream (times increasing, values finite, one row
-// per time) or is refused with an ImportError naming the file.
+// libFuzzer: the sensor CSV, sensor layout and recorded-trial table readers.
+// Every input either loads into a consistent stream (times increasing, values
+// finite, one row per time) or table, or is refused with an ImportError naming
+// the file.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
 #include "wavanim/bake/error.h"
+#include "wavanim/synthesis/column_table.h"
 #include "wavanim/synthesis/sensor_layout.h"
 #include "wavanim/synthesis/sensor_stream.h"
 
@@ -27,6 +29,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!layout.Validate().empty()) __builtin_trap();
   } catch (const wavanim::ImportError& e) {
     if (std::string_view(e.what()).find("fuzz.json") == std::string_view::npos) __builtin_trap();
+  }
+  try {
+    const wavanim::ColumnTable t = wavanim::ParseColumnTable(text, "fuzz_trial.csv");
+    if (t.rows.empty()) __builtin_trap();
+    for (const auto& row : t.rows) {
+      if (row.size() != t.names.size()) __builtin_trap();
+      for (const double v : row)
+        if (!std::isfinite(v)) __builtin_trap();
+    }
+  } catch (const wavanim::ImportError& e) {
+    if (std::string_view(e.what()).find("fuzz_trial.csv") == std::string_view::npos) __builtin_trap();
   }
   return 0;
 }

@@ -185,9 +185,14 @@ class WaveletClipFile {
     kResident,  // compact files with 0 levels become resident (the default)
     kPacked,    // compact files become packed (tools, benchmark baselines)
   };
-  // Reads and validates `path`; returns an empty string on success, else a
-  // message that starts with the path.
-  std::string Open(const std::string& path, Expansion expansion = Expansion::kResident);
+  // Larger files are refused before any byte is read: a clip of a few minutes
+  // is under a megabyte, and a path to a device or a runaway file must not
+  // exhaust memory.
+  static constexpr std::uint64_t kDefaultMaxFileBytes = std::uint64_t{256} << 20;
+  // Reads and validates `path` (a regular file of at most `max_file_bytes`);
+  // returns an empty string on success, else a message that starts with the path.
+  std::string Open(const std::string& path, Expansion expansion = Expansion::kResident,
+                   std::uint64_t max_file_bytes = kDefaultMaxFileBytes);
   std::string Assign(std::span<const std::byte> bytes, const std::string& name, Expansion expansion = Expansion::kResident);
   const WaveletClip& clip() const { return clip_; }
 
