@@ -4,6 +4,7 @@ project(wavanim VERSION 0.1.0 LANGUAGES CXX)
 # wavanim: wavelet animation compression, runtime and MAP poser.
 # Modules (see docs/architecture.md):
 #   runtime/     the only part an engine links (std + GLM, no exceptions in the hot path)
+#   base/        errors, binary and text reading, atomic outputs (std only) for everything above the runtime
 #   bake/        offline importers, exporters, metrics and the `wavanim` tool (+ tinygltf)
 #   pose_prior/  pose vectors and priors (+ Eigen)
 #   ik/          the poser (+ Eigen)
@@ -77,9 +78,10 @@ if(WAVANIM_BUILD_TOOLS)
   find_package(Eigen3 3.3 CONFIG REQUIRED)
   find_package(nlohmann_json CONFIG REQUIRED)
   find_package(draco CONFIG REQUIRED)  # eval-cloud's baseline codec (the tool only)
-  add_subdirectory(bake)
+  add_subdirectory(base)
   add_subdirectory(pose_prior)
   add_subdirectory(ik)
+  add_subdirectory(bake)
   add_subdirectory(synthesis)
   add_subdirectory(capture)
 endif()
@@ -98,7 +100,14 @@ endif()
 
 # ---- install + exported CMake package (find_package(wavanim CONFIG)) ----
 include(CMakePackageConfigHelpers)
-install(EXPORT wavanimTargets NAMESPACE wavanim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
+# One export set per component, so that a game that asks for the runtime only
+# needs neither Eigen nor the libraries above it (cmake/wavanimConfig.cmake.in).
+install(EXPORT wavanim-runtime-targets NAMESPACE wavanim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
+if(WAVANIM_BUILD_TOOLS)
+  foreach(component base pose_prior ik)
+    install(EXPORT wavanim-${component}-targets NAMESPACE wavanim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)
+  endforeach()
+endif()
 configure_package_config_file(cmake/wavanimConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/wavanimConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavanim)

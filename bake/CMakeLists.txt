@@ -1,21 +1,15 @@
 # wavanim::bake — offline: importers, exporters, metrics; and the `wavanim` tool.
 add_library(wavanim_bake
-  src/atomic_file.cpp
-  src/error.cpp
   src/folder_walk.cpp
-  src/input_limits.cpp
   src/clip_summary.cpp
   src/metrics.cpp
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
-  src/number_format.cpp
   src/pose_clip_writer.cpp
   src/retarget.cpp
   src/sjson.cpp
   src/svg_plot.cpp
-  src/symmetric_eigen.cpp
   src/synthetic_walk.cpp
-  src/text_scanner.cpp
   src/unit_guess.cpp
   src/utf8.cpp
   src/import/import.cpp
@@ -40,7 +34,7 @@ add_library(wavanim_bake
 )
 add_library(wavanim::bake ALIAS wavanim_bake)
 target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wavanim_bake PUBLIC wavanim::runtime Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)

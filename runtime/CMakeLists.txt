@@ -32,7 +32,7 @@ target_compile_features(wavanim_runtime PUBLIC cxx_std_20)
 wavanim_warnings(wavanim_runtime)
 wavanim_fuzz_coverage(wavanim_runtime)
 
-install(TARGETS wavanim_runtime EXPORT wavanimTargets
+install(TARGETS wavanim_runtime EXPORT wavanim-runtime-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -88,10 +88,13 @@ if(NOT WAVANIM_SANITIZE)
   add_test(NAME consumer_add_subdirectory
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh subdirectory - ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory)
+  add_test(NAME consumer_find_package_poser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh poser ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer_poser)
   add_test(NAME consumer_pkg_config
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh pkgconfig ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/consumer_pkg_config)
-  set_tests_properties(consumer_find_package consumer_add_subdirectory consumer_pkg_config PROPERTIES LABELS consumer)
+  set_tests_properties(consumer_find_package consumer_find_package_poser consumer_add_subdirectory consumer_pkg_config PROPERTIES LABELS consumer)
 endif()
 
 # The scripted drag runs headless with a few steps.

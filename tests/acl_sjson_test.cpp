@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/import/acl_sjson.h"
 #include "wavanim/bake/sjson.h"
 #include "wavanim/runtime/local_pose.h"

@@ -4,7 +4,7 @@
 #include <numbers>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/import/asf_amc.h"
 
 namespace wavanim {

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/export/bvh.h"
 #include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/synthetic_walk.h"

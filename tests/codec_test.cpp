@@ -14,7 +14,7 @@
 #include "wavanim/bake/codec/clip_signals.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/joint_mask.h"

@@ -14,7 +14,7 @@
 #include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/import/gltf.h"
 #include "wavanim/bake/import/import.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/runtime/local_pose.h"
 
 namespace wavanim {

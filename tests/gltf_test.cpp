@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/export/gltf.h"
 #include "wavanim/bake/import/gltf.h"
 #include "wavanim/bake/synthetic_walk.h"

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/import/import.h"
 
 #if defined(__has_feature)

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/bake/synthetic_walk.h"
 

@@ -6,7 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/pose_prior/mfa.h"
 #include "wavanim/pose_prior/mfa_em.h"
 

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/fk_jacobian.h"
 #include "wavanim/pose_prior/mirror.h"

@@ -6,7 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/ik/root_alignment.h"

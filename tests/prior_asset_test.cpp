@@ -4,7 +4,7 @@
 #include <cstring>
 #include <random>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/pose_prior/prior_asset.h"
 #include "wavanim/runtime/crc32.h"
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/retarget.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/fk_jacobian.h"

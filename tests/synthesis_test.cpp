@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"

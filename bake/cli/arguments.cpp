@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim::cli {
 

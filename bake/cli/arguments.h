@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/imported_clip.h"
 
 namespace wavanim::cli {

@@ -21,8 +21,8 @@
 #include "arguments.h"
 #include "commands.h"
 #include "json_text.h"
-#include "wavanim/bake/atomic_file.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/atomic_file.h"
+#include "wavanim/base/error.h"
 #include "wavanim/synthesis/column_table.h"
 #include "wavanim/synthesis/sensor_simulation.h"
 

@@ -10,7 +10,7 @@
 
 #include "arguments.h"
 #include "commands.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/clip_summary.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/runtime/blending_job.h"

@@ -13,7 +13,7 @@
 #include "capture_inputs.h"
 #include "commands.h"
 #include "draco_baseline.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/capture/articulated_icp.h"

@@ -14,7 +14,7 @@
 #include "json_text.h"
 #include "pose_inputs.h"
 #include "synthesis_inputs.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/synthesis/motion_synthesizer.h"
 #include "wavanim/synthesis/synthesis_asset.h"
 #include "wavanim/synthesis/synthesis_metrics.h"

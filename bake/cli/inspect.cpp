@@ -8,7 +8,7 @@
 #include "wavanim/bake/clip_summary.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/import.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/capture/cloud_stream.h"
 #include "wavanim/capture/pcd_io.h"
 #include "wavanim/capture/ply_io.h"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace {
 

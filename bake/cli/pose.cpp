@@ -8,10 +8,10 @@
 #include "arguments.h"
 #include "commands.h"
 #include "json_text.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/pose_prior/prior_asset.h"
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/retarget.h"

@@ -9,7 +9,7 @@
 
 #include "arguments.h"
 #include "commands.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/clip_signals.h"

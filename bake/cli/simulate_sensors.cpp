@@ -4,7 +4,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "synthesis_inputs.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/import/import.h"
 
 namespace wavanim::cli {

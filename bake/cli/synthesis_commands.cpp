@@ -10,7 +10,7 @@
 #include "json_text.h"
 #include "pose_inputs.h"
 #include "synthesis_inputs.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/export/export.h"
 #include "wavanim/synthesis/synthesis_asset.h"
 

@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/retarget.h"
 #include "wavanim/runtime/local_pose.h"

@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "json_text.h"
 #include "pose_inputs.h"
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/pose_prior/prior_asset.h"
 

@@ -6,7 +6,7 @@
 
 #include <sys/stat.h>
 
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 
 namespace wavanim {
 

@@ -1,6 +1,6 @@
 #include "wavanim/bake/imported_clip.h"
 
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

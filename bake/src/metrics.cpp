@@ -4,7 +4,7 @@
 #include <cstring>
 #include <utility>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 

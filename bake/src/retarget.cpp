@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 #include "wavanim/runtime/rotation.h"

@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "wavanim/bake/atomic_file.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/atomic_file.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/capture/normal_estimation.h"
 #include "wavanim/capture/pcd_io.h"

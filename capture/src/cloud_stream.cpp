@@ -8,10 +8,10 @@
 #include <Eigen/Eigenvalues>
 #include <glm/geometric.hpp>
 
-#include "wavanim/bake/binary_io.h"
+#include "wavanim/base/binary_io.h"
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/capture/image_codec.h"
 #include "wavanim/runtime/crc32.h"

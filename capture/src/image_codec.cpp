@@ -7,7 +7,7 @@
 #include <jpeglib.h>
 #include <png.h>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim::capture {
 

@@ -11,8 +11,8 @@
 
 #include "lzf_decompress.h"
 #include "line_words.h"
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim::capture {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "line_words.h"
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim::capture {
 

@@ -5,7 +5,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/random_normal.h"
 
 namespace wavanim::capture {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/metrics.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/capture/articulated_icp.h"

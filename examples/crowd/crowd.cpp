@@ -29,7 +29,7 @@
 #include "wavanim/runtime/wavelet_clip.h"
 
 #ifdef WAVANIM_CROWD_CAN_BAKE
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/synthetic_walk.h"
 #endif

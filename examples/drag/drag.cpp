@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/poser.h"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/runtime/local_pose.h"

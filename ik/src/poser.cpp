@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/ik/root_alignment.h"
 
 namespace wavanim {

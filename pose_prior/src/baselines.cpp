@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/symmetric_eigen.h"
+#include "wavanim/base/error.h"
+#include "wavanim/pose_prior/symmetric_eigen.h"
 
 namespace wavanim {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim {
 

@@ -8,8 +8,8 @@
 
 #include <Eigen/Cholesky>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/symmetric_eigen.h"
+#include "wavanim/base/error.h"
+#include "wavanim/pose_prior/symmetric_eigen.h"
 
 namespace wavanim {
 

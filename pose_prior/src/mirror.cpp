@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/joint_name_index.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"

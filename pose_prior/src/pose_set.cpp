@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/fnv1a.h"
 
 namespace wavanim {

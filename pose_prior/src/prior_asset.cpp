@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "wavanim/bake/atomic_file.h"
-#include "wavanim/bake/binary_io.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/atomic_file.h"
+#include "wavanim/base/binary_io.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/runtime/crc32.h"
 
 namespace wavanim {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

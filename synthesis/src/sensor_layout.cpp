@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/retarget.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

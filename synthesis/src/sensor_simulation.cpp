@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "wavanim/bake/random_normal.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 

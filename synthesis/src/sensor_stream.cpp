@@ -4,9 +4,9 @@
 #include <cmath>
 #include <set>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/number_format.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/number_format.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

@@ -4,10 +4,10 @@
 #include <cstring>
 #include <span>
 
-#include "wavanim/bake/binary_io.h"
+#include "wavanim/base/binary_io.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/wavelet_clip.h"
 

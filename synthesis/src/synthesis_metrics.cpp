@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/pose_clip_writer.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/rotation.h"

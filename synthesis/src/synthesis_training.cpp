@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"

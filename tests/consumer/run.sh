@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # run.sh install BUILD_DIR SOURCE_DIR WORK   : install BUILD_DIR, build the consumer with find_package
+# run.sh poser BUILD_DIR SOURCE_DIR WORK     : the same with COMPONENTS runtime pose_prior ik (poser_main.cpp)
 # run.sh subdirectory - SOURCE_DIR WORK      : build the consumer with add_subdirectory(SOURCE_DIR)
 # run.sh pkgconfig BUILD_DIR SOURCE_DIR WORK : install BUILD_DIR, compile the consumer with pkg-config's flags
 set -euo pipefail
@@ -13,9 +14,20 @@ if [ "$mode" = pkgconfig ]; then
   "$work/consumer"
   exit 0
 fi
-if [ "$mode" = install ]; then
+if [ "$mode" = install ] || [ "$mode" = poser ]; then
   cmake --install "$build" --prefix "$work/prefix" >/dev/null
-  cmake -S "$source/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  if [ -n "$(find "$work/prefix" -name 'libwavanim_bake*' -o -name 'tiny_gltf.h')" ]; then
+    echo "the install holds offline code (bake or tinygltf)" >&2
+    exit 1
+  fi
+  poser=OFF
+  [ "$mode" = poser ] && poser=ON
+  cmake -S "$source/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+    -DWAVANIM_CONSUMER_POSER=$poser >/dev/null
+  cmake --build "$work/build" -j2 >/dev/null
+  "$work/build/consumer"
+  if [ "$poser" = ON ]; then "$work/build/poser_consumer"; fi
+  exit 0
 else
   cmake -S "$source/tests/consumer" -B "$work/build" -DWAVANIM_SOURCE_DIR="$source" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi

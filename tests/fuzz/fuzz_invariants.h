@@ -7,9 +7,9 @@
 #include <string>
 #include <string_view>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/imported_clip.h"
-#include "wavanim/bake/input_limits.h"
+#include "wavanim/base/input_limits.h"
 
 namespace wavanim::fuzz {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/capture/ply_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

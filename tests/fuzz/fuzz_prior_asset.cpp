@@ -7,7 +7,7 @@
 #include <string_view>
 #include <string>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/pose_prior/prior_asset.h"
 #include "wavanim/runtime/crc32.h"
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/synthesis/column_table.h"
 #include "wavanim/synthesis/sensor_layout.h"
 #include "wavanim/synthesis/sensor_stream.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/capture/cloud_stream.h"
 #include "wavanim/runtime/crc32.h"
 

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/synthesis/motion_synthesizer.h"
 #include "wavanim/synthesis/synthesis_asset.h"

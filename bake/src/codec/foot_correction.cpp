@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "wavanim/bake/codec/reference_decoder.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/local_pose.h"
 #include "wavanim/runtime/local_to_model.h"
 #include "wavanim/runtime/two_bone_ik.h"

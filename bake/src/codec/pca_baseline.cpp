@@ -6,7 +6,7 @@
 #include <Eigen/Dense>
 
 #include "wavanim/bake/codec/clip_signals.h"
-#include "wavanim/bake/symmetric_eigen.h"
+#include "wavanim/pose_prior/symmetric_eigen.h"
 
 namespace wavanim {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/wavelet.h"
 
 namespace wavanim {

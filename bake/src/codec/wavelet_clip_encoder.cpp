@@ -14,7 +14,7 @@
 #include "wavanim/bake/codec/reference_decoder.h"
 #include "wavanim/runtime/resident_clip_builder.h"
 #include "wavanim/bake/codec/wavelet_clip_writer.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/coefficient_planes.h"
 #include "wavanim/runtime/wavelet.h"
 

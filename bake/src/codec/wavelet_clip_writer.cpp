@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cstring>
 
-#include "wavanim/bake/binary_io.h"
+#include "wavanim/base/binary_io.h"
 #include "wavanim/bake/codec/range_encoder.h"
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/packed_clip_builder.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/runtime/crc32.h"
 
 namespace wavanim {

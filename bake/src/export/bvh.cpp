@@ -4,10 +4,10 @@
 #include <numbers>
 #include <unordered_set>
 
-#include "wavanim/bake/atomic_file.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/atomic_file.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/import/bvh.h"
-#include "wavanim/bake/number_format.h"
+#include "wavanim/base/number_format.h"
 #include "wavanim/runtime/local_pose.h"
 
 namespace wavanim {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/export/bvh.h"
 #include "wavanim/bake/export/gltf.h"
 

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../import/gltf_document.h"
-#include "wavanim/bake/atomic_file.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/atomic_file.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/utf8.h"
 #include "wavanim/runtime/local_pose.h"
 

@@ -5,10 +5,10 @@
 #include <map>
 #include <unordered_map>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/input_limits.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/input_limits.h"
 #include "wavanim/bake/sjson.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

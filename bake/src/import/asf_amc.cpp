@@ -7,9 +7,9 @@
 #include <numbers>
 #include <strings.h>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/input_limits.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/input_limits.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

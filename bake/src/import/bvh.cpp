@@ -6,9 +6,9 @@
 #include <strings.h>
 #include <unordered_set>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/input_limits.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/input_limits.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/bake/unit_guess.h"
 
 namespace wavanim {

@@ -10,9 +10,9 @@
 
 #include "gltf_accessor.h"
 #include "gltf_document.h"
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/input_limits.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/input_limits.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim {
 

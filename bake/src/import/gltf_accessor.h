@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "gltf_document.h"
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim {
 

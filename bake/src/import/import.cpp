@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/acl_sjson.h"
 #include "wavanim/bake/import/asf_amc.h"

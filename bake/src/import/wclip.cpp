@@ -4,9 +4,9 @@
 
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/reference_decoder.h"
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/input_limits.h"
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/input_limits.h"
+#include "wavanim/base/text_scanner.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/wavelet_clip.h"

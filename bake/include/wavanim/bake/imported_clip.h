@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "wavanim/bake/input_limits.h"
+#include "wavanim/base/input_limits.h"
 #include "wavanim/runtime/clip.h"
 
 namespace wavanim {

@@ -1,4 +1,4 @@
-#include "wavanim/bake/text_scanner.h"
+#include "wavanim/base/text_scanner.h"
 
 #include <cerrno>
 #include <charconv>
@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim {
 

@@ -1,8 +1,8 @@
-#include "wavanim/bake/symmetric_eigen.h"
+#include "wavanim/pose_prior/symmetric_eigen.h"
 
 #include <Eigen/Eigenvalues>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim {
 

@@ -1,4 +1,5 @@
-// Errors of the offline tools. Every message names the file, the place in it
+// Errors of the libraries above the runtime (bake, priors, poser, tools).
+// Every message names the file, the place in it
 // (line, byte offset or JSON path) and what is wrong, e.g.
 //   "walk.bvh:212: expected 96 values in frame 17, found 95"
 // The command-line tool prints what() on one line and exits with 1. Parts that

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "wavanim/bake/input_limits.h"
+#include "wavanim/base/input_limits.h"
 
 namespace wavanim {
 

@@ -1,4 +1,4 @@
-#include "wavanim/bake/number_format.h"
+#include "wavanim/base/number_format.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "wavanim/bake/atomic_file.h"
+#include "wavanim/base/atomic_file.h"
 
 #include <atomic>
 #include <cerrno>
@@ -14,7 +14,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim {
 

@@ -1,9 +1,9 @@
-#include "wavanim/bake/input_limits.h"
+#include "wavanim/base/input_limits.h"
 
 #include <cmath>
 
-#include "wavanim/bake/error.h"
-#include "wavanim/bake/number_format.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/number_format.h"
 
 namespace wavanim {
 

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "wavanim/bake/error.h"
+#include "wavanim/base/error.h"
 
 namespace wavanim {
 
