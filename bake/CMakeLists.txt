@@ -1,12 +1,14 @@
 # wavanim::bake — offline: importers, exporters, metrics; and the `wavanim` tool.
 add_library(wavanim_bake
   src/folder_walk.cpp
+  src/foot_markers.cpp
   src/clip_summary.cpp
   src/metrics.cpp
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
   src/pose_clip_writer.cpp
   src/retarget.cpp
+  src/root_motion.cpp
   src/sjson.cpp
   src/svg_plot.cpp
   src/synthetic_walk.cpp
@@ -22,6 +24,8 @@ add_library(wavanim_bake
   src/export/bvh.cpp
   src/export/export.cpp
   src/export/gltf.cpp
+  src/codec/annotated_bake.cpp
+  src/codec/clip_annotation_writer.cpp
   src/codec/clip_signals.cpp
   src/codec/closed_loop_rounding.cpp
   src/codec/coefficient_prediction.cpp

@@ -1,9 +1,12 @@
 # wavanim::runtime — what an engine links. Standard library + GLM only.
 add_library(wavanim_runtime
   src/clip.cpp
+  src/clip_annotations.cpp
+  src/clip_events.cpp
   src/crc32.cpp
   src/local_pose.cpp
   src/rotation.cpp
+  src/root_motion.cpp
   src/skeleton.cpp
   src/wavelet.cpp
   src/wavelet_synthesis.cpp

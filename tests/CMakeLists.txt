@@ -11,6 +11,7 @@ add_executable(wavanim_tests
   cli_test.cpp
   codec_support.cpp
   codec_test.cpp
+  root_motion_test.cpp
   closed_loop_rounding_test.cpp
   compact_clip_test.cpp
   resident_clip_test.cpp

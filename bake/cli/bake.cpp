@@ -15,6 +15,7 @@
 #include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/base/error.h"
+#include "wavanim/bake/codec/annotated_bake.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
@@ -50,6 +51,10 @@ const char* kBakeHelp =
     "  --foot-ik         store foot-correction signals, applied by two-bone IK at decode\n"
     "  --foot NAME[,NAME...]  the feet to correct (default: detected by name)\n"
     "  --foot-error CM   max error of the correction signals (default: the global tolerance)\n"
+    "  --root-motion planar|full  split the root's motion into a root-motion track stored in the asset\n"
+    "                    (planar: ground translation and heading; full: the whole root) and bake the\n"
+    "                    clip in place (docs/runtime.md#root-motion)\n"
+    "  --foot-markers    store foot-down sync markers (foot_down_l / foot_down_r) for sync groups\n"
     "  --report FILE.json  write the bake report\n";
 
 std::vector<std::pair<std::string, double>> ParseJointErrors(const std::string& text) {
@@ -128,7 +133,15 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   return s;
 }
 
-std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& settings, const BakeResult& r) {
+AnnotationOptions AnnotationOptionsFrom(const Arguments& args) {
+  AnnotationOptions o;
+  if (auto mode = args.value("root-motion")) o.root_motion = ParseRootMotionMode(*mode);
+  o.foot_markers = args.flag("foot-markers");
+  return o;
+}
+
+std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& settings, const AnnotatedBakeResult& a) {
+  const BakeResult& r = a.result;
   nlohmann::ordered_json j;
   j["input"] = clip.source.path;
   j["frames"] = clip.clip.frame_count;
@@ -162,6 +175,11 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
   j["foot_contact_frames"] = r.foot_contact.contact_frames;
   j["foot_contact_error_cm"] = r.foot_contact.mean_error_cm;
   j["foot_contact_max_error_cm"] = r.foot_contact.max_error_cm;
+  if (a.root_motion_bytes) {
+    j["root_motion_bytes"] = a.root_motion_bytes;
+    j["root_motion_max_vv_error_cm"] = a.root_motion_error.max_virtual_vertex_error_cm;
+  }
+  j["sync_markers"] = a.markers;
   return JsonText(j);
 }
 
@@ -192,7 +210,8 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
       try {
         const ImportedClip clip = ImportClip(inputs[i].string(), ImportOptionsFrom(args));
         const BakeSettings settings = BakeSettingsFrom(args, clip);
-        const BakeResult r = BakeWaveletClip(clip.clip, settings);
+        const AnnotatedBakeResult annotated = BakeAnnotatedClip(clip.clip, settings, AnnotationOptionsFrom(args));
+        const BakeResult& r = annotated.result;
         std::filesystem::path out = std::filesystem::path(out_dir) / rel;
         std::string stem = out.filename().string();
         if (stem.ends_with(".acl.sjson")) stem.resize(stem.size() - 10);
@@ -200,7 +219,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
         out.replace_filename(stem + ".wclip");
         std::filesystem::create_directories(out.parent_path());
         outputs.Add(out.string(), r.bytes);
-        row.report = nlohmann::ordered_json::parse(BakeReportJson(clip, settings, r));
+        row.report = nlohmann::ordered_json::parse(BakeReportJson(clip, settings, annotated));
         row.report["input"] = row.input;
         if (!r.target_met) row.error = "target not met";
       } catch (const std::exception& e) {
@@ -268,8 +287,8 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
 
 int Bake(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "effort", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations"}) valued.insert(v);
-  const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik"});
+  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "effort", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations", "root-motion"}) valued.insert(v);
+  const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik", "foot-markers"});
   if (args.help()) {
     std::printf("%s\n%s", kBakeHelp, kImportOptionsHelp);
     return 0;
@@ -280,8 +299,9 @@ int Bake(const std::vector<std::string>& argv) {
   if (std::filesystem::is_directory(args.positional()[0])) return BakeDirectory(args, args.positional()[0], *output);
   const ImportedClip clip = ImportClip(args.positional()[0], ImportOptionsFrom(args));
   const BakeSettings settings = BakeSettingsFrom(args, clip);
-  const BakeResult result = BakeWaveletClip(clip.clip, settings);
-  const std::string report = BakeReportJson(clip, settings, result);
+  const AnnotatedBakeResult annotated = BakeAnnotatedClip(clip.clip, settings, AnnotationOptionsFrom(args));
+  const BakeResult& result = annotated.result;
+  const std::string report = BakeReportJson(clip, settings, annotated);
   OutputSet outputs;  // the asset and its report, or neither
   outputs.Add(*output, result.bytes);
   if (auto path = args.value("report")) outputs.Add(*path, report + "\n");

@@ -59,20 +59,21 @@ std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
   const int n = static_cast<int>(h.frame_count);
   const int max_levels = std::min(wavelet::LevelCount(n), kMaxSegments - 1);
   if (h.levels > max_levels) return Where(34, "level count " + std::to_string(h.levels) + " exceeds " + std::to_string(max_levels) + " for " + std::to_string(n) + " frames");
-  if (h.flags & ~(kHasSkeleton | kHasFootCorrection)) return Where(35, "unknown flags");
+  if (h.flags & ~(kHasSkeleton | kHasFootCorrection | kHasAnnotations)) return Where(35, "unknown flags");
   if (((h.flags & kHasSkeleton) != 0) != (h.skeleton_size != 0)) return Where(40, "skeleton size disagrees with the skeleton flag");
-  if (h.reserved != 0) return Where(44, "reserved field is not 0");
+  if (((h.flags & kHasAnnotations) != 0) != (h.annotation_size != 0)) return Where(44, "annotation size disagrees with the annotation flag");
   const std::uint64_t body = h.total_size - sizeof(CompactHeader);
-  if (h.table_size > body || h.skeleton_size > body - h.table_size)
-    return Where(36, "table stream and skeleton section (" + std::to_string(h.table_size) + " + " + std::to_string(h.skeleton_size) +
-                         " bytes) exceed the file");
+  const std::uint64_t sections = std::uint64_t{h.skeleton_size} + h.annotation_size;
+  if (h.table_size > body || sections > body - h.table_size)
+    return Where(36, "table stream, annotation and skeleton sections (" + std::to_string(h.table_size) + " + " +
+                         std::to_string(h.annotation_size) + " + " + std::to_string(h.skeleton_size) + " bytes) exceed the file");
 
   CompactTables t;
   rc::RangeDecoder table_decoder(base + sizeof(CompactHeader), h.table_size);
   if (!CodeCompactTables(table_decoder, t, h.joint_count, h.levels, (h.flags & kHasFootCorrection) != 0) || table_decoder.overrun())
     return Where(sizeof(CompactHeader), "table stream is corrupt");
   const std::uint32_t blocks_begin = sizeof(CompactHeader) + h.table_size;
-  const std::uint64_t blocks_bytes = body - h.table_size - h.skeleton_size;
+  const std::uint64_t blocks_bytes = body - h.table_size - sections;
   std::uint64_t sum = 0;
   for (const std::uint32_t size : t.block_sizes) sum += size;
   if (sum != blocks_bytes)
@@ -112,6 +113,7 @@ std::string CompactClipReader::Parse(std::span<const std::byte> bytes) {
   p.animated.resize(t.steps.size());
   for (std::size_t a = 0; a < t.steps.size(); ++a) p.animated[a].step = t.steps[a];
   if (h.skeleton_size) p.skeleton_section = bytes.subspan(h.total_size - h.skeleton_size, h.skeleton_size);
+  if (h.annotation_size) p.annotation_section = bytes.subspan(h.total_size - sections, h.annotation_size);  // checked when expanded
 
   bytes_ = bytes;
   std::uint32_t at = blocks_begin;

@@ -27,7 +27,8 @@ std::string LayOutPackedClip(const PackedClipTables& t, PackedClipLayout* out) {
   h.signal_count = static_cast<std::uint16_t>(t.signals.size());
   h.animated_count = static_cast<std::uint16_t>(t.animated.size());
   h.levels = static_cast<std::uint8_t>(t.levels);
-  h.flags = static_cast<std::uint8_t>((t.skeleton_section.empty() ? 0 : kHasSkeleton) | (t.feet.empty() ? 0 : kHasFootCorrection));
+  h.flags = static_cast<std::uint8_t>((t.skeleton_section.empty() ? 0 : kHasSkeleton) | (t.feet.empty() ? 0 : kHasFootCorrection) |
+                                      (t.annotation_section.empty() ? 0 : kHasAnnotations));
   std::uint64_t at = sizeof(Header);
   auto section = [&at](std::uint64_t bytes, std::uint32_t* offset) {
     *offset = bytes == 0 ? 0 : static_cast<std::uint32_t>(at);
@@ -40,6 +41,9 @@ std::string LayOutPackedClip(const PackedClipTables& t, PackedClipLayout* out) {
   section(sizeof(float) * t.constants.size(), &h.constant_table_offset);
   h.foot_count = static_cast<std::uint32_t>(t.feet.size());
   section(sizeof(FootEntry) * t.feet.size(), &h.foot_table_offset);
+  // Before the payload, so that a streamed clip has it with its coarse bytes.
+  if (t.annotation_section.size() > 0xFFFFFFFFull) return "the annotation section would exceed 4 GiB";
+  section(t.annotation_section.size(), &h.annotation_offset);
   h.payload_offset = static_cast<std::uint32_t>(at);
   h.payload_size = static_cast<std::uint32_t>(out->planes.payload_size);
   at = AlignSection(at + h.payload_size);
@@ -64,6 +68,7 @@ void WritePackedClipTables(const PackedClipTables& t, const PackedClipLayout& la
   put(h.animated_table_offset, t.animated.data(), sizeof(AnimatedEntry) * t.animated.size());
   put(h.constant_table_offset, t.constants.data(), sizeof(float) * t.constants.size());
   put(h.foot_table_offset, t.feet.data(), sizeof(FootEntry) * t.feet.size());
+  put(h.annotation_offset, t.annotation_section.data(), t.annotation_section.size());
   WriteLaneTables(layout.planes, t.animated, h.segment_gain, layout.payload(file));
   put(h.skeleton_offset, t.skeleton_section.data(), t.skeleton_section.size());
 }

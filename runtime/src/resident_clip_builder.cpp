@@ -186,6 +186,8 @@ std::string ResidentClipBuilder::Prepare(const WaveletClip& packed, const Option
   header_.animated_table_offset = 0;
   section(sizeof(float) * h.constant_count, &header_.constant_table_offset);
   section(sizeof(FootEntry) * h.foot_count, &header_.foot_table_offset);
+  annotation_size_ = static_cast<std::uint32_t>(packed.annotations().bytes().size());
+  section(annotation_size_, &header_.annotation_offset);
   section(payload_size_, &header_.payload_offset);
   header_.payload_size = payload_size_;
   section(h.skeleton_size, &header_.skeleton_offset);
@@ -213,6 +215,7 @@ void ResidentClipBuilder::Write(std::span<std::byte> out) const {
   copy(h.signal_table_offset, from.signal_table_offset, sizeof(SignalEntry) * h.signal_count);
   copy(h.constant_table_offset, from.constant_table_offset, sizeof(float) * h.constant_count);
   copy(h.foot_table_offset, from.foot_table_offset, sizeof(FootEntry) * h.foot_count);
+  copy(h.annotation_offset, from.annotation_offset, annotation_size_);
   copy(h.skeleton_offset, from.skeleton_offset, h.skeleton_size);
   const int n = packed.frame_count(), K = kResidentBlockFrames;
   const std::uint32_t A = static_cast<std::uint32_t>(signals_.size());

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "wavanim/runtime/clip_annotations.h"
 #include "wavanim/runtime/compact_clip.h"
 #include "wavanim/runtime/crc32.h"
 #include "wavanim/runtime/resident_clip_builder.h"
@@ -142,8 +143,17 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
   } else if (h.skeleton_offset != 0 || h.skeleton_size != 0) {
     return Where(offsetof(Header, skeleton_offset), "skeleton section given without the skeleton flag");
   }
+  std::uint32_t annotation_size = 0;
+  if ((h.flags & kHasAnnotations) != 0) {
+    if (h.annotation_offset < sizeof(Header) || h.annotation_offset > h.total_size - sizeof(AnnotationHeader))
+      return Where(offsetof(Header, annotation_offset), "annotation section offset " + std::to_string(h.annotation_offset) + " lies outside the file");
+    std::memcpy(&annotation_size, base + h.annotation_offset, sizeof annotation_size);
+    if (std::string e = CheckTable(h, h.annotation_offset, annotation_size, 1, "annotation section"); !e.empty()) return e;
+  } else if (h.annotation_offset != 0) {
+    return Where(offsetof(Header, annotation_offset), "annotation section given without the annotation flag");
+  }
   if (((h.flags & kHasFootCorrection) != 0) != (h.foot_count != 0)) return Where(47, "foot-correction flag disagrees with the foot count");
-  if (h.flags & ~(kHasSkeleton | kHasFootCorrection | kResident)) return Where(47, "unknown flags");
+  if (h.flags & ~(kHasSkeleton | kHasFootCorrection | kResident | kHasAnnotations)) return Where(47, "unknown flags");
   if ((h.flags & kResident) && h.levels != 0) return Where(46, "a resident clip has no wavelet levels");
 
   WaveletClip clip;
@@ -243,6 +253,10 @@ std::string WaveletClip::Load(std::span<const std::byte> bytes, WaveletClip* out
     if (e.joint >= h.joint_count) return Where(where, "foot " + std::to_string(f) + ": joint out of range");
     if (e.first_animated > h.animated_count || h.animated_count - e.first_animated < 3)
       return Where(where + 4, "foot " + std::to_string(f) + ": correction signals out of range");
+  }
+  if ((h.flags & kHasAnnotations) != 0) {
+    const std::span<const std::byte> section(reinterpret_cast<const std::byte*>(base) + h.annotation_offset, annotation_size);
+    if (std::string e = ClipAnnotations::Parse(section, n, h.sample_rate, &clip.annotations_); !e.empty()) return Where(h.annotation_offset, e);
   }
   wavelet::PrepareSynthesisTables();
   *out = std::move(clip);

@@ -22,22 +22,6 @@ std::string Lower(std::string s) {
 
 bool HasRotationChannels(const Skeleton& s, int j) { return s.HasEulerRotation(j) || s.HasQuaternionRotation(j); }
 
-// Up axis: the axis of the largest extent of the rest pose's joint positions.
-int UpAxis(const Clip& clip) {
-  const Skeleton& s = *clip.skeleton;
-  std::vector<TransformT<double>> local(s.joint_count());
-  for (int j = 0; j < s.joint_count(); ++j) {
-    local[j].rotation = glm::dquat(s.joints[j].rest.rotation);
-    local[j].translation = glm::dvec3(s.joints[j].rest.translation);
-    local[j].scale = glm::dvec3(s.joints[j].rest.scale);
-  }
-  std::vector<glm::dmat4> model(s.joint_count());
-  LocalToModel<double>(s, local, model);
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const auto& m : model) lo = glm::min(lo, glm::dvec3(m[3])), hi = glm::max(hi, glm::dvec3(m[3]));
-  const glm::dvec3 extent = hi - lo;
-  return extent.y >= extent.x && extent.y >= extent.z ? 1 : extent.z >= extent.x ? 2 : 0;
-}
 
 TransformT<double> ToDouble(const Transform& x) {
   return {glm::dquat(x.rotation), glm::dvec3(x.translation), glm::dvec3(x.scale)};
@@ -66,6 +50,29 @@ void WriteRotation(const Skeleton& s, int j, const glm::dquat& q, int frame, Cli
 }
 
 }  // namespace
+
+int RestPoseUpAxis(const Skeleton& s) {
+  std::vector<TransformT<double>> local(s.joint_count());
+  for (int j = 0; j < s.joint_count(); ++j) {
+    local[j].rotation = glm::dquat(s.joints[j].rest.rotation);
+    local[j].translation = glm::dvec3(s.joints[j].rest.translation);
+    local[j].scale = glm::dvec3(s.joints[j].rest.scale);
+  }
+  std::vector<glm::dmat4> model(s.joint_count());
+  LocalToModel<double>(s, local, model);
+  // A humanoid's feet are below its root, whatever its arms do (a T-pose is
+  // as wide as it is tall).
+  if (const std::vector<int> feet = DetectFeet(s); !feet.empty()) {
+    glm::dvec3 mean(0.0);
+    for (const int f : feet) mean += glm::dvec3(model[f][3]) / static_cast<double>(feet.size());
+    const glm::dvec3 d = glm::abs(glm::dvec3(model[0][3]) - mean);
+    if (glm::length(d) > 0.0) return d.y >= d.x && d.y >= d.z ? 1 : d.z >= d.x ? 2 : 0;
+  }
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& m : model) lo = glm::min(lo, glm::dvec3(m[3])), hi = glm::max(hi, glm::dvec3(m[3]));
+  const glm::dvec3 extent = hi - lo;
+  return extent.y >= extent.x && extent.y >= extent.z ? 1 : extent.z >= extent.x ? 2 : 0;
+}
 
 std::vector<int> DetectFeet(const Skeleton& skeleton) {
   static const char* kNames[] = {"leftfoot", "rightfoot", "lfoot", "rfoot", "mixamorig:leftfoot", "mixamorig:rightfoot",
@@ -138,21 +145,37 @@ void ApplyFootCorrection(const WaveletClip& clip, Clip* decoded) {
   }
 }
 
-FootContactReport MeasureFootContact(const Clip& original, const Clip& decoded, const std::vector<int>& feet, const FootContactOptions& options) {
-  FootContactReport r;
-  if (feet.empty() || original.frame_count < 2) return r;
-  const int up = UpAxis(original), joints = original.skeleton->joint_count(), n = original.frame_count;
-  const auto p = ComputeClipJointPositions(original), q = ComputeClipJointPositions(decoded);
-  double sum = 0;
-  for (const int foot : feet) {
+std::vector<std::vector<bool>> FootContactFrames(const Clip& clip, const std::vector<int>& feet, const FootContactOptions& options) {
+  std::vector<std::vector<bool>> contact(feet.size(), std::vector<bool>(static_cast<std::size_t>(clip.frame_count), false));
+  if (feet.empty() || clip.frame_count < 2) return contact;
+  const int up = RestPoseUpAxis(*clip.skeleton), joints = clip.skeleton->joint_count(), n = clip.frame_count;
+  const auto p = ComputeClipJointPositions(clip);
+  for (std::size_t f = 0; f < feet.size(); ++f) {
+    const int foot = feet[f];
     double lowest = 1e300;
     for (int t = 0; t < n; ++t) lowest = std::min(lowest, p[static_cast<std::size_t>(t) * joints + foot][up]);
     for (int t = 0; t < n; ++t) {
       const glm::dvec3 x = p[static_cast<std::size_t>(t) * joints + foot];
       const int u = t + 1 < n ? t + 1 : t - 1;
-      const double speed = glm::length(p[static_cast<std::size_t>(u) * joints + foot] - x) * original.sample_rate * 100.0;
-      if ((x[up] - lowest) * 100.0 > options.height_cm || speed > options.speed_cm_s) continue;
-      const double e = glm::length(x - q[static_cast<std::size_t>(t) * joints + foot]) * 100.0;
+      const double speed = glm::length(p[static_cast<std::size_t>(u) * joints + foot] - x) * clip.sample_rate * 100.0;
+      contact[f][static_cast<std::size_t>(t)] = (x[up] - lowest) * 100.0 <= options.height_cm && speed <= options.speed_cm_s;
+    }
+  }
+  return contact;
+}
+
+FootContactReport MeasureFootContact(const Clip& original, const Clip& decoded, const std::vector<int>& feet, const FootContactOptions& options) {
+  FootContactReport r;
+  if (feet.empty() || original.frame_count < 2) return r;
+  const int joints = original.skeleton->joint_count(), n = original.frame_count;
+  const std::vector<std::vector<bool>> contact = FootContactFrames(original, feet, options);
+  const auto p = ComputeClipJointPositions(original), q = ComputeClipJointPositions(decoded);
+  double sum = 0;
+  for (std::size_t f = 0; f < feet.size(); ++f) {
+    for (int t = 0; t < n; ++t) {
+      if (!contact[f][static_cast<std::size_t>(t)]) continue;
+      const std::size_t at = static_cast<std::size_t>(t) * joints + feet[f];
+      const double e = glm::length(p[at] - q[at]) * 100.0;
       ++r.contact_frames;
       sum += e;
       r.max_error_cm = std::max(r.max_error_cm, e);

@@ -522,6 +522,7 @@ class TargetSearch {
     ++result_.evaluations;
     Evaluation e;
     WaveletClipContents contents = Quantise(p_, plan, settings_.embed_skeleton, quantised_);
+    contents.annotation_section = settings_.annotation_section;
     if (!feet.empty()) {
       // The decode is the same from either form; the packed one is quicker
       // to write and leaves the chooser to the asset's own signals.

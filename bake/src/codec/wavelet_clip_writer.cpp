@@ -112,6 +112,7 @@ wclip::PackedClipTables PackedTables(const WaveletClipContents& c, const std::st
     t.feet.push_back(e);
   }
   t.skeleton_section = {reinterpret_cast<const std::byte*>(skeleton_section.data()), skeleton_section.size()};
+  t.annotation_section = {reinterpret_cast<const std::byte*>(c.annotation_section.data()), c.annotation_section.size()};
   return t;
 }
 
@@ -232,15 +233,18 @@ std::string WriteCompactClip(const WaveletClipContents& c, const wclip::PackedCl
   h.sample_rate = packed.sample_rate;
   h.joint_count = static_cast<std::uint16_t>(joints);
   h.levels = static_cast<std::uint8_t>(c.levels);
-  h.flags = static_cast<std::uint8_t>((packed.skeleton_section.empty() ? 0 : kHasSkeleton) | (packed.feet.empty() ? 0 : kHasFootCorrection));
+  h.flags = static_cast<std::uint8_t>((packed.skeleton_section.empty() ? 0 : kHasSkeleton) | (packed.feet.empty() ? 0 : kHasFootCorrection) |
+                                      (packed.annotation_section.empty() ? 0 : kHasAnnotations));
   h.table_size = static_cast<std::uint32_t>(table.size());
   h.skeleton_size = static_cast<std::uint32_t>(packed.skeleton_section.size());
-  const std::uint64_t total = sizeof h + table.size() + blocks.size() + packed.skeleton_section.size();
+  h.annotation_size = static_cast<std::uint32_t>(packed.annotation_section.size());
+  const std::uint64_t total = sizeof h + table.size() + blocks.size() + packed.annotation_section.size() + packed.skeleton_section.size();
   if (total > 0xFFFFFFF0ull) throw Error("wavelet clip writer: the clip would exceed 4 GiB");
   h.total_size = static_cast<std::uint32_t>(total);
   std::string out(reinterpret_cast<const char*>(&h), sizeof h);
   out += table;
   out += blocks;
+  out.append(reinterpret_cast<const char*>(packed.annotation_section.data()), packed.annotation_section.size());
   out.append(reinterpret_cast<const char*>(packed.skeleton_section.data()), packed.skeleton_section.size());
   h.checksum = Crc32(out.data() + 16, out.size() - 16);
   std::memcpy(out.data(), &h, sizeof h);

@@ -32,7 +32,8 @@ struct PackedClipTables {
   std::vector<float> constants;
   std::vector<AnimatedEntry> animated;  // step, bias and widths; stream fields 0
   std::vector<FootEntry> feet;
-  std::span<const std::byte> skeleton_section;  // empty: no skeleton section
+  std::span<const std::byte> annotation_section;  // empty: none (clip_annotations.h)
+  std::span<const std::byte> skeleton_section;    // empty: no skeleton section
 };
 
 struct PackedClipLayout {

@@ -47,6 +47,7 @@ class ResidentClipBuilder {
   std::vector<std::uint8_t> codes_;            // per block, per signal: width code
   std::vector<std::uint32_t> block_offset_;    // block table
   std::uint32_t payload_size_ = 0;
+  std::uint32_t annotation_size_ = 0;
   std::size_t total_size_ = 0;
 };
 

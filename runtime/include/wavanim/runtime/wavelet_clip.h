@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "wavanim/runtime/clip_annotations.h"
 #include "wavanim/runtime/coefficient_planes.h"
 #include "wavanim/runtime/resident_payload.h"
 #include "wavanim/runtime/skeleton.h"
@@ -88,6 +89,9 @@ class WaveletClip {
     return {reinterpret_cast<const std::byte*>(base_) + header_->skeleton_offset, header_->skeleton_size};
   }
 
+  // Events, sync markers and the root-motion track (empty without them).
+  const ClipAnnotations& annotations() const { return annotations_; }
+
   // Empty when the clip can play on `skeleton` (same layout hash and joint
   // count, every corrected foot has a parent and a grandparent), else why not.
   std::string CheckSkeleton(const Skeleton& skeleton) const;
@@ -150,6 +154,7 @@ class WaveletClip {
   int segment_begin_[wclip::kMaxSegments + 1] = {};
   wclip::PlaneLayout planes_;
   bool resident_ = false;
+  ClipAnnotations annotations_;
   wclip::ResidentLayout resident_layout_;
   std::uint32_t position_offset_ = 0;  // of the value positions in the payload
   // Bit p: streaming part p is present. Copied with the view (a view is a

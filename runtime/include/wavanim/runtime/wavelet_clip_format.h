@@ -42,6 +42,7 @@ enum HeaderFlags : std::uint8_t {
   // 4 was "entropy coded" (range-coded streams inside this layout); those files
   // are now the compact form below, and the bit is refused.
   kResident = 8,  // the payload is the resident form (resident_payload.h), not coefficient planes
+  kHasAnnotations = 16,  // an annotation section: events, sync markers, root motion (clip_annotations.h)
 };
 
 struct Header {            // 128 bytes
@@ -71,7 +72,7 @@ struct Header {            // 128 bytes
   float segment_gain[kMaxSegments];     // step of segment s = animated step * segment_gain[s]
   std::uint32_t constant_table_offset;  // constant_count x float
   std::uint32_t constant_count;
-  std::uint8_t reserved[4];
+  std::uint32_t annotation_offset;      // 0 when absent; the section starts with its own size
 };
 static_assert(sizeof(Header) == 128);
 
@@ -128,10 +129,10 @@ struct CompactHeader {     // 48 bytes
   float sample_rate;
   std::uint16_t joint_count;
   std::uint8_t levels;
-  std::uint8_t flags;           // kHasSkeleton, kHasFootCorrection
+  std::uint8_t flags;           // kHasSkeleton, kHasFootCorrection, kHasAnnotations
   std::uint32_t table_size;     // bytes of the table stream (from byte 48)
   std::uint32_t skeleton_size;  // bytes of the skeleton section (the file's last bytes); 0 without
-  std::uint32_t reserved;       // 0
+  std::uint32_t annotation_size;  // bytes of the annotation section (just before the skeleton section); 0 without
 };
 static_assert(sizeof(CompactHeader) == 48);
 

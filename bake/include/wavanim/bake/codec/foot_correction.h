@@ -49,7 +49,17 @@ struct FootContactReport {
   double max_error_cm = 0.0;
 };
 
-// The up axis is the one along which the rest pose is tallest.
+// The up axis (0 x, 1 y, 2 z) of the rest pose: the main axis from the feet
+// (DetectFeet) to the root, or without feet the one along which the joints
+// spread most.
+int RestPoseUpAxis(const Skeleton& skeleton);
+
+// Per foot, per frame: whether the foot is in contact (within
+// options.height_cm of its lowest height in the clip and slower than
+// options.speed_cm_s).
+std::vector<std::vector<bool>> FootContactFrames(const Clip& clip, const std::vector<int>& feet, const FootContactOptions& options = {});
+
+// Footskate on the original's contact frames.
 FootContactReport MeasureFootContact(const Clip& original, const Clip& decoded, const std::vector<int>& feet,
                                      const FootContactOptions& options = {});
 

@@ -99,6 +99,9 @@ struct BakeSettings {
   // Foot correction (foot_correction.h): joints to correct; empty = none.
   std::vector<int> foot_joints;
   double foot_error_cm = 0.0;  // target max error of the foot correction signals (0 = the clip's target error / 2)
+  // Stored in the asset as it is (events, sync markers, root motion:
+  // WriteAnnotationSection in clip_annotation_writer.h); empty: none.
+  std::string annotation_section;
 };
 
 struct BakeResult {

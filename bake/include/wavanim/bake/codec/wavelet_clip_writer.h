@@ -57,6 +57,9 @@ struct WaveletClipContents {
     int first_animated = 0;  // 3 entries of `animated`
   };
   std::vector<Foot> feet;
+  // Events, sync markers and root motion, as WriteAnnotationSection
+  // (clip_annotation_writer.h) lays them out; empty: none.
+  std::string annotation_section;
 };
 
 // What a search that writes many similar compact assets keeps from one to
