@@ -34,6 +34,7 @@ mkdir -p "$build"/crashes "$build"/demo
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk.wclip --max-error 0.1 --foot-ik --quiet
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-packed.wclip --max-error 0.1 --coding packed --quiet
 "$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-range.wclip --max-error 0.1 --coding range --quiet
+"$tool" bake "$build"/demo40/walk.bvh -o "$build"/demo/walk-root-motion.wclip --max-error 0.1 --root-motion planar --foot-markers --quiet
 # Synthesis seeds: one forearm accelerometer (a model small enough for the input size), its CSV and layout.
 printf '{"sensors": [{"name": "arm", "joint": "LeftForeArm", "offset": [0.1, 0, 0]}]}\n' >"$build"/demo/arm.json
 "$tool" simulate-sensors "$build"/demo40/walk.bvh -o "$build"/demo/arm.csv --layout "$build"/demo/arm.json 2>/dev/null
@@ -54,7 +55,7 @@ run_target() {
     fuzz_bvh) cp -n "$build"/demo/walk.bvh "$corpus"/ ;;
     fuzz_gltf) cp -n "$build"/demo/walk.glb "$corpus"/ ;;
     fuzz_prior_asset) cp -n "$build"/demo/walk.wprior "$corpus"/ ;;
-    fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$build"/demo/walk-range.wclip "$corpus"/ ;;
+    fuzz_wclip) cp -n "$build"/demo/walk.wclip "$build"/demo/walk-packed.wclip "$build"/demo/walk-range.wclip "$build"/demo/walk-root-motion.wclip "$corpus"/ ;;
     fuzz_wsynth) cp -n "$build"/demo/arm-*.wsynth "$corpus"/ ;;
     fuzz_sensor_csv) head -c 1000 "$build"/demo/arm.csv >"$corpus"/arm.csv; cp -n "$build"/demo/arm.json "$corpus"/ ;;
     fuzz_ply) cp -n "$build"/demo/cloud/frame_00000.ply "$corpus"/ ;;

@@ -3,7 +3,8 @@
 // up over the mutated bytes first, so mutations reach the field validation; a
 // clip that loads is then sampled (with its embedded skeleton) at every
 // stored frame (the first 512), between frames and at odd times, at every
-// level of detail, with and without its base pose. Every input is also
+// level of detail, with and without its base pose; its events, sync markers
+// and root-motion track are read. Every input is also
 // offered to the streaming loader; a resident clip that loads whole is then
 // streamed (its coarse and part checksums fixed up), every part registered,
 // and must sample to the same bits.
@@ -14,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "wavanim/runtime/clip_events.h"
 #include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/root_motion.h"
 #include "wavanim/runtime/sampling_job.h"
 #include "wavanim/runtime/wavelet_clip.h"
 
@@ -39,6 +42,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!file.Assign({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, "fuzz.wclip").empty()) return 0;
   const wavanim::WaveletClip& clip = file.clip();
   wavanim::Skeleton skeleton;
+  // The annotations of a clip that loads: every event readable, crossings and
+  // sync positions at odd times, and the root-motion track's deltas finite.
+  wavanim::ClipEvent crossed[4];
+  for (const float t : {-1.0f, 0.0f, 0.37f, 1e6f}) {
+    if (wavanim::EventsCrossed(clip, t, t + 2.5f, true, crossed) < 0 || wavanim::EventsCrossed(clip, t + 2.5f, t, false, crossed) < 0) __builtin_trap();
+    const wavanim::SyncPosition p = wavanim::SyncPositionAt(clip, std::min(std::max(t, 0.0f), clip.duration()));
+    if (!(p.fraction >= 0.0f && p.fraction <= 1.0f)) __builtin_trap();
+  }
+  for (int i = 0; i < clip.annotations().event_count(); ++i)
+    if (clip.annotations().event(i).name.empty()) __builtin_trap();
+  wavanim::RootMotionTrack track;
+  if (track.Bind(clip).empty()) {
+    wavanim::SamplingContext track_context(track.clip());
+    wavanim::Transform delta;
+    wavanim::RootMotionJob job{&track, -0.3f, 7.9f, true, &track_context, &delta};
+    if (!job.Run()) __builtin_trap();
+  }
   if (!wavanim::ReadEmbeddedSkeleton(clip, &skeleton).empty() || !clip.CheckSkeleton(skeleton).empty()) return 0;
   wavanim::SamplingContext context(clip);
   std::vector<wavanim::Transform> pose(skeleton.joint_count());
