@@ -1,6 +1,9 @@
-// wavanim-crowd: N characters, each playing two wavelet clips at its own
-// times — legs and hips from one, the upper body overridden by the other —
-// sampled, blended and converted to model space on every core, every frame.
+// wavanim-crowd: N characters, each playing two wavelet clips — legs and hips
+// from one, the upper body overridden by the other — sampled, blended and
+// converted to model space on every core, every frame. The characters move
+// through the world by the first clip's root motion, and the second clip
+// follows the first in step through their sync markers (a sync group), when
+// the clips have them (the default clips do: docs/runtime.md#root-motion).
 // Prints the per-frame cost. Runtime API only (plus the baker, when built
 // with it, to generate the two default clips).
 //
@@ -12,6 +15,7 @@
 // part (its keys) while a loader thread brings the residual parts in a
 // shuffled order, registering each as it lands.
 #include <algorithm>
+#include <cmath>
 #include <barrier>
 #include <cstring>
 #include <chrono>
@@ -23,14 +27,16 @@
 #include <vector>
 
 #include "wavanim/runtime/blending_job.h"
+#include "wavanim/runtime/clip_events.h"
 #include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_to_model.h"
+#include "wavanim/runtime/root_motion.h"
 #include "wavanim/runtime/sampling_job.h"
 #include "wavanim/runtime/wavelet_clip.h"
 
 #ifdef WAVANIM_CROWD_CAN_BAKE
 #include "wavanim/base/atomic_file.h"
-#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/codec/annotated_bake.h"
 #include "wavanim/bake/synthetic_walk.h"
 #endif
 
@@ -107,7 +113,19 @@ std::vector<std::string> ClipBytes(const Options& o) {
   BakeSettings settings;
   settings.value = 0.01;
   settings.selection = Selection::kStandard;  // quick to start; `wavanim bake` makes smaller assets
-  for (const auto& w : {walk, run}) out.push_back(BakeWaveletClip(MakeSyntheticWalk(w).clip, settings).bytes);
+  for (const auto& w : {walk, run}) {
+    // Root motion split off, and the gait cycle marked for the sync group:
+    // the left foot at each cycle's start, the right half a cycle later (the
+    // procedural walk plants no foot for `bake --foot-markers` to find).
+    AnnotationOptions annotations;
+    annotations.root_motion = RootMotionMode::kPlanar;
+    const double duration = (w.frames - 1) / w.sample_rate;
+    for (double t = 0.0; t <= duration; t += 1.0 / w.stride_frequency) {
+      annotations.events.push_back({t, "foot_down_l", ClipEventKind::kSyncMarker});
+      if (t + 0.5 / w.stride_frequency <= duration) annotations.events.push_back({t + 0.5 / w.stride_frequency, "foot_down_r", ClipEventKind::kSyncMarker});
+    }
+    out.push_back(BakeAnnotatedClip(MakeSyntheticWalk(w).clip, settings, annotations).result.bytes);
+  }
   if (!o.write_clips.empty()) {
     WriteFileAtomically(o.write_clips + "/walk.wclip", out[0]);
     WriteFileAtomically(o.write_clips + "/run.wclip", out[1]);
@@ -147,7 +165,9 @@ struct StreamedClip {
 struct Character {
   float time[2] = {0, 0};
   float speed[2] = {1, 1};
+  Transform world;  // where root motion has taken the character
   SamplingContext context[2];
+  SamplingContext root_context;  // for clip 0's root-motion track
   std::vector<Transform> sampled[2];
   std::vector<Transform> blended;
   std::vector<glm::mat4> model;
@@ -209,6 +229,11 @@ int main(int argc, char** argv) {
   SamplingMaskFromWeights(upper_set, mask[1]);
   std::vector<Transform> rest(n);
   RestPose(skeleton, rest);
+  // Root motion from clip 0 (the legs' clip), when it has a track; clip 1 in
+  // step with clip 0 when both have sync markers.
+  RootMotionTrack track;
+  const bool root_motion = track.Bind(*clips[0]).empty();
+  const bool synced = SyncPositionAt(*clips[0], 0.0f).marker >= 0 && SyncPositionAt(*clips[1], 0.0f).marker >= 0;
 
   std::vector<Character> crowd(o.characters);
   std::uint32_t seed = 12345;
@@ -222,6 +247,9 @@ int main(int argc, char** argv) {
     }
     ch.blended.assign(n, Transform{});
     ch.model.assign(n, glm::mat4(1.0f));
+    ch.world.translation = {40.0f * (random() - 0.5f), 0.0f, 40.0f * (random() - 0.5f)};
+    ch.world.rotation = glm::angleAxis(6.2831853f * random(), glm::vec3(0.0f, 1.0f, 0.0f));
+    if (root_motion) ch.root_context.Reserve(track.clip());
   }
 
   const float dt = 1.0f / 60.0f;
@@ -244,12 +272,27 @@ int main(int argc, char** argv) {
     sample.loop = true;
     BlendingJob blend;
     blend.rest_pose = rest;
+    RootMotionJob move;
+    move.track = &track;
+    move.loop = true;
     sync.arrive_and_wait();  // start together
     for (int f = 0; f < o.frames; ++f) {
       for (std::size_t i = begin; i < end; ++i) {
         Character& ch = crowd[i];
+        const float before = ch.time[0];
+        ch.time[0] += dt * ch.speed[0];
+        if (synced) ch.time[1] = SyncedTime(*clips[0], std::fmod(ch.time[0], clips[0]->duration()), *clips[1], ch.time[1]);
+        else ch.time[1] += dt * ch.speed[1];
+        if (root_motion) {
+          Transform delta;
+          move.from = before;
+          move.to = ch.time[0];
+          move.context = &ch.root_context;
+          move.output = &delta;
+          move.Run();
+          ch.world = Compose(ch.world, delta);
+        }
         for (int c = 0; c < 2; ++c) {
-          ch.time[c] += dt * ch.speed[c];
           sample.clip = clips[c];
           sample.base_pose = &base_poses[c];
           sample.time = ch.time[c];
@@ -264,6 +307,7 @@ int main(int argc, char** argv) {
         blend.override_layers = {&overlay, 1};
         blend.output = ch.blended;
         blend.Run();
+        ch.blended[0] = Compose(ch.world, ch.blended[0]);  // the in-place pose where the character is
         LocalToModel<float>(skeleton, ch.blended, ch.model);
       }
       sync.arrive_and_wait();
@@ -308,7 +352,11 @@ int main(int argc, char** argv) {
     std::printf("per frame: mean %.1f us, median %.1f us, p99 %.1f us; per character: %.3f us (%.3f us x %d threads)\n", mean,
                 sorted[sorted.size() / 2], sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)], mean / o.characters,
                 mean * threads / o.characters, threads);
-    std::printf("context memory per character: %zu bytes (2 clip slots)\n", crowd[0].context[0].size_bytes() + crowd[0].context[1].size_bytes());
+    std::printf("context memory per character: %zu bytes (2 clip slots%s)\n",
+                crowd[0].context[0].size_bytes() + crowd[0].context[1].size_bytes() + crowd[0].root_context.size_bytes(),
+                root_motion ? " and the root-motion track" : "");
+    std::printf("root motion: %s; sync group: %s\n", root_motion ? "clip 0's track moves each character" : "none (clip 0 has no track)",
+                synced ? "clip 1 follows clip 0's sync markers" : "none (a clip has no sync markers)");
   }
   std::printf("%d frames done, checksum %.6f\n", o.frames, check);
   return 0;
