@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(wavanim VERSION 0.1.0 LANGUAGES CXX)
+project(wavanim VERSION 0.1.0 LANGUAGES C CXX)
 
 # wavanim: wavelet animation compression, runtime and MAP poser.
 # Modules (see docs/architecture.md):

@@ -1,5 +1,6 @@
 # wavanim::bake — offline: importers, exporters, metrics; and the `wavanim` tool.
 add_library(wavanim_bake
+  src/events_json.cpp
   src/folder_walk.cpp
   src/foot_markers.cpp
   src/clip_summary.cpp

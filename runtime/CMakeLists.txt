@@ -3,6 +3,7 @@ add_library(wavanim_runtime
   src/clip.cpp
   src/clip_annotations.cpp
   src/clip_events.cpp
+  src/c_api.cpp
   src/crc32.cpp
   src/local_pose.cpp
   src/rotation.cpp

@@ -6,6 +6,7 @@ packages=(cmake ninja-build make g++ pkg-config
           libeigen3-dev libspectra-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
           libnanoflann-dev libpng-dev libjpeg-dev libdraco-dev
           googletest libgtest-dev libbenchmark-dev
+          mono-mcs mono-runtime          # the C API's C# consumer test
           clang libclang-rt-14-dev)   # clang + its runtime: the libFuzzer targets
 # --bench: also what the benchmarks use beyond the tests (the poser's Ceres baseline).
 if [[ "${1:-}" == "--bench" ]]; then packages+=(libceres-dev); fi

@@ -98,6 +98,35 @@ if(NOT WAVANIM_SANITIZE)
   set_tests_properties(consumer_find_package consumer_find_package_poser consumer_add_subdirectory consumer_pkg_config PROPERTIES LABELS consumer)
 endif()
 
+# The C API: a C99 program exercises all of it (under ASan + UBSan in the
+# sanitizer build), and a C# program (P/Invoke, Debian's mono) samples a clip
+# through libwavanim_c.so and agrees with the C++ runtime (release build).
+add_test(NAME c_api_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c_api/make_inputs.sh $<TARGET_FILE:wavanim> ${CMAKE_CURRENT_BINARY_DIR}/c_api)
+set_tests_properties(c_api_inputs PROPERTIES FIXTURES_SETUP c_api_inputs)
+if(WAVANIM_CORE_TESTS)
+  add_executable(wavanim_c_api_test c_api/c_api_test.c)
+  target_link_libraries(wavanim_c_api_test PRIVATE wavanim::ik)
+  set_target_properties(wavanim_c_api_test PROPERTIES LINKER_LANGUAGE CXX C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  wavanim_warnings(wavanim_c_api_test)
+  add_test(NAME c_api COMMAND wavanim_c_api_test ${CMAKE_CURRENT_BINARY_DIR}/c_api/walk.wclip ${CMAKE_CURRENT_BINARY_DIR}/c_api/walk.wprior)
+  set_tests_properties(c_api PROPERTIES FIXTURES_REQUIRED c_api_inputs)
+endif()
+if(TARGET wavanim_c)
+  add_executable(wavanim_reference_pose c_api/reference_pose.cpp)
+  target_link_libraries(wavanim_reference_pose PRIVATE wavanim::runtime)
+  wavanim_warnings(wavanim_reference_pose)
+  find_program(WAVANIM_MCS mcs)
+  find_program(WAVANIM_MONO mono)
+  if(WAVANIM_MCS AND WAVANIM_MONO)
+    add_test(NAME c_api_csharp
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/c_api/run_csharp.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:wavanim_c>
+                     $<TARGET_FILE:wavanim_reference_pose> ${CMAKE_CURRENT_BINARY_DIR}/c_api/walk.wclip ${CMAKE_CURRENT_BINARY_DIR}/c_api/csharp)
+    set_tests_properties(c_api_csharp PROPERTIES FIXTURES_REQUIRED c_api_inputs)
+  else()
+    message(STATUS "mcs or mono not found (scripts/install_deps.sh installs mono-mcs): the C# consumer test is not built")
+  endif()
+endif()
+
 # The scripted drag runs headless with a few steps.
 add_test(NAME example_drag COMMAND wavanim-drag --steps 5 --pin-steps 3 --quiet)
 set_tests_properties(example_drag PROPERTIES PASS_REGULAR_EXPRESSION "8 steps:")

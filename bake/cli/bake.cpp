@@ -16,6 +16,7 @@
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/base/error.h"
 #include "wavanim/bake/codec/annotated_bake.h"
+#include "wavanim/bake/events_json.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
@@ -55,6 +56,8 @@ const char* kBakeHelp =
     "                    (planar: ground translation and heading; full: the whole root) and bake the\n"
     "                    clip in place (docs/runtime.md#root-motion)\n"
     "  --foot-markers    store foot-down sync markers (foot_down_l / foot_down_r) for sync groups\n"
+    "  --events FILE.json  store these events and sync markers ({\"events\": [{\"time\": S, \"name\": N,\n"
+    "                    \"kind\": \"event\"|\"sync\"}]}; docs/runtime.md#events)\n"
     "  --report FILE.json  write the bake report\n";
 
 std::vector<std::pair<std::string, double>> ParseJointErrors(const std::string& text) {
@@ -137,6 +140,7 @@ AnnotationOptions AnnotationOptionsFrom(const Arguments& args) {
   AnnotationOptions o;
   if (auto mode = args.value("root-motion")) o.root_motion = ParseRootMotionMode(*mode);
   o.foot_markers = args.flag("foot-markers");
+  if (auto path = args.value("events")) o.events = ReadEventsJson(*path);
   return o;
 }
 
@@ -180,6 +184,7 @@ std::string BakeReportJson(const ImportedClip& clip, const BakeSettings& setting
     j["root_motion_max_vv_error_cm"] = a.root_motion_error.max_virtual_vertex_error_cm;
   }
   j["sync_markers"] = a.markers;
+  j["events"] = a.events;
   return JsonText(j);
 }
 
@@ -287,7 +292,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
 
 int Bake(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "effort", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations", "root-motion"}) valued.insert(v);
+  for (const char* v : {"output", "max-error", "ep", "ratio", "selection", "effort", "shell", "levels", "joint-error", "report", "foot", "foot-error", "threads", "coding", "rotations", "root-motion", "events"}) valued.insert(v);
   const Arguments args(argv, valued, {"strip-skeleton", "quiet", "foot-ik", "foot-markers"});
   if (args.help()) {
     std::printf("%s\n%s", kBakeHelp, kImportOptionsHelp);
