@@ -15,7 +15,7 @@ amount=${1:-60}
 build=${2:-}
 # Slowest first, so that the parallel runs end together.
 targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_hierarchy fuzz_wpcs fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset
-         fuzz_wsynth fuzz_sensor_csv fuzz_ply fuzz_pcd)
+         fuzz_wsynth fuzz_sensor_csv fuzz_ply fuzz_pcd fuzz_events_json)
 # WAVANIM_FUZZ_TARGETS="fuzz_bvh fuzz_gltf" runs only those.
 if [ -n "${WAVANIM_FUZZ_TARGETS:-}" ]; then read -r -a targets <<<"$WAVANIM_FUZZ_TARGETS"; fi
 if [ -z "$build" ]; then

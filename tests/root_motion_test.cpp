@@ -10,6 +10,7 @@
 
 #include "codec_support.h"
 #include "wavanim/bake/codec/annotated_bake.h"
+#include "wavanim/bake/events_json.h"
 #include "wavanim/bake/foot_markers.h"
 #include "wavanim/base/error.h"
 #include "wavanim/runtime/crc32.h"
@@ -238,6 +239,30 @@ TEST(ClipEvents, EveryTruncationAndFlippedByteOfAnAnnotatedClipIsRefused) {
     WaveletClipFile file;
     ASSERT_NE(file.Assign({reinterpret_cast<const std::byte*>(bad.data()), bad.size()}, "x"), "") << "flipped byte " << i;
   }
+}
+
+TEST(ClipEvents, TheEventsFileIsReadAndItsErrorsNameThePlace) {
+  const std::vector<AnnotatedEvent> events =
+      ParseEventsJson(R"({"events": [{"time": 0.5, "name": "footstep"}, {"time": 0.25, "name": "foot_down_l", "kind": "sync"}]})", "e.json");
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].name, "footstep");
+  EXPECT_EQ(events[0].kind, ClipEventKind::kEvent);
+  EXPECT_EQ(events[1].kind, ClipEventKind::kSyncMarker);
+  EXPECT_DOUBLE_EQ(events[1].time, 0.25);
+  const auto error = [](const char* text) {
+    try {
+      ParseEventsJson(text, "e.json");
+    } catch (const ImportError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("[1, 2").find("e.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(error(R"({"event": []})").find("an \"events\" array"), std::string::npos);
+  EXPECT_NE(error(R"({"events": [{"time": -1, "name": "a"}]})").find("e.json:events[0].time:"), std::string::npos);
+  EXPECT_NE(error(R"({"events": [{"time": 1, "name": ""}]})").find("events[0].name"), std::string::npos);
+  EXPECT_NE(error(R"({"events": [{"time": 1, "name": "a"}, {"time": 1, "name": "b", "kind": "loud"}]})").find("events[1].kind"),
+            std::string::npos);
 }
 
 // A looping clip with sync markers at the given fractions of its cycle.
