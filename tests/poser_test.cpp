@@ -10,6 +10,10 @@
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/ik/root_alignment.h"
+#include "wavanim/ik/solver_skeleton.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
+#include "codec_support.h"
 #include "wavanim/pose_prior/mfa_em.h"
 
 namespace wavanim {
@@ -374,6 +378,69 @@ TEST_F(PoserWithPrior, BadInputIsRejected) {
   other->joints[4].name = "SomethingElse";
   ASSERT_EQ(other->Finalize(), "");
   EXPECT_THROW(Poser(other, prior_), Error);
+}
+
+}  // namespace
+}  // namespace wavanim
+
+namespace wavanim {
+namespace {
+
+std::vector<glm::dvec3> ModelPositions(const Skeleton& s, std::span<const float> values) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
+  ComputeLocalPose<double>(s, values.data(), 1, local);
+  std::vector<glm::dmat4> model(local.size());
+  LocalToModel<double>(s, local, model);
+  std::vector<glm::dvec3> out;
+  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
+  return out;
+}
+
+TEST(QuaternionRig, TheSolverSkeletonPosesTheRigAsItIsAndBack) {
+  const ImportedClip walk = testing::QuaternionWalk(60);
+  const Skeleton& rig = *walk.clip.skeleton;
+  const std::vector<float> current = walk.clip.FrameValues(30);
+  const SolverSkeleton solver(rig, current);
+  EXPECT_TRUE(solver.replaced_channels());
+  for (const Channel& c : solver.skeleton()->channels) EXPECT_FALSE(IsQuaternion(c.type));
+  const auto a = ModelPositions(rig, current), b = ModelPositions(*solver.skeleton(), solver.current());
+  for (std::size_t j = 0; j < a.size(); ++j) ASSERT_LT(glm::length(a[j] - b[j]), 1e-6) << j;
+  const std::vector<float> back = solver.ToRig(solver.current());
+  for (std::size_t c = 0; c < back.size(); ++c) ASSERT_NEAR(back[c], current[c], 1e-6f) << c;
+}
+
+TEST(QuaternionRig, ThePoserMovesAQuaternionRigsHandToATargetWithTheFeetPinned) {
+  const ImportedClip walk = testing::QuaternionWalk(60);
+  const Skeleton& rig = *walk.clip.skeleton;
+  const std::vector<float> current = walk.clip.FrameValues(10);
+  const SolverSkeleton solver(rig, current);
+  Poser poser(solver.skeleton(), nullptr);  // plain IK: the prior is the Euler rig's
+  const int hand = rig.FindJoint("RightHand"), left = rig.FindJoint("LeftFoot"), right = rig.FindJoint("RightFoot");
+  const auto start = ModelPositions(rig, current);
+  Constraint reach;
+  reach.a.joint = hand;
+  reach.target = start[static_cast<std::size_t>(hand)] + glm::dvec3(0.0, 0.25, 0.15);
+  std::vector<Constraint> constraints = {reach};
+  for (const int foot : {left, right}) {
+    Constraint pin;
+    pin.type = ConstraintType::kFixed;
+    pin.a.joint = foot;
+    pin.target = start[static_cast<std::size_t>(foot)];
+    constraints.push_back(pin);
+  }
+  poser.SetConstraints(constraints);
+  const PoseSolution solution = poser.Solve(solver.current(), PoserOptions{});
+  EXPECT_LT(solution.max_point_residual_mm, 1.0);
+  // Written back as the rig's quaternions, the pose is the one solved.
+  const auto solved = ModelPositions(rig, solver.ToRig(solution.values));
+  EXPECT_LT(glm::length(solved[static_cast<std::size_t>(hand)] - reach.target), 1e-3);
+  EXPECT_LT(glm::length(solved[static_cast<std::size_t>(left)] - start[static_cast<std::size_t>(left)]), 1e-3);
+  // Bone lengths are the rig's: no joint left its parent's distance.
+  for (int j = 1; j < rig.joint_count(); ++j) {
+    const int p = rig.joints[static_cast<std::size_t>(j)].parent;
+    EXPECT_NEAR(glm::length(solved[j] - solved[p]), glm::length(start[j] - start[p]), 1e-5) << j;
+  }
+  EXPECT_THROW(Poser(walk.clip.skeleton, nullptr), Error) << "the rig itself still goes through a SolverSkeleton";
 }
 
 }  // namespace

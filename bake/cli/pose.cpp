@@ -13,6 +13,7 @@
 #include "wavanim/bake/import/import.h"
 #include "wavanim/base/text_scanner.h"
 #include "wavanim/ik/poser.h"
+#include "wavanim/ik/solver_skeleton.h"
 #include "wavanim/pose_prior/prior_asset.h"
 
 namespace wavanim::cli {
@@ -169,19 +170,23 @@ int Pose(const std::vector<std::string>& argv) {
   ImportedClip clip = ImportClip(*skeleton_path, ImportOptionsFrom(args));
   const int frame = static_cast<int>(args.number("frame", 0));
   if (frame < 0 || frame >= clip.clip.frame_count) throw UsageError("--frame is outside the clip");
-  const std::vector<float> current = clip.clip.FrameValues(frame);
+  const std::vector<float> rig_current = clip.clip.FrameValues(frame);
+  // A rig with quaternion joints (glTF, FBX) is solved through ball joints about its current pose.
+  const SolverSkeleton solver(*clip.clip.skeleton, rig_current);
+  const std::vector<float>& current = solver.current();
   std::shared_ptr<const PriorAsset> prior;
   if (const auto p = args.value("prior")) prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(*p));
-  Poser poser(clip.clip.skeleton, prior);
+  Poser poser(solver.skeleton(), prior);
   PoserOptions options;
   options.lm.max_iterations = static_cast<int>(args.number("iterations", LmOptions{}.max_iterations));
   std::vector<Constraint> constraints;
-  ConstraintFile(*constraints_path, *clip.clip.skeleton, current).ReadInto(options, constraints);
+  ConstraintFile(*constraints_path, *solver.skeleton(), current).ReadInto(options, constraints);
   options.weights.prior = args.number("prior-weight", options.weights.prior);
   poser.SetConstraints(constraints);
   const int starts = static_cast<int>(args.number("starts", kDefaultColdStarts));
   if (starts < 1) throw UsageError("--starts must be at least 1");
-  const PoseSolution sol = args.flag("no-prior-start") ? poser.Solve(current, options) : poser.SolveCold(current, options, starts);
+  PoseSolution sol = args.flag("no-prior-start") ? poser.Solve(current, options) : poser.SolveCold(current, options, starts);
+  sol.values = solver.ToRig(sol.values);
   bool finite = std::isfinite(sol.energy) && std::isfinite(sol.prior_energy);
   for (const double v : sol.values) finite = finite && std::isfinite(v);
   if (!finite) throw Error("the solve gave a non-finite pose or energy: the prior or the constraints hold values out of range");

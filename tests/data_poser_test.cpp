@@ -1,0 +1,81 @@
+// The poser on real rigs from ../shared/data (skips without it).
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+#include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/ik/poser.h"
+#include "wavanim/ik/solver_skeleton.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
+
+namespace wavanim {
+namespace {
+
+std::vector<glm::dvec3> Positions(const Skeleton& s, std::span<const float> values) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
+  ComputeLocalPose<double>(s, values.data(), 1, local);
+  std::vector<glm::dmat4> model(local.size());
+  LocalToModel<double>(s, local, model);
+  std::vector<glm::dvec3> out;
+  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
+  return out;
+}
+
+// CesiumMan (glTF: quaternion joints, every joint's translation and scale animated):
+// a top leaf moved 10 cm sideways with the two lowest pinned, through a SolverSkeleton, written back as quaternions.
+TEST(DataPoser, PosesAGltfRigWithQuaternionJoints) {
+  WAVANIM_REQUIRE_DATA(data);
+  const ImportedClip man = ImportClip(data + "/gltf/CesiumMan/CesiumMan.glb");
+  const Skeleton& rig = *man.clip.skeleton;
+  const std::vector<float> current = man.clip.FrameValues(10);
+  const SolverSkeleton solver(rig, current);
+  Poser poser(solver.skeleton(), nullptr);
+  const auto start = Positions(rig, current);
+  // The leaves: the lowest two are the feet, the highest the head or a hand.
+  std::vector<int> leaves;
+  for (int j = 0; j < rig.joint_count(); ++j) {
+    bool leaf = true;
+    for (int k = 0; k < rig.joint_count(); ++k) leaf = leaf && rig.joints[static_cast<std::size_t>(k)].parent != j;
+    if (leaf) leaves.push_back(j);
+  }
+  ASSERT_GE(leaves.size(), 4u);
+  const int up = RestPoseUpAxis(rig);
+  std::sort(leaves.begin(), leaves.end(), [&](int a, int b) { return start[a][up] < start[b][up]; });
+  const int foot_a = leaves[0], foot_b = leaves[1];
+  int hand = leaves.back();
+  Constraint reach;
+  reach.a.joint = hand;
+  glm::dvec3 sideways(0.0);
+  sideways[(up + 1) % 3] = 0.1;  // 10 cm across: reachable by bending, with the feet where they are
+  reach.target = start[static_cast<std::size_t>(hand)] + sideways;
+  std::vector<Constraint> constraints = {reach};
+  for (const int foot : {foot_a, foot_b}) {
+    Constraint pin;
+    pin.type = ConstraintType::kFixed;
+    pin.a.joint = foot;
+    pin.target = start[static_cast<std::size_t>(foot)];
+    constraints.push_back(pin);
+  }
+  poser.SetConstraints(constraints);
+  const PoseSolution solution = poser.Solve(solver.current(), PoserOptions{});
+  EXPECT_LT(solution.max_point_residual_mm, 1.0) << LmStatusName(solution.lm.status) << " after " << solution.lm.iterations << " iterations, joint " << rig.joints[hand].name;
+  const auto solved = Positions(rig, solver.ToRig(solution.values));
+  EXPECT_LT(glm::length(solved[static_cast<std::size_t>(hand)] - reach.target), 1e-3);
+  EXPECT_LT(glm::length(solved[static_cast<std::size_t>(foot_a)] - start[static_cast<std::size_t>(foot_a)]), 1e-3);
+  // Bone lengths are the rig's, below the hips (whose translation the solve moves: the
+  // armature nodes above them have no channels).
+  std::vector<char> animated(static_cast<std::size_t>(rig.joint_count()), 0);
+  for (const Channel& c : rig.channels) animated[static_cast<std::size_t>(c.joint)] = 1;
+  int bones = 0;
+  for (int j = 1; j < rig.joint_count(); ++j) {
+    const int p = rig.joints[static_cast<std::size_t>(j)].parent;
+    if (!animated[static_cast<std::size_t>(p)]) continue;
+    ++bones;
+    EXPECT_NEAR(glm::length(solved[j] - solved[p]), glm::length(start[j] - start[p]), 1e-5) << "bone " << j;
+  }
+  EXPECT_GT(bones, 15);
+}
+
+}  // namespace
+}  // namespace wavanim
