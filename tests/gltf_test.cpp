@@ -101,6 +101,26 @@ TEST(Gltf, SyntheticWalkRoundTripsThroughGlbAndGltf) {
   }
 }
 
+TEST(Gltf, EventsRoundTripThroughTheAnimationsExtrasAndBadOnesAreRefused) {
+  ImportedClip walk = MakeSyntheticWalk();
+  walk.events = {{0.25, "footstep", ClipEventKind::kEvent}, {1.0, "foot_down_l", ClipEventKind::kSyncMarker}};
+  const std::string bytes = ExportGltf(walk, false);
+  const ImportedClip back = ImportGltf(bytes, "w.gltf", false);
+  ASSERT_EQ(back.events.size(), 2u);
+  EXPECT_EQ(back.events[0].name, "footstep");
+  EXPECT_NEAR(back.events[0].time, 0.25, 1e-9);
+  EXPECT_EQ(back.events[1].kind, ClipEventKind::kSyncMarker);
+  // A time past the animation's end names the field.
+  walk.events.push_back({99.0, "late", ClipEventKind::kEvent});
+  const std::string late = ExportGltf(walk, false);
+  try {
+    ImportGltf(late, "w.gltf", false);
+    ADD_FAILURE() << "a late event was accepted";
+  } catch (const ImportError& e) {
+    EXPECT_NE(std::string(e.what()).find("w.gltf:animations[0].extras.events[2].time"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Gltf, EveryShortClipLengthRoundTrips) {
   // Sample times near the last key (float vs double) once read past the key
   // arrays (found by the fuzzer under AddressSanitizer): every length 1..40.

@@ -136,11 +136,15 @@ BakeSettings BakeSettingsFrom(const Arguments& args, const ImportedClip& clip) {
   return s;
 }
 
-AnnotationOptions AnnotationOptionsFrom(const Arguments& args) {
+AnnotationOptions AnnotationOptionsFrom(const Arguments& args, const ImportedClip& clip) {
   AnnotationOptions o;
+  o.events = clip.events;  // the source's own (glTF animation extras)
   if (auto mode = args.value("root-motion")) o.root_motion = ParseRootMotionMode(*mode);
   o.foot_markers = args.flag("foot-markers");
-  if (auto path = args.value("events")) o.events = ReadEventsJson(*path);
+  if (auto path = args.value("events")) {
+    const std::vector<AnnotatedEvent> more = ReadEventsJson(*path);
+    o.events.insert(o.events.end(), more.begin(), more.end());
+  }
   return o;
 }
 
@@ -215,7 +219,7 @@ int BakeDirectory(const Arguments& args, const std::string& dir, const std::stri
       try {
         const ImportedClip clip = ImportClip(inputs[i].string(), ImportOptionsFrom(args));
         const BakeSettings settings = BakeSettingsFrom(args, clip);
-        const AnnotatedBakeResult annotated = BakeAnnotatedClip(clip.clip, settings, AnnotationOptionsFrom(args));
+        const AnnotatedBakeResult annotated = BakeAnnotatedClip(clip.clip, settings, AnnotationOptionsFrom(args, clip));
         const BakeResult& r = annotated.result;
         std::filesystem::path out = std::filesystem::path(out_dir) / rel;
         std::string stem = out.filename().string();
@@ -304,7 +308,7 @@ int Bake(const std::vector<std::string>& argv) {
   if (std::filesystem::is_directory(args.positional()[0])) return BakeDirectory(args, args.positional()[0], *output);
   const ImportedClip clip = ImportClip(args.positional()[0], ImportOptionsFrom(args));
   const BakeSettings settings = BakeSettingsFrom(args, clip);
-  const AnnotatedBakeResult annotated = BakeAnnotatedClip(clip.clip, settings, AnnotationOptionsFrom(args));
+  const AnnotatedBakeResult annotated = BakeAnnotatedClip(clip.clip, settings, AnnotationOptionsFrom(args, clip));
   const BakeResult& result = annotated.result;
   const std::string report = BakeReportJson(clip, settings, annotated);
   OutputSet outputs;  // the asset and its report, or neither

@@ -1,5 +1,5 @@
 find_package(benchmark CONFIG REQUIRED)
-add_executable(wavanim-bench bench_main.cpp poser_bench.cpp runtime_bench.cpp)
+add_executable(wavanim-bench annotation_bench.cpp bench_main.cpp poser_bench.cpp runtime_bench.cpp)
 target_link_libraries(wavanim-bench PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik benchmark::benchmark)
 wavanim_warnings(wavanim-bench)
 

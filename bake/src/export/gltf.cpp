@@ -216,6 +216,19 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
     if (has_rotation[j]) add_channel(j, rotation[j], TINYGLTF_TYPE_VEC4, "rotation");
     if (has_scale[j]) add_channel(j, scale[j], TINYGLTF_TYPE_VEC3, "scale");
   }
+  if (!imported.events.empty()) {  // docs/formats.md#gltf-events
+    tinygltf::Value::Array events;
+    for (const AnnotatedEvent& e : imported.events) {
+      tinygltf::Value::Object event;
+      event["time"] = tinygltf::Value(e.time);
+      event["name"] = tinygltf::Value(ValidUtf8(e.name));
+      event["kind"] = tinygltf::Value(std::string(e.kind == ClipEventKind::kSyncMarker ? "sync" : "event"));
+      events.emplace_back(std::move(event));
+    }
+    tinygltf::Value::Object extras;
+    extras["events"] = tinygltf::Value(std::move(events));
+    animation.extras = tinygltf::Value(std::move(extras));
+  }
   model.animations.push_back(animation);
   model.buffers[0].uri.clear();  // embedded (GLB binary chunk or data URI)
 

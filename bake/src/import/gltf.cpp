@@ -18,6 +18,38 @@ namespace wavanim {
 
 namespace {
 
+// Events of an animation (docs/formats.md#gltf-events): extras {"events":
+// [{"time": s, "name": n, "kind": "event" | "sync"}]}, times on the file's
+// timeline, made relative to the clip's first key `start`.
+std::vector<AnnotatedEvent> ReadAnimationEvents(const tinygltf::Value& extras, const std::string& file, const std::string& where,
+                                                double start, double duration) {
+  std::vector<AnnotatedEvent> events;
+  if (!extras.IsObject() || !extras.Has("events")) return events;
+  const tinygltf::Value& list = extras.Get("events");
+  if (!list.IsArray()) throw ImportError(file, where, "expected an array");
+  if (list.ArrayLen() > 0xFFFF) throw ImportError(file, where, "more than 65535 events");
+  for (std::size_t i = 0; i < list.ArrayLen(); ++i) {
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    const tinygltf::Value& e = list.Get(static_cast<int>(i));
+    if (!e.IsObject() || !e.Has("time") || !e.Get("time").IsNumber()) throw ImportError(file, at + ".time", "expected a number");
+    if (!e.Has("name") || !e.Get("name").IsString()) throw ImportError(file, at + ".name", "expected a string");
+    AnnotatedEvent event;
+    event.time = e.Get("time").GetNumberAsDouble() - start;
+    if (!std::isfinite(event.time) || event.time < -1e-6 || event.time > duration + 1e-6)
+      throw ImportError(file, at + ".time", "outside the animation's [" + std::to_string(start) + ", " + std::to_string(start + duration) + "] s");
+    event.time = std::clamp(event.time, 0.0, duration);
+    event.name = e.Get("name").Get<std::string>();
+    if (event.name.empty() || event.name.size() > 255) throw ImportError(file, at + ".name", "a name has 1 to 255 bytes");
+    if (e.Has("kind")) {
+      const std::string kind = e.Get("kind").IsString() ? e.Get("kind").Get<std::string>() : std::string();
+      if (kind == "sync") event.kind = ClipEventKind::kSyncMarker;
+      else if (kind != "event") throw ImportError(file, at + ".kind", "expected \"event\" or \"sync\"");
+    }
+    events.push_back(std::move(event));
+  }
+  return events;
+}
+
 // Images are kept as bytes, never decoded (see tinygltf_implementation.cpp).
 bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                         void*) {
@@ -443,6 +475,9 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
   if (animation_index >= 0) {
     const auto& name = model.animations[animation_index].name;
     result.source.animation_name = name.empty() ? std::to_string(animation_index) : name;
+    result.events = ReadAnimationEvents(model.animations[animation_index].extras, file,
+                                        "animations[" + std::to_string(animation_index) + "].extras.events", start,
+                                        (frames - 1) / rate);
   }
   Clip& clip = result.clip;
   clip.skeleton = skeleton;

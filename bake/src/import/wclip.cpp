@@ -54,6 +54,13 @@ ImportedClip ImportWclipFile(const std::string& path, const ImportOptions& optio
   if (std::string e = file.clip().CheckSkeleton(*skeleton); !e.empty()) throw ImportError(path, "", e);
   out.clip = DecodeWaveletClip(file.clip(), skeleton);
   ApplyFootCorrection(file.clip(), &out.clip);
+  // Its events and sync markers, so that converting or re-baking keeps them
+  // (a root-motion track is not applied back: the decoded clip is in place).
+  const ClipAnnotations& annotations = file.clip().annotations();
+  for (int i = 0; i < annotations.event_count(); ++i) {
+    const ClipEvent e = annotations.event(i);
+    out.events.push_back({e.time, std::string(e.name), e.kind});
+  }
   return out;
 }
 

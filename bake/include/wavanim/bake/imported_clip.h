@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "wavanim/bake/annotated_event.h"
 #include "wavanim/base/input_limits.h"
 #include "wavanim/runtime/clip.h"
 
@@ -47,6 +48,9 @@ struct SourceInfo {
 struct ImportedClip {
   Clip clip;
   SourceInfo source;
+  // Events and sync markers the source holds (glTF: the animation's extras,
+  // docs/formats.md#gltf-events), in file order.
+  std::vector<AnnotatedEvent> events;
 };
 
 struct ImportOptions {

@@ -5,15 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "wavanim/runtime/clip_annotations.h"
+#include "wavanim/bake/annotated_event.h"
 
 namespace wavanim {
-
-struct AnnotatedEvent {
-  double time = 0.0;  // seconds
-  std::string name;
-  ClipEventKind kind = ClipEventKind::kEvent;
-};
 
 // The section for a clip of `frame_count` frames at `sample_rate`: events sorted by time (ties
 // keep their order), each name once in the name table; `root_motion_clip`
