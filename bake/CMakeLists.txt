@@ -45,7 +45,7 @@ wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)
 
 add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
-  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp
+  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/prior_rig_solve.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp
   cli/simulate_sensors.cpp cli/synthesis_commands.cpp cli/synthesis_inputs.cpp cli/eval_synth.cpp cli/check_sensor_model.cpp
   cli/capture_commands.cpp cli/capture_inputs.cpp cli/draco_baseline.cpp cli/eval_cloud.cpp)
 target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture draco::draco nlohmann_json::nlohmann_json)

@@ -10,6 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
 
 namespace wavanim {
 namespace {
@@ -252,6 +255,50 @@ TEST_F(Cli, PoseSolvesAConstraintFile) {
   write("nan.json", R"({"constraints": [{"type": "point", "joint": "LeftHand", "target": [0, "x", 0]}]})");
   EXPECT_EQ(RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("nan.json")).exit_code, 1);
   EXPECT_EQ(RunTool("pose --skeleton " + Path("d/walk.bvh")).exit_code, 2);
+}
+
+// A prior trained on the Euler walk posing the same walk converted to a glTF
+// rig (quaternion joints): solved on the prior's skeleton, finished on the rig.
+TEST_F(Cli, PoseServesAQuaternionRigWithAPriorOfAnotherSkeleton) {
+  ASSERT_EQ(RunTool("demo --export-only --frames 600 --output-dir " + Path("d")).exit_code, 0);
+  ASSERT_EQ(RunTool("train-prior " + Path("d/walk.bvh") + " -o " + Path("p.wprior") + " --components 3 --factors 2 --quiet").exit_code, 0);
+  ASSERT_EQ(RunTool("convert " + Path("d/walk.bvh") + " -o " + Path("rig.glb")).exit_code, 0);
+  const ImportedClip rig = ImportClip(Path("rig.glb"));
+  const Skeleton& s = *rig.clip.skeleton;
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
+  const std::vector<float> frame0 = rig.clip.FrameValues(0);
+  const auto positions = [&](const std::vector<float>& values) {
+    ComputeLocalPose<double>(s, values.data(), 1, local);
+    std::vector<glm::dmat4> model(local.size());
+    LocalToModel<double>(s, local, model);
+    std::vector<glm::dvec3> p;
+    for (const auto& m : model) p.emplace_back(m[3]);
+    return p;
+  };
+  const auto start = positions(frame0);
+  const int hand = s.FindJoint("LeftHand"), foot = s.FindJoint("RightFoot");
+  const glm::dvec3 target = start[static_cast<std::size_t>(hand)] + glm::dvec3(0.1, 0.15, 0.05);
+  {
+    std::ofstream f(Path("c.json"));
+    f << R"({"constraints": [{"type": "point", "joint": "LeftHand", "target": [)" << target.x << ", " << target.y << ", " << target.z
+      << R"(]}, {"type": "fixed", "joint": "RightFoot"}, {"type": "fixed", "joint": "LeftFoot"}]})";
+  }
+  const Result r = RunTool("pose --skeleton " + Path("rig.glb") + " --prior " + Path("p.wprior") + " --constraints " + Path("c.json") +
+                           " -o " + Path("pose.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("solved on the prior's skeleton"), std::string::npos) << r.out;
+  std::ifstream f(Path("pose.json"));
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_LT(j["max_point_residual_mm"].get<double>(), 1.0);
+  ASSERT_EQ(j["channels"].size(), static_cast<std::size_t>(s.channel_count()));
+  std::vector<float> solved;
+  for (const auto& c : j["channels"]) solved.push_back(c["value"].get<float>());
+  const auto end = positions(solved);
+  EXPECT_LT(glm::length(end[static_cast<std::size_t>(hand)] - target), 1e-3);
+  EXPECT_LT(glm::length(end[static_cast<std::size_t>(foot)] - start[static_cast<std::size_t>(foot)]), 1e-3);
+  // The prior shaped the pose: -ln p of the solution on the prior's skeleton is reported.
+  EXPECT_TRUE(j.contains("prior_energy"));
+  EXPECT_NE(j["prior_energy"].get<double>(), 0.0);
 }
 
 TEST_F(Cli, BadInputFailsWithOneLineAndLeavesNothingBehind) {

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "wavanim/base/error.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/pose_prior/prior_asset.h"
 #include "wavanim/runtime/crc32.h"
 
@@ -107,6 +108,44 @@ TEST(PriorAsset, HeaderLayoutIsAsDocumented) {
   EXPECT_EQ(u32, 2u);  // q
   std::memcpy(&u32, bytes.data() + bytes.size() - 8, 4);
   EXPECT_EQ(u32, Crc32(bytes.data(), bytes.size() - 8));
+}
+
+// The training skeleton of SmallAsset's layout (a root, then joint0 and joint1 with rx, ry, rz).
+Skeleton SmallSkeleton(int joints = 2) {
+  Skeleton s;
+  s.joints.resize(static_cast<std::size_t>(joints + 1));
+  s.joints[0].name = "root";
+  for (ChannelType t : {ChannelType::kTranslationX, ChannelType::kTranslationY, ChannelType::kTranslationZ}) s.channels.push_back({0, t});
+  for (int j = 1; j <= joints; ++j) {
+    s.joints[static_cast<std::size_t>(j)].name = "joint" + std::to_string(j - 1);
+    s.joints[static_cast<std::size_t>(j)].parent = j - 1;
+    s.joints[static_cast<std::size_t>(j)].rest.translation = {0.0f, 0.3f, 0.0f};
+    for (ChannelType t : {ChannelType::kEulerX, ChannelType::kEulerY, ChannelType::kEulerZ}) s.channels.push_back({j, t});
+  }
+  EXPECT_EQ(s.Finalize(), "");
+  return s;
+}
+
+TEST(PriorAsset, TheTrainingSkeletonRoundTripsAndMustHaveThePriorsDofs) {
+  PriorAsset asset = SmallAsset();
+  asset.skeleton_section = WriteSkeletonSection(SmallSkeleton(), 1.0);
+  const std::string bytes = WritePriorAsset(asset);
+  const PriorAsset back = ReadPriorAsset(bytes, "s.wprior");
+  EXPECT_EQ(back.skeleton_section, asset.skeleton_section);
+  EXPECT_EQ(WritePriorAsset(back), bytes);
+  Skeleton s;
+  ASSERT_TRUE(PriorSkeleton(back, &s));
+  EXPECT_EQ(s.joint_count(), 3);
+  EXPECT_EQ(s.joints[2].name, "joint1");
+  EXPECT_FALSE(PriorSkeleton(SmallAsset(), &s)) << "an asset without one";
+  for (std::size_t cut = bytes.size() - 40; cut < bytes.size(); ++cut) EXPECT_THROW(ReadPriorAsset(bytes.substr(0, cut), "s.wprior"), ImportError);
+  asset.skeleton_section = WriteSkeletonSection(SmallSkeleton(1), 1.0);  // one joint short of the layout
+  try {
+    ReadPriorAsset(WritePriorAsset(asset), "s.wprior");
+    ADD_FAILURE() << "a skeleton of other DOFs was accepted";
+  } catch (const ImportError& e) {
+    EXPECT_NE(std::string(e.what()).find("the skeleton's DOFs are not the prior's"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PriorAsset, EveryTruncationIsRejected) {

@@ -8,6 +8,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "json_text.h"
+#include "prior_rig_solve.h"
 #include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
@@ -176,17 +177,29 @@ int Pose(const std::vector<std::string>& argv) {
   const std::vector<float>& current = solver.current();
   std::shared_ptr<const PriorAsset> prior;
   if (const auto p = args.value("prior")) prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(*p));
-  Poser poser(solver.skeleton(), prior);
   PoserOptions options;
   options.lm.max_iterations = static_cast<int>(args.number("iterations", LmOptions{}.max_iterations));
   std::vector<Constraint> constraints;
   ConstraintFile(*constraints_path, *solver.skeleton(), current).ReadInto(options, constraints);
   options.weights.prior = args.number("prior-weight", options.weights.prior);
-  poser.SetConstraints(constraints);
   const int starts = static_cast<int>(args.number("starts", kDefaultColdStarts));
   if (starts < 1) throw UsageError("--starts must be at least 1");
-  PoseSolution sol = args.flag("no-prior-start") ? poser.Solve(current, options) : poser.SolveCold(current, options, starts);
-  sol.values = solver.ToRig(sol.values);
+  // A prior of another skeleton serves this rig through its training skeleton (docs/poser.md#other-rigs).
+  const bool other_rig = prior && !PoseLayout::FromSkeleton(*solver.skeleton()).SameLayout(prior->layout);
+  PoseSolution sol;
+  if (other_rig) {
+    const PriorRigSolve through = SolveThroughPriorSkeleton(clip.clip.skeleton, rig_current, constraints, prior, options, starts);
+    std::fprintf(stderr, "solved on the prior's skeleton (%d joints paired, scale %.3f; -ln p %.2f), finished on the rig\n", through.mapped_joints,
+                 through.scale, through.on_prior.prior_energy);
+    sol = through.refined;
+    sol.prior_energy = through.on_prior.prior_energy;
+    sol.values = through.values;
+  } else {
+    Poser poser(solver.skeleton(), prior);
+    poser.SetConstraints(constraints);
+    sol = args.flag("no-prior-start") ? poser.Solve(current, options) : poser.SolveCold(current, options, starts);
+    sol.values = solver.ToRig(sol.values);
+  }
   bool finite = std::isfinite(sol.energy) && std::isfinite(sol.prior_energy);
   for (const double v : sol.values) finite = finite && std::isfinite(v);
   if (!finite) throw Error("the solve gave a non-finite pose or energy: the prior or the constraints hold values out of range");

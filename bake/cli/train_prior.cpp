@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "json_text.h"
 #include "pose_inputs.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
 #include "wavanim/base/atomic_file.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/pose_prior/prior_asset.h"
@@ -136,6 +137,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
 
   PriorAsset asset = MakePriorAsset(train, result.model);
   asset.gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
+  // The training skeleton, so that `wavanim pose` can serve other rigs through retargeting.
+  asset.skeleton_section = WriteSkeletonSection(*inputs.clips.front().clip.skeleton, inputs.clips.front().source.unit_in_metres);
   OutputSet outputs;  // the prior and its report, or neither
   outputs.Add(*output, WritePriorAsset(asset));
 

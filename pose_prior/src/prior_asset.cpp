@@ -7,6 +7,7 @@
 #include "wavanim/base/binary_io.h"
 #include "wavanim/base/text_scanner.h"
 #include "wavanim/runtime/crc32.h"
+#include "wavanim/runtime/wavelet_clip.h"
 
 namespace wavanim {
 
@@ -15,6 +16,7 @@ namespace {
 constexpr char kMagic[8] = {'W', 'A', 'V', 'P', 'R', 'I', 'O', 'R'};
 constexpr std::uint32_t kHeaderBytes = 64;
 constexpr std::uint32_t kFlagGaussian = 1;
+constexpr std::uint32_t kFlagSkeleton = 2;  // the reserved u64 at byte 56 holds the section's size
 constexpr std::uint32_t kMaxDimension = 4096, kMaxComponents = 100000, kMaxName = 256;
 
 void WriteVector(ByteWriter& w, const Eigen::VectorXd& v) {
@@ -54,9 +56,9 @@ std::string WritePriorAsset(const PriorAsset& asset) {
   w.U32(static_cast<std::uint32_t>(r));
   w.U32(static_cast<std::uint32_t>(K));
   w.U32(static_cast<std::uint32_t>(q));
-  w.U32(asset.gaussian ? kFlagGaussian : 0);
+  w.U32((asset.gaussian ? kFlagGaussian : 0) | (asset.skeleton_section.empty() ? 0 : kFlagSkeleton));
   w.U64(asset.training_poses);
-  w.U64(0);
+  w.U64(asset.skeleton_section.size());
   for (const PoseDof& dof : asset.layout.dofs()) {
     w.String(dof.joint);
     w.U8(static_cast<std::uint8_t>(dof.type));
@@ -76,6 +78,10 @@ std::string WritePriorAsset(const PriorAsset& asset) {
     w.F64(asset.gaussian->log_det());
     WriteVector(w, asset.gaussian->mean());
     WriteMatrix(w, asset.gaussian->covariance());
+  }
+  if (!asset.skeleton_section.empty()) {
+    for (const char c : asset.skeleton_section) w.U8(static_cast<std::uint8_t>(c));
+    w.PadTo(8);
   }
   w.PatchU64(16, w.size() + 8);
   const std::uint32_t crc = Crc32(w.bytes().data(), w.size());
@@ -107,12 +113,17 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
   if (r < 1 || r > kMaxDimension) in.Fail(32, "dimension " + std::to_string(r) + " out of range");
   if (K < 1 || K > kMaxComponents) in.Fail(36, "component count " + std::to_string(K) + " out of range");
   if (q >= r) in.Fail(40, "factor count must be below the dimension");
-  if (flags & ~kFlagGaussian) in.Fail(44, "unknown flags");
+  if (flags & ~(kFlagGaussian | kFlagSkeleton)) in.Fail(44, "unknown flags");
   // The arrays' size, known before reading any of them (no allocation from
   // untrusted counts before the size and checksum agree).
   const std::uint64_t component_bytes = 8ull * (2 + 2ull * r + std::uint64_t(r) * q) * K;
   const std::uint64_t gaussian_bytes = (flags & kFlagGaussian) ? 8ull * (1 + r + std::uint64_t(r) * r) : 0;
-  if (component_bytes + gaussian_bytes + kHeaderBytes + 8 > bytes.size()) in.Fail(36, "sizes in the header exceed the file");
+  std::uint64_t skeleton_bytes = 0;
+  std::memcpy(&skeleton_bytes, bytes.data() + 56, 8);
+  if (((flags & kFlagSkeleton) != 0) != (skeleton_bytes != 0)) in.Fail(56, "skeleton section size disagrees with the skeleton flag");
+  if (skeleton_bytes > bytes.size()) in.Fail(56, "skeleton section larger than the file");
+  const std::uint64_t skeleton_padded = (skeleton_bytes + 7) / 8 * 8;
+  if (component_bytes + gaussian_bytes + skeleton_padded + kHeaderBytes + 8 > bytes.size()) in.Fail(36, "sizes in the header exceed the file");
   const std::uint32_t crc = Crc32(bytes.data(), bytes.size() - 8);
   std::uint32_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 4);
@@ -129,7 +140,7 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
   };
   PriorAsset asset;
   asset.training_poses = in.U64("training pose count");
-  in.Skip(8, "reserved");
+  in.Skip(8, "skeleton section size");
   std::vector<PoseDof> dofs;
   for (std::uint32_t i = 0; i < r; ++i) {
     PoseDof dof;
@@ -148,7 +159,7 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
   }
   asset.layout = PoseLayout::FromDofs(std::move(dofs));
   if (asset.layout.Hash() != hash) in.Fail(24, "layout hash does not match the DOF table");
-  if (in.remaining() != component_bytes + gaussian_bytes + 8) in.Fail(in.position(), "section sizes do not add up to the file size");
+  if (in.remaining() != component_bytes + gaussian_bytes + skeleton_padded + 8) in.Fail(in.position(), "section sizes do not add up to the file size");
 
   auto read_vector = [&](Eigen::Index n, const char* what, double lo = -kMaxPriorValue, double hi = kMaxPriorValue) {
     Eigen::VectorXd v(n);
@@ -197,7 +208,31 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
     if (std::abs(asset.gaussian->log_det() - log_det) > 1e-8 * (1.0 + std::abs(log_det)))
       in.Fail(at, "Gaussian log-determinant disagrees with its covariance");
   }
+  if (skeleton_bytes) {
+    const std::size_t at = in.position();
+    asset.skeleton_section.assign(bytes.data() + at, static_cast<std::size_t>(skeleton_bytes));
+    Skeleton skeleton;
+    if (std::string e = ReadSkeletonSection({reinterpret_cast<const std::byte*>(asset.skeleton_section.data()), asset.skeleton_section.size()}, &skeleton);
+        !e.empty())
+      in.Fail(at, "skeleton section: " + e);
+    try {
+      if (!PoseLayout::FromSkeleton(skeleton).SameLayout(asset.layout)) in.Fail(at, "the skeleton's DOFs are not the prior's");
+    } catch (const ImportError&) {
+      throw;
+    } catch (const Error& e) {
+      in.Fail(at, std::string("skeleton section: ") + e.what());
+    }
+    in.Skip(static_cast<std::size_t>(skeleton_padded), "skeleton section");
+  }
   return asset;
+}
+
+bool PriorSkeleton(const PriorAsset& asset, Skeleton* out) {
+  if (asset.skeleton_section.empty()) return false;
+  Skeleton s;
+  if (!ReadSkeletonSection({reinterpret_cast<const std::byte*>(asset.skeleton_section.data()), asset.skeleton_section.size()}, &s).empty()) return false;
+  *out = std::move(s);
+  return true;
 }
 
 PriorAsset ReadPriorAssetFile(const std::string& path) {

@@ -22,7 +22,15 @@ struct PriorAsset {
   MfaModel mfa;
   std::optional<GaussianPrior> gaussian;  // the baseline fitted to the same poses
   std::uint64_t training_poses = 0;
+  // The skeleton it was trained on, as a .wclip skeleton section
+  // (docs/format.md#skeleton-section; train-prior writes it), so that the
+  // poser can serve another rig through retargeting; empty when absent. The
+  // reader checks that it parses and has the prior's DOF layout.
+  std::string skeleton_section;
 };
+
+// The training skeleton of an asset that holds one; false (and `out` untouched) without.
+bool PriorSkeleton(const PriorAsset& asset, Skeleton* out);
 
 // The asset for a model trained on `set`: its layout, with every DOF limited
 // to the data's [percentile, 100 - percentile] range widened by `margin`
