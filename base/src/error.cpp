@@ -17,4 +17,7 @@ std::string ElideForMessage(std::string_view text, std::size_t max_chars) {
   return out;
 }
 
+ImportError::ImportError(const std::string& file, const std::string& where, const std::string& what)
+    : Error(ElideForMessage(file, 200) + (where.empty() ? "" : ":" + ElideForMessage(where, 80)) + ": " + ElideForMessage(what)) {}
+
 }  // namespace wavanim

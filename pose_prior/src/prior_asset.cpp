@@ -220,7 +220,7 @@ PriorAsset ReadPriorAsset(std::string_view bytes, const std::string& file) {
     } catch (const ImportError&) {
       throw;
     } catch (const Error& e) {
-      in.Fail(at, std::string("skeleton section: ") + e.what());
+      in.Fail(at, "skeleton section: " + std::string(e.what()));
     }
     in.Skip(static_cast<std::size_t>(skeleton_padded), "skeleton section");
   }

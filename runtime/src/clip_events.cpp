@@ -6,14 +6,22 @@ namespace wavanim {
 
 namespace {
 
-// The clip's sync markers, by index among them.
+// The clip's sync markers, by index among them: the first kIndexed found in
+// one pass (clips hold a few per cycle), any beyond by a scan.
 struct SyncMarkers {
+  static constexpr int kIndexed = 64;
   const ClipAnnotations* annotations;
   int count = 0;
+  int index[kIndexed];
   explicit SyncMarkers(const ClipAnnotations& a) : annotations(&a) {
-    for (int i = 0; i < a.event_count(); ++i) count += a.event(i).kind == ClipEventKind::kSyncMarker;
+    for (int i = 0; i < a.event_count(); ++i) {
+      if (a.event(i).kind != ClipEventKind::kSyncMarker) continue;
+      if (count < kIndexed) index[count] = i;
+      ++count;
+    }
   }
-  ClipEvent at(int k) const {  // the k-th sync marker (linear scan: clips hold a few)
+  ClipEvent at(int k) const {
+    if (k < kIndexed) return annotations->event(index[k]);
     for (int i = 0, seen = 0; i < annotations->event_count(); ++i) {
       const ClipEvent e = annotations->event(i);
       if (e.kind != ClipEventKind::kSyncMarker) continue;

@@ -12,6 +12,9 @@ std::string RootMotionTrack::Bind(const WaveletClip& clip) {
   if (std::string e = WaveletClip::Load(bytes, &track); !e.empty()) return "root-motion track: " + e;
   if (std::string e = ReadEmbeddedSkeleton(track, &skeleton_); !e.empty()) return "root-motion track: " + e;
   clip_ = track;
+  SamplingContext context(clip_);
+  start_ = Sample(0.0f, &context);
+  cycle_ = Compose(InverseRigid(start_), Sample(clip_.duration(), &context));
   return {};
 }
 
@@ -72,8 +75,8 @@ bool RootMotionJob::Run() const {
   const double d = duration;
   const double pass_from = std::floor(from / d), pass_to = std::floor(to / d);
   const auto local = [d](double t, double pass) { return static_cast<float>(std::fmin(std::fmax(t - pass * d, 0.0), d)); };
-  const Transform start = track->Sample(0.0f, context);
-  const Transform cycle = Compose(InverseRigid(start), track->Sample(duration, context));
+  const Transform& start = track->start();
+  const Transform& cycle = track->cycle();
   const Transform at_from = track->Sample(local(from, pass_from), context);
   const Transform at_to = track->Sample(local(to, pass_to), context);
   const Transform passes = Compose(Compose(start, Power(cycle, static_cast<long long>(pass_to - pass_from))), InverseRigid(start));

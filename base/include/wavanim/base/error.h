@@ -27,9 +27,9 @@ class Error : public std::runtime_error {
 // "nodes[3].children[1]", or empty when the problem is the whole file.
 class ImportError : public Error {
  public:
-  ImportError(const std::string& file, const std::string& where, const std::string& what)
-      : Error(ElideForMessage(file, 200) + (where.empty() ? "" : ":" + ElideForMessage(where, 80)) + ": " +
-              ElideForMessage(what)) {}
+  // Out of line: the message is built in one place (inlined into every
+  // reader, GCC 12 at -O3 also reports a false -Wstringop-overflow in it).
+  ImportError(const std::string& file, const std::string& where, const std::string& what);
 };
 
 // Bad command-line usage (exit code 2).

@@ -29,10 +29,15 @@ class RootMotionTrack {
   // The track's transform at `time`, clamped to [0, duration]: the root's
   // ground position and heading (planar) or its whole transform (full).
   Transform Sample(float time, SamplingContext* context) const;
+  // The track at time 0, and the move of one whole cycle M(0)^-1 M(duration),
+  // decoded once at Bind (every looping delta needs both).
+  const Transform& start() const { return start_; }
+  const Transform& cycle() const { return cycle_; }
 
  private:
   WaveletClip clip_;
   Skeleton skeleton_;
+  Transform start_, cycle_;
 };
 
 // The root-motion delta over [from, to]: the rigid move from the track's
