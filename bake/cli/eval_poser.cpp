@@ -16,9 +16,16 @@
 #include "commands.h"
 #include "json_text.h"
 #include "pose_inputs.h"
+#include "prior_rig_solve.h"
+#include "wavanim/bake/codec/wavelet_clip_writer.h"
+#include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
+#include "wavanim/bake/retarget.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/ik/root_alignment.h"
+#include "wavanim/ik/solver_skeleton.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/pose_prior/prior_asset.h"
 
@@ -95,7 +102,33 @@ struct EvalSettings {
   bool free_depth = false;  // six2d without the root depth constraint
   bool mirror = false;      // train on the clips and their mirror images
   std::vector<ImportedClip> retarget_sources;  // --retarget: more training clips, of other skeletons
+  std::shared_ptr<const Skeleton> rig;         // --rig: the test poses retargeted onto another rig too
 };
+
+// The rig's rest pose as channel values (quaternion and scale channels
+// included): the start of the rig rows.
+std::vector<float> RestValues(const Skeleton& s) {
+  std::vector<float> v(static_cast<std::size_t>(s.channel_count()), 0.0f);
+  for (int c = 0; c < s.channel_count(); ++c) {
+    const Channel& ch = s.channels[static_cast<std::size_t>(c)];
+    const Joint& j = s.joints[static_cast<std::size_t>(ch.joint)];
+    const int k = ChannelComponent(ch.type);
+    if (IsTranslation(ch.type)) v[static_cast<std::size_t>(c)] = j.rest.translation[k];
+    else if (IsScale(ch.type)) v[static_cast<std::size_t>(c)] = j.rest.scale[k];
+    else if (IsQuaternion(ch.type)) v[static_cast<std::size_t>(c)] = k == 3 ? j.rest.rotation.w : k == 0 ? j.rest.rotation.x : k == 1 ? j.rest.rotation.y : j.rest.rotation.z;
+  }
+  return v;
+}
+
+std::vector<glm::dvec3> RigPositions(const Skeleton& s, std::span<const float> values) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
+  ComputeLocalPose<double>(s, values.data(), 1, local);
+  std::vector<glm::dmat4> model(local.size());
+  LocalToModel<double>(s, local, model);
+  std::vector<glm::dvec3> out;
+  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
+  return out;
+}
 
 // Poses per second, ≥ 1 frame apart, at most max_poses (evenly thinned).
 struct TestPose { int clip; int frame; };
@@ -115,6 +148,72 @@ std::vector<TestPose> TestPoses(const std::vector<ImportedClip>& clips, double f
 // One split: the priors fitted on the training clips, every method solved on
 // the test poses; results appended to `stats`. Returns the test pose count
 // (0 for a skipped fold when skip_unusable_test).
+// --rig: the true pose retargeted onto the rig gives the truth there and the
+// constraints (the same joints, found on the rig by their names); "rig-ik"
+// solves on the rig alone, "rig-mfa" through the MFA's training skeleton
+// (prior_rig_solve.h). Both start from the rig's rest pose.
+void EvaluateOnRig(const Clip& test_clip, int frame, const Skeleton& rig, const RetargetMap& map, std::shared_ptr<const PriorAsset> prior,
+                   const EvalSettings& settings, std::vector<MethodStats>& stats) {
+  Clip one;
+  one.skeleton = test_clip.skeleton;
+  one.sample_rate = test_clip.sample_rate;
+  one.Allocate(1);
+  const std::vector<float> truth_values = test_clip.FrameValues(frame);
+  for (int c = 0; c < one.channel_count(); ++c) one.channel(c)[0] = truth_values[static_cast<std::size_t>(c)];
+  auto rig_ptr = std::make_shared<Skeleton>(rig);
+  const Clip on_rig = RetargetClip(one, rig_ptr, map);
+  const std::vector<float> truth = on_rig.FrameValues(0);
+  const auto true_positions = RigPositions(rig, truth);
+  std::vector<Constraint> constraints;
+  for (const auto& names : settings.joint_names) {
+    Constraint c;
+    c.a.joint = FindAny(rig, names);
+    c.target = true_positions[static_cast<std::size_t>(c.a.joint)];
+    constraints.push_back(c);
+  }
+  const std::vector<float> rest = RestValues(rig);
+  for (MethodStats& m : stats) {
+    if (m.name != "rig-ik" && m.name != "rig-mfa") continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<float> values;
+    double residual = 0.0;
+    if (m.name == "rig-mfa") {
+      const PriorRigSolve r = SolveThroughPriorSkeleton(rig_ptr, rest, constraints, prior, settings.poser, settings.starts);
+      values = r.values;
+      residual = r.refined.max_point_residual_mm;
+      m.iterations.push_back(r.on_prior.lm.iterations + r.refined.lm.iterations);
+    } else {
+      const SolverSkeleton solver(rig, rest);
+      std::vector<float> start = solver.current();
+      std::vector<BodyPoint> points;
+      std::vector<glm::dvec3> targets;
+      PointTargets(constraints, points, targets);
+      AlignRootToPoints(*solver.skeleton(), start, points, targets);
+      Poser poser(solver.skeleton(), nullptr);
+      poser.SetConstraints(constraints);
+      PoserOptions o = settings.poser;
+      o.weights.prior = 0.0;
+      const PoseSolution sol = poser.Solve(start, o);
+      values = solver.ToRig(sol.values);
+      residual = sol.max_point_residual_mm;
+      m.iterations.push_back(sol.lm.iterations);
+    }
+    m.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const auto solved = RigPositions(rig, values);
+    double sum = 0.0, aligned = 0.0;
+    glm::dvec3 shift(0.0);
+    for (std::size_t j = 0; j < solved.size(); ++j) shift += (true_positions[j] - solved[j]) / static_cast<double>(solved.size());
+    for (std::size_t j = 0; j < solved.size(); ++j) {
+      sum += 100.0 * glm::length(solved[j] - true_positions[j]);
+      aligned += 100.0 * glm::length(solved[j] + shift - true_positions[j]);
+    }
+    m.error_cm.push_back(sum / static_cast<double>(solved.size()));
+    m.aligned_cm.push_back(aligned / static_cast<double>(solved.size()));
+    m.residual_mm.push_back(residual);
+    m.residual_px.push_back(0.0);
+  }
+}
+
 std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std::vector<std::string>& test_files, const EvalSettings& settings,
                           bool skip_unusable_test, std::mt19937& rng, std::vector<MethodStats>& stats) {
   // Training poses and priors.
@@ -154,6 +253,15 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   }
   for (const std::string& s : test.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());
   const std::vector<TestPose> poses = TestPoses(test.clips, settings.test_fps, settings.max_poses);
+  // --rig: the MFA with its training skeleton (to retarget through), and the test skeleton's pairing with the rig.
+  std::shared_ptr<const PriorAsset> rig_prior;
+  RetargetMap rig_map;
+  if (settings.rig) {
+    auto asset = std::make_shared<PriorAsset>(*mfa);
+    asset->skeleton_section = WriteSkeletonSection(*train.clips.front().clip.skeleton, 1.0);
+    rig_prior = asset;
+    rig_map = FindRetargetMap(*test.clips.front().clip.skeleton, *settings.rig);
+  }
   std::fprintf(stderr, "%lld training poses (%d DOFs) from %zu clips, %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
                static_cast<long long>(train_set.poses.cols()), train_set.layout.size(), train.clips.size(), poses.size(), test.clips.size(),
                settings.set.c_str(), settings.noise_cm);
@@ -259,6 +367,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       for (int c = 0; c < s.channel_count(); ++c)
         m.limit_violations += sol.values[c] < poser.lower()[c] - 1e-6 || sol.values[c] > poser.upper()[c] + 1e-6;
     }
+    if (settings.rig) EvaluateOnRig(clip, tp.frame, *settings.rig, rig_map, rig_prior, settings, stats);
   }
   return poses.size();
 }
@@ -283,7 +392,7 @@ std::string MeansSince(const std::vector<MethodStats>& stats, nlohmann::ordered_
 
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"train", "test", "folds", "retarget", "seed", "seeds", "ensemble", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
+  valued.insert({"train", "test", "folds", "retarget", "rig", "seed", "seeds", "ensemble", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
                  "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations"});
   const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
   if (args.help()) {
@@ -291,7 +400,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
         "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
         "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth]\n"
-        "                          [--mirror] [--retarget DIR[,DIR...]] [--seed S] [--seeds N] [--ensemble R] [--json]\n\n"
+        "                          [--mirror] [--retarget DIR[,DIR...]] [--seed S] [--seeds N] [--ensemble R] [--rig RIG]\n"
+        "                          [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
         "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
@@ -311,6 +421,8 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "R mixtures trained from seeds S, S+1, ... (R K components; docs/pose_prior.md#ensemble). --seeds N: the\n"
         "whole evaluation N times, with seeds S, S+R, S+2R, ...: the table pools the runs, stderr and the JSON's\n"
         "\"seeds\" give each run's means (the EM start moves one run's means by tenths of a cm).\n"
+        "--rig RIG: each test pose also retargeted onto RIG (any skeleton the retargeting pairs, e.g. a glTF rig);\n"
+        "rows rig-ik (IK on the rig alone) and rig-mfa (the MFA through its training skeleton, then IK on the rig).\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
         "others train; the table pools every fold's test poses (--max-poses per fold).\n"
         "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
@@ -353,9 +465,15 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.free_depth = args.flag("free-depth");
   settings.mirror = args.flag("mirror");
   if (const auto retarget = args.value("retarget")) settings.retarget_sources = ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), settings.import_options);
+  if (const auto rig = args.value("rig")) {
+    if (settings.screen) throw UsageError("--rig takes 3D constraint sets (six, five, three)");
+    settings.rig = ImportClip(*rig, settings.import_options).clip.skeleton;
+  }
 
   std::vector<MethodStats> stats;
-  for (const char* name : {"ik", "pca", "ppca", "lpca", "mfa"}) {
+  std::vector<const char*> method_names = {"ik", "pca", "ppca", "lpca", "mfa"};
+  if (settings.rig) method_names.insert(method_names.end(), {"rig-ik", "rig-mfa"});
+  for (const char* name : method_names) {
     stats.emplace_back();
     stats.back().name = name;
   }
