@@ -74,7 +74,8 @@ add_executable(wavanim_data_tests
 target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim::synthesis wavanim::capture GTest::gtest_main nlohmann_json::nlohmann_json)
 # The same tinygltf configuration as bake/ (the tests read files with tinygltf directly).
 target_compile_definitions(wavanim_data_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
-target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")
+add_dependencies(wavanim_data_tests wavanim)
 wavanim_warnings(wavanim_data_tests)
 gtest_discover_tests(wavanim_data_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS data)
 

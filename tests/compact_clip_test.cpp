@@ -392,7 +392,7 @@ TEST(CompactClip, NamesTheFieldOfACorruptHeaderBehindAValidChecksum) {
   EXPECT_NE(patched(34, &levels, 1).find("level count"), std::string::npos);
   EXPECT_NE(patched(35, &flags, 1).find("unknown flags"), std::string::npos);
   EXPECT_NE(patched(36, &huge, 4).find("exceed the file"), std::string::npos);
-  EXPECT_NE(patched(44, &one, 4).find("reserved"), std::string::npos);
+  EXPECT_NE(patched(44, &one, 4).find("annotation size disagrees with the annotation flag"), std::string::npos);
   // One table byte fewer: the blocks no longer add up, or the tables are corrupt.
   wclip::CompactHeader h;
   std::memcpy(&h, bytes.data(), sizeof h);

@@ -1,6 +1,11 @@
 // The poser on real rigs from ../shared/data (skips without it).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include "test_support.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/import/import.h"
@@ -75,6 +80,34 @@ TEST(DataPoser, PosesAGltfRigWithQuaternionJoints) {
     EXPECT_NEAR(glm::length(solved[j] - solved[p]), glm::length(start[j] - start[p]), 1e-5) << "bone " << j;
   }
   EXPECT_GT(bones, 15);
+}
+
+// The issue's example: a prior trained on CMU subjects posing CesiumMan (a
+// glTF rig whose joints are node0 ... node21: paired by --map) through
+// `wavanim pose`, its hand moved with its feet pinned.
+class DataPoserCli : public testing::ScratchDirTest {};
+
+TEST_F(DataPoserCli, ACmuPriorPosesCesiumMan) {
+  WAVANIM_REQUIRE_DATA(data);
+  const testing::ToolResult train = testing::RunTool("train-prior " + data + "/cmu-amc/01 -o " + Path("cmu.wprior") +
+                                                     " --components 5 --factors 3 --iterations 30 --quiet");
+  ASSERT_EQ(train.exit_code, 0) << train.out;
+  {
+    std::ofstream f(Path("c.json"));
+    f << R"({"constraints": [{"type": "point", "joint": "node18", "target": [0.35, 1.0, -0.25]},
+                             {"type": "fixed", "joint": "node9"}, {"type": "fixed", "joint": "node5"}]})";
+  }
+  const std::string map = "node2=root,node11=lowerback,node12=thorax,node19=lowerneck,node20=head,node16=lhumerus,node17=lradius,"
+                          "node18=lwrist,node13=rhumerus,node14=rradius,node15=rwrist,node7=lfemur,node8=ltibia,node9=lfoot,"
+                          "node10=ltoes,node3=rfemur,node4=rtibia,node5=rfoot,node6=rtoes";
+  const testing::ToolResult r = testing::RunTool("pose --skeleton " + data + "/gltf/CesiumMan/CesiumMan.glb --prior " + Path("cmu.wprior") +
+                                                 " --constraints " + Path("c.json") + " --map " + map + " -o " + Path("pose.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("solved on the prior's skeleton (19 joints paired"), std::string::npos) << r.out;
+  std::ifstream in(Path("pose.json"));
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_LT(j["max_point_residual_mm"].get<double>(), 1.0);
+  EXPECT_TRUE(std::isfinite(j["prior_energy"].get<double>()));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "json_text.h"
+#include "pose_inputs.h"
 #include "prior_rig_solve.h"
 #include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/export/export.h"
@@ -151,17 +152,20 @@ class ConstraintFile {
 
 int Pose(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"prior", "skeleton", "constraints", "output", "frame", "prior-weight", "iterations", "starts"});
+  valued.insert({"prior", "skeleton", "constraints", "output", "frame", "prior-weight", "iterations", "starts", "map"});
   const Arguments args(argv, valued, {"no-prior-start"});
   if (args.help()) {
     std::printf(
         "usage: wavanim pose --skeleton CLIP --constraints C.json [--prior P.wprior] [--frame F] [-o OUT]\n"
-        "                    [--prior-weight W] [--iterations N] [--starts N] [--no-prior-start]\n\n"
+        "                    [--prior-weight W] [--iterations N] [--starts N] [--no-prior-start] [--map RIG=PRIOR,...]\n\n"
         "One MAP solve (docs/poser.md). CLIP gives the skeleton and, at --frame (default 0), the current pose;\n"
         "C.json the constraints (format in docs/poser.md#constraint-files). The solve starts from each of the\n"
         "--starts (default 3) prior component means of lowest constraint energy (each mean's root first moved\n"
         "onto the 3D point targets) and keeps the solution of lowest energy; or it starts from the current pose\n"
         "with --no-prior-start.\n"
+        "A rig with quaternion joints (glTF) is posed through ball joints about its current rotations; a prior of\n"
+        "another skeleton through the skeleton it was trained on, retargeted (docs/poser.md#other-rigs); --map pairs\n"
+        "rig joints with the prior's where the names do not (RIG=PRIOR, e.g. node2=root).\n"
         "OUT: .bvh or .glb (a one-frame clip) or .json (channel values and solver status; default: stdout).\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -188,7 +192,14 @@ int Pose(const std::vector<std::string>& argv) {
   const bool other_rig = prior && !PoseLayout::FromSkeleton(*solver.skeleton()).SameLayout(prior->layout);
   PoseSolution sol;
   if (other_rig) {
-    const PriorRigSolve through = SolveThroughPriorSkeleton(clip.clip.skeleton, rig_current, constraints, prior, options, starts);
+    std::vector<std::pair<std::string, std::string>> pairs;  // --map RIG=PRIOR,...
+    if (const auto map = args.value("map"))
+      for (const std::string& pair : SplitList(*map)) {
+        const auto eq = pair.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size()) throw UsageError("--map: expected RIG=PRIOR, got '" + pair + "'");
+        pairs.emplace_back(pair.substr(0, eq), pair.substr(eq + 1));
+      }
+    const PriorRigSolve through = SolveThroughPriorSkeleton(clip.clip.skeleton, rig_current, constraints, prior, options, starts, pairs);
     std::fprintf(stderr, "solved on the prior's skeleton (%d joints paired, scale %.3f; -ln p %.2f), finished on the rig\n", through.mapped_joints,
                  through.scale, through.on_prior.prior_energy);
     sol = through.refined;

@@ -67,11 +67,14 @@ Similarity FitSimilarity(const std::vector<glm::dvec3>& a, const std::vector<glm
 
 PriorRigSolve SolveThroughPriorSkeleton(std::shared_ptr<const Skeleton> rig, std::span<const float> current,
                                         const std::vector<Constraint>& constraints, std::shared_ptr<const PriorAsset> prior,
-                                        const PoserOptions& options, int starts) {
+                                        const PoserOptions& options, int starts,
+                                        const std::vector<std::pair<std::string, std::string>>& pairs) {
   auto prior_skeleton = std::make_shared<Skeleton>();
   if (!PriorSkeleton(*prior, prior_skeleton.get()))
     throw Error("the prior is for another skeleton and holds none to retarget through (train it again with this version of train-prior)");
-  const RetargetMap to_prior = FindRetargetMap(*rig, *prior_skeleton), to_rig = FindRetargetMap(*prior_skeleton, *rig);
+  std::vector<std::pair<std::string, std::string>> prior_rig;  // FindRetargetMap takes (target, source)
+  for (const auto& [r, p] : pairs) prior_rig.emplace_back(p, r);
+  const RetargetMap to_prior = FindRetargetMap(*rig, *prior_skeleton, prior_rig), to_rig = FindRetargetMap(*prior_skeleton, *rig, pairs);
   PriorRigSolve out;
   out.mapped_joints = to_rig.mapped;
   // The rig's pose on the prior's skeleton: the start, and the pairing of their spaces.

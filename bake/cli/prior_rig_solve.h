@@ -6,6 +6,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "wavanim/ik/poser.h"
@@ -24,9 +26,11 @@ struct PriorRigSolve {
 
 // Only 3D point and fixed constraints cross rigs (their joints must be paired
 // by the retargeting); throws wavanim::Error otherwise, or when the prior holds
-// no skeleton or the two cannot be paired.
+// no skeleton or the two cannot be paired. `pairs` (rig joint, prior joint)
+// override the pairing by names, for rigs whose names say nothing (glTF's node0...).
 PriorRigSolve SolveThroughPriorSkeleton(std::shared_ptr<const Skeleton> rig, std::span<const float> current,
                                         const std::vector<Constraint>& constraints, std::shared_ptr<const PriorAsset> prior,
-                                        const PoserOptions& options, int starts);
+                                        const PoserOptions& options, int starts,
+                                        const std::vector<std::pair<std::string, std::string>>& pairs = {});
 
 }  // namespace wavanim::cli
