@@ -72,6 +72,7 @@ run_target() {
   local max_len=1024
   [ "$t" = fuzz_wclip ] && max_len=16384  # an asset is larger than 1 KiB: truncated, none would load
   [ "$t" = fuzz_wsynth ] && max_len=131072  # the seed models are 10-70 KB
+  [ "$t" = fuzz_prior_asset ] && max_len=131072  # the seed prior is 76 KB (its Gaussian baseline is 96 x 96 doubles)
   [ "$t" = fuzz_wpcs ] && max_len=65536     # the seed stream is ~10 KB
   [ "$t" = fuzz_ply ] && max_len=4096       # the seed frame: 30 points
   if [ "$t" = fuzz_hierarchy ]; then
