@@ -233,7 +233,8 @@ int main(int argc, char** argv) {
   // step with clip 0 when both have sync markers.
   RootMotionTrack track;
   const bool root_motion = track.Bind(*clips[0]).empty();
-  const bool synced = SyncPositionAt(*clips[0], 0.0f).marker >= 0 && SyncPositionAt(*clips[1], 0.0f).marker >= 0;
+  const bool synced = clips[0]->duration() > 0.0f && clips[1]->duration() > 0.0f && SyncPositionAt(*clips[0], 0.0f).marker >= 0 &&
+                      SyncPositionAt(*clips[1], 0.0f).marker >= 0;
 
   std::vector<Character> crowd(o.characters);
   std::uint32_t seed = 12345;

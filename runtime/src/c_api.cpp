@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <span>
 #include <vector>
@@ -52,22 +53,30 @@ wavanim_event ToC(const ClipEvent& e) { return {e.time, e.name.data(), e.name.si
 
 wavanim_status Argument(const char* what) { return Fail(WAVANIM_ERROR_ARGUMENT, what); }
 
+// `open` fills the clip; its failures are the bytes' (format) errors: the
+// file's own problems are found before it runs.
 wavanim_status Load(wavanim_clip** out, const std::function<std::string(WaveletClipFile&)>& open) {
   if (!out) return Argument("out is NULL");
   *out = nullptr;
   return Guard(WAVANIM_ERROR_INTERNAL, [&] {
     auto clip = std::make_unique<wavanim_clip>();
-    if (std::string e = open(clip->file); !e.empty())
-      return Fail(e.find("cannot open") != std::string::npos || e.find("not a regular file") != std::string::npos ||
-                          e.find("read error") != std::string::npos || e.find("no such file") != std::string::npos ||
-                          e.find("exceeds the limit") != std::string::npos
-                      ? WAVANIM_ERROR_FILE
-                      : WAVANIM_ERROR_FORMAT,
-                  e);
+    if (std::string e = open(clip->file); !e.empty()) return Fail(WAVANIM_ERROR_FORMAT, e);
     *out = clip.release();
     Succeed();
     return WAVANIM_OK;
   });
+}
+
+// Empty when `path` is a regular file within WaveletClipFile's size cap, else why not.
+std::string FileProblem(const char* path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return std::string(path) + ": cannot open (no such file)";
+  if (!std::filesystem::is_regular_file(status)) return std::string(path) + ": not a regular file";
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return std::string(path) + ": cannot read its size";
+  if (size > WaveletClipFile::kDefaultMaxFileBytes) return std::string(path) + ": " + std::to_string(size) + " bytes exceeds the limit for a clip";
+  return {};
 }
 
 }  // namespace
@@ -82,6 +91,12 @@ const char* wavanim_last_error(void) { return wavanim::c_api::last_error.c_str()
 
 wavanim_status wavanim_clip_load_file(const char* path, wavanim_clip** out) {
   if (!path) return Argument("path is NULL");
+  if (out) *out = nullptr;
+  const wavanim_status file = Guard(WAVANIM_ERROR_INTERNAL, [&] {
+    const std::string problem = FileProblem(path);
+    return problem.empty() ? WAVANIM_OK : Fail(WAVANIM_ERROR_FILE, problem);
+  });
+  if (file != WAVANIM_OK) return file;
   return Load(out, [path](WaveletClipFile& f) { return f.Open(path); });
 }
 
