@@ -1,7 +1,8 @@
-// The per-frame path (sampling, blending, local-to-model) makes no heap
-// allocation: global operator new is replaced to count calls, and a frame
-// loop over forward playback, random seeks, masks and foot correction must
-// leave the count unchanged. Own executable: the replacement is global.
+// The per-frame path (sampling, blending, local-to-model, aim IK, root
+// motion, events, sync groups) makes no heap allocation: global operator new
+// is replaced to count calls, and a frame loop over forward playback, random
+// seeks, masks and foot correction must leave the count unchanged. Own
+// executable: the replacement is global.
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -9,13 +10,16 @@
 #include <new>
 #include <vector>
 
+#include "wavanim/bake/codec/annotated_bake.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/runtime/aim_ik_job.h"
 #include "wavanim/runtime/blending_job.h"
+#include "wavanim/runtime/clip_events.h"
 #include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_to_model.h"
+#include "wavanim/runtime/root_motion.h"
 #include "wavanim/runtime/sampling_job.h"
 #include "wavanim/synthesis/motion_synthesizer.h"
 #include "wavanim/synthesis/sensor_simulation.h"
@@ -51,7 +55,10 @@ int main() {
   BakeSettings settings;
   settings.value = 0.05;
   settings.foot_joints = DetectFeet(*walk.clip.skeleton);
-  const BakeResult baked = BakeWaveletClip(walk.clip, settings);
+  AnnotationOptions annotations;  // a root-motion track and sync markers, for the jobs that read them
+  annotations.root_motion = RootMotionMode::kPlanar;
+  for (double t = 0.0; t < 2.4; t += 0.55) annotations.events.push_back({t, t < 1.0 ? "foot_down_l" : "foot_down_r", ClipEventKind::kSyncMarker});
+  const BakeResult baked = BakeAnnotatedClip(walk.clip, settings, annotations).result;
   WaveletClipFile file;
   if (!file.Assign({reinterpret_cast<const std::byte*>(baked.bytes.data()), baked.bytes.size()}, "walk").empty()) return 2;
   const Skeleton& skeleton = *walk.clip.skeleton;
@@ -108,6 +115,14 @@ int main() {
   std::vector<MotionSynthesizer> synthesizers;
   for (const SynthesisModel& m : models) synthesizers.emplace_back(m);
 
+  RootMotionTrack track;
+  if (!track.Bind(file.clip()).empty()) return 2;
+  SamplingContext track_context(track.clip());
+  Transform world, delta;
+  RootMotionJob move{&track, 0.0f, 0.0f, true, &track_context, &delta};
+  ClipEvent crossed[4];
+  float follower = 0.0f;
+
   const long before = g_allocations.load();
   for (MotionSynthesizer& synth : synthesizers)
     for (int f = 0; f < stream.frame_count(); ++f)
@@ -122,8 +137,15 @@ int main() {
     LocalToModelFrom<float>(skeleton, 3, blended, model);
     aim.target = glm::vec3(std::sin(frame * 0.01f), 1.6f, 2.0f);
     if (!aim.Run()) return 3;
+    move.from = sa.time;
+    move.to = sa.time + 1.0f / 60.0f;
+    if (!move.Run()) return 3;
+    world = Compose(world, delta);
+    if (EventsCrossed(file.clip(), move.from, move.to, true, crossed) < 0) return 3;
+    follower = SyncedTime(file.clip(), std::fmod(sa.time, file.clip().duration()), file.clip(), follower);
   }
   const long made = g_allocations.load() - before;
-  std::printf("per-frame path: %ld heap allocations over 2000 frames and %d sensor frames of 5 synthesizers\n", made, stream.frame_count());
+  std::printf("per-frame path: %ld heap allocations over 2000 frames and %d sensor frames of 5 synthesizers (moved %.2f m, follower at %.2f s)\n",
+              made, stream.frame_count(), glm::length(world.translation), follower);
   return made == 0 ? 0 : 1;
 }
