@@ -61,7 +61,7 @@ struct RootMotionJob {
 // quaternions in one hemisphere, normalised. Identity if every weight is 0.
 Transform BlendRootMotion(std::span<const Transform> deltas, std::span<const float> weights);
 
-// The rigid inverse and product of transforms whose scale is 1.
+// The inverse of a rigid transform (scale 1): Compose(InverseRigid(x), x) is the identity.
 Transform InverseRigid(const Transform& x);
 
 }  // namespace wavanim
