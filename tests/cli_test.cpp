@@ -11,8 +11,7 @@
 
 #include "test_support.h"
 #include "wavanim/bake/import/import.h"
-#include "wavanim/runtime/local_pose.h"
-#include "wavanim/runtime/local_to_model.h"
+#include "wavanim/bake/metrics.h"
 
 namespace wavanim {
 namespace {
@@ -265,17 +264,7 @@ TEST_F(Cli, PoseServesAQuaternionRigWithAPriorOfAnotherSkeleton) {
   ASSERT_EQ(RunTool("convert " + Path("d/walk.bvh") + " -o " + Path("rig.glb")).exit_code, 0);
   const ImportedClip rig = ImportClip(Path("rig.glb"));
   const Skeleton& s = *rig.clip.skeleton;
-  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
-  const std::vector<float> frame0 = rig.clip.FrameValues(0);
-  const auto positions = [&](const std::vector<float>& values) {
-    ComputeLocalPose<double>(s, values.data(), 1, local);
-    std::vector<glm::dmat4> model(local.size());
-    LocalToModel<double>(s, local, model);
-    std::vector<glm::dvec3> p;
-    for (const auto& m : model) p.emplace_back(m[3]);
-    return p;
-  };
-  const auto start = positions(frame0);
+  const auto start = PoseJointPositions(s, rig.clip.FrameValues(0));
   const int hand = s.FindJoint("LeftHand"), foot = s.FindJoint("RightFoot");
   const glm::dvec3 target = start[static_cast<std::size_t>(hand)] + glm::dvec3(0.1, 0.15, 0.05);
   {
@@ -293,7 +282,7 @@ TEST_F(Cli, PoseServesAQuaternionRigWithAPriorOfAnotherSkeleton) {
   ASSERT_EQ(j["channels"].size(), static_cast<std::size_t>(s.channel_count()));
   std::vector<float> solved;
   for (const auto& c : j["channels"]) solved.push_back(c["value"].get<float>());
-  const auto end = positions(solved);
+  const auto end = PoseJointPositions(s, solved);
   EXPECT_LT(glm::length(end[static_cast<std::size_t>(hand)] - target), 1e-3);
   EXPECT_LT(glm::length(end[static_cast<std::size_t>(foot)] - start[static_cast<std::size_t>(foot)]), 1e-3);
   // The prior shaped the pose: -ln p of the solution on the prior's skeleton is reported.

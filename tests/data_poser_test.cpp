@@ -9,23 +9,12 @@
 #include "test_support.h"
 #include "wavanim/bake/codec/foot_correction.h"
 #include "wavanim/bake/import/import.h"
+#include "wavanim/bake/metrics.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/ik/solver_skeleton.h"
-#include "wavanim/runtime/local_pose.h"
-#include "wavanim/runtime/local_to_model.h"
 
 namespace wavanim {
 namespace {
-
-std::vector<glm::dvec3> Positions(const Skeleton& s, std::span<const float> values) {
-  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
-  ComputeLocalPose<double>(s, values.data(), 1, local);
-  std::vector<glm::dmat4> model(local.size());
-  LocalToModel<double>(s, local, model);
-  std::vector<glm::dvec3> out;
-  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
-  return out;
-}
 
 // CesiumMan (glTF: quaternion joints, every joint's translation and scale animated):
 // a top leaf moved 10 cm sideways with the two lowest pinned, through a SolverSkeleton, written back as quaternions.
@@ -36,7 +25,7 @@ TEST(DataPoser, PosesAGltfRigWithQuaternionJoints) {
   const std::vector<float> current = man.clip.FrameValues(10);
   const SolverSkeleton solver(rig, current);
   Poser poser(solver.skeleton(), nullptr);
-  const auto start = Positions(rig, current);
+  const auto start = PoseJointPositions(rig, current);
   // The leaves: the lowest two are the feet, the highest the head or a hand.
   std::vector<int> leaves;
   for (int j = 0; j < rig.joint_count(); ++j) {
@@ -65,7 +54,7 @@ TEST(DataPoser, PosesAGltfRigWithQuaternionJoints) {
   poser.SetConstraints(constraints);
   const PoseSolution solution = poser.Solve(solver.current(), PoserOptions{});
   EXPECT_LT(solution.max_point_residual_mm, 1.0) << LmStatusName(solution.lm.status) << " after " << solution.lm.iterations << " iterations, joint " << rig.joints[hand].name;
-  const auto solved = Positions(rig, solver.ToRig(solution.values));
+  const auto solved = PoseJointPositions(rig, solver.ToRig(solution.values));
   EXPECT_LT(glm::length(solved[static_cast<std::size_t>(hand)] - reach.target), 1e-3);
   EXPECT_LT(glm::length(solved[static_cast<std::size_t>(foot_a)] - start[static_cast<std::size_t>(foot_a)]), 1e-3);
   // Bone lengths are the rig's, below the hips (whose translation the solve moves: the

@@ -7,12 +7,11 @@
 
 #include "test_support.h"
 #include "wavanim/base/error.h"
+#include "wavanim/bake/metrics.h"
 #include "wavanim/bake/synthetic_walk.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/ik/root_alignment.h"
 #include "wavanim/ik/solver_skeleton.h"
-#include "wavanim/runtime/local_pose.h"
-#include "wavanim/runtime/local_to_model.h"
 #include "codec_support.h"
 #include "wavanim/pose_prior/mfa_em.h"
 
@@ -386,16 +385,6 @@ TEST_F(PoserWithPrior, BadInputIsRejected) {
 namespace wavanim {
 namespace {
 
-std::vector<glm::dvec3> ModelPositions(const Skeleton& s, std::span<const float> values) {
-  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
-  ComputeLocalPose<double>(s, values.data(), 1, local);
-  std::vector<glm::dmat4> model(local.size());
-  LocalToModel<double>(s, local, model);
-  std::vector<glm::dvec3> out;
-  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
-  return out;
-}
-
 TEST(QuaternionRig, TheSolverSkeletonPosesTheRigAsItIsAndBack) {
   const ImportedClip walk = testing::QuaternionWalk(60);
   const Skeleton& rig = *walk.clip.skeleton;
@@ -403,7 +392,7 @@ TEST(QuaternionRig, TheSolverSkeletonPosesTheRigAsItIsAndBack) {
   const SolverSkeleton solver(rig, current);
   EXPECT_TRUE(solver.replaced_channels());
   for (const Channel& c : solver.skeleton()->channels) EXPECT_FALSE(IsQuaternion(c.type));
-  const auto a = ModelPositions(rig, current), b = ModelPositions(*solver.skeleton(), solver.current());
+  const auto a = PoseJointPositions(rig, current), b = PoseJointPositions(*solver.skeleton(), solver.current());
   for (std::size_t j = 0; j < a.size(); ++j) ASSERT_LT(glm::length(a[j] - b[j]), 1e-6) << j;
   const std::vector<float> back = solver.ToRig(solver.current());
   for (std::size_t c = 0; c < back.size(); ++c) ASSERT_NEAR(back[c], current[c], 1e-6f) << c;
@@ -416,7 +405,7 @@ TEST(QuaternionRig, ThePoserMovesAQuaternionRigsHandToATargetWithTheFeetPinned) 
   const SolverSkeleton solver(rig, current);
   Poser poser(solver.skeleton(), nullptr);  // plain IK: the prior is the Euler rig's
   const int hand = rig.FindJoint("RightHand"), left = rig.FindJoint("LeftFoot"), right = rig.FindJoint("RightFoot");
-  const auto start = ModelPositions(rig, current);
+  const auto start = PoseJointPositions(rig, current);
   Constraint reach;
   reach.a.joint = hand;
   reach.target = start[static_cast<std::size_t>(hand)] + glm::dvec3(0.0, 0.25, 0.15);
@@ -432,7 +421,7 @@ TEST(QuaternionRig, ThePoserMovesAQuaternionRigsHandToATargetWithTheFeetPinned) 
   const PoseSolution solution = poser.Solve(solver.current(), PoserOptions{});
   EXPECT_LT(solution.max_point_residual_mm, 1.0);
   // Written back as the rig's quaternions, the pose is the one solved.
-  const auto solved = ModelPositions(rig, solver.ToRig(solution.values));
+  const auto solved = PoseJointPositions(rig, solver.ToRig(solution.values));
   EXPECT_LT(glm::length(solved[static_cast<std::size_t>(hand)] - reach.target), 1e-3);
   EXPECT_LT(glm::length(solved[static_cast<std::size_t>(left)] - start[static_cast<std::size_t>(left)]), 1e-3);
   // Bone lengths are the rig's: no joint left its parent's distance.

@@ -24,8 +24,6 @@
 #include "wavanim/ik/poser.h"
 #include "wavanim/ik/root_alignment.h"
 #include "wavanim/ik/solver_skeleton.h"
-#include "wavanim/runtime/local_pose.h"
-#include "wavanim/runtime/local_to_model.h"
 #include "wavanim/pose_prior/mfa_em.h"
 #include "wavanim/pose_prior/prior_asset.h"
 
@@ -120,16 +118,6 @@ std::vector<float> RestValues(const Skeleton& s) {
   return v;
 }
 
-std::vector<glm::dvec3> RigPositions(const Skeleton& s, std::span<const float> values) {
-  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
-  ComputeLocalPose<double>(s, values.data(), 1, local);
-  std::vector<glm::dmat4> model(local.size());
-  LocalToModel<double>(s, local, model);
-  std::vector<glm::dvec3> out;
-  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
-  return out;
-}
-
 // Poses per second, ≥ 1 frame apart, at most max_poses (evenly thinned).
 struct TestPose { int clip; int frame; };
 std::vector<TestPose> TestPoses(const std::vector<ImportedClip>& clips, double fps, int max_poses) {
@@ -152,18 +140,12 @@ std::vector<TestPose> TestPoses(const std::vector<ImportedClip>& clips, double f
 // constraints (the same joints, found on the rig by their names); "rig-ik"
 // solves on the rig alone, "rig-mfa" through the MFA's training skeleton
 // (prior_rig_solve.h). Both start from the rig's rest pose.
-void EvaluateOnRig(const Clip& test_clip, int frame, const Skeleton& rig, const RetargetMap& map, std::shared_ptr<const PriorAsset> prior,
+void EvaluateOnRig(const Clip& test_clip, int frame, const std::shared_ptr<const Skeleton>& rig_ptr, const RetargetMap& map, std::shared_ptr<const PriorAsset> prior,
                    const EvalSettings& settings, std::vector<MethodStats>& stats) {
-  Clip one;
-  one.skeleton = test_clip.skeleton;
-  one.sample_rate = test_clip.sample_rate;
-  one.Allocate(1);
-  const std::vector<float> truth_values = test_clip.FrameValues(frame);
-  for (int c = 0; c < one.channel_count(); ++c) one.channel(c)[0] = truth_values[static_cast<std::size_t>(c)];
-  auto rig_ptr = std::make_shared<Skeleton>(rig);
-  const Clip on_rig = RetargetClip(one, rig_ptr, map);
+  const Skeleton& rig = *rig_ptr;
+  const Clip on_rig = RetargetClip(OneFrameClip(test_clip.skeleton, test_clip.FrameValues(frame)), rig_ptr, map);
   const std::vector<float> truth = on_rig.FrameValues(0);
-  const auto true_positions = RigPositions(rig, truth);
+  const auto true_positions = PoseJointPositions(rig, truth);
   std::vector<Constraint> constraints;
   for (const auto& names : settings.joint_names) {
     Constraint c;
@@ -199,7 +181,7 @@ void EvaluateOnRig(const Clip& test_clip, int frame, const Skeleton& rig, const 
       m.iterations.push_back(sol.lm.iterations);
     }
     m.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    const auto solved = RigPositions(rig, values);
+    const auto solved = PoseJointPositions(rig, values);
     double sum = 0.0, aligned = 0.0;
     glm::dvec3 shift(0.0);
     for (std::size_t j = 0; j < solved.size(); ++j) shift += (true_positions[j] - solved[j]) / static_cast<double>(solved.size());
@@ -367,7 +349,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
       for (int c = 0; c < s.channel_count(); ++c)
         m.limit_violations += sol.values[c] < poser.lower()[c] - 1e-6 || sol.values[c] > poser.upper()[c] + 1e-6;
     }
-    if (settings.rig) EvaluateOnRig(clip, tp.frame, *settings.rig, rig_map, rig_prior, settings, stats);
+    if (settings.rig) EvaluateOnRig(clip, tp.frame, settings.rig, rig_map, rig_prior, settings, stats);
   }
   return poses.size();
 }

@@ -1,18 +1,18 @@
 #include "prior_rig_solve.h"
 
-#include <Eigen/Dense>
+#include <cmath>
 
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include "wavanim/bake/metrics.h"
 #include "wavanim/bake/retarget.h"
 #include "wavanim/base/error.h"
 #include "wavanim/ik/solver_skeleton.h"
-#include "wavanim/runtime/local_pose.h"
-#include "wavanim/runtime/local_to_model.h"
 
 namespace wavanim::cli {
 
-namespace {
-
-Clip OneFrame(std::shared_ptr<const Skeleton> skeleton, std::span<const float> values) {
+Clip OneFrameClip(std::shared_ptr<const Skeleton> skeleton, std::span<const float> values) {
   Clip clip;
   clip.skeleton = std::move(skeleton);
   clip.sample_rate = 30.0;
@@ -21,46 +21,21 @@ Clip OneFrame(std::shared_ptr<const Skeleton> skeleton, std::span<const float> v
   return clip;
 }
 
-std::vector<glm::dvec3> Positions(const Skeleton& s, std::span<const float> values) {
-  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
-  ComputeLocalPose<double>(s, values.data(), 1, local);
-  std::vector<glm::dmat4> model(local.size());
-  LocalToModel<double>(s, local, model);
-  std::vector<glm::dvec3> out;
-  for (const glm::dmat4& m : model) out.emplace_back(m[3]);
-  return out;
+namespace {
+
+// The similarity (scale, rotation, offset) that best maps points a onto b: Umeyama's method, as Eigen has it.
+Eigen::Matrix4d FitSimilarity(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b) {
+  Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(a.size())), to(3, static_cast<Eigen::Index>(b.size()));
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    from.col(static_cast<Eigen::Index>(i)) << a[i].x, a[i].y, a[i].z;
+    to.col(static_cast<Eigen::Index>(i)) << b[i].x, b[i].y, b[i].z;
+  }
+  return Eigen::umeyama(from, to, true);
 }
 
-// The similarity x -> scale * R x + t that best maps points a onto b (Umeyama).
-struct Similarity {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  double scale = 1.0;
-  glm::dvec3 operator()(const glm::dvec3& x) const {
-    const Eigen::Vector3d y = scale * rotation * Eigen::Vector3d(x.x, x.y, x.z) + translation;
-    return {y.x(), y.y(), y.z()};
-  }
-};
-
-Similarity FitSimilarity(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b) {
-  const double n = static_cast<double>(a.size());
-  Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i) ma += Eigen::Vector3d(a[i].x, a[i].y, a[i].z) / n, mb += Eigen::Vector3d(b[i].x, b[i].y, b[i].z) / n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  double var_a = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const Eigen::Vector3d x = Eigen::Vector3d(a[i].x, a[i].y, a[i].z) - ma, y = Eigen::Vector3d(b[i].x, b[i].y, b[i].z) - mb;
-    cov += y * x.transpose() / n;
-    var_a += x.squaredNorm() / n;
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1.0;  // no reflection
-  Similarity s;
-  s.rotation = svd.matrixU() * d * svd.matrixV().transpose();
-  s.scale = var_a > 0 ? (svd.singularValues().asDiagonal() * d).trace() / var_a : 1.0;
-  s.translation = mb - s.scale * s.rotation * ma;
-  return s;
+glm::dvec3 Apply(const Eigen::Matrix4d& m, const glm::dvec3& x) {
+  const Eigen::Vector4d y = m * Eigen::Vector4d(x.x, x.y, x.z, 1.0);
+  return {y.x(), y.y(), y.z()};
 }
 
 }  // namespace
@@ -78,9 +53,9 @@ PriorRigSolve SolveThroughPriorSkeleton(std::shared_ptr<const Skeleton> rig, std
   PriorRigSolve out;
   out.mapped_joints = to_rig.mapped;
   // The rig's pose on the prior's skeleton: the start, and the pairing of their spaces.
-  const Clip start = RetargetClip(OneFrame(rig, current), prior_skeleton, to_prior);
+  const Clip start = RetargetClip(OneFrameClip(rig, current), prior_skeleton, to_prior);
   const std::vector<float> prior_start = start.FrameValues(0);
-  const auto rig_positions = Positions(*rig, current), prior_positions = Positions(*prior_skeleton, prior_start);
+  const auto rig_positions = PoseJointPositions(*rig, current), prior_positions = PoseJointPositions(*prior_skeleton, prior_start);
   std::vector<int> prior_of_rig(static_cast<std::size_t>(rig->joint_count()), -1);
   std::vector<glm::dvec3> a, b;
   for (int p = 0; p < prior_skeleton->joint_count(); ++p) {
@@ -91,8 +66,8 @@ PriorRigSolve SolveThroughPriorSkeleton(std::shared_ptr<const Skeleton> rig, std
     b.push_back(prior_positions[static_cast<std::size_t>(p)]);
   }
   if (a.size() < 3) throw Error("the rig and the prior's skeleton pair fewer than three joints");
-  const Similarity rig_to_prior = FitSimilarity(a, b);
-  out.scale = rig_to_prior.scale;
+  const Eigen::Matrix4d rig_to_prior = FitSimilarity(a, b);
+  out.scale = std::cbrt(rig_to_prior.topLeftCorner<3, 3>().determinant());
   std::vector<Constraint> carried;
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     const Constraint& c = constraints[i];
@@ -103,14 +78,14 @@ PriorRigSolve SolveThroughPriorSkeleton(std::shared_ptr<const Skeleton> rig, std
     Constraint k = c;
     k.a.joint = p;
     k.a.offset = glm::dvec3(0.0);  // a point on the rig's bone has no place on the other skeleton's
-    k.target = rig_to_prior(c.target);
+    k.target = Apply(rig_to_prior, c.target);
     carried.push_back(k);
   }
   Poser on_prior(prior_skeleton, prior);
   on_prior.SetConstraints(carried);
   out.on_prior = on_prior.SolveCold(prior_start, options, starts);
   // Back onto the rig, then plain IK there for its own constraints (offsets and proportions included).
-  const Clip back = RetargetClip(OneFrame(prior_skeleton, out.on_prior.values), rig, to_rig);
+  const Clip back = RetargetClip(OneFrameClip(prior_skeleton, out.on_prior.values), rig, to_rig);
   const SolverSkeleton solver(*rig, back.FrameValues(0));
   Poser finish(solver.skeleton(), nullptr);
   finish.SetConstraints(constraints);

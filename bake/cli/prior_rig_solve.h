@@ -12,6 +12,7 @@
 
 #include "wavanim/ik/poser.h"
 #include "wavanim/pose_prior/prior_asset.h"
+#include "wavanim/runtime/clip.h"
 #include "wavanim/runtime/skeleton.h"
 
 namespace wavanim::cli {
@@ -23,6 +24,9 @@ struct PriorRigSolve {
   int mapped_joints = 0;       // rig joints the retargeting paired
   double scale = 1.0;          // prior skeleton size / rig size
 };
+
+// A one-frame clip of `values` (one per channel of `skeleton`), to retarget a single pose.
+Clip OneFrameClip(std::shared_ptr<const Skeleton> skeleton, std::span<const float> values);
 
 // Only 3D point and fixed constraints cross rigs (their joints must be paired
 // by the retargeting); throws wavanim::Error otherwise, or when the prior holds

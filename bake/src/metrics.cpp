@@ -16,6 +16,16 @@ void ComputeModelMatrices(const Clip& clip, int frame, std::span<glm::dmat4> mod
   LocalToModel<double>(*clip.skeleton, local, model);
 }
 
+std::vector<glm::dvec3> PoseJointPositions(const Skeleton& skeleton, std::span<const float> values) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(skeleton.joint_count()));
+  ComputeLocalPose<double>(skeleton, values.data(), 1, local);
+  std::vector<glm::dmat4> model(local.size());
+  LocalToModel<double>(skeleton, local, model);
+  std::vector<glm::dvec3> positions;
+  for (const glm::dmat4& m : model) positions.push_back(Position(m));
+  return positions;
+}
+
 std::vector<glm::dvec3> ComputeClipJointPositions(const Clip& clip) {
   const int joints = clip.skeleton->joint_count();
   std::vector<glm::dvec3> positions(static_cast<std::size_t>(clip.frame_count) * joints);

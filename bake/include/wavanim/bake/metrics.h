@@ -94,6 +94,10 @@ class ErrorMeasurer {
 // Model-space matrices of every joint at one frame (metres), double precision.
 void ComputeModelMatrices(const Clip& clip, int frame, std::span<glm::dmat4> model);
 
+// Model-space joint positions (metres) of one pose given as channel values
+// (one per channel of `skeleton`: a clip frame, a poser's solution), any rig.
+std::vector<glm::dvec3> PoseJointPositions(const Skeleton& skeleton, std::span<const float> values);
+
 // Model-space joint positions (metres) of a whole clip: frame-major,
 // positions[f * joints + j].
 std::vector<glm::dvec3> ComputeClipJointPositions(const Clip& clip);
