@@ -3,6 +3,7 @@ add_library(wavanim_bake
   src/events_json.cpp
   src/folder_walk.cpp
   src/foot_markers.cpp
+  src/annotated_event.cpp
   src/clip_summary.cpp
   src/metrics.cpp
   src/tinygltf_implementation.cpp

@@ -30,11 +30,11 @@ std::vector<AnnotatedEvent> ParseEventsJson(std::string_view text, const std::st
     AnnotatedEvent event;
     event.time = e["time"].get<double>();
     event.name = e["name"].get<std::string>();
-    if (event.name.empty() || event.name.size() > 255) throw ImportError(file, where + ".name", "a name has 1 to 255 bytes");
+    if (std::string problem = EventNameProblem(event.name); !problem.empty()) throw ImportError(file, where + ".name", problem);
     if (e.contains("kind")) {
-      const std::string kind = e["kind"].is_string() ? e["kind"].get<std::string>() : std::string();
-      if (kind == "sync") event.kind = ClipEventKind::kSyncMarker;
-      else if (kind != "event") throw ImportError(file, where + ".kind", "expected \"event\" or \"sync\"");
+      const std::optional<ClipEventKind> kind = EventKindFromName(e["kind"].is_string() ? e["kind"].get<std::string>() : std::string());
+      if (!kind) throw ImportError(file, where + ".kind", "expected \"event\" or \"sync\"");
+      event.kind = *kind;
     }
     events.push_back(std::move(event));
   }

@@ -20,14 +20,11 @@ SolverSkeleton::SolverSkeleton(const Skeleton& skeleton, std::span<const float> 
   std::vector<int> ball_of_joint(static_cast<std::size_t>(skeleton.joint_count()), -1);
   // The effective root: joints none of whose ancestors has a channel (a glTF
   // armature node above the hips has none). Their translation stays free.
-  std::vector<char> animated_above(static_cast<std::size_t>(skeleton.joint_count()), 0);
-  for (int j = 0; j < skeleton.joint_count(); ++j) {
-    const int p = skeleton.joints[static_cast<std::size_t>(j)].parent;
-    if (p < 0) continue;
-    bool parent_has_channels = false;
-    for (const Channel& ch : skeleton.channels) parent_has_channels = parent_has_channels || ch.joint == p;
-    animated_above[static_cast<std::size_t>(j)] = animated_above[static_cast<std::size_t>(p)] || parent_has_channels;
-  }
+  std::vector<char> animated(static_cast<std::size_t>(skeleton.joint_count()), 0), animated_above(animated.size(), 0);
+  for (const Channel& ch : skeleton.channels) animated[static_cast<std::size_t>(ch.joint)] = 1;
+  for (int j = 0; j < skeleton.joint_count(); ++j)  // parents come before their children
+    if (const int p = skeleton.joints[static_cast<std::size_t>(j)].parent; p >= 0)
+      animated_above[static_cast<std::size_t>(j)] = animated_above[static_cast<std::size_t>(p)] || animated[static_cast<std::size_t>(p)];
   for (int c = 0; c < skeleton.channel_count(); ++c) {
     const Channel& ch = skeleton.channels[c];
     Joint& joint = solver->joints[static_cast<std::size_t>(ch.joint)];

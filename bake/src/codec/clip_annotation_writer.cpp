@@ -24,8 +24,8 @@ std::string WriteAnnotationSection(std::vector<AnnotatedEvent> events, int frame
     if (!std::isfinite(e.time) || e.time < 0.0 || e.time > duration + 1e-6)
       throw Error("annotations: event '" + ElideForMessage(e.name, 80) + "' at " + std::to_string(e.time) + " s lies outside the clip's [0, " +
                   std::to_string(duration) + "] s");
-    if (e.name.empty() || e.name.size() > kMaxEventNameLength)
-      throw Error("annotations: an event name must have 1 to 255 bytes ('" + ElideForMessage(e.name, 80) + "')");
+    if (std::string problem = EventNameProblem(e.name); !problem.empty())
+      throw Error("annotations: " + problem + " ('" + ElideForMessage(e.name, 80) + "')");
     auto [it, inserted] = name_offset.emplace(e.name, static_cast<std::uint32_t>(names.size()));
     if (inserted) names += e.name;
     EventEntry entry{};

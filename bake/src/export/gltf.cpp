@@ -222,7 +222,7 @@ std::string ExportGltf(const ImportedClip& imported, bool binary, std::vector<st
       tinygltf::Value::Object event;
       event["time"] = tinygltf::Value(e.time);
       event["name"] = tinygltf::Value(ValidUtf8(e.name));
-      event["kind"] = tinygltf::Value(std::string(e.kind == ClipEventKind::kSyncMarker ? "sync" : "event"));
+      event["kind"] = tinygltf::Value(std::string(EventKindName(e.kind)));
       events.emplace_back(std::move(event));
     }
     tinygltf::Value::Object extras;

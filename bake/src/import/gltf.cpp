@@ -39,11 +39,11 @@ std::vector<AnnotatedEvent> ReadAnimationEvents(const tinygltf::Value& extras, c
       throw ImportError(file, at + ".time", "outside the animation's [" + std::to_string(start) + ", " + std::to_string(start + duration) + "] s");
     event.time = std::clamp(event.time, 0.0, duration);
     event.name = e.Get("name").Get<std::string>();
-    if (event.name.empty() || event.name.size() > 255) throw ImportError(file, at + ".name", "a name has 1 to 255 bytes");
+    if (std::string problem = EventNameProblem(event.name); !problem.empty()) throw ImportError(file, at + ".name", problem);
     if (e.Has("kind")) {
-      const std::string kind = e.Get("kind").IsString() ? e.Get("kind").Get<std::string>() : std::string();
-      if (kind == "sync") event.kind = ClipEventKind::kSyncMarker;
-      else if (kind != "event") throw ImportError(file, at + ".kind", "expected \"event\" or \"sync\"");
+      const std::optional<ClipEventKind> kind = EventKindFromName(e.Get("kind").IsString() ? e.Get("kind").Get<std::string>() : std::string());
+      if (!kind) throw ImportError(file, at + ".kind", "expected \"event\" or \"sync\"");
+      event.kind = *kind;
     }
     events.push_back(std::move(event));
   }

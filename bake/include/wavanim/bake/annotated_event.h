@@ -4,7 +4,9 @@
 // (clip_annotation_writer.h).
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "wavanim/runtime/clip_annotations.h"
 
@@ -15,5 +17,12 @@ struct AnnotatedEvent {
   std::string name;
   ClipEventKind kind = ClipEventKind::kEvent;
 };
+
+// How files name the kinds ("event", "sync": the events JSON, glTF extras).
+const char* EventKindName(ClipEventKind kind);
+std::optional<ClipEventKind> EventKindFromName(std::string_view name);
+
+// Empty when `name` can name an event (1 to 255 bytes, the asset's limit), else why not.
+std::string EventNameProblem(std::string_view name);
 
 }  // namespace wavanim
