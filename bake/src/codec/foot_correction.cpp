@@ -145,11 +145,14 @@ void ApplyFootCorrection(const WaveletClip& clip, Clip* decoded) {
   }
 }
 
-std::vector<std::vector<bool>> FootContactFrames(const Clip& clip, const std::vector<int>& feet, const FootContactOptions& options) {
+namespace {
+
+// FootContactFrames from the clip's joint positions (ComputeClipJointPositions).
+std::vector<std::vector<bool>> ContactFrames(const Clip& clip, const std::vector<glm::dvec3>& p, const std::vector<int>& feet,
+                                             const FootContactOptions& options) {
   std::vector<std::vector<bool>> contact(feet.size(), std::vector<bool>(static_cast<std::size_t>(clip.frame_count), false));
   if (feet.empty() || clip.frame_count < 2) return contact;
   const int up = RestPoseUpAxis(*clip.skeleton), joints = clip.skeleton->joint_count(), n = clip.frame_count;
-  const auto p = ComputeClipJointPositions(clip);
   for (std::size_t f = 0; f < feet.size(); ++f) {
     const int foot = feet[f];
     double lowest = 1e300;
@@ -164,12 +167,19 @@ std::vector<std::vector<bool>> FootContactFrames(const Clip& clip, const std::ve
   return contact;
 }
 
+}  // namespace
+
+std::vector<std::vector<bool>> FootContactFrames(const Clip& clip, const std::vector<int>& feet, const FootContactOptions& options) {
+  if (feet.empty() || clip.frame_count < 2) return ContactFrames(clip, {}, feet, options);
+  return ContactFrames(clip, ComputeClipJointPositions(clip), feet, options);
+}
+
 FootContactReport MeasureFootContact(const Clip& original, const Clip& decoded, const std::vector<int>& feet, const FootContactOptions& options) {
   FootContactReport r;
   if (feet.empty() || original.frame_count < 2) return r;
   const int joints = original.skeleton->joint_count(), n = original.frame_count;
-  const std::vector<std::vector<bool>> contact = FootContactFrames(original, feet, options);
   const auto p = ComputeClipJointPositions(original), q = ComputeClipJointPositions(decoded);
+  const std::vector<std::vector<bool>> contact = ContactFrames(original, p, feet, options);
   double sum = 0;
   for (std::size_t f = 0; f < feet.size(); ++f) {
     for (int t = 0; t < n; ++t) {
