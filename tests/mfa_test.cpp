@@ -8,6 +8,7 @@
 
 #include "wavanim/base/error.h"
 #include "wavanim/pose_prior/mfa.h"
+#include "wavanim/pose_prior/baselines.h"
 #include "wavanim/pose_prior/mfa_em.h"
 
 namespace wavanim {
@@ -256,6 +257,126 @@ TEST(MfaEm, EnsembleIsTheAverageOfItsMembers) {
   EXPECT_GT(members_differ, 1e-6);  // two seeds, two optima: the test compares something
   options.ensemble = 0;
   EXPECT_THROW(TrainMfa(X, options), Error);
+}
+
+// Unmeasured DOFs (docs/pose_prior.md#unmeasured-dofs): a third of the poses
+// lack DOFs 1 and 4 (pattern 1) and a sixth lack DOF 5 (pattern 2), at random.
+MeasuredDofs HideSome(Eigen::MatrixXd& X, unsigned seed, double hidden_value) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  MeasuredDofs m;
+  m.patterns = {std::vector<bool>(6, true), {true, false, true, true, false, true}, {true, true, true, true, true, false}};
+  for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    const double pick = u(rng);
+    const int p = pick < 1.0 / 3 ? 1 : pick < 0.5 ? 2 : 0;
+    m.pattern_of_pose.push_back(p);
+    for (int i = 0; i < 6; ++i)
+      if (!m.patterns[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)]) X(i, j) = hidden_value;
+  }
+  return m;
+}
+
+TEST(MfaEmUnmeasured, MarginalLikelihoodIsTheDenseMarginal) {
+  // MeanLogLikelihood with unmeasured DOFs equals ln N(x_o; mu_o, Sigma_oo)
+  // summed over the components, from the dense covariance.
+  const MfaModel model(TrueComponents());
+  Eigen::MatrixXd X = Sample(TrueComponents(), 40, 11);
+  const Eigen::MatrixXd full = X;
+  const MeasuredDofs m = HideSome(X, 12, 1e3);  // the hidden values must not matter
+  double expected = 0.0;
+  for (Eigen::Index j = 0; j < X.cols(); ++j) {
+    std::vector<int> o;
+    for (int i = 0; i < 6; ++i)
+      if (m.Measured(j, i)) o.push_back(i);
+    double p = 0.0;
+    for (const MfaComponent& c : model.components()) {
+      const Eigen::MatrixXd sigma = (c.factors * c.factors.transpose() + Eigen::MatrixXd(c.psi.asDiagonal()))(o, o);
+      const Eigen::VectorXd d = full.col(j)(o) - c.mean(o);
+      const double quad = d.dot(sigma.llt().solve(d));
+      p += c.weight * std::exp(-0.5 * (static_cast<double>(o.size()) * std::log(2 * M_PI) + std::log(sigma.determinant()) + quad));
+    }
+    expected += std::log(p);
+  }
+  EXPECT_NEAR(MeanLogLikelihood(model, X, m, 1), expected / static_cast<double>(X.cols()), 1e-9);
+  EXPECT_NEAR(MeanLogLikelihood(model, full, {}, 1), MeanLogLikelihood(model, full, 1), 1e-12);
+}
+
+TEST(MfaEmUnmeasured, LogLikelihoodNeverDecreases) {
+  Eigen::MatrixXd X = Sample(TrueComponents(), 4000, 13);
+  const MeasuredDofs m = HideSome(X, 14, 0.0);
+  EmOptions options;
+  options.components = 5;
+  options.factors = 2;
+  options.max_iterations = 40;
+  options.tolerance = 0;
+  options.kmeans_restarts = 1;
+  options.kmeans_iterations = 2;
+  const EmResult result = TrainMfa(X, m, options);
+  ASSERT_GT(result.history.size(), 10u);
+  for (std::size_t i = 1; i < result.history.size(); ++i) {
+    if (result.history[i - 1].reseeded) continue;
+    EXPECT_GE(result.history[i].mean_log_likelihood, result.history[i - 1].mean_log_likelihood - 1e-10) << i;
+  }
+  // The reported likelihood is the measured DOFs' one of the model that entered the last iteration.
+  EXPECT_GT(result.history.back().mean_log_likelihood, result.history.front().mean_log_likelihood);
+}
+
+TEST(MfaEmUnmeasured, MarginalisingRecoversWhatZeroFillingLoses) {
+  // Trained on the same poses with DOFs hidden, the marginalising EM is
+  // nearly as good on complete held-out poses as EM on the complete poses;
+  // reading the hidden DOFs as zeros (what a retargeted rest pose gives) is
+  // far worse.
+  const auto truth = TrueComponents();
+  const Eigen::MatrixXd complete = Sample(truth, 3000, 15), held = Sample(truth, 2000, 16);
+  Eigen::MatrixXd hidden = complete;
+  const MeasuredDofs m = HideSome(hidden, 17, 0.0);
+  EmOptions options;
+  options.components = 3;
+  options.factors = 2;
+  options.max_iterations = 150;
+  options.threads = 2;
+  options.psi_floor_absolute = 1e-6;
+  const double ll_complete = MeanLogLikelihood(TrainMfa(complete, options).model, held, 1);
+  const double ll_marginal = MeanLogLikelihood(TrainMfa(hidden, m, options).model, held, 1);
+  const double ll_zeros = MeanLogLikelihood(TrainMfa(hidden, options).model, held, 1);
+  EXPECT_GT(ll_marginal, ll_complete - 0.05);
+  EXPECT_GT(ll_marginal, ll_zeros + 1.0);
+  // The conditional-mean fill puts the hidden values near the true ones
+  // (within the components' noise), the zeros far off.
+  const MfaModel model = TrainMfa(hidden, m, options).model;
+  const Eigen::MatrixXd filled = FillUnmeasured(model, hidden, m);
+  double err_fill = 0.0, err_zero = 0.0;
+  int count = 0;
+  for (Eigen::Index j = 0; j < hidden.cols(); ++j)
+    for (int i = 0; i < 6; ++i)
+      if (!m.Measured(j, i)) err_fill += std::abs(filled(i, j) - complete(i, j)), err_zero += std::abs(complete(i, j)), ++count;
+    else EXPECT_EQ(filled(i, j), hidden(i, j));
+  EXPECT_LT(err_fill / count, 0.5 * err_zero / count);
+}
+
+TEST(MfaEmUnmeasured, GaussianByEmMatchesTheCompleteFit) {
+  // Missing at random, the maximum-likelihood Gaussian of the measured values
+  // estimates the same mean and covariance as the complete data's; the zero
+  // fill shrinks the hidden DOFs' means and variances.
+  const Eigen::MatrixXd complete = Sample(TrueComponents(), 6000, 18);
+  Eigen::MatrixXd hidden = complete;
+  const MeasuredDofs m = HideSome(hidden, 19, 0.0);
+  const Eigen::VectorXd floor = Eigen::VectorXd::Zero(6);
+  const GaussianPrior whole = GaussianPrior::Fit(complete, floor), em = GaussianPrior::Fit(hidden, m, floor);
+  const GaussianPrior zeros = GaussianPrior::Fit(hidden, floor);
+  const double scale = whole.covariance().norm();
+  EXPECT_LT((em.covariance() - whole.covariance()).norm() / scale, 0.05);
+  EXPECT_LT((em.mean() - whole.mean()).norm(), 0.1);
+  EXPECT_GT((zeros.covariance() - whole.covariance()).norm() / scale, 0.15);
+  // Its log-density of a pose's measured DOFs is that of the marginal.
+  const Eigen::VectorXd ld = em.LogDensity(hidden, m);
+  for (Eigen::Index j = 0; j < 5; ++j) {
+    std::vector<int> o;
+    for (int i = 0; i < 6; ++i)
+      if (m.Measured(j, i)) o.push_back(i);
+    const GaussianPrior marginal(Eigen::VectorXd(em.mean()(o)), Eigen::MatrixXd(em.covariance()(o, o)));
+    EXPECT_NEAR(ld[j], marginal.LogDensity(Eigen::VectorXd(hidden.col(j)(o)))[0], 1e-9) << j;
+  }
 }
 
 TEST(MfaEm, RejectsTooFewPoses) {

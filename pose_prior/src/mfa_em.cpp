@@ -59,6 +59,7 @@ struct Statistics {
   Eigen::MatrixXd sxz;               // r x Kq: sum h x E[z]^T
   Eigen::VectorXd sz;                // Kq: sum h E[z]
   std::vector<Eigen::MatrixXd> szz;  // K x (q x q): sum h E[z] E[z]^T
+  std::vector<Eigen::MatrixXd> szz_posterior;  // K x (q x q): sum h Cov[z | x] (filled by GroupedEStep)
   double log_likelihood = 0.0;
   double worst = std::numeric_limits<double>::infinity();
   Eigen::Index worst_index = 0;
@@ -66,7 +67,7 @@ struct Statistics {
   Statistics(int r, int K, int q)
       : s0(Eigen::VectorXd::Zero(K)), s1(Eigen::MatrixXd::Zero(r, K)), sxx(Eigen::MatrixXd::Zero(r, K)),
         sxz(Eigen::MatrixXd::Zero(r, static_cast<Eigen::Index>(K) * q)), sz(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(K) * q)),
-        szz(K, Eigen::MatrixXd::Zero(q, q)) {}
+        szz(K, Eigen::MatrixXd::Zero(q, q)), szz_posterior(K, Eigen::MatrixXd::Zero(q, q)) {}
 
   void Add(const Statistics& o) {
     s0 += o.s0;
@@ -127,6 +128,110 @@ Statistics EStep(const MfaModel& model, const Eigen::MatrixXd& poses, int thread
   return total;
 }
 
+// The data of each pattern group: its measured rows of its poses.
+struct GroupData {
+  PatternGroup group;
+  Eigen::MatrixXd copy;                   // measured DOFs x poses of the group, unless `whole`
+  const Eigen::MatrixXd* whole = nullptr;  // a complete set: the poses themselves
+  const Eigen::MatrixXd& X() const { return whole ? *whole : copy; }
+};
+
+// `poses` must outlive the groups (a complete set is not copied).
+std::vector<GroupData> GroupPoses(const Eigen::MatrixXd& poses, const MeasuredDofs& measured) {
+  std::vector<GroupData> out;
+  if (measured.complete()) {
+    GroupData d;
+    d.group = GroupByPattern(measured, static_cast<int>(poses.rows()), poses.cols()).front();
+    d.whole = &poses;
+    out.push_back(std::move(d));
+    return out;
+  }
+  for (PatternGroup& g : GroupByPattern(measured, static_cast<int>(poses.rows()), poses.cols())) {
+    GroupData d;
+    d.copy.resize(static_cast<Eigen::Index>(g.measured.size()), static_cast<Eigen::Index>(g.poses.size()));
+    for (std::size_t j = 0; j < g.poses.size(); ++j)
+      for (std::size_t i = 0; i < g.measured.size(); ++i)
+        d.copy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = poses(g.measured[i], g.poses[j]);
+    d.group = std::move(g);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+// The model's marginal on some DOFs: each component's rows of mu, A and Psi.
+MfaModel Marginal(const MfaModel& model, const std::vector<int>& rows) {
+  std::vector<MfaComponent> components;
+  for (const MfaComponent& c : model.components()) {
+    MfaComponent m;
+    m.weight = c.weight;
+    m.mean.resize(static_cast<Eigen::Index>(rows.size()));
+    m.psi.resize(m.mean.size());
+    m.factors.resize(m.mean.size(), c.factors.cols());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      m.mean[static_cast<Eigen::Index>(i)] = c.mean[rows[i]];
+      m.psi[static_cast<Eigen::Index>(i)] = c.psi[rows[i]];
+      m.factors.row(static_cast<Eigen::Index>(i)) = c.factors.row(rows[i]);
+    }
+    components.push_back(std::move(m));
+  }
+  return MfaModel(std::move(components));
+}
+
+// The E-step with unmeasured DOFs marginalised (Ghahramani & Jordan 1994):
+// responsibilities and E[z] from each group's measured DOFs alone; an
+// unmeasured x_i = mu_i + a_i z + e_i is latent with z, so its statistics are
+// expectations, all linear in the group's sums of h, h E[z] and h E[z z^T]:
+//   sum h E[x_i]        = mu_i S0 + a_i Sz
+//   sum h E[x_i z^T]    = mu_i Sz^T + a_i Szz
+//   sum h E[x_i^2]      = mu_i^2 S0 + 2 mu_i a_i Sz + a_i Szz a_i^T + psi_i S0
+// with Szz = sum h E[z z^T] = S0 Cov[z | x_o] + sum h E[z] E[z]^T. The
+// log-likelihood is that of the measured DOFs.
+Statistics GroupedEStep(const MfaModel& model, const std::vector<GroupData>& groups, int threads) {
+  const int r = model.dimension(), K = model.component_count(), q = model.factor_count();
+  Statistics total(r, K, q);
+  for (const GroupData& g : groups) {
+    const bool complete = g.group.unmeasured.empty();
+    const MfaModel marginal = complete ? MfaModel() : Marginal(model, g.group.measured);
+    const MfaModel& m = complete ? model : marginal;
+    const Statistics part = EStep(m, g.X(), threads, true);
+    total.s0 += part.s0;
+    total.sz += part.sz;
+    total.log_likelihood += part.log_likelihood;
+    if (part.worst < total.worst) total.worst = part.worst, total.worst_index = g.group.poses[static_cast<std::size_t>(part.worst_index)];
+    if (complete && g.whole) {  // the common case: no scatter needed
+      total.s1 += part.s1, total.sxx += part.sxx, total.sxz += part.sxz;
+      for (int k = 0; k < K; ++k) total.szz[k] += part.szz[k], total.szz_posterior[k] += part.s0[k] * m.posterior_covariance(k);
+      continue;
+    }
+    for (std::size_t i = 0; i < g.group.measured.size(); ++i) {
+      const Eigen::Index row = g.group.measured[i], from = static_cast<Eigen::Index>(i);
+      total.s1.row(row) += part.s1.row(from);
+      total.sxx.row(row) += part.sxx.row(from);
+      total.sxz.row(row) += part.sxz.row(from);
+    }
+    for (int k = 0; k < K; ++k) {
+      const double s0 = part.s0[k];
+      const Eigen::MatrixXd posterior = s0 * m.posterior_covariance(k);
+      total.szz[k] += part.szz[k];
+      total.szz_posterior[k] += posterior;
+      if (complete) continue;
+      const MfaComponent& c = model.components()[static_cast<std::size_t>(k)];
+      const Eigen::Index zrow = static_cast<Eigen::Index>(k) * q;
+      const Eigen::VectorXd sz = part.sz.segment(zrow, q);
+      const Eigen::MatrixXd szz = posterior + part.szz[k];
+      for (const int i : g.group.unmeasured) {
+        const double mu = c.mean[i];
+        const Eigen::RowVectorXd a = c.factors.row(i);
+        const double a_sz = q ? a.dot(sz) : 0.0;
+        total.s1(i, k) += mu * s0 + a_sz;
+        if (q) total.sxz.block(i, zrow, 1, q) += mu * sz.transpose() + a * szz;
+        total.sxx(i, k) += mu * mu * s0 + 2.0 * mu * a_sz + (q ? (a * szz).dot(a) : 0.0) + c.psi[i] * s0;
+      }
+    }
+  }
+  return total;
+}
+
 // Probabilistic PCA of a covariance: A = U_q (Lambda_q - sigma^2)^1/2, Psi = diag(C - A A^T), floored.
 MfaComponent PpcaComponent(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance, int q, double weight,
                            const Eigen::VectorXd& floor) {
@@ -152,6 +257,35 @@ Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const EmOptions& opt
                                     std::max<double>(1.0, static_cast<double>(poses.cols())))
                                        .matrix();
   return (variance * options.psi_floor_fraction).cwiseMax(options.psi_floor_absolute);
+}
+
+Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const MeasuredDofs& measured, const EmOptions& options) {
+  if (measured.complete()) return VarianceFloor(poses, options);
+  const int r = static_cast<int>(poses.rows());
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(r), sum2 = Eigen::VectorXd::Zero(r), count = Eigen::VectorXd::Zero(r);
+  for (Eigen::Index j = 0; j < poses.cols(); ++j)
+    for (int i = 0; i < r; ++i)
+      if (measured.Measured(j, i)) sum[i] += poses(i, j), count[i] += 1.0;
+  const Eigen::VectorXd mean = sum.cwiseQuotient(count.cwiseMax(1.0));
+  for (Eigen::Index j = 0; j < poses.cols(); ++j)
+    for (int i = 0; i < r; ++i)
+      if (measured.Measured(j, i)) sum2[i] += (poses(i, j) - mean[i]) * (poses(i, j) - mean[i]);
+  return (sum2.cwiseQuotient(count.cwiseMax(1.0)) * options.psi_floor_fraction).cwiseMax(options.psi_floor_absolute);
+}
+
+Eigen::MatrixXd FillWithMeasuredMeans(const Eigen::MatrixXd& poses, const MeasuredDofs& measured) {
+  if (measured.complete()) return poses;
+  const int r = static_cast<int>(poses.rows());
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(r), count = Eigen::VectorXd::Zero(r);
+  for (Eigen::Index j = 0; j < poses.cols(); ++j)
+    for (int i = 0; i < r; ++i)
+      if (measured.Measured(j, i)) sum[i] += poses(i, j), count[i] += 1.0;
+  const Eigen::VectorXd mean = sum.cwiseQuotient(count.cwiseMax(1.0));
+  Eigen::MatrixXd filled = poses;
+  for (Eigen::Index j = 0; j < poses.cols(); ++j)
+    for (int i = 0; i < r; ++i)
+      if (!measured.Measured(j, i)) filled(i, j) = mean[i];
+  return filled;
 }
 
 MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
@@ -250,11 +384,16 @@ MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
   return MfaModel(std::move(components));
 }
 
-MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOptions& options, EmIteration* info) {
+namespace {
+
+// One EM iteration over grouped poses (`filled`: the poses with unmeasured
+// DOFs at their measured means, for re-seeding; `floor`: VarianceFloor).
+MfaModel GroupedEmStep(const MfaModel& model, const Eigen::MatrixXd& filled, const std::vector<GroupData>& groups,
+                       const Eigen::VectorXd& floor, const EmOptions& options, EmIteration* info) {
   const int r = model.dimension(), K = model.component_count(), q = model.factor_count();
-  const Eigen::Index N = poses.cols();
-  const Statistics st = EStep(model, poses, options.threads, true);
-  const Eigen::VectorXd floor = VarianceFloor(poses, options);
+  const Eigen::Index N = filled.cols();
+  const Statistics st = GroupedEStep(model, groups, options.threads);
+  const Eigen::MatrixXd& poses = filled;
   std::vector<MfaComponent> next;
   int reseeded = 0;
   for (int k = 0; k < K; ++k) {
@@ -276,7 +415,7 @@ MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOpt
     left.leftCols(q) = st.sxz.middleCols(row, q);
     left.col(q) = st.s1.col(k);
     Eigen::MatrixXd right(q + 1, q + 1);  // sum h E[[z; 1][z; 1]^T]
-    right.topLeftCorner(q, q) = s0 * model.posterior_covariance(k) + st.szz[k];
+    right.topLeftCorner(q, q) = st.szz_posterior[k] + st.szz[k];
     right.topRightCorner(q, 1) = st.sz.segment(row, q);
     right.bottomLeftCorner(1, q) = st.sz.segment(row, q).transpose();
     right(q, q) = s0;
@@ -292,6 +431,12 @@ MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOpt
     info->reseeded = reseeded;
   }
   return MfaModel(std::move(next));
+}
+
+}  // namespace
+
+MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOptions& options, EmIteration* info) {
+  return GroupedEmStep(model, poses, GroupPoses(poses, {}), VarianceFloor(poses, options), options, info);
 }
 
 MfaModel FitFactorAnalyzer(const Eigen::MatrixXd& poses, int factors, const Eigen::VectorXd& floor) {
@@ -318,18 +463,57 @@ double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, in
   return EStep(model, poses, threads, false).log_likelihood / static_cast<double>(poses.cols());
 }
 
+double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, const MeasuredDofs& measured, int threads) {
+  if (poses.cols() == 0) return 0.0;
+  if (measured.complete()) return MeanLogLikelihood(model, poses, threads);
+  double total = 0.0;
+  for (const GroupData& g : GroupPoses(poses, measured)) {
+    const MfaModel m = g.group.unmeasured.empty() ? model : Marginal(model, g.group.measured);
+    total += EStep(m, g.X(), threads, false).log_likelihood;
+  }
+  return total / static_cast<double>(poses.cols());
+}
+
+Eigen::MatrixXd FillUnmeasured(const MfaModel& model, const Eigen::MatrixXd& poses, const MeasuredDofs& measured) {
+  Eigen::MatrixXd filled = poses;
+  if (measured.complete()) return filled;
+  const int K = model.component_count(), q = model.factor_count();
+  Eigen::MatrixXd L, P;
+  for (const GroupData& g : GroupPoses(poses, measured)) {
+    if (g.group.unmeasured.empty()) continue;
+    const MfaModel m = Marginal(model, g.group.measured);
+    m.ComponentLogDensities(g.X(), L, P);
+    for (Eigen::Index n = 0; n < g.X().cols(); ++n) {
+      const double top = L.col(n).maxCoeff();
+      const Eigen::VectorXd h = (L.col(n).array() - top).exp().matrix() / (L.col(n).array() - top).exp().sum();
+      const Eigen::Index column = g.group.poses[static_cast<std::size_t>(n)];
+      for (const int i : g.group.unmeasured) filled(i, column) = 0.0;
+      for (int k = 0; k < K; ++k) {
+        const MfaComponent& c = model.components()[static_cast<std::size_t>(k)];
+        Eigen::VectorXd z = Eigen::VectorXd::Zero(q);
+        if (q) z = m.posterior_factor_map(k) * P.block(static_cast<Eigen::Index>(k) * q, n, q, 1);
+        for (const int i : g.group.unmeasured) filled(i, column) += h[k] * (c.mean[i] + (q ? c.factors.row(i).dot(z) : 0.0));
+      }
+    }
+  }
+  return filled;
+}
+
 namespace {
 
 // EM for one mixture from options.seed's k-means++ start (no background).
-EmResult TrainOneMixture(const Eigen::MatrixXd& poses, const EmOptions& options) {
+EmResult TrainOneMixture(const Eigen::MatrixXd& poses, const MeasuredDofs& measured, const EmOptions& options) {
   EmResult result;
-  result.model = InitializeMfa(poses, options);
+  const Eigen::MatrixXd filled = FillWithMeasuredMeans(poses, measured);
+  const std::vector<GroupData> groups = GroupPoses(poses, measured);
+  const Eigen::VectorXd floor = VarianceFloor(poses, measured, options);
+  result.model = InitializeMfa(filled, options);
   double previous = -std::numeric_limits<double>::infinity();
   for (int it = 0; it < options.max_iterations; ++it) {
     const auto start = std::chrono::steady_clock::now();
     EmIteration info;
     info.iteration = it;
-    MfaModel next = EmStep(result.model, poses, options, &info);
+    MfaModel next = GroupedEmStep(result.model, filled, groups, floor, options, &info);
     info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.history.push_back(info);
     if (options.progress) options.progress(info);
@@ -346,12 +530,14 @@ EmResult TrainOneMixture(const Eigen::MatrixXd& poses, const EmOptions& options)
 
 }  // namespace
 
-EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
+EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) { return TrainMfa(poses, {}, options); }
+
+EmResult TrainMfa(const Eigen::MatrixXd& poses, const MeasuredDofs& measured, const EmOptions& options) {
   if (!poses.allFinite()) throw Error("MFA: poses contain non-finite values");
   if (options.ensemble < 1) throw Error("MFA: the ensemble needs at least one member");
   EmResult result;
   if (options.ensemble == 1) {
-    result = TrainOneMixture(poses, options);
+    result = TrainOneMixture(poses, measured, options);
   } else {
     // Members from seeds seed, seed + 1, ...: the average of their densities
     // is one mixture of ensemble * K components, each weight divided by the
@@ -361,7 +547,7 @@ EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
     for (int m = 0; m < options.ensemble; ++m) {
       EmOptions member = options;
       member.seed = options.seed + static_cast<std::uint64_t>(m);
-      EmResult one = TrainOneMixture(poses, member);
+      EmResult one = TrainOneMixture(poses, measured, member);
       result.converged = result.converged && one.converged;
       result.history.insert(result.history.end(), one.history.begin(), one.history.end());
       for (MfaComponent c : one.model.components()) {
@@ -377,7 +563,7 @@ EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options) {
     single.ensemble = 1;
     single.background_weight = 0.0;
     single.progress = nullptr;
-    MfaComponent background = TrainOneMixture(poses, single).model.components()[0];
+    MfaComponent background = TrainOneMixture(poses, measured, single).model.components()[0];
     result.model = WithBackgroundComponent(result.model, std::move(background), options.background_weight);
   }
   return result;

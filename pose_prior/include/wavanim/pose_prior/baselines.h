@@ -5,6 +5,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "wavanim/pose_prior/pose_set.h"
+
 namespace wavanim {
 
 // N(x; mu, Sigma) with Sigma the sample covariance plus `floor` on the
@@ -14,6 +16,11 @@ class GaussianPrior {
   GaussianPrior() = default;
   GaussianPrior(Eigen::VectorXd mean, Eigen::MatrixXd covariance);  // throws Error if not positive definite
   static GaussianPrior Fit(const Eigen::MatrixXd& poses, const Eigen::VectorXd& floor);
+  // The maximum-likelihood Gaussian of the measured DOFs (EM over the
+  // unmeasured ones, docs/pose_prior.md#unmeasured-dofs), plus the floor.
+  static GaussianPrior Fit(const Eigen::MatrixXd& poses, const MeasuredDofs& measured, const Eigen::VectorXd& floor);
+  // ln N(x_o; mu_o, Sigma_oo) of each pose's measured DOFs.
+  Eigen::VectorXd LogDensity(const Eigen::MatrixXd& X, const MeasuredDofs& measured) const;
 
   int dimension() const { return static_cast<int>(mean_.size()); }
   const Eigen::VectorXd& mean() const { return mean_; }

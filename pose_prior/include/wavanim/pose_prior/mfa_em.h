@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include "wavanim/pose_prior/mfa.h"
+#include "wavanim/pose_prior/pose_set.h"
 
 namespace wavanim {
 
@@ -67,6 +68,11 @@ struct EmResult {
 // `poses` is r x N, one pose per column. Throws wavanim::Error if N < K.
 EmResult TrainMfa(const Eigen::MatrixXd& poses, const EmOptions& options);
 
+// The same with some DOFs of some poses unmeasured (`measured`, e.g. from a
+// retargeted skeleton that lacks joints): they are marginalised, latent like
+// the factors z, not read (docs/pose_prior.md#unmeasured-dofs).
+EmResult TrainMfa(const Eigen::MatrixXd& poses, const MeasuredDofs& measured, const EmOptions& options);
+
 // The k-means++ / PPCA initial model.
 MfaModel InitializeMfa(const Eigen::MatrixXd& poses, const EmOptions& options);
 
@@ -77,6 +83,17 @@ MfaModel EmStep(const MfaModel& model, const Eigen::MatrixXd& poses, const EmOpt
 // The per-DOF floor on psi (and on the Gaussian baseline's variances):
 // max(psi_floor_fraction * variance_i, psi_floor_absolute).
 Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const EmOptions& options);
+// The variances over the measured values of each DOF only.
+Eigen::VectorXd VarianceFloor(const Eigen::MatrixXd& poses, const MeasuredDofs& measured, const EmOptions& options);
+
+// The poses with each unmeasured value replaced by its DOF's measured mean
+// (the k-means start of training with unmeasured DOFs).
+Eigen::MatrixXd FillWithMeasuredMeans(const Eigen::MatrixXd& poses, const MeasuredDofs& measured);
+
+// The poses with each unmeasured value replaced by its expectation under
+// `model` given the pose's measured DOFs, E[x_m | x_o] = sum_k p(k | x_o)
+// (mu_k,m + A_k,m E[z | x_o, k]): for the baselines that need whole poses.
+Eigen::MatrixXd FillUnmeasured(const MfaModel& model, const Eigen::MatrixXd& poses, const MeasuredDofs& measured);
 
 // One factor analyzer (K = 1) fitted by probabilistic PCA to `poses`: the
 // local-PCA prior of LPCA (Chai & Hodgins 2005) when given a pose's nearest
@@ -93,5 +110,7 @@ MfaModel WithBackgroundComponent(const MfaModel& model, MfaComponent background,
 
 // Mean log-likelihood per pose.
 double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, int threads = 0);
+// Of the measured DOFs of each pose (the model's marginal on them).
+double MeanLogLikelihood(const MfaModel& model, const Eigen::MatrixXd& poses, const MeasuredDofs& measured, int threads = 0);
 
 }  // namespace wavanim

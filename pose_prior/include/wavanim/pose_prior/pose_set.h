@@ -52,14 +52,49 @@ struct PoseSetOptions {
   double sample_rate = 30.0;  // poses per second taken from each clip (120 Hz near-duplicates thinned)
 };
 
+// Which DOFs of each pose were measured. A clip retargeted from a skeleton
+// that lacks joints (ACCAD's has no thorax and no fingers) leaves those DOFs
+// at rest; training marginalises them instead of learning the rest angles
+// (docs/pose_prior.md#unmeasured-dofs).
+struct MeasuredDofs {
+  std::vector<std::vector<bool>> patterns;  // distinct masks, per DOF: measured
+  std::vector<int> pattern_of_pose;         // per pose, into patterns; empty: every DOF of every pose
+  bool complete() const { return pattern_of_pose.empty(); }
+  bool Measured(Eigen::Index pose, int dof) const {
+    return complete() || patterns[static_cast<std::size_t>(pattern_of_pose[static_cast<std::size_t>(pose)])][static_cast<std::size_t>(dof)];
+  }
+};
+
+// The poses that share one pattern, with its measured and unmeasured DOFs:
+// how training and evaluation walk a set with unmeasured DOFs. A complete
+// set is one group with every DOF measured.
+struct PatternGroup {
+  std::vector<int> measured, unmeasured;  // DOF indices, ascending
+  std::vector<Eigen::Index> poses;        // column indices, ascending
+};
+std::vector<PatternGroup> GroupByPattern(const MeasuredDofs& measured, int dimension, Eigen::Index pose_count);
+
 struct PoseSet {
   PoseLayout layout;
   Eigen::MatrixXd poses;           // layout.size() x N, one pose per column
   std::vector<int> clip_of_pose;   // which input clip each column came from
+  MeasuredDofs measured;           // complete unless some clip's joints were unmeasured
 };
 
 // Throws wavanim::Error naming the clip whose layout differs from the first.
 PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const PoseSetOptions& options = {});
+
+// The same, with per clip the joints that were measured (by joint index;
+// an empty vector: all of them). The DOFs of unmeasured joints are recorded
+// in PoseSet::measured.
+PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const std::vector<std::vector<bool>>& measured_joints,
+                     const PoseSetOptions& options = {});
+
+// At most `cap` poses of each group (e.g. a subject: clips of one person),
+// evenly thinned in pose order, so that one long-recorded group does not
+// outweigh the others. group_of_clip gives each clip's group; cap <= 0 keeps
+// every pose.
+PoseSet CapPosesPerGroup(const PoseSet& set, const std::vector<int>& group_of_clip, int cap);
 
 // Per-DOF [lower, upper]: the ASF limits where present, else the
 // `percentile` / (100 - percentile) percentiles of the poses.
