@@ -120,6 +120,17 @@ TEST_F(Cli, TrainAndEvaluateAPosePrior) {
                     " --components 3 --factors 2 --iterations 5 --quiet --report " + Path("retargeted.json")).exit_code, 0);
   std::ifstream retargeted_report(Path("retargeted.json"));
   EXPECT_EQ(nlohmann::json::parse(retargeted_report)["training_poses"], 600);
+  // Mixed sources: a clip of another skeleton among the inputs (the walk as
+  // glTF, quaternion joints, in its own folder: another subject) is
+  // retargeted onto the layout of the most seconds; --subject-cap thins each subject.
+  fs::create_directories(Path("other"));
+  fs::copy_file(Path("walk.glb"), Path("other/walk.glb"));
+  const Result mixed = RunTool("train-prior " + Path("d/walk.bvh") + " " + Path("other/walk.glb") + " -o " + Path("mixed.wprior") +
+                               " --components 3 --factors 2 --iterations 5 --quiet --subject-cap 200 --report " + Path("mixed.json"));
+  ASSERT_EQ(mixed.exit_code, 0) << mixed.out;
+  EXPECT_NE(mixed.out.find("1 retargeted"), std::string::npos) << mixed.out;
+  std::ifstream mixed_report(Path("mixed.json"));
+  EXPECT_EQ(nlohmann::json::parse(mixed_report)["training_poses"], 400);  // 2 subjects x 200
   // Errors: a corrupt prior, too many components.
   {
     std::ofstream bad(Path("bad.wprior"));

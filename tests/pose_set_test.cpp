@@ -1,6 +1,7 @@
 // Pose vectors from clips: layout, subsampling, continuity, limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "test_support.h"
@@ -39,6 +40,41 @@ TEST(PoseSet, AnglesAreContinuousAcrossPi) {
   options.sample_rate = 120;
   const PoseSet set = ExtractPoses({&walk.clip}, options);
   for (Eigen::Index j = 1; j < set.poses.cols(); ++j) EXPECT_LT(std::abs(set.poses(10, j) - set.poses(10, j - 1)), 0.02);
+}
+
+TEST(PoseSet, UnmeasuredJointsBecomePatterns) {
+  const ImportedClip a = MakeSyntheticWalk({.frames = 121}), b = MakeSyntheticWalk({.frames = 61});
+  const int joints = a.clip.skeleton->joint_count();
+  std::vector<bool> without_head(static_cast<std::size_t>(joints), true);
+  without_head[static_cast<std::size_t>(a.clip.skeleton->FindJoint("Head"))] = false;
+  const PoseSet set = ExtractPoses({&a.clip, &b.clip, &a.clip}, {{}, without_head, without_head});
+  ASSERT_FALSE(set.measured.complete());
+  ASSERT_EQ(set.measured.patterns.size(), 2u);  // the complete one and the headless one
+  ASSERT_EQ(set.measured.pattern_of_pose.size(), static_cast<std::size_t>(set.poses.cols()));
+  for (Eigen::Index j = 0; j < set.poses.cols(); ++j)
+    for (int i = 0; i < set.layout.size(); ++i)
+      EXPECT_EQ(set.measured.Measured(j, i), set.clip_of_pose[static_cast<std::size_t>(j)] == 0 || set.layout.dofs()[i].joint != "Head") << j << " " << i;
+  const auto groups = GroupByPattern(set.measured, set.layout.size(), set.poses.cols());
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[1].unmeasured.size(), 3u);  // the head's three Euler DOFs
+  EXPECT_EQ(groups[0].poses.size() + groups[1].poses.size(), static_cast<std::size_t>(set.poses.cols()));
+  // Every clip measuring every joint: no record. A DOF measured nowhere: refused.
+  EXPECT_TRUE(ExtractPoses({&a.clip}, {std::vector<bool>(static_cast<std::size_t>(joints), true)}).measured.complete());
+  EXPECT_THROW(ExtractPoses({&b.clip}, {without_head}), Error);
+  EXPECT_THROW(ExtractPoses({&a.clip, &b.clip}, {without_head}), Error);  // one mask for two clips
+}
+
+TEST(PoseSet, CapPosesPerGroupThinsEachGroupEvenly) {
+  const ImportedClip a = MakeSyntheticWalk({.frames = 1200}), b = MakeSyntheticWalk({.frames = 120});
+  const PoseSet set = ExtractPoses({&a.clip, &b.clip, &a.clip});  // 300 + 30 + 300 poses
+  const PoseSet capped = CapPosesPerGroup(set, {0, 1, 0}, 100);    // clips 0 and 2: one subject
+  int first = 0, second = 0;
+  for (const int c : capped.clip_of_pose) (c == 1 ? second : first) += 1;
+  EXPECT_EQ(first, 100);
+  EXPECT_EQ(second, 30);  // under the cap: every pose
+  // Evenly: the kept poses of the big group come from both of its clips.
+  EXPECT_GT(std::count(capped.clip_of_pose.begin(), capped.clip_of_pose.end(), 2), 40);
+  EXPECT_EQ(CapPosesPerGroup(set, {0, 1, 0}, 0).poses.cols(), set.poses.cols());
 }
 
 TEST(PoseSet, LimitsComeFromChannelsOrPercentiles) {

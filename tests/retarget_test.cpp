@@ -63,6 +63,23 @@ TEST(Retarget, PairsJointsByRoleAcrossNamingConventions) {
   for (const auto& [from, to] : kAsfNames) EXPECT_EQ(map.source_of[asf->FindJoint(to)], mb.FindJoint(from)) << to;
 }
 
+TEST(Retarget, MeasuredJointsLeaveOutUnpairedJointsAndSecondsOnOneSourceBone) {
+  // The walk without names for its thorax (Spine1) and with Neck and Neck1 on
+  // one source bone: the ASF thorax follows nothing, upperneck follows the
+  // Neck that lowerneck already takes; both are unmeasured, the rest measured.
+  const ImportedClip walk = MakeSyntheticWalk({.frames = 2});
+  const Skeleton& mb = *walk.clip.skeleton;
+  const auto asf = OtherBody(mb);
+  const RetargetMap map = FindRetargetMap(mb, *asf, {{"thorax", ""}, {"upperneck", "Neck"}});
+  const std::vector<bool> measured = MeasuredJoints(map, *asf);
+  ASSERT_EQ(measured.size(), asf->joints.size());
+  for (int j = 0; j < asf->joint_count(); ++j) {
+    const std::string& name = asf->joints[j].name;
+    EXPECT_EQ(measured[j], name != "thorax" && name != "upperneck") << name;
+  }
+  EXPECT_TRUE(MeasuredJoints(FindRetargetMap(mb, *asf), *asf) == std::vector<bool>(asf->joints.size(), true));
+}
+
 // The largest angle, over frames and bones, between a target bone and the
 // source bone its joints follow (zero-length source bones skipped), and the
 // largest miss of the root from `root_scale` times the source root.

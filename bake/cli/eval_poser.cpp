@@ -101,6 +101,8 @@ struct EvalSettings {
   bool mirror = false;      // train on the clips and their mirror images
   std::vector<ImportedClip> retarget_sources;  // --retarget: more training clips, of other skeletons
   std::shared_ptr<const Skeleton> rig;         // --rig: the test poses retargeted onto another rig too
+  int subject_cap = kDefaultSubjectCap;        // training poses per subject (folder); 0: all
+  bool start_from_truth = false;               // --start-from-truth
 };
 
 // The rig's rest pose as channel values (quaternion and scale channels
@@ -198,16 +200,27 @@ void EvaluateOnRig(const Clip& test_clip, int frame, const std::shared_ptr<const
 
 std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std::vector<std::string>& test_files, const EvalSettings& settings,
                           bool skip_unusable_test, std::mt19937& rng, std::vector<MethodStats>& stats) {
-  // Training poses and priors.
-  const PoseInputs train = LoadPoseInputs(train_files, settings.import_options, nullptr);
+  // Training poses and priors. Clips of other skeletons are retargeted onto
+  // the training skeleton, their unmeasured DOFs marginalised; the
+  // baselines, which need whole poses, see those DOFs filled with the MFA's
+  // conditional mean.
+  // The training layout is the test clips' (their truth is on their own
+  // skeletons); the training skeleton a training clip's of that layout.
+  if (test_files.empty()) throw Error("no test clips");
+  std::optional<PoseLayout> test_layout;
+  try {
+    test_layout = PoseLayout::FromSkeleton(*ImportClip(test_files.front(), settings.import_options).clip.skeleton);
+  } catch (const Error&) {
+    // Not a pose layout: the training clips choose theirs; the test clips are skipped below.
+  }
+  const PoseInputs train = LoadPoseInputs(train_files, settings.import_options, test_layout ? &*test_layout : nullptr, OtherLayouts::kRetarget);
   std::vector<int> all(train.clips.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  std::vector<const Clip*> train_clips = ClipPointers(train.clips, all);
-  std::deque<Clip> retargeted, mirrored;
-  AddRetargetedClips(settings.retarget_sources, train.clips.front().clip.skeleton, train_clips, retargeted);
-  if (settings.mirror) AddMirrorImages(train_clips, mirrored);
-  const PoseSet train_set = ExtractPoses(train_clips);
-  const Eigen::VectorXd floor = VarianceFloor(train_set.poses, settings.em);
+  TrainingClips training = SelectClips(train, all);
+  AddRetargetedClips(settings.retarget_sources, train.reference, training);
+  if (settings.mirror) AddMirrorImages(training);
+  const PoseSet train_set = TrainingPoses(training, {}, settings.subject_cap);
+  const Eigen::VectorXd floor = VarianceFloor(train_set.poses, train_set.measured, settings.em);
   auto make_asset = [&](MfaModel model) {
     return std::shared_ptr<const PriorAsset>(std::make_shared<PriorAsset>(MakePriorAsset(train_set, std::move(model))));
   };
@@ -217,11 +230,12 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
     mfa = read;
     if (!mfa->layout.SameLayout(train_set.layout)) throw Error(*settings.prior_path + ": the prior's layout differs from the training clips'");
   } else {
-    mfa = make_asset(TrainMfa(train_set.poses, settings.em).model);
+    mfa = make_asset(TrainMfa(train_set.poses, train_set.measured, settings.em).model);
   }
+  const Eigen::MatrixXd whole_poses = FillUnmeasured(mfa->mfa, train_set.poses, train_set.measured);
   const int dims = settings.subspace_dims;
-  const auto ppca = make_asset(FitFactorAnalyzer(train_set.poses, std::min(dims, train_set.layout.size() - 1), floor));
-  const auto pca = std::make_shared<const PcaSubspace>(PcaSubspace::Fit(train_set.poses, std::min(dims, train_set.layout.size())));
+  const auto ppca = make_asset(FitFactorAnalyzer(whole_poses, std::min(dims, train_set.layout.size() - 1), floor));
+  const auto pca = std::make_shared<const PcaSubspace>(PcaSubspace::Fit(whole_poses, std::min(dims, train_set.layout.size())));
 
   // Test poses, each on its own skeleton. A fold whose clips all have another
   // layout than the training clips' is skipped, with the reasons.
@@ -240,13 +254,13 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   RetargetMap rig_map;
   if (settings.rig) {
     auto asset = std::make_shared<PriorAsset>(*mfa);
-    asset->skeleton_section = WriteSkeletonSection(*train.clips.front().clip.skeleton, 1.0);
+    asset->skeleton_section = WriteSkeletonSection(*train.reference, 1.0);
     rig_prior = asset;
     rig_map = FindRetargetMap(*test.clips.front().clip.skeleton, *settings.rig);
   }
-  std::fprintf(stderr, "%lld training poses (%d DOFs) from %zu clips, %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
-               static_cast<long long>(train_set.poses.cols()), train_set.layout.size(), train.clips.size(), poses.size(), test.clips.size(),
-               settings.set.c_str(), settings.noise_cm);
+  std::fprintf(stderr, "%lld training poses (%d DOFs) from %zu clips (%d retargeted), %zu test poses from %zu clips, %s constraints, noise %.2g cm\n",
+               static_cast<long long>(train_set.poses.cols()), train_set.layout.size(), training.clips.size(),
+               train.retargeted + static_cast<int>(settings.retarget_sources.size()), poses.size(), test.clips.size(), settings.set.c_str(), settings.noise_cm);
 
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (const TestPose& tp : poses) {
@@ -299,19 +313,20 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
     AlignRootToPoints(s, zero, points, targets);
     std::vector<std::vector<float>> starts = mfa_poser.ComponentMeanStarts(zero, pose_options, settings.starts);
     for (std::vector<float>& st : starts) AlignRootToPoints(s, st, points, targets);
+    if (settings.start_from_truth) starts = {truth};  // the diagnostic: what the prior does where the search cannot err
     const std::vector<float>& start = starts.front();  // LPCA's neighbourhood
 
     // LPCA: the nearest training poses to the start's pose DOFs.
     const std::vector<int>& pc = mfa_poser.pose_channels();
     Eigen::VectorXd start_pose(static_cast<Eigen::Index>(pc.size()));
     for (std::size_t i = 0; i < pc.size(); ++i) start_pose[static_cast<Eigen::Index>(i)] = start[pc[i]];
-    const Eigen::VectorXd d2 = (train_set.poses.colwise() - start_pose).colwise().squaredNorm();
+    const Eigen::VectorXd d2 = (whole_poses.colwise() - start_pose).colwise().squaredNorm();
     std::vector<Eigen::Index> order(static_cast<std::size_t>(d2.size()));
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
     const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(settings.neighbours), order.size());
     std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(), [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
-    Eigen::MatrixXd local(train_set.poses.rows(), static_cast<Eigen::Index>(k));
-    for (std::size_t i = 0; i < k; ++i) local.col(static_cast<Eigen::Index>(i)) = train_set.poses.col(order[i]);
+    Eigen::MatrixXd local(whole_poses.rows(), static_cast<Eigen::Index>(k));
+    for (std::size_t i = 0; i < k; ++i) local.col(static_cast<Eigen::Index>(i)) = whole_poses.col(order[i]);
     const auto lpca = make_asset(FitFactorAnalyzer(local, std::min<int>(dims, static_cast<int>(k) - 1), floor));
 
     for (MethodStats& m : stats) {
@@ -375,15 +390,15 @@ std::string MeansSince(const std::vector<MethodStats>& stats, nlohmann::ordered_
 int EvalPoser(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"train", "test", "folds", "retarget", "rig", "seed", "seeds", "ensemble", "prior", "constraints", "noise", "max-poses", "components", "factors", "background", "subspace",
-                 "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations"});
-  const Arguments args(argv, valued, {"json", "free-depth", "mirror"});
+                 "neighbours", "test-fps", "prior-weight", "psi-floor", "starts", "start-iterations", "train-folds", "subject-cap"});
+  const Arguments args(argv, valued, {"json", "free-depth", "mirror", "start-from-truth"});
   if (args.help()) {
     std::printf(
         "usage: wavanim eval-poser (--train DIR[,DIR...] --test DIR[,DIR...] | --folds DIR,DIR[,DIR...]) [--prior P.wprior]\n"
         "                          [--constraints six|five|three|six2d] [--noise CM] [--max-poses N] [--components K]\n"
         "                          [--factors q] [--background W] [--psi-floor F] [--prior-weight W] [--free-depth]\n"
         "                          [--mirror] [--retarget DIR[,DIR...]] [--seed S] [--seeds N] [--ensemble R] [--rig RIG]\n"
-        "                          [--json]\n\n"
+        "                          [--train-folds DIR[,DIR...]] [--subject-cap N] [--start-from-truth] [--json]\n\n"
         "Fits the MFA prior (or reads --prior) and the baselines on the --train clips, takes test poses from the\n"
         "--test clips (4 per second, at most --max-poses, default 1000), makes constraints from each true pose\n"
         "(six: shoulders, hands, feet; five: chest, hands, feet; three: head, hands; six2d: the six points as\n"
@@ -397,8 +412,11 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "  ppca  one factor analyzer   lpca  local PCA of the --neighbours (default 64) nearest training poses\n"
         "  mfa   the MFA prior (default K = 10, q = 10, --background 0.2: the global factor analyzer's weight)\n"
         "--mirror: train on the training clips and their left/right mirror images (docs/pose_prior.md#mirror).\n"
-        "--retarget: clips of other skeletons (e.g. the CMU Daz-friendly BVH of other subjects) retargeted onto the\n"
-        "first training clip's skeleton and added to every training set, never tested (docs/retarget.md).\n"
+        "Training clips of another skeleton than the first training clip's layout are retargeted onto it, their\n"
+        "unmeasured joints marginalised (docs/pose_prior.md#mixed-sources). --retarget: clips of other skeletons\n"
+        "(e.g. the CMU Daz-friendly BVH or ACCAD subjects) added to every training set, never tested.\n"
+        "--subject-cap N: at most N training poses per subject (folder; default 3000, 0: all), so that one\n"
+        "long-recorded person does not outweigh the others.\n"
         "--seed S: the EM seed of the MFA (default 1; its k-means++ start). --ensemble R: the MFA is the average of\n"
         "R mixtures trained from seeds S, S+1, ... (R K components; docs/pose_prior.md#ensemble). --seeds N: the\n"
         "whole evaluation N times, with seeds S, S+R, S+2R, ...: the table pools the runs, stderr and the JSON's\n"
@@ -406,7 +424,10 @@ int EvalPoser(const std::vector<std::string>& argv) {
         "--rig RIG: each test pose also retargeted onto RIG (any skeleton the retargeting pairs, e.g. a glTF rig);\n"
         "rows rig-ik (IK on the rig alone) and rig-mfa (the MFA through its training skeleton, then IK on the rig).\n"
         "--folds: leave one folder out (one folder per subject): each folder in turn is the test set and the\n"
-        "others train; the table pools every fold's test poses (--max-poses per fold).\n"
+        "others train; the table pools every fold's test poses (--max-poses per fold). --train-folds: only these\n"
+        "of the folds train (every fold is still tested), e.g. to measure what the other folds add.\n"
+        "--start-from-truth: every method starts from the true pose alone (a diagnostic: the error the prior\n"
+        "leaves where the search cannot miss).\n"
         "--psi-floor F: each psi_i of the priors is at least F times DOF i's variance (default 0.001).\n"
         "--prior-weight W is lambda_prior (default 0.5, chosen by --folds over CMU subjects; constraint\n"
         "residuals are in cm).\n"
@@ -446,6 +467,9 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.prior_path = args.value("prior");
   settings.free_depth = args.flag("free-depth");
   settings.mirror = args.flag("mirror");
+  settings.start_from_truth = args.flag("start-from-truth");
+  settings.subject_cap = static_cast<int>(args.number("subject-cap", kDefaultSubjectCap));
+  if (settings.subject_cap < 0) throw UsageError("--subject-cap must be 0 (none) or positive");
   if (const auto retarget = args.value("retarget")) settings.retarget_sources = ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), settings.import_options);
   if (const auto rig = args.value("rig")) {
     if (settings.screen) throw UsageError("--rig takes 3D constraint sets (six, five, three)");
@@ -477,9 +501,16 @@ int EvalPoser(const std::vector<std::string>& argv) {
       if (settings.prior_path) throw UsageError("--prior cannot be used with --folds (each fold trains its own prior)");
       const std::vector<std::string> folds = SplitList(*folds_arg);
       if (folds.size() < 2) throw UsageError("--folds needs at least two folders");
+      const std::vector<std::string> trainers = args.value("train-folds") ? SplitList(*args.value("train-folds")) : folds;
+      for (const std::string& t : trainers)
+        if (std::find(folds.begin(), folds.end(), t) == folds.end()) throw UsageError("--train-folds: " + t + " is not one of --folds");
       for (std::size_t f = 0; f < folds.size(); ++f) {
         std::fprintf(stderr, "fold %zu/%zu: test %s\n", f + 1, folds.size(), folds[f].c_str());
-        const std::size_t n = EvaluateSplit(CollectClipFiles(OtherFolds(folds, f)), CollectClipFiles({folds[f]}), settings, true, rng, stats);
+        std::vector<std::string> train_folds;
+        for (const std::string& t : OtherFolds(folds, f))
+          if (std::find(trainers.begin(), trainers.end(), t) != trainers.end()) train_folds.push_back(t);
+        if (train_folds.empty()) throw UsageError("fold " + folds[f] + " has no training folder (see --train-folds)");
+        const std::size_t n = EvaluateSplit(CollectClipFiles(train_folds), CollectClipFiles({folds[f]}), settings, true, rng, stats);
         out["folds"].push_back({{"test", folds[f]}, {"seed", settings.em.seed}, {"poses", n}});
         if (n == 0) continue;  // skipped (warned above)
         const std::size_t fold_start = stats.front().error_cm.size() - n;  // this fold's poses are the last n

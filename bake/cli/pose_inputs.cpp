@@ -52,27 +52,82 @@ std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs
   return files;
 }
 
-PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOptions& options, const PoseLayout* layout) {
+std::string SubjectOfFile(const std::string& file) { return std::filesystem::path(file).parent_path().lexically_normal().string(); }
+
+PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOptions& options, const PoseLayout* layout, OtherLayouts other,
+                          const std::string& skeleton_file) {
+  struct Loaded {
+    std::string file;
+    ImportedClip clip;
+    std::optional<PoseLayout> layout;
+  };
+  std::vector<Loaded> loaded;
   PoseInputs out;
-  std::optional<PoseLayout> reference;
-  if (layout) reference = *layout;
   for (const std::string& file : files) {
-    ImportedClip clip = ImportClip(file, options);
-    PoseLayout clip_layout;
+    Loaded l{file, ImportClip(file, options), std::nullopt};
     try {
-      clip_layout = PoseLayout::FromSkeleton(*clip.clip.skeleton);
+      l.layout = PoseLayout::FromSkeleton(*l.clip.clip.skeleton);
     } catch (const Error& e) {
-      out.skipped.push_back(file + ": " + e.what());
+      if (other == OtherLayouts::kSkip) {
+        out.skipped.push_back(file + ": " + e.what());
+        continue;
+      }
+    }
+    loaded.push_back(std::move(l));
+  }
+  // The reference layout and skeleton.
+  std::optional<PoseLayout> reference = layout ? std::optional<PoseLayout>(*layout) : std::nullopt;
+  if (!reference && !skeleton_file.empty()) {
+    const ImportedClip clip = ImportClip(skeleton_file, options);
+    out.reference = clip.clip.skeleton;
+    reference = PoseLayout::FromSkeleton(*out.reference);
+  }
+  if (!reference) {
+    // The layout of the most seconds of input.
+    std::vector<std::pair<PoseLayout, double>> seconds;
+    for (const Loaded& l : loaded) {
+      if (!l.layout) continue;
+      auto it = std::find_if(seconds.begin(), seconds.end(), [&](const auto& s) { return s.first.SameLayout(*l.layout); });
+      const double duration = l.clip.clip.sample_rate > 0 ? l.clip.clip.frame_count / l.clip.clip.sample_rate : 0.0;
+      if (it == seconds.end()) seconds.emplace_back(*l.layout, duration);
+      else it->second += duration;
+    }
+    if (seconds.empty()) throw Error("no usable clips among the inputs (none has Euler joint channels)");
+    reference = std::max_element(seconds.begin(), seconds.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+  }
+  if (!out.reference)
+    for (const Loaded& l : loaded)
+      if (l.layout && l.layout->SameLayout(*reference)) {
+        out.reference = l.clip.clip.skeleton;
+        break;
+      }
+  for (Loaded& l : loaded) {
+    if (l.layout && l.layout->SameLayout(*reference)) {
+      out.files.push_back(l.file);
+      out.measured_joints.emplace_back();
+      out.subject_of_clip.push_back(SubjectOfFile(l.file));
+      out.clips.push_back(std::move(l.clip));
       continue;
     }
-    if (!reference) reference = clip_layout;
-    if (!clip_layout.SameLayout(*reference)) {
-      out.skipped.push_back(file + ": pose layout differs (" + std::to_string(clip_layout.size()) + " DOFs, first joint '" +
-                            (clip_layout.size() ? clip_layout.dofs()[0].joint : std::string("-")) + "')");
+    const std::string why = l.layout ? "pose layout differs (" + std::to_string(l.layout->size()) + " DOFs, first joint '" +
+                                           (l.layout->size() ? l.layout->dofs()[0].joint : std::string("-")) + "')"
+                                     : std::string("no Euler joint channels");
+    if (other == OtherLayouts::kSkip || !out.reference) {
+      out.skipped.push_back(l.file + ": " + why);
       continue;
     }
-    out.files.push_back(file);
-    out.clips.push_back(std::move(clip));
+    try {
+      const RetargetMap map = FindRetargetMap(*l.clip.clip.skeleton, *out.reference);
+      ImportedClip on_reference = l.clip;
+      on_reference.clip = RetargetClip(l.clip.clip, out.reference, map);
+      out.files.push_back(l.file);
+      out.measured_joints.push_back(MeasuredJoints(map, *out.reference));
+      out.subject_of_clip.push_back(SubjectOfFile(l.file));
+      out.clips.push_back(std::move(on_reference));
+      ++out.retargeted;
+    } catch (const Error& e) {
+      out.skipped.push_back(l.file + ": " + why + ", and it does not retarget: " + e.what());
+    }
   }
   if (out.clips.empty()) throw Error("no usable clips among the inputs");
   return out;
@@ -84,12 +139,31 @@ std::vector<const Clip*> ClipPointers(const std::vector<ImportedClip>& clips, co
   return out;
 }
 
-void AddMirrorImages(std::vector<const Clip*>& clips, std::deque<Clip>& mirrored) {
-  const std::size_t n = clips.size();
+TrainingClips SelectClips(const PoseInputs& inputs, const std::vector<int>& which) {
+  TrainingClips out;
+  for (const int i : which) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    out.clips.push_back(&inputs.clips[k].clip);
+    out.measured_joints.push_back(inputs.measured_joints[k]);
+    out.subject_of_clip.push_back(inputs.subject_of_clip[k]);
+  }
+  return out;
+}
+
+void AddMirrorImages(TrainingClips& clips) {
+  const std::size_t n = clips.clips.size();
   for (std::size_t i = 0; i < n; ++i) {
     try {
-      mirrored.push_back(MirrorClip(*clips[i], FindSkeletonMirror(*clips[i]->skeleton)));
-      clips.push_back(&mirrored.back());
+      const SkeletonMirror mirror = FindSkeletonMirror(*clips.clips[i]->skeleton);
+      clips.owned.push_back(MirrorClip(*clips.clips[i], mirror));
+      std::vector<bool> measured;
+      if (!clips.measured_joints[i].empty()) {
+        measured.resize(clips.measured_joints[i].size());
+        for (std::size_t j = 0; j < measured.size(); ++j) measured[j] = clips.measured_joints[i][static_cast<std::size_t>(mirror.partner[j])];
+      }
+      clips.clips.push_back(&clips.owned.back());
+      clips.measured_joints.push_back(std::move(measured));
+      clips.subject_of_clip.push_back(clips.subject_of_clip[i]);
     } catch (const Error& e) {
       std::fprintf(stderr, "warning: clip %zu not mirrored: %s\n", i, e.what());
     }
@@ -102,16 +176,31 @@ std::vector<ImportedClip> ImportRetargetSources(const std::vector<std::string>& 
   return out;
 }
 
-void AddRetargetedClips(const std::vector<ImportedClip>& sources, const std::shared_ptr<const Skeleton>& target, std::vector<const Clip*>& clips,
-                        std::deque<Clip>& retargeted) {
+void AddRetargetedClips(const std::vector<ImportedClip>& sources, const std::shared_ptr<const Skeleton>& target, TrainingClips& clips) {
   for (const ImportedClip& source : sources) {
     try {
-      retargeted.push_back(RetargetClip(source.clip, target, FindRetargetMap(*source.clip.skeleton, *target)));
+      const RetargetMap map = FindRetargetMap(*source.clip.skeleton, *target);
+      clips.owned.push_back(RetargetClip(source.clip, target, map));
+      clips.measured_joints.push_back(MeasuredJoints(map, *target));
     } catch (const Error& e) {
       throw Error(source.source.path + ": " + e.what());
     }
-    clips.push_back(&retargeted.back());
+    clips.clips.push_back(&clips.owned.back());
+    clips.subject_of_clip.push_back(SubjectOfFile(source.source.path));
   }
+}
+
+PoseSet TrainingPoses(const TrainingClips& clips, const PoseSetOptions& options, int cap_per_subject) {
+  const PoseSet all = ExtractPoses(clips.clips, clips.measured_joints, options);
+  if (cap_per_subject <= 0) return all;
+  std::vector<std::string> names;
+  std::vector<int> group;
+  for (const std::string& s : clips.subject_of_clip) {
+    const auto it = std::find(names.begin(), names.end(), s);
+    group.push_back(static_cast<int>(it - names.begin()));
+    if (it == names.end()) names.push_back(s);
+  }
+  return CapPosesPerGroup(all, group, cap_per_subject);
 }
 
 }  // namespace wavanim::cli

@@ -1,4 +1,5 @@
 // wavanim train-prior: pose vectors from clips -> MFA by EM -> .wprior.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -21,11 +22,18 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 }  // namespace
 
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
-  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget", "ensemble"});
+  valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget", "ensemble",
+                 "training-skeleton", "subject-cap"});
   const Arguments args(argv, valued, {"cv", "quiet", "mirror"});
   if (args.help()) {
     std::printf(
@@ -70,26 +78,43 @@ int TrainPrior(const std::vector<std::string>& argv) {
   pose_options.sample_rate = args.number("fps", 30.0);
   if (!(pose_options.sample_rate > 0)) throw UsageError("--fps must be positive");
   const bool quiet = args.flag("quiet");
+  const int subject_cap = static_cast<int>(args.number("subject-cap", kDefaultSubjectCap));
+  if (subject_cap < 0) throw UsageError("--subject-cap must be 0 (none) or positive");
 
   const auto start = std::chrono::steady_clock::now();
   const std::vector<std::string> files = CollectClipFiles(args.positional());
-  const PoseInputs inputs = LoadPoseInputs(files, ImportOptionsFrom(args), nullptr);
+  const PoseInputs inputs =
+      LoadPoseInputs(files, ImportOptionsFrom(args), nullptr, OtherLayouts::kRetarget, args.value("training-skeleton").value_or(""));
   for (const std::string& s : inputs.skipped) std::fprintf(stderr, "warning: skipped %s\n", s.c_str());
+  // Held out: whole subjects when there are three or more (every 5th, at
+  // least one), so that the scores are those of people the prior never saw;
+  // else every 5th clip.
+  std::vector<std::string> subjects;
+  for (const std::string& s : inputs.subject_of_clip)
+    if (std::find(subjects.begin(), subjects.end(), s) == subjects.end()) subjects.push_back(s);
+  std::vector<std::string> held_subjects;
+  if (subjects.size() >= 3)
+    for (std::size_t i = 0; i < subjects.size(); ++i)
+      if (i % 5 == 4 || (subjects.size() < 5 && i + 1 == subjects.size())) held_subjects.push_back(subjects[i]);
   std::vector<int> train_clips, held_clips;
-  for (int i = 0; i < static_cast<int>(inputs.clips.size()); ++i)
-    (inputs.clips.size() >= 5 && i % 5 == 4 ? held_clips : train_clips).push_back(i);
-  std::vector<const Clip*> train_pointers = ClipPointers(inputs.clips, train_clips);
-  std::deque<Clip> retargeted, mirrored;
+  for (int i = 0; i < static_cast<int>(inputs.clips.size()); ++i) {
+    const bool held = subjects.size() >= 3
+                          ? std::find(held_subjects.begin(), held_subjects.end(), inputs.subject_of_clip[static_cast<std::size_t>(i)]) != held_subjects.end()
+                          : inputs.clips.size() >= 5 && i % 5 == 4;
+    (held ? held_clips : train_clips).push_back(i);
+  }
+  TrainingClips training = SelectClips(inputs, train_clips);
   if (const auto retarget = args.value("retarget"))
-    AddRetargetedClips(ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), ImportOptionsFrom(args)), inputs.clips.front().clip.skeleton,
-                       train_pointers, retargeted);
-  if (args.flag("mirror")) AddMirrorImages(train_pointers, mirrored);
-  const PoseSet train = ExtractPoses(train_pointers, pose_options);
+    AddRetargetedClips(ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), ImportOptionsFrom(args)), inputs.reference, training);
+  if (args.flag("mirror")) AddMirrorImages(training);
+  const PoseSet train = TrainingPoses(training, pose_options, subject_cap);
   std::optional<PoseSet> held;
-  if (!held_clips.empty()) held = ExtractPoses(ClipPointers(inputs.clips, held_clips), pose_options);
-  std::fprintf(stderr, "%zu clips (%zu held out), %lld training poses of %d DOFs, %lld held-out poses; loaded in %.1f s\n",
-               inputs.clips.size(), held_clips.size(), static_cast<long long>(train.poses.cols()), train.layout.size(),
-               held ? static_cast<long long>(held->poses.cols()) : 0LL, Seconds(start));
+  if (!held_clips.empty()) held = TrainingPoses(SelectClips(inputs, held_clips), pose_options, 0);
+  std::fprintf(stderr, "%zu clips (%d retargeted onto the skeleton of %s; %zu held out%s), %lld training poses of %d DOFs%s, %lld held-out poses; loaded in %.1f s\n",
+               inputs.clips.size(), inputs.retargeted, inputs.reference->joints.empty() ? "-" : inputs.files.front().c_str(), held_clips.size(),
+               held_subjects.empty() ? "" : (", subjects " + JoinNames(held_subjects)).c_str(), static_cast<long long>(train.poses.cols()),
+               train.layout.size(), train.measured.complete() ? "" : " (some unmeasured)", held ? static_cast<long long>(held->poses.cols()) : 0LL,
+               Seconds(start));
 
   nlohmann::ordered_json report;
   report["inputs"] = inputs.files;
@@ -111,9 +136,9 @@ int TrainPrior(const std::vector<std::string>& argv) {
         grid.factors = q;
         grid.max_iterations = std::min(options.max_iterations, 50);
         const auto t = std::chrono::steady_clock::now();
-        const EmResult r = TrainMfa(train.poses, grid);
-        const double train_ll = MeanLogLikelihood(r.model, train.poses, options.threads);
-        const double held_ll = MeanLogLikelihood(r.model, held->poses, options.threads);
+        const EmResult r = TrainMfa(train.poses, train.measured, grid);
+        const double train_ll = MeanLogLikelihood(r.model, train.poses, train.measured, options.threads);
+        const double held_ll = MeanLogLikelihood(r.model, held->poses, held->measured, options.threads);
         std::fprintf(stderr, "%6d %4d %14.3f %14.3f %8.1f\n", K, q, train_ll, held_ll, Seconds(t));
         table.push_back({{"components", K}, {"factors", q}, {"train_log_likelihood", train_ll}, {"held_out_log_likelihood", held_ll}});
         if (held_ll > best && !args.value("components")) best = held_ll, options.components = K, options.factors = q;
@@ -132,13 +157,13 @@ int TrainPrior(const std::vector<std::string>& argv) {
                    it.reseeded ? " (re-seeded components)" : "");
     };
   const auto train_start = std::chrono::steady_clock::now();
-  const EmResult result = TrainMfa(train.poses, options);
+  const EmResult result = TrainMfa(train.poses, train.measured, options);
   const double train_seconds = Seconds(train_start);
 
   PriorAsset asset = MakePriorAsset(train, result.model);
-  asset.gaussian = GaussianPrior::Fit(train.poses, VarianceFloor(train.poses, options));
+  asset.gaussian = GaussianPrior::Fit(train.poses, train.measured, VarianceFloor(train.poses, train.measured, options));
   // The training skeleton, so that `wavanim pose` can serve other rigs through retargeting.
-  asset.skeleton_section = WriteSkeletonSection(*inputs.clips.front().clip.skeleton, inputs.clips.front().source.unit_in_metres);
+  asset.skeleton_section = WriteSkeletonSection(*inputs.reference, inputs.clips.front().source.unit_in_metres);
   OutputSet outputs;  // the prior and its report, or neither
   outputs.Add(*output, WritePriorAsset(asset));
 
@@ -148,19 +173,21 @@ int TrainPrior(const std::vector<std::string>& argv) {
   report["iterations"] = result.history.size();
   report["converged"] = result.converged;
   report["train_seconds"] = train_seconds;
-  report["train_log_likelihood"] = MeanLogLikelihood(result.model, train.poses, options.threads);
-  report["train_log_likelihood_gaussian"] = asset.gaussian->LogDensity(train.poses).mean();
+  report["train_log_likelihood"] = MeanLogLikelihood(result.model, train.poses, train.measured, options.threads);
+  report["train_log_likelihood_gaussian"] = asset.gaussian->LogDensity(train.poses, train.measured).mean();
   if (held) {
-    report["held_out_log_likelihood"] = MeanLogLikelihood(result.model, held->poses, options.threads);
-    report["held_out_log_likelihood_gaussian"] = asset.gaussian->LogDensity(held->poses).mean();
+    report["held_out_subjects"] = held_subjects;
+    report["held_out_log_likelihood"] = MeanLogLikelihood(result.model, held->poses, held->measured, options.threads);
+    report["held_out_log_likelihood_gaussian"] = asset.gaussian->LogDensity(held->poses, held->measured).mean();
   }
   nlohmann::ordered_json history = nlohmann::ordered_json::array();
   for (const EmIteration& it : result.history) history.push_back({{"log_likelihood", it.mean_log_likelihood}, {"seconds", it.seconds}});
   report["history"] = history;
-  std::fprintf(stderr, "trained K = %d, q = %d in %.1f s (%zu iterations%s): train %.3f, held-out %s per pose; wrote %s\n",
+  std::fprintf(stderr, "trained K = %d, q = %d in %.1f s (%zu iterations%s): train %.3f, held-out %s per pose (single Gaussian %s); wrote %s\n",
                options.components, options.factors, train_seconds, result.history.size(), result.converged ? ", converged" : "",
                report["train_log_likelihood"].get<double>(),
-               held ? std::to_string(report["held_out_log_likelihood"].get<double>()).c_str() : "-", output->c_str());
+               held ? std::to_string(report["held_out_log_likelihood"].get<double>()).c_str() : "-",
+               held ? std::to_string(report["held_out_log_likelihood_gaussian"].get<double>()).c_str() : "-", output->c_str());
   if (const auto path = args.value("report")) outputs.Add(*path, JsonText(report) + "\n");
   outputs.Commit();
   return 0;

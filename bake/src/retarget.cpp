@@ -374,4 +374,18 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   return out;
 }
 
+std::vector<bool> MeasuredJoints(const RetargetMap& map, const Skeleton& target) {
+  if (map.source_of.size() != target.joints.size()) throw Error("MeasuredJoints: the map is not of this skeleton");
+  std::vector<bool> measured(target.joints.size(), false);
+  for (std::size_t j = 0; j < measured.size(); ++j) {
+    const int source = map.source_of[j];
+    if (source < 0) continue;
+    bool shared = false;
+    for (int a = target.joints[j].parent; a >= 0 && !shared; a = target.joints[static_cast<std::size_t>(a)].parent)
+      shared = map.source_of[static_cast<std::size_t>(a)] == source;
+    measured[j] = !shared;
+  }
+  return measured;
+}
+
 }  // namespace wavanim

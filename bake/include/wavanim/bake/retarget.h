@@ -50,6 +50,14 @@ struct RetargetMap {
 // other's through the pairs).
 RetargetMap FindRetargetMap(const Skeleton& source, const Skeleton& target, const std::vector<std::pair<std::string, std::string>>& pairs = {});
 
+// Per target joint: whether a retargeted clip measures its rotation. Not a
+// joint that follows no source (it keeps its rest rotation), nor one that
+// follows the same source joint as an ancestor (a chain of two target joints
+// on one source bone, ASF lowerneck and upperneck on a BVH Neck: the first
+// takes the whole rotation, the second stays at rest). A pose prior
+// marginalises the DOFs of the others (docs/pose_prior.md#unmeasured-dofs).
+std::vector<bool> MeasuredJoints(const RetargetMap& map, const Skeleton& target);
+
 // The limbs a humanoid's naming conventions (above) identify, for tools that
 // place things on bones by role (synthesis/ mounts its virtual sensors so).
 enum class HumanoidBone { kHips, kHead, kUpperArm, kForeArm, kHand, kThigh, kShin, kFoot };
