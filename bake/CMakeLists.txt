@@ -5,6 +5,7 @@ add_library(wavanim_bake
   src/foot_markers.cpp
   src/annotated_event.cpp
   src/clip_summary.cpp
+  src/default_assets.cpp
   src/metrics.cpp
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
@@ -54,3 +55,8 @@ wavanim_warnings(wavanim)
 wavanim_unoptimised_under_sanitizers(wavanim)
 target_precompile_headers(wavanim PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <glm/glm.hpp> <string> <vector>)
 install(TARGETS wavanim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Tools run from the build tree find the default prior trained into it.
+set_source_files_properties(src/default_assets.cpp PROPERTIES COMPILE_DEFINITIONS "WAVANIM_BUILD_TREE=\"${CMAKE_BINARY_DIR}\"")
+# The default pose prior, when scripts/train_default_prior.sh has trained one
+# into this build tree (docs/poser.md#default-prior): share/wavanim beside bin/.
+install(FILES ${CMAKE_BINARY_DIR}/share/wavanim/default.wprior DESTINATION ${CMAKE_INSTALL_DATADIR}/wavanim OPTIONAL)

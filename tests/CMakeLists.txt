@@ -130,7 +130,7 @@ if(TARGET wavanim_c)
 endif()
 
 # The scripted drag runs headless with a few steps.
-add_test(NAME example_drag COMMAND wavanim-drag --steps 5 --pin-steps 3 --quiet)
+add_test(NAME example_drag COMMAND wavanim-drag --builtin --steps 5 --pin-steps 3 --quiet)
 set_tests_properties(example_drag PROPERTIES PASS_REGULAR_EXPRESSION "8 steps:")
 
 # The crowd runs headless with a few characters.

@@ -1,6 +1,8 @@
 // The `wavanim` tool end to end: exit codes, messages, and atomic outputs.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -227,6 +229,23 @@ TEST_F(Cli, PoseSolvesAConstraintFile) {
   EXPECT_LT(j["max_point_residual_mm"].get<double>(), 1.0);  // lambda = 0: plain IK reaches it
   EXPECT_EQ(j["channels"].size(), 96u);
   ASSERT_EQ(RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("c.json") + " -o " + Path("pose.bvh")).exit_code, 0);
+  // Without --prior, the default prior ($WAVANIM_PRIOR here) gives the same
+  // solve as naming it; --prior none is plain IK; a default that is not a file is an error.
+  ::setenv("WAVANIM_PRIOR", Path("p.wprior").c_str(), 1);
+  const Result by_default = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("c.json") + " -o " + Path("default.json"));
+  const Result without = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("c.json") + " --prior none -o " + Path("none.json"));
+  ::setenv("WAVANIM_PRIOR", Path("missing.wprior").c_str(), 1);
+  const Result missing = RunTool("pose --skeleton " + Path("d/walk.bvh") + " --constraints " + Path("c.json") + " -o " + Path("missing.json"));
+  ::unsetenv("WAVANIM_PRIOR");
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.out;
+  EXPECT_NE(by_default.out.find("(the default prior)"), std::string::npos) << by_default.out;
+  std::ifstream named_file(Path("pose.json")), default_file(Path("default.json"));
+  EXPECT_EQ(nlohmann::json::parse(named_file)["channels"], nlohmann::json::parse(default_file)["channels"]);
+  ASSERT_EQ(without.exit_code, 0) << without.out;
+  EXPECT_NE(without.out.find("no prior"), std::string::npos) << without.out;
+  EXPECT_EQ(missing.exit_code, 1) << missing.out;
+  EXPECT_NE(missing.out.find("WAVANIM_PRIOR"), std::string::npos) << missing.out;
+  EXPECT_FALSE(fs::exists(Path("missing.json")));
   const Result inspect = RunTool("inspect " + Path("pose.bvh"));
   EXPECT_EQ(nlohmann::json::parse(inspect.out)["frames"], 1);
   // Bad constraint files name the file and the JSON path.

@@ -99,5 +99,22 @@ TEST_F(DataPoserCli, ACmuPriorPosesCesiumMan) {
   EXPECT_TRUE(std::isfinite(j["prior_energy"].get<double>()));
 }
 
+// train-prior with its defaults on four CMU AMC subjects and a BVH subject of
+// another lab (ACCAD, retargeted from a frame of its motion), the fifth CMU
+// subject (35) held out: the prior must score above the single Gaussian on
+// the person it never saw (65.5 against 36.9 per pose; the paper's K = 70,
+// q = 5 without a background scored 35.1).
+TEST_F(DataPoserCli, DefaultPriorBeatsTheGaussianOnAHeldOutSubject) {
+  WAVANIM_REQUIRE_DATA(data);
+  const std::string a = data + "/cmu-amc/";
+  const testing::ToolResult train = testing::RunTool("train-prior " + a + "01 " + a + "02 " + a + "05 " + a + "07 " + a + "35 " + data +
+                                                     "/accad/Male2 -o " + Path("p.wprior") + " --report " + Path("p.json") + " --quiet");
+  ASSERT_EQ(train.exit_code, 0) << train.out;
+  std::ifstream in(Path("p.json"));
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["held_out_subjects"].size(), 1u) << j.dump();
+  EXPECT_GT(j["held_out_log_likelihood"].get<double>(), j["held_out_log_likelihood_gaussian"].get<double>()) << j.dump();
+}
+
 }  // namespace
 }  // namespace wavanim

@@ -58,9 +58,17 @@ TEST(PoseSet, UnmeasuredJointsBecomePatterns) {
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_EQ(groups[1].unmeasured.size(), 3u);  // the head's three Euler DOFs
   EXPECT_EQ(groups[0].poses.size() + groups[1].poses.size(), static_cast<std::size_t>(set.poses.cols()));
-  // Every clip measuring every joint: no record. A DOF measured nowhere: refused.
+  // Every clip measuring every joint: no record. A DOF measured nowhere: kept
+  // (a held-out set), refused for training.
   EXPECT_TRUE(ExtractPoses({&a.clip}, {std::vector<bool>(static_cast<std::size_t>(joints), true)}).measured.complete());
-  EXPECT_THROW(ExtractPoses({&b.clip}, {without_head}), Error);
+  EXPECT_NO_THROW(RequireEveryDofMeasured(set));
+  const PoseSet headless = ExtractPoses({&b.clip}, {without_head});
+  try {
+    RequireEveryDofMeasured(headless);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Head"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(ExtractPoses({&a.clip, &b.clip}, {without_head}), Error);  // one mask for two clips
 }
 

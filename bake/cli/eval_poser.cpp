@@ -220,6 +220,7 @@ std::size_t EvaluateSplit(const std::vector<std::string>& train_files, const std
   AddRetargetedClips(settings.retarget_sources, train.reference, training);
   if (settings.mirror) AddMirrorImages(training);
   const PoseSet train_set = TrainingPoses(training, {}, settings.subject_cap);
+  RequireEveryDofMeasured(train_set);
   const Eigen::VectorXd floor = VarianceFloor(train_set.poses, train_set.measured, settings.em);
   auto make_asset = [&](MfaModel model) {
     return std::shared_ptr<const PriorAsset>(std::make_shared<PriorAsset>(MakePriorAsset(train_set, std::move(model))));
@@ -453,12 +454,12 @@ int EvalPoser(const std::vector<std::string>& argv) {
   settings.poser.start_iteration_budget = static_cast<int>(args.number("start-iterations", settings.poser.start_iteration_budget));
   if (settings.poser.start_iteration_budget < 0) throw UsageError("--start-iterations must be 0 (no limit) or positive");
   settings.import_options = ImportOptionsFrom(args);
-  settings.em.components = static_cast<int>(args.number("components", 10));
+  settings.em.components = static_cast<int>(args.number("components", kDefaultComponents));
   settings.em.seed = static_cast<std::uint64_t>(args.number("seed", 1));
   settings.em.ensemble = static_cast<int>(args.number("ensemble", 1));
   if (settings.em.ensemble < 1) throw UsageError("--ensemble must be at least 1");
-  settings.em.factors = static_cast<int>(args.number("factors", 10));
-  settings.em.background_weight = args.number("background", 0.2);
+  settings.em.factors = static_cast<int>(args.number("factors", kDefaultFactors));
+  settings.em.background_weight = args.number("background", kDefaultBackground);
   settings.em.max_iterations = 50;
   settings.em.psi_floor_fraction = args.number("psi-floor", settings.em.psi_floor_fraction);
   if (!(settings.em.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");

@@ -10,6 +10,7 @@
 #include "json_text.h"
 #include "pose_inputs.h"
 #include "prior_rig_solve.h"
+#include "wavanim/bake/default_assets.h"
 #include "wavanim/base/atomic_file.h"
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
@@ -156,7 +157,7 @@ int Pose(const std::vector<std::string>& argv) {
   const Arguments args(argv, valued, {"no-prior-start"});
   if (args.help()) {
     std::printf(
-        "usage: wavanim pose --skeleton CLIP --constraints C.json [--prior P.wprior] [--frame F] [-o OUT]\n"
+        "usage: wavanim pose --skeleton CLIP --constraints C.json [--prior P.wprior|none] [--frame F] [-o OUT]\n"
         "                    [--prior-weight W] [--iterations N] [--starts N] [--no-prior-start] [--map RIG=PRIOR,...]\n\n"
         "One MAP solve (docs/poser.md). CLIP gives the skeleton and, at --frame (default 0), the current pose;\n"
         "C.json the constraints (format in docs/poser.md#constraint-files). The solve starts from each of the\n"
@@ -166,6 +167,8 @@ int Pose(const std::vector<std::string>& argv) {
         "A rig with quaternion joints (glTF) is posed through ball joints about its current rotations; a prior of\n"
         "another skeleton through the skeleton it was trained on, retargeted (docs/poser.md#other-rigs); --map pairs\n"
         "rig joints with the prior's where the names do not (RIG=PRIOR, e.g. node2=root).\n"
+        "Without --prior: the default prior ($WAVANIM_PRIOR, else share/wavanim/default.wprior beside the tool's\n"
+        "folder, which scripts/train_default_prior.sh writes; docs/poser.md#default-prior); --prior none: plain IK.\n"
         "OUT: .bvh or .glb (a one-frame clip) or .json (channel values and solver status; default: stdout).\n\n%s",
         kImportOptionsHelp);
     return 0;
@@ -179,8 +182,18 @@ int Pose(const std::vector<std::string>& argv) {
   // A rig with quaternion joints (glTF, FBX) is solved through ball joints about its current pose.
   const SolverSkeleton solver(*clip.clip.skeleton, rig_current);
   const std::vector<float>& current = solver.current();
+  // The prior: --prior P, none with --prior none, else the default prior
+  // when one is installed (docs/poser.md#default-prior).
   std::shared_ptr<const PriorAsset> prior;
-  if (const auto p = args.value("prior")) prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(*p));
+  std::optional<std::string> prior_path = args.value("prior");
+  if (!prior_path)
+    if (const auto found = DefaultPriorPath()) prior_path = found->string();
+  if (prior_path && *prior_path != "none") {
+    prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(*prior_path));
+    std::fprintf(stderr, "prior: %s%s\n", prior_path->c_str(), args.value("prior") ? "" : " (the default prior)");
+  } else {
+    std::fprintf(stderr, "no prior: plain IK%s\n", prior_path ? "" : " (no default prior installed: scripts/train_default_prior.sh trains one)");
+  }
   PoserOptions options;
   options.lm.max_iterations = static_cast<int>(args.number("iterations", LmOptions{}.max_iterations));
   std::vector<Constraint> constraints;

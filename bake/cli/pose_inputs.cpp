@@ -83,17 +83,27 @@ PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOpt
     reference = PoseLayout::FromSkeleton(*out.reference);
   }
   if (!reference) {
-    // The layout of the most seconds of input.
-    std::vector<std::pair<PoseLayout, double>> seconds;
+    // The layout most subjects (folders) were recorded in, the most seconds
+    // of input breaking a tie: one long-recorded person of another skeleton
+    // does not make every other subject a retargeted one.
+    struct Candidate {
+      PoseLayout layout;
+      std::vector<std::string> subjects;
+      double seconds = 0.0;
+    };
+    std::vector<Candidate> candidates;
     for (const Loaded& l : loaded) {
       if (!l.layout) continue;
-      auto it = std::find_if(seconds.begin(), seconds.end(), [&](const auto& s) { return s.first.SameLayout(*l.layout); });
-      const double duration = l.clip.clip.sample_rate > 0 ? l.clip.clip.frame_count / l.clip.clip.sample_rate : 0.0;
-      if (it == seconds.end()) seconds.emplace_back(*l.layout, duration);
-      else it->second += duration;
+      auto it = std::find_if(candidates.begin(), candidates.end(), [&](const Candidate& c) { return c.layout.SameLayout(*l.layout); });
+      if (it == candidates.end()) it = candidates.insert(candidates.end(), Candidate{*l.layout, {}, 0.0});
+      const std::string subject = SubjectOfFile(l.file);
+      if (std::find(it->subjects.begin(), it->subjects.end(), subject) == it->subjects.end()) it->subjects.push_back(subject);
+      it->seconds += l.clip.clip.sample_rate > 0 ? l.clip.clip.frame_count / l.clip.clip.sample_rate : 0.0;
     }
-    if (seconds.empty()) throw Error("no usable clips among the inputs (none has Euler joint channels)");
-    reference = std::max_element(seconds.begin(), seconds.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+    if (candidates.empty()) throw Error("no usable clips among the inputs (none has Euler joint channels)");
+    reference = std::max_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+                  return a.subjects.size() != b.subjects.size() ? a.subjects.size() < b.subjects.size() : a.seconds < b.seconds;
+                })->layout;
   }
   if (!out.reference)
     for (const Loaded& l : loaded)

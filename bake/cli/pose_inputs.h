@@ -39,8 +39,9 @@ enum class OtherLayouts {
 };
 
 // Imports `files`. The pose layout is `layout`, or else the skeleton of
-// `skeleton_file` (a clip or an .asf), or else the layout of the most input
-// seconds (so that the fewest clips are retargeted); clips of another layout
+// `skeleton_file` (a clip or an .asf), or else the layout of the most subjects
+// (folders; most input seconds on a tie), so that the fewest people are
+// retargeted; clips of another layout
 // are skipped or retargeted onto a clip of the chosen layout's skeleton
 // (docs/pose_prior.md#mixed-sources). A clip whose joints do not pair is skipped.
 PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOptions& options, const PoseLayout* layout,
@@ -81,6 +82,14 @@ PoseSet TrainingPoses(const TrainingClips& clips, const PoseSetOptions& options,
 // Poses per subject (a folder) that train-prior and eval-poser keep by default
 // (docs/pose_prior.md#subjects).
 inline constexpr int kDefaultSubjectCap = 3000;
+
+// The MFA that train-prior and eval-poser train by default: ten components
+// of ten factors and a background factor analyzer of weight 0.2, which beat
+// a single Gaussian on held-out subjects where the paper's K = 70, q = 5
+// does not (docs/pose_prior.md#defaults).
+inline constexpr int kDefaultComponents = 10;
+inline constexpr int kDefaultFactors = 10;
+inline constexpr double kDefaultBackground = 0.2;
 
 // The subject of a clip file: its folder's path.
 std::string SubjectOfFile(const std::string& file);

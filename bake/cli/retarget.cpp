@@ -23,7 +23,8 @@ int Retarget(const std::vector<std::string>& argv) {
                 "root moves by the source's, scaled by the two hip heights (docs/retarget.md).\n"
                 "--map T=S,...: target joint T follows source joint S (T= : follows nothing), over the automatic pairing;\n"
                 "hips, thighs and upper arms so paired need no known names.\n"
-                "--reference-frame N: IN's frame whose pose matches SKELETON's rest pose (default: IN's rest pose).\n"
+                "--reference-frame N|rest: IN's frame whose pose matches SKELETON's rest pose (default: IN's rest pose\n"
+                "when it stands upright, else the frame of IN that stands most nearly so; rest: the rest pose always).\n"
                 "Prints which joint follows which to stderr unless --quiet.\n\n%s",
                 kImportOptionsHelp);
     return 0;
@@ -33,7 +34,11 @@ int Retarget(const std::vector<std::string>& argv) {
   if (!output) throw UsageError("missing -o OUT");
   if (!onto) throw UsageError("missing --onto SKELETON");
   RetargetOptions options;
-  options.reference_frame = static_cast<int>(args.number("reference-frame", -1));
+  if (args.value("reference-frame") == "rest")
+    options.reference_frame = RetargetOptions::kRestPose;
+  else if (args.value("reference-frame"))
+    options.reference_frame = static_cast<int>(args.number("reference-frame", 0));
+  if (options.reference_frame < RetargetOptions::kRestPose) throw UsageError("--reference-frame: expected a frame number or 'rest'");
   const ImportOptions import_options = ImportOptionsFrom(args);
   const ImportedClip source = ImportClip(args.positional()[0], import_options);
   ImportedClip target = ImportClip(*onto, import_options);
@@ -52,6 +57,10 @@ int Retarget(const std::vector<std::string>& argv) {
     for (int j = 0; j < t.joint_count(); ++j)
       std::fprintf(stderr, "  %-20s <- %s\n", t.joints[j].name.c_str(),
                    map.source_of[j] >= 0 ? source.clip.skeleton->joints[map.source_of[j]].name.c_str() : "(rest)");
+    if (options.reference_frame == RetargetOptions::kAutomatic) {
+      const int frame = ChooseReferenceFrame(source.clip);
+      if (frame >= 0) std::fprintf(stderr, "reference pose: frame %d (the rest pose of %s does not stand upright)\n", frame, args.positional()[0].c_str());
+    }
   }
   target.clip = RetargetClip(source.clip, target.clip.skeleton, map, options);
   target.source.animation_name = source.source.animation_name;

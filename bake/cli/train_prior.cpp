@@ -34,27 +34,34 @@ int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget", "ensemble",
                  "training-skeleton", "subject-cap"});
-  const Arguments args(argv, valued, {"cv", "quiet", "mirror"});
+  const Arguments args(argv, valued, {"cv", "quiet", "mirror", "no-held-out"});
   if (args.help()) {
     std::printf(
-        "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--fps F]\n"
-        "                           [--iterations N] [--seed S] [--threads T] [--psi-floor F] [--background W]\n"
-        "                           [--mirror] [--retarget DIR[,DIR...]] [--ensemble R] [--cv] [--report FILE.json]\n\n"
+        "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--background W]\n"
+        "                           [--fps F] [--iterations N] [--seed S] [--threads T] [--psi-floor F]\n"
+        "                           [--training-skeleton FILE] [--subject-cap N] [--mirror] [--retarget DIR[,DIR...]]\n"
+        "                           [--ensemble R] [--cv | --no-held-out] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
-        "folders (every .amc and .bvh below them); clips whose pose layout differs from the first are\n"
-        "skipped with a warning. Every 5th clip (when there are at least 5) is held out: the model is\n"
-        "trained on the others and the report gives both log-likelihoods per pose, with the single-\n"
-        "Gaussian baseline's. --cv first scores a grid of K and q on the held-out clips and trains the best.\n"
-        "--fps F: poses taken per second of each clip (default 30). --psi-floor F: each psi_i is at least\n"
-        "F times the data's variance of DOF i (default 0.001, docs/pose_prior.md). --background W: add one\n"
-        "factor analyzer of all poses as a component of weight W (the others scaled by 1 - W), so that poses\n"
-        "unlike every cluster keep the global density (docs/pose_prior.md#background; default 0, the paper's\n"
-        "MFA; eval-poser found 0.2 better on held-out subjects). --mirror: train on the training clips and their\n"
-        "left/right mirror images (docs/pose_prior.md#mirror; held-out clips are not mirrored). --retarget: also\n"
-        "train on these clips of other skeletons (e.g. the CMU Daz-friendly BVH), played on the first input's\n"
-        "skeleton (docs/retarget.md; before --mirror, so they are mirrored too). --ensemble R: average R mixtures\n"
-        "trained from seeds S, S+1, ... into one of R K components (docs/pose_prior.md#ensemble).\n"
-        "Defaults: K = 70, q = 5, poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
+        "folders (every .amc and .bvh below them), of any skeletons: the prior is of one skeleton layout\n"
+        "(--training-skeleton FILE's, else the layout of the most subjects), and clips of others are\n"
+        "retargeted onto it, the joints their skeleton lacks marginalised, not zero-filled\n"
+        "(docs/pose_prior.md#mixed-sources). Each clip's folder is its subject; with three or more subjects\n"
+        "every 5th subject (at least one) is held out, else every 5th clip: the model is trained on the\n"
+        "others and the report gives both log-likelihoods per pose on the held-out poses, the MFA's and the\n"
+        "single-Gaussian baseline's. --cv first scores a grid of K and q on the held-out poses and trains\n"
+        "the best; --no-held-out trains on every input (an asset to ship; no held-out scores).\n"
+        "--subject-cap N: at most N training poses per subject (default 3000, 0: all), so that one\n"
+        "long-recorded person does not outweigh the others. --fps F: poses taken per second of each clip\n"
+        "(default 30). --psi-floor F: each psi_i is at least F times the data's variance of DOF i (default\n"
+        "0.001). --background W: one factor analyzer of all poses as a component of weight W (the others\n"
+        "scaled by 1 - W), so that poses unlike every cluster keep the global density\n"
+        "(docs/pose_prior.md#background; 0: the paper's MFA). --mirror: train on the training clips and their\n"
+        "left/right mirror images (docs/pose_prior.md#mirror). --retarget: also train on these clips, never\n"
+        "held out. --ensemble R: average R mixtures trained from seeds S, S+1, ... into one of R K components\n"
+        "(docs/pose_prior.md#ensemble).\n"
+        "Defaults: K = 10, q = 10, background 0.2 (the held-out-subject likelihood and the poser's error\n"
+        "chose them: docs/pose_prior.md#defaults; the paper's K = 70, q = 5 without a background scores below\n"
+        "a single Gaussian on new people), poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
         kImportOptionsHelp);
     return 0;
   }
@@ -62,14 +69,14 @@ int TrainPrior(const std::vector<std::string>& argv) {
   const auto output = args.value("output");
   if (!output) throw UsageError("missing -o OUT.wprior");
   EmOptions options;
-  options.components = static_cast<int>(args.number("components", 70));
-  options.factors = static_cast<int>(args.number("factors", 5));
+  options.components = static_cast<int>(args.number("components", kDefaultComponents));
+  options.factors = static_cast<int>(args.number("factors", kDefaultFactors));
   options.max_iterations = static_cast<int>(args.number("iterations", 100));
   options.seed = static_cast<std::uint64_t>(args.number("seed", 1));
   options.threads = static_cast<int>(args.number("threads", 0));
   options.psi_floor_fraction = args.number("psi-floor", options.psi_floor_fraction);
   if (!(options.psi_floor_fraction > 0)) throw UsageError("--psi-floor must be positive");
-  options.background_weight = args.number("background", 0.0);
+  options.background_weight = args.number("background", kDefaultBackground);
   options.ensemble = static_cast<int>(args.number("ensemble", 1));
   if (options.ensemble < 1) throw UsageError("--ensemble must be at least 1");
   if (!(options.background_weight >= 0 && options.background_weight < 1)) throw UsageError("--background must be in [0, 1)");
@@ -92,13 +99,16 @@ int TrainPrior(const std::vector<std::string>& argv) {
   std::vector<std::string> subjects;
   for (const std::string& s : inputs.subject_of_clip)
     if (std::find(subjects.begin(), subjects.end(), s) == subjects.end()) subjects.push_back(s);
+  const bool hold_out = !args.flag("no-held-out");
+  if (!hold_out && args.flag("cv")) throw UsageError("--cv needs held-out poses (drop --no-held-out)");
   std::vector<std::string> held_subjects;
-  if (subjects.size() >= 3)
+  if (hold_out && subjects.size() >= 3)
     for (std::size_t i = 0; i < subjects.size(); ++i)
       if (i % 5 == 4 || (subjects.size() < 5 && i + 1 == subjects.size())) held_subjects.push_back(subjects[i]);
   std::vector<int> train_clips, held_clips;
   for (int i = 0; i < static_cast<int>(inputs.clips.size()); ++i) {
-    const bool held = subjects.size() >= 3
+    const bool held = !hold_out ? false
+                      : subjects.size() >= 3
                           ? std::find(held_subjects.begin(), held_subjects.end(), inputs.subject_of_clip[static_cast<std::size_t>(i)]) != held_subjects.end()
                           : inputs.clips.size() >= 5 && i % 5 == 4;
     (held ? held_clips : train_clips).push_back(i);
@@ -108,6 +118,7 @@ int TrainPrior(const std::vector<std::string>& argv) {
     AddRetargetedClips(ImportRetargetSources(CollectClipFiles(SplitList(*retarget)), ImportOptionsFrom(args)), inputs.reference, training);
   if (args.flag("mirror")) AddMirrorImages(training);
   const PoseSet train = TrainingPoses(training, pose_options, subject_cap);
+  RequireEveryDofMeasured(train);
   std::optional<PoseSet> held;
   if (!held_clips.empty()) held = TrainingPoses(SelectClips(inputs, held_clips), pose_options, 0);
   std::fprintf(stderr, "%zu clips (%d retargeted onto the skeleton of %s; %zu held out%s), %lld training poses of %d DOFs%s, %lld held-out poses; loaded in %.1f s\n",
@@ -124,12 +135,12 @@ int TrainPrior(const std::vector<std::string>& argv) {
   report["held_out_poses"] = held ? held->poses.cols() : 0;
 
   if (args.flag("cv")) {
-    if (!held) throw Error("--cv needs at least 5 clips (every 5th is held out)");
+    if (!held) throw Error("--cv needs held-out poses: three or more subjects (folders), or at least 5 clips");
     nlohmann::ordered_json table = nlohmann::ordered_json::array();
     double best = -1e300;
     std::fprintf(stderr, "\n%6s %4s %14s %14s %8s\n", "K", "q", "train ll/pose", "held ll/pose", "seconds");
     for (const int K : {1, 5, 10, 20, 40, 70}) {
-      for (const int q : {2, 5, 8}) {
+      for (const int q : {2, 5, 8, 10}) {
         if (q >= train.layout.size() || train.poses.cols() < K * (q + 2)) continue;
         EmOptions grid = options;
         grid.components = K;

@@ -5,8 +5,10 @@
 #include <array>
 #include <cmath>
 #include <cctype>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "wavanim/base/error.h"
 #include "wavanim/runtime/local_pose.h"
@@ -44,7 +46,7 @@ struct Convention {
 constexpr std::array<Convention, 4> kConventions = {{
   {"cmu-asf", {"root|hip", "lowerback", "upperback", "thorax", "lowerneck", "upperneck", "head",
                "lhipjoint", "lfemur", "ltibia", "lfoot", "ltoes", "lclavicle", "lhumerus", "lradius", "lwrist", "lhand", "lfingers", "lthumb"}},
-  {"motionbuilder", {"hips", "lowerback", "spine", "spine1", "neck", "neck1", "head",
+  {"motionbuilder", {"hips", "lowerback|tospine", "spine", "spine1", "neck", "neck1", "head",
                "lhipjoint", "leftupleg", "leftleg", "leftfoot", "lefttoebase", "leftshoulder", "leftarm", "leftforearm", "lefthand", "leftfingerbase", "lefthandindex1", "lthumb"}},
   {"daz", {"hip", "hip", "abdomen", "chest", "chest", "neck", "head",
                "lbuttock", "lthigh", "lshin", "lfoot", "", "", "lshldr", "lforearm", "lhand", "lhand", "lmid1", "lthumb1"}},
@@ -100,7 +102,6 @@ NamedRoles FindNamedRoles(const Skeleton& skeleton) {
   int best_count = -1;
   for (const Convention& c : kConventions) {
     RoleJoints roles{};
-    int count = 0;
     for (int r = 0; r < kRoleCount; ++r) {
       roles[r] = {-1, -1};
       if (c.joints[r].empty()) continue;
@@ -111,8 +112,15 @@ NamedRoles FindNamedRoles(const Skeleton& skeleton) {
         roles[r][0] = s.Find(left);
         roles[r][1] = s.Find(left.starts_with("left") ? "right" + left.substr(4) : "r" + left.substr(1));
       }
-      count += (roles[r][0] >= 0) + (roles[r][1] >= 0);
     }
+    // Distinct joints, so a convention naming one joint for two roles (the
+    // Mixamo neck) does not outscore one that tells them apart.
+    std::vector<int> found;
+    for (const auto& sides : roles)
+      for (const int j : sides)
+        if (j >= 0) found.push_back(j);
+    std::sort(found.begin(), found.end());
+    const int count = static_cast<int>(std::unique(found.begin(), found.end()) - found.begin());
     if (count > best_count) best = {roles, c.name}, best_count = count;
   }
   return best;
@@ -126,19 +134,58 @@ std::vector<TransformT<double>> RestModelPose(const Skeleton& s) {
   return model;
 }
 
-// One side of a retarget: the skeleton, its role joints and its rest pose
-// (model space), computed once.
+// Model-space transforms at one frame of a clip.
+std::vector<TransformT<double>> FrameModelPose(const Clip& clip, int frame) {
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(clip.skeleton->joint_count())), model(local.size());
+  ClipFrameLocalPose<double>(clip, frame, local);
+  LocalToModelTransforms<double>(*clip.skeleton, local, model);
+  return model;
+}
+
+// How a pose stands, as three cosines: the spine (hips to the highest spine
+// or head joint named) with +Y, the legs (thigh to foot) with -Y, and on the
+// floor the upper arms' left (left minus right) with the thighs'. Unknown
+// (nullopt) when the names give no hips, head or neck, thighs, feet or upper arms.
+struct Stance {
+  double spine = 0.0, legs = 0.0, sides = 0.0;
+  bool Upright() const { return spine > kUprightCosine && legs > kUprightCosine && sides > kUprightCosine; }
+  double Score() const { return spine + legs + sides; }
+  static constexpr double kUprightCosine = 0.85;  // within about 30 degrees
+};
+std::optional<Stance> MeasureStance(const RoleJoints& roles, const std::vector<TransformT<double>>& pose) {
+  int top = -1;
+  for (const int role : {kHead, kUpperNeck, kLowerNeck, kThorax})
+    if (top < 0) top = roles[role][0];
+  const int hips = roles[kHips][0];
+  for (const int role : {kThigh, kFoot, kUpperArm})
+    if (roles[role][0] < 0 || roles[role][1] < 0) return std::nullopt;
+  if (top < 0 || hips < 0) return std::nullopt;
+  auto at = [&](int role, int side) { return pose[roles[role][side]].translation; };
+  auto cosine = [](glm::dvec3 a, glm::dvec3 b) {
+    const double n = glm::length(a) * glm::length(b);
+    return n > 0.0 ? glm::dot(a, b) / n : -1.0;
+  };
+  const glm::dvec3 up(0.0, 1.0, 0.0), floor(1.0, 0.0, 1.0);
+  Stance stance;
+  stance.spine = cosine(pose[top].translation - pose[hips].translation, up);
+  stance.legs = std::min(cosine(at(kFoot, 0) - at(kThigh, 0), -up), cosine(at(kFoot, 1) - at(kThigh, 1), -up));
+  stance.sides = cosine((at(kUpperArm, 0) - at(kUpperArm, 1)) * floor, (at(kThigh, 0) - at(kThigh, 1)) * floor);
+  return stance;
+}
+
+// One side of a retarget: the skeleton, its role joints and its reference
+// pose (model space: the target's rest pose, the source's reference), computed once.
 struct Body {
   const Skeleton& skeleton;
   RoleJoints roles;
-  std::vector<TransformT<double>> rest;
-  glm::dvec3 RestPosition(int role, int side) const { return rest[roles[role][side]].translation; }
+  std::vector<TransformT<double>> pose;
+  glm::dvec3 Position(int role, int side) const { return pose[roles[role][side]].translation; }
 };
 
-// The angle of a body's left direction at rest (the upper arms' and the
-// thighs' left minus right, on the floor) from +X, about -Y.
+// The angle of a body's left direction in its reference pose (the upper
+// arms' and the thighs' left minus right, on the floor) from +X, about -Y.
 double Heading(const Body& b) {
-  const glm::dvec3 left = b.RestPosition(kUpperArm, 0) - b.RestPosition(kUpperArm, 1) + b.RestPosition(kThigh, 0) - b.RestPosition(kThigh, 1);
+  const glm::dvec3 left = b.Position(kUpperArm, 0) - b.Position(kUpperArm, 1) + b.Position(kThigh, 0) - b.Position(kThigh, 1);
   if (!(std::hypot(left.x, left.z) > 1e-9))
     throw Error("retarget: skeleton '" + b.skeleton.joints[0].name + "' has no horizontal left/right direction at rest (is it Y-up?)");
   return std::atan2(left.z, left.x);
@@ -163,13 +210,13 @@ glm::dquat RotationBetween(const glm::dvec3& a, const glm::dvec3& b) {
   return glm::normalize(glm::dquat(1.0 + c, axis.x, axis.y, axis.z));
 }
 
-// Height of the hips above the lowest leg joint (along +Y) at rest: the scale of root motion.
+// Height of the hips above the lowest leg joint (along +Y) in the reference pose: the scale of root motion.
 double HipHeight(const Body& b) {
-  const double hips = b.RestPosition(kHips, 0).y;
+  const double hips = b.Position(kHips, 0).y;
   double lowest = hips;
   for (const int role : {kThigh, kShin, kFoot, kToes})
     for (const int j : b.roles[role])
-      if (j >= 0) lowest = std::min(lowest, b.rest[j].translation.y);
+      if (j >= 0) lowest = std::min(lowest, b.pose[j].translation.y);
   return hips - lowest;
 }
 
@@ -268,29 +315,32 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
   if (static_cast<int>(map.source_of.size()) != d.joint_count()) throw Error("retarget: the map is for another target skeleton");
   for (const int j : map.source_of)
     if (j < -1 || j >= s.joint_count()) throw Error("retarget: the map names a joint the source skeleton does not have");
-  if (options.reference_frame < -1 || options.reference_frame >= source.frame_count)
+  if (options.reference_frame < RetargetOptions::kRestPose || options.reference_frame >= source.frame_count)
     throw Error("retarget: reference frame " + std::to_string(options.reference_frame) + " is not in the clip (" + std::to_string(source.frame_count) + " frames)");
 
   const BodyRoles roles = CompleteRoles({FindNamedRoles(s).joints, FindNamedRoles(d).joints}, d, map);
   RequireBody(s, d, map, roles);
-  const Body source_body{s, roles.source, RestModelPose(s)}, target_body{d, roles.target, RestModelPose(d)};
+  const int reference = options.reference_frame == RetargetOptions::kAutomatic ? ChooseReferenceFrame(source) : options.reference_frame;
+  const Body source_rest{s, roles.source, RestModelPose(s)};
+  const Body source_body{s, roles.source, reference >= 0 ? FrameModelPose(source, reference) : source_rest.pose};
+  const Body target_body{d, roles.target, RestModelPose(d)};
   const glm::dquat g = FacingChange(source_body, target_body);
   const glm::dquat g_inverse = glm::conjugate(g);
-  const double height_s = HipHeight(source_body), height_d = HipHeight(target_body);
+  // The hip heights of like poses: the rest poses, unless the source's legs
+  // do not stand at rest (then its reference frame's, knees as they are).
+  const std::optional<Stance> rest_stance = MeasureStance(source_rest.roles, source_rest.pose);
+  const bool rest_legs_stand = !rest_stance || rest_stance->legs > Stance::kUprightCosine;
+  const double height_s = HipHeight(rest_legs_stand ? source_rest : source_body), height_d = HipHeight(target_body);
   if (!(height_s > 0.0) || !(height_d > 0.0)) throw Error("retarget: the hips are not above the legs at rest (are both skeletons Y-up?)");
   const double scale = height_d / height_s;
   const int root_s = roles.source[kHips][0], root_d = roles.target[kHips][0];
 
   const int ns = s.joint_count(), nd = d.joint_count();
-  std::vector<TransformT<double>> local_s(static_cast<std::size_t>(ns)), model_s = source_body.rest;
+  std::vector<TransformT<double>> local_s(static_cast<std::size_t>(ns)), model_s = source_body.pose;
   // The source's reference rotations, inverted (model_s holds the reference pose until the frame loop).
-  if (options.reference_frame >= 0) {
-    ClipFrameLocalPose<double>(source, options.reference_frame, local_s);
-    LocalToModelTransforms<double>(s, local_s, model_s);
-  }
   std::vector<glm::dquat> reference_inverse(static_cast<std::size_t>(ns));
   for (int j = 0; j < ns; ++j) reference_inverse[j] = glm::conjugate(model_s[j].rotation);
-  const std::vector<TransformT<double>>& rest_d = target_body.rest;
+  const std::vector<TransformT<double>>& rest_d = target_body.pose;
 
   // Rest-pose correction A_j: the two skeletons' reference poses need not
   // agree (CMU ASF legs rest 20 degrees apart, the Daz T-pose's hang
@@ -372,6 +422,17 @@ Clip RetargetClip(const Clip& source, std::shared_ptr<const Skeleton> target_ptr
     for (int c = 0; c < d.channel_count(); ++c) out.channel(c)[f] = values[c];
   }
   return out;
+}
+
+int ChooseReferenceFrame(const Clip& source) {
+  const RoleJoints roles = FindNamedRoles(*source.skeleton).joints;
+  const std::optional<Stance> rest = MeasureStance(roles, RestModelPose(*source.skeleton));
+  if (!rest || rest->Upright() || source.frame_count == 0) return -1;
+  int best = -1;
+  double best_score = rest->Score();
+  for (int f = 0; f < source.frame_count; ++f)
+    if (const double score = MeasureStance(roles, FrameModelPose(source, f))->Score(); score > best_score) best = f, best_score = score;
+  return best;
 }
 
 std::vector<bool> MeasuredJoints(const RetargetMap& map, const Skeleton& target) {

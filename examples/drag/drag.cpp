@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "wavanim/bake/default_assets.h"
 #include "wavanim/base/error.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/synthetic_walk.h"
@@ -26,12 +27,14 @@ struct Options {
   std::string prior_path, skeleton_path;
   double prior_weight = 1.0;
   bool quiet = false;
+  bool builtin = false;  // --builtin: the built-in walk even when a default prior is installed
 };
 
 int Usage() {
   std::fprintf(stderr,
-               "usage: wavanim-drag [--steps N] [--pin-steps M] [--skeleton CLIP --prior P.wprior] [--prior-weight W] [--quiet]\n"
-               "Without --skeleton: the built-in walk and a prior trained on it.\n");
+               "usage: wavanim-drag [--steps N] [--pin-steps M] [--skeleton CLIP --prior P.wprior | --builtin] [--prior-weight W] [--quiet]\n"
+               "Without --skeleton: the default prior on the skeleton it was trained on, at rest (docs/poser.md#default-prior),\n"
+               "or, with --builtin or when none is installed, the built-in walk and a prior trained on it.\n");
   return 2;
 }
 
@@ -50,13 +53,27 @@ int main(int argc, char** argv) {
     else if (a == "--skeleton" && (v = next())) o.skeleton_path = v;
     else if (a == "--prior-weight" && (v = next())) o.prior_weight = std::atof(v);
     else if (a == "--quiet") o.quiet = true;
+    else if (a == "--builtin") o.builtin = true;
     else return Usage();
   }
   if (o.steps < 1 || o.pin_steps < 0 || o.skeleton_path.empty() != o.prior_path.empty()) return Usage();
   try {
     ImportedClip clip;
     std::shared_ptr<const PriorAsset> prior;
-    if (o.skeleton_path.empty()) {
+    const auto default_prior = o.skeleton_path.empty() && !o.builtin ? DefaultPriorPath() : std::nullopt;
+    if (default_prior) {
+      // The default prior's own skeleton, at rest.
+      prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(default_prior->string()));
+      auto skeleton = std::make_shared<Skeleton>();
+      if (!PriorSkeleton(*prior, skeleton.get())) throw Error(default_prior->string() + ": the prior holds no training skeleton");
+      clip.clip.skeleton = skeleton;
+      clip.clip.Allocate(1);
+      for (int c = 0; c < skeleton->channel_count(); ++c) {  // the rest pose: Euler angles 0, translations at rest
+        const Channel& ch = skeleton->channels[static_cast<std::size_t>(c)];
+        if (IsTranslation(ch.type)) clip.clip.channel(c)[0] = skeleton->joints[static_cast<std::size_t>(ch.joint)].rest.translation[ChannelComponent(ch.type)];
+      }
+      if (!o.quiet) std::printf("default prior %s on its training skeleton\n", default_prior->c_str());
+    } else if (o.skeleton_path.empty()) {
       clip = MakeSyntheticWalk({.frames = 1200});
       const PoseSet set = ExtractPoses({&clip.clip});
       EmOptions em;

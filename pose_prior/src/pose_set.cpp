@@ -114,14 +114,6 @@ PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const std::vector<st
       pattern_of_pose.push_back(static_cast<int>(pattern));
     }
   }
-  // Every DOF measured somewhere; the complete case keeps an empty record.
-  std::vector<bool> used(patterns.size(), false);
-  for (const int p : pattern_of_pose) used[static_cast<std::size_t>(p)] = true;
-  for (int i = 0; i < d; ++i) {
-    bool anywhere = false;
-    for (std::size_t p = 0; p < patterns.size(); ++p) anywhere = anywhere || (used[p] && patterns[p][static_cast<std::size_t>(i)]);
-    if (!anywhere && !columns.empty()) throw Error("DOF " + set.layout.DofName(i) + " is measured in no clip");
-  }
   if (patterns.size() > 1 || (patterns.size() == 1 && std::find(patterns[0].begin(), patterns[0].end(), false) != patterns[0].end())) {
     set.measured.patterns = std::move(patterns);
     set.measured.pattern_of_pose = std::move(pattern_of_pose);
@@ -130,6 +122,17 @@ PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const std::vector<st
   for (std::size_t j = 0; j < columns.size(); ++j)
     for (int i = 0; i < d; ++i) set.poses(i, static_cast<Eigen::Index>(j)) = columns[j][i];
   return set;
+}
+
+void RequireEveryDofMeasured(const PoseSet& set) {
+  if (set.measured.complete() || set.poses.cols() == 0) return;
+  std::vector<bool> used(set.measured.patterns.size(), false);
+  for (const int p : set.measured.pattern_of_pose) used[static_cast<std::size_t>(p)] = true;
+  for (int i = 0; i < set.layout.size(); ++i) {
+    bool anywhere = false;
+    for (std::size_t p = 0; p < used.size(); ++p) anywhere = anywhere || (used[p] && set.measured.patterns[p][static_cast<std::size_t>(i)]);
+    if (!anywhere) throw Error("DOF " + set.layout.DofName(i) + " is measured in no training clip");
+  }
 }
 
 std::vector<std::pair<double, double>> DofLimits(const PoseSet& set, double percentile) {

@@ -65,11 +65,21 @@ enum class HumanoidBone { kHips, kHead, kUpperArm, kForeArm, kHand, kThigh, kShi
 // skeleton's names do not give it (for kHips and kHead both entries agree).
 std::array<int, 2> FindHumanoidBone(const Skeleton& skeleton, HumanoidBone bone);
 
+// The source frame a retarget takes as its reference pose when none is
+// given: -1 (the rest pose) when the source's rest pose stands upright (spine
+// up, legs down, the arms' left the legs' left, each within about 30
+// degrees), else the frame that stands most nearly so. Exports whose zero
+// rotations are not a pose (ACCAD's MotionBuilder BVH: the chest along +X,
+// the arms' left opposite the legs') need a frame of the motion.
+int ChooseReferenceFrame(const Clip& source);
+
 struct RetargetOptions {
+  static constexpr int kAutomatic = -1;  // ChooseReferenceFrame
+  static constexpr int kRestPose = -2;   // the source skeleton's rest pose, standing or not
   // The source frame whose pose matches the target's rest pose (for the CMU
-  // Daz and Motionbuilder BVH: their T-pose, frame 0, equals their rest pose);
-  // -1 = the source skeleton's rest pose.
-  int reference_frame = -1;
+  // Daz and Motionbuilder BVH: their T-pose, frame 0, equals their rest pose),
+  // or kAutomatic or kRestPose.
+  int reference_frame = kAutomatic;
 };
 
 // The source clip on `target`, frame for frame at the source's rate. Euler

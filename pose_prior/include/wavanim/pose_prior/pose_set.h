@@ -90,6 +90,10 @@ PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const PoseSetOptions
 PoseSet ExtractPoses(const std::vector<const Clip*>& clips, const std::vector<std::vector<bool>>& measured_joints,
                      const PoseSetOptions& options = {});
 
+// Throws wavanim::Error naming the first DOF that no pose of `set` measures:
+// a prior cannot learn it (a held-out set may lack DOFs; a training set not).
+void RequireEveryDofMeasured(const PoseSet& set);
+
 // At most `cap` poses of each group (e.g. a subject: clips of one person),
 // evenly thinned in pose order, so that one long-recorded group does not
 // outweigh the others. group_of_clip gives each clip's group; cap <= 0 keeps
