@@ -20,6 +20,8 @@ add_library(wavanim_bake
   src/import/import.cpp
   src/import/acl_sjson.cpp
   src/import/asf_amc.cpp
+  src/import/assimp_scene.cpp
+  src/import/assimp_snapshot.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp
   src/import/gltf_mesh.cpp
@@ -41,7 +43,7 @@ add_library(wavanim_bake
 )
 add_library(wavanim::bake ALIAS wavanim_bake)
 target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)

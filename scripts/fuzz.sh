@@ -14,7 +14,7 @@ if [ "${1:-}" = "--runs" ]; then mode=runs; shift; fi
 amount=${1:-60}
 build=${2:-}
 # Slowest first, so that the parallel runs end together.
-targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_hierarchy fuzz_wpcs fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset
+targets=(fuzz_wclip fuzz_export_bvh fuzz_export_gltf fuzz_gltf fuzz_assimp fuzz_hierarchy fuzz_wpcs fuzz_asf_amc fuzz_acl_sjson fuzz_bvh fuzz_prior_asset
          fuzz_wsynth fuzz_sensor_csv fuzz_ply fuzz_pcd fuzz_events_json)
 # WAVANIM_FUZZ_TARGETS="fuzz_bvh fuzz_gltf" runs only those.
 if [ -n "${WAVANIM_FUZZ_TARGETS:-}" ]; then read -r -a targets <<<"$WAVANIM_FUZZ_TARGETS"; fi
@@ -75,6 +75,7 @@ run_target() {
   [ "$t" = fuzz_prior_asset ] && max_len=131072  # the seed prior is 76 KB (its Gaussian baseline is 96 x 96 doubles)
   [ "$t" = fuzz_wpcs ] && max_len=65536     # the seed stream is ~10 KB
   [ "$t" = fuzz_ply ] && max_len=4096       # the seed frame: 30 points
+  [ "$t" = fuzz_assimp ] && max_len=4096    # the seed Collada chain is ~2.5 KB
   if [ "$t" = fuzz_hierarchy ]; then
     max_len=128
     [ "$mode" = runs ] && limit=-max_total_time="${WAVANIM_FUZZ_HIERARCHY_SECONDS:-900}"

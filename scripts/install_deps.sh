@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(cmake ninja-build make g++ pkg-config
           libeigen3-dev libspectra-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-          libnanoflann-dev libpng-dev libjpeg-dev libdraco-dev
+          libnanoflann-dev libpng-dev libjpeg-dev libdraco-dev libassimp-dev
           googletest libgtest-dev libbenchmark-dev
           mono-mcs mono-runtime          # the C API's C# consumer test
           clang libclang-rt-14-dev)   # clang + its runtime: the libFuzzer targets

@@ -6,6 +6,7 @@ if(WAVANIM_CORE_TESTS)
 add_executable(wavanim_tests
   acl_sjson_test.cpp
   asf_amc_test.cpp
+  assimp_scene_test.cpp
   bvh_test.cpp
   capture_test.cpp
   cli_test.cpp
@@ -65,13 +66,15 @@ add_executable(wavanim_data_tests
   data_asf_amc_vs_bvh_test.cpp
   data_capture_test.cpp
   data_codec_test.cpp
+  data_fbx_test.cpp
   data_import_test.cpp
   data_pose_prior_test.cpp
   data_poser_test.cpp
   data_retarget_test.cpp
   data_synthesis_test.cpp
 )
-target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim::synthesis wavanim::capture GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_data_tests PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim::synthesis wavanim::capture GTest::gtest_main nlohmann_json::nlohmann_json
+  assimp::assimp)  # the FBX test evaluates the scenes with Assimp itself
 # The same tinygltf configuration as bake/ (the tests read files with tinygltf directly).
 target_compile_definitions(wavanim_data_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 target_compile_definitions(wavanim_data_tests PRIVATE WAVANIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WAVANIM_TOOL="$<TARGET_FILE:wavanim>")

@@ -53,7 +53,7 @@ double Arguments::number(const std::string& name, double fallback) const {
   return *parsed;
 }
 
-const std::set<std::string> kImportOptionNames = {"unit",      "asf",        "amc-fps",    "animation",         "gltf-fps",
+const std::set<std::string> kImportOptionNames = {"unit",      "asf",        "amc-fps",    "animation",  "take",      "gltf-fps",
                                                    "skeleton-from", "max-frames", "max-joints", "max-input-mb", "allow-files-under"};
 
 const char* kImportOptionsHelp =
@@ -62,8 +62,9 @@ const char* kImportOptionsHelp =
     "                   default: guessed from the skeleton's height (inspect says which and why)\n"
     "  --asf PATH       the ASF skeleton of an AMC file (default: SS.asf beside SS_TT.amc)\n"
     "  --amc-fps F      AMC sample rate (default 120, CMU's capture rate)\n"
-    "  --animation A    glTF animation name or index (default: the first)\n"
-    "  --gltf-fps F     glTF resampling rate (default: the densest key rate)\n"
+    "  --animation A    glTF animation, FBX or Collada take: name or index (default: the first;\n"
+    "                   inspect lists them); --take A is the same\n"
+    "  --gltf-fps F     glTF, FBX and Collada resampling rate (default: the densest key rate)\n"
     "  --skeleton-from FILE  a clip with the skeleton of a .wclip baked with --strip-skeleton\n"
     "  --max-frames N   refuse clips of more frames, also when resampling glTF (default 1000000)\n"
     "  --max-joints N   refuse skeletons of more joints (default 65536)\n"
@@ -81,7 +82,9 @@ ImportOptions ImportOptionsFrom(const Arguments& args) {
   if (const auto asf = args.value("asf")) options.asf_path = *asf;
   options.amc_sample_rate = args.number("amc-fps", 120.0);
   if (!(options.amc_sample_rate > 0)) throw UsageError("--amc-fps must be positive");
+  if (args.value("animation") && args.value("take")) throw UsageError("--animation and --take name the same thing: give one");
   if (const auto animation = args.value("animation")) options.gltf_animation = *animation;
+  if (const auto take = args.value("take")) options.gltf_animation = *take;
   options.gltf_sample_rate = args.number("gltf-fps", 0.0);
   if (options.gltf_sample_rate < 0) throw UsageError("--gltf-fps must be positive");
   if (const auto s = args.value("skeleton-from")) options.wclip_skeleton_path = *s;

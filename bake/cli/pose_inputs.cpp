@@ -40,13 +40,8 @@ std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs
       continue;
     }
     std::vector<std::string> found;
-    for (const fs::path& p : FilesUnder(input, [](const fs::path& f) {
-           std::string ext = f.extension().string();
-           std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-           return ext == ".amc" || ext == ".bvh";
-         }))
-      found.push_back(p.string());
-    if (found.empty()) throw Error(input + ": no .amc or .bvh files in this folder");
+    for (const fs::path& p : FilesUnder(input, IsClipFileName)) found.push_back(p.string());
+    if (found.empty()) throw Error(input + ": no clip files (.amc, .bvh, .glb, .gltf, .fbx, .dae, .acl.sjson) in this folder");
     files.insert(files.end(), found.begin(), found.end());
   }
   return files;
@@ -100,7 +95,9 @@ PoseInputs LoadPoseInputs(const std::vector<std::string>& files, const ImportOpt
       if (std::find(it->subjects.begin(), it->subjects.end(), subject) == it->subjects.end()) it->subjects.push_back(subject);
       it->seconds += l.clip.clip.sample_rate > 0 ? l.clip.clip.frame_count / l.clip.clip.sample_rate : 0.0;
     }
-    if (candidates.empty()) throw Error("no usable clips among the inputs (none has Euler joint channels)");
+    if (candidates.empty())
+      throw Error("no usable clips among the inputs (none has Euler joint channels; quaternion rigs such as glTF and FBX train "
+                  "through --training-skeleton, an Euler skeleton they are retargeted onto)");
     reference = std::max_element(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
                   return a.subjects.size() != b.subjects.size() ? a.subjects.size() < b.subjects.size() : a.seconds < b.seconds;
                 })->layout;

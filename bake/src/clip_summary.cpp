@@ -27,6 +27,11 @@ std::string ClipSummaryJson(const ImportedClip& imported) {
   j["format"] = SourceFormatName(imported.source.format);
   j["path"] = ValidUtf8(imported.source.path);
   if (!imported.source.animation_name.empty()) j["animation"] = ValidUtf8(imported.source.animation_name);
+  if (imported.source.animation_names.size() > 1) {  // the others a --take / --animation can choose
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    for (const std::string& n : imported.source.animation_names) names.push_back(ValidUtf8(n));
+    j["animations"] = names;
+  }
   if (const auto& a = imported.source.wclip) {
     j["asset"] = {{"file_coding", a->file_coding}, {"file_bytes", a->file_bytes}, {"loaded_form", a->loaded_form},
                   {"bytes_in_memory", a->loaded_bytes}, {"wavelet_levels", a->levels}, {"levels_of_detail", a->levels_of_detail},

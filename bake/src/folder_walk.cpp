@@ -39,7 +39,7 @@ std::vector<fs::path> FilesUnder(const fs::path& folder, const std::function<boo
 bool IsClipFileName(const fs::path& path) {
   std::string name = path.filename().string();
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (const char* ext : {".bvh", ".amc", ".gltf", ".glb", ".acl.sjson"})
+  for (const char* ext : {".bvh", ".amc", ".gltf", ".glb", ".acl.sjson", ".fbx", ".dae"})
     if (name.size() > std::char_traits<char>::length(ext) && name.ends_with(ext)) return true;
   return false;
 }

@@ -12,6 +12,8 @@ const char* SourceFormatName(SourceFormat format) {
     case SourceFormat::kAclSjson: return "acl-sjson";
     case SourceFormat::kSynthetic: return "synthetic";
     case SourceFormat::kWaveletClip: return "wclip";
+    case SourceFormat::kFbx: return "fbx";
+    case SourceFormat::kCollada: return "collada";
   }
   return "unknown";
 }

@@ -4,7 +4,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 # One per importer and per exporter (import -> export -> import), and a
 # structure-aware generator of deep and wide hierarchies (fuzz_hierarchy).
-foreach(target fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_acl_sjson fuzz_prior_asset fuzz_wclip fuzz_hierarchy fuzz_export_bvh fuzz_export_gltf fuzz_events_json)
+foreach(target fuzz_bvh fuzz_asf_amc fuzz_gltf fuzz_assimp fuzz_acl_sjson fuzz_prior_asset fuzz_wclip fuzz_hierarchy fuzz_export_bvh fuzz_export_gltf fuzz_events_json)
   if(target MATCHES "^fuzz_export_")
     add_executable(${target} fuzz_export.cpp)
     target_compile_definitions(${target} PRIVATE WAVANIM_FUZZ_EXPORT_GLTF=$<STREQUAL:${target},fuzz_export_gltf>)

@@ -472,6 +472,7 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
   result.source.unit_reason = "glTF units are metres (specification)";
   result.source.gltf = doc;
   result.source.gltf_nodes = node_of_joint;
+  for (const auto& a : model.animations) result.source.animation_names.push_back(a.name);
   if (animation_index >= 0) {
     const auto& name = model.animations[animation_index].name;
     result.source.animation_name = name.empty() ? std::to_string(animation_index) : name;

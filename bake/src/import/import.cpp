@@ -7,6 +7,7 @@
 #include "wavanim/bake/folder_walk.h"
 #include "wavanim/bake/import/acl_sjson.h"
 #include "wavanim/bake/import/asf_amc.h"
+#include "wavanim/bake/import/assimp_scene.h"
 #include "wavanim/bake/import/bvh.h"
 #include "wavanim/bake/import/gltf.h"
 #include "wavanim/bake/import/wclip.h"
@@ -21,7 +22,8 @@ ImportedClip ImportClip(const std::string& path, const ImportOptions& options) {
   if (ext == ".sjson") return ImportAclSjsonFile(path, options);
   if (ext == ".gltf" || ext == ".glb") return ImportGltfFile(path, options);
   if (ext == ".wclip") return ImportWclipFile(path, options);
-  throw ImportError(path, "", "unknown file type '" + ext + "' (expected .bvh, .amc, .asf, .gltf, .glb, .sjson or .wclip)");
+  if (ext == ".fbx" || ext == ".dae") return ImportAssimpFile(path, options);
+  throw ImportError(path, "", "unknown file type '" + ext + "' (expected .bvh, .amc, .asf, .gltf, .glb, .sjson, .wclip, .fbx or .dae)");
 }
 
 }  // namespace wavanim

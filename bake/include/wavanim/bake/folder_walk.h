@@ -14,7 +14,7 @@ namespace wavanim {
 std::vector<std::filesystem::path> FilesUnder(const std::filesystem::path& folder,
                                               const std::function<bool(const std::filesystem::path&)>& accept);
 
-// .bvh, .amc, .gltf, .glb, .acl.sjson (any letter case).
+// .bvh, .amc, .gltf, .glb, .acl.sjson, .fbx, .dae (any letter case).
 bool IsClipFileName(const std::filesystem::path& path);
 
 // The extension of `path` in lower case, with its dot (".ply"), or empty.

@@ -13,8 +13,8 @@
 
 namespace wavanim {
 
-enum class SourceFormat { kBvh, kAsfAmc, kGltf, kAclSjson, kSynthetic, kWaveletClip };
-const char* SourceFormatName(SourceFormat format);  // "bvh", "asf/amc", "gltf", "acl-sjson", "synthetic", "wclip"
+enum class SourceFormat { kBvh, kAsfAmc, kGltf, kAclSjson, kSynthetic, kWaveletClip, kFbx, kCollada };
+const char* SourceFormatName(SourceFormat format);  // "bvh", "asf/amc", "gltf", "acl-sjson", "synthetic", "wclip", "fbx", "collada"
 
 struct GltfDocument;  // the parsed source glTF (bake/src/import/gltf_document.h)
 
@@ -32,6 +32,8 @@ struct SourceInfo {
   std::shared_ptr<const GltfDocument> gltf;
   std::vector<int> gltf_nodes;
   std::string animation_name;
+  // glTF, FBX, Collada: every animation (take) the file holds, in file order.
+  std::vector<std::string> animation_names;
   // ACL clips: their error threshold (cm) and per-bone shell distances (cm).
   std::optional<double> acl_error_threshold_cm;
   std::vector<double> acl_vertex_distance_cm;

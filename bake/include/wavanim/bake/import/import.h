@@ -1,6 +1,6 @@
 // Import any supported file, chosen by extension: .bvh, .amc (with its .asf),
 // .asf (skeleton only: one rest frame), .gltf/.glb, .sjson (ACL clip), .wclip
-// (a baked wavelet clip, decoded).
+// (a baked wavelet clip, decoded), .fbx and .dae (through Assimp).
 #pragma once
 
 #include <string>
