@@ -147,7 +147,7 @@ TEST_F(Cli, TrainAndEvaluateAPosePrior) {
 TEST_F(Cli, EvalPoserReportsEveryMethod) {
   ASSERT_EQ(RunTool("demo --export-only --frames 1200 --output-dir " + Path("train")).exit_code, 0);
   ASSERT_EQ(RunTool("demo --export-only --frames 300 --output-dir " + Path("test")).exit_code, 0);
-  const Result r = RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") +
+  const Result r = RunTool("eval-poser --train " + Path("train/walk.bvh") + " --test " + Path("test/walk.bvh") +
                            " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
@@ -160,7 +160,7 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   // Plain IK from a good start reaches exact six-point constraints.
   EXPECT_LT(j["methods"]["ik"]["residual_mm"].get<double>(), 1.0);
   // The six points as pixels: with the depth free, plain IK reaches them on screen.
-  const std::string screen_args = "eval-poser --train " + Path("train") + " --test " + Path("test") +
+  const std::string screen_args = "eval-poser --train " + Path("train/walk.bvh") + " --test " + Path("test/walk.bvh") +
                                   " --max-poses 4 --components 2 --factors 2 --json --prior-weight 1 --constraints six2d";
   const Result screen = RunTool(screen_args + " --free-depth");
   ASSERT_EQ(screen.exit_code, 0) << screen.out;
@@ -176,7 +176,7 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   for (const char* method : {"ik", "mfa"})
     EXPECT_LT(h["methods"][method]["mean_cm"].get<double>(), s["methods"][method]["mean_cm"].get<double>()) << method;
   EXPECT_LT(h["methods"]["mfa"]["residual_px"].get<double>(), 0.5);
-  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --constraints four").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train/walk.bvh") + " --test " + Path("test/walk.bvh") + " --constraints four").exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --train " + Path("train")).exit_code, 2);
   // Leave one folder out: each folder is tested once; the table pools both folds.
   const Result folds = RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --max-poses 3 --components 2 --factors 2 --json");
@@ -205,9 +205,9 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --ensemble 0").exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --train " + Path("train")).exit_code, 2);
   EXPECT_EQ(RunTool("eval-poser --folds " + Path("train")).exit_code, 2);
-  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --background 1").exit_code, 2);
-  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --starts 0").exit_code, 2);
-  EXPECT_EQ(RunTool("eval-poser --train " + Path("train") + " --test " + Path("test") + " --start-iterations -1").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train/walk.bvh") + " --test " + Path("test/walk.bvh") + " --background 1").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train/walk.bvh") + " --test " + Path("test/walk.bvh") + " --starts 0").exit_code, 2);
+  EXPECT_EQ(RunTool("eval-poser --train " + Path("train/walk.bvh") + " --test " + Path("test/walk.bvh") + " --start-iterations -1").exit_code, 2);
 }
 
 TEST_F(Cli, PoseSolvesAConstraintFile) {
