@@ -48,14 +48,20 @@ target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_N
 wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)
 
-add_executable(wavanim cli/main.cpp cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
+# The commands as a library: the tool, and the Python module (python/), run them.
+add_library(wavanim_cli STATIC cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
   cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/prior_rig_solve.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp
   cli/simulate_sensors.cpp cli/synthesis_commands.cpp cli/synthesis_inputs.cpp cli/eval_synth.cpp cli/check_sensor_model.cpp
   cli/capture_commands.cpp cli/capture_inputs.cpp cli/draco_baseline.cpp cli/eval_cloud.cpp)
-target_link_libraries(wavanim PRIVATE wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture draco::draco nlohmann_json::nlohmann_json)
+target_include_directories(wavanim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(wavanim_cli PUBLIC wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture PRIVATE draco::draco nlohmann_json::nlohmann_json)
+wavanim_warnings(wavanim_cli)
+wavanim_unoptimised_under_sanitizers(wavanim_cli)
+target_precompile_headers(wavanim_cli PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <glm/glm.hpp> <string> <vector>)
+add_executable(wavanim cli/main.cpp)
+target_link_libraries(wavanim PRIVATE wavanim_cli)
 wavanim_warnings(wavanim)
 wavanim_unoptimised_under_sanitizers(wavanim)
-target_precompile_headers(wavanim PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <glm/glm.hpp> <string> <vector>)
 install(TARGETS wavanim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Tools run from the build tree find the default prior trained into it.
 set_source_files_properties(src/default_assets.cpp PROPERTIES COMPILE_DEFINITIONS "WAVANIM_BUILD_TREE=\"${CMAKE_BINARY_DIR}\"")

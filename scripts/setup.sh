@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-bash scripts/configure.sh build/release -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
+bash scripts/configure.sh build/release -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DWAVANIM_PYTHON=ON
 cmake --build build/release -j"$(nproc)"
 # The default pose prior from ../shared/data when it is there (about a minute;
 # without the data `wavanim pose` needs --prior): docs/poser.md#default-prior.

@@ -15,7 +15,7 @@ stage() { echo "== [$(date +%T), ${SECONDS}s] $*"; }
 
 stage "Release build and tests (g++)"
 bash scripts/configure.sh build/release -DCMAKE_BUILD_TYPE=Release -DWAVANIM_WERROR=ON -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
-  -DWAVANIM_CORE_TESTS=OFF -DWAVANIM_DATA_TESTS=ON
+  -DWAVANIM_CORE_TESTS=OFF -DWAVANIM_DATA_TESTS=ON -DWAVANIM_PYTHON=ON
 cmake --build build/release -j"$jobs"
 stage "Release tests"
 ctest --test-dir build/release --output-on-failure -j"$jobs"

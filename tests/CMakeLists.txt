@@ -158,3 +158,12 @@ target_link_libraries(wavanim_no_allocation_test PRIVATE wavanim::bake wavanim::
 wavanim_warnings(wavanim_no_allocation_test)
 add_test(NAME runtime_no_allocation COMMAND wavanim_no_allocation_test)
 endif()
+
+# The Python module (python/): its pytest suite and the notebook-style example,
+# with Debian's Python and the module built here.
+if(TARGET _wavanim)
+  set(wavanim_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WAVANIM_TOOL=$<TARGET_FILE:wavanim>")
+  add_test(NAME python_tests COMMAND ${WAVANIM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  add_test(NAME python_quickstart COMMAND ${WAVANIM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/quickstart.py ${CMAKE_CURRENT_BINARY_DIR}/python_quickstart)
+  set_tests_properties(python_tests python_quickstart PROPERTIES ENVIRONMENT "${wavanim_python_env}")
+endif()

@@ -20,7 +20,7 @@ const char* kUsage =
     "commands:\n"
     "  demo      generate a sample walk, export it to BVH and glTF, re-import and measure (the default job)\n"
     "  inspect   print a summary of a clip file as JSON\n"
-    "  convert   convert between BVH, ASF/AMC, glTF and ACL clip files\n"
+    "  convert   convert between BVH, ASF/AMC, glTF and ACL clip files (FBX and Collada in)\n"
     "  retarget  play a clip on another skeleton (joints paired by humanoid role)\n"
     "  compare   measure the error between two clips of one skeleton (e_p, max joint, max virtual vertex)\n"
     "  train-prior  learn a pose prior (Mixture of Factor Analyzers) from clips into a .wprior asset\n"
