@@ -22,6 +22,7 @@ add_library(wavanim_bake
   src/import/asf_amc.cpp
   src/import/assimp_scene.cpp
   src/import/assimp_snapshot.cpp
+  src/import/resample_rate.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp
   src/import/gltf_mesh.cpp

@@ -66,6 +66,16 @@ double DenseLogDensity(const MfaModel& model, const Eigen::VectorXd& x) {
   return std::log(total);
 }
 
+// EM's log-likelihood never falls from one iteration to the next (except
+// after a component is re-seeded), over more than ten iterations.
+void ExpectLikelihoodRisesEveryIteration(const EmResult& result) {
+  ASSERT_GT(result.history.size(), 10u);
+  for (std::size_t i = 1; i < result.history.size(); ++i) {
+    if (result.history[i - 1].reseeded) continue;
+    EXPECT_GE(result.history[i].mean_log_likelihood, result.history[i - 1].mean_log_likelihood - 1e-10) << i;
+  }
+}
+
 TEST(Mfa, WoodburyDensityMatchesDenseFormula) {
   const MfaModel model(TrueComponents());
   const Eigen::MatrixXd X = Sample(TrueComponents(), 20, 1);
@@ -198,11 +208,7 @@ TEST(MfaEm, LogLikelihoodNeverDecreases) {
   options.kmeans_restarts = 1;
   options.kmeans_iterations = 2;
   const EmResult result = TrainMfa(X, options);
-  ASSERT_GT(result.history.size(), 10u);
-  for (std::size_t i = 1; i < result.history.size(); ++i) {
-    if (result.history[i - 1].reseeded) continue;
-    EXPECT_GE(result.history[i].mean_log_likelihood, result.history[i - 1].mean_log_likelihood - 1e-10) << i;
-  }
+  ExpectLikelihoodRisesEveryIteration(result);
   EXPECT_GT(result.history.back().mean_log_likelihood, result.history.front().mean_log_likelihood);
 }
 
@@ -312,11 +318,7 @@ TEST(MfaEmUnmeasured, LogLikelihoodNeverDecreases) {
   options.kmeans_restarts = 1;
   options.kmeans_iterations = 2;
   const EmResult result = TrainMfa(X, m, options);
-  ASSERT_GT(result.history.size(), 10u);
-  for (std::size_t i = 1; i < result.history.size(); ++i) {
-    if (result.history[i - 1].reseeded) continue;
-    EXPECT_GE(result.history[i].mean_log_likelihood, result.history[i - 1].mean_log_likelihood - 1e-10) << i;
-  }
+  ExpectLikelihoodRisesEveryIteration(result);
   // The reported likelihood is the measured DOFs' one of the model that entered the last iteration.
   EXPECT_GT(result.history.back().mean_log_likelihood, result.history.front().mean_log_likelihood);
 }

@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "assimp_snapshot.h"
+#include "resample_rate.h"
 
 #include "wavanim/base/error.h"
 #include "wavanim/base/input_limits.h"
@@ -296,13 +297,7 @@ ImportedClip ImportAssimpScene(const std::string& bytes, const std::string& file
       const double span = p.times.back() - p.times.front();
       if (p.times.size() >= 2 && span > 1e-9) densest = std::max(densest, (p.times.size() - 1) / span);
     }
-  double rate = options.gltf_sample_rate;
-  if (!(rate > 0)) {
-    rate = densest > 0 ? densest : 30.0;
-    if (std::abs(rate - std::round(rate)) < 1e-3 * rate) rate = std::round(rate);
-    rate = std::clamp(rate, 0.01, 480.0);
-  }
-  if (const std::string problem = SampleRateProblem(rate); !problem.empty()) throw ImportError(file, "", "--gltf-fps: " + problem);
+  const double rate = ResampleRate(options.gltf_sample_rate, densest, file);
   const double frames_f = std::round((end - start) * rate) + 1.0;
   if (!(frames_f <= double(options.limits.max_frames)))
     throw ImportError(file, "", "the take resampled at " + Number(rate) + " Hz is over the cap of " + std::to_string(options.limits.max_frames) +

@@ -10,6 +10,7 @@
 
 #include "gltf_accessor.h"
 #include "gltf_document.h"
+#include "resample_rate.h"
 #include "wavanim/base/error.h"
 #include "wavanim/base/input_limits.h"
 #include "wavanim/base/text_scanner.h"
@@ -430,13 +431,7 @@ ImportedClip ImportGltf(const std::string& bytes, const std::string& file, bool 
       if (t.times.size() >= 2 && span > 1e-6) densest = std::max(densest, (t.times.size() - 1) / span);
     }
   }
-  double rate = options.gltf_sample_rate;
-  if (!(rate > 0)) {
-    rate = densest > 0 ? densest : 30.0;
-    if (std::abs(rate - std::round(rate)) < 1e-3 * rate) rate = std::round(rate);
-    rate = std::clamp(rate, 0.01, 480.0);
-  }
-  if (const std::string problem = SampleRateProblem(rate); !problem.empty()) throw ImportError(file, "", "--gltf-fps: " + problem);
+  const double rate = ResampleRate(options.gltf_sample_rate, densest, file);
   // The resampled length is checked against the caps before anything is allocated.
   const double frames_f = std::round((end - start) * rate) + 1.0;
   const std::string resampling = "animation resampled at " + std::to_string(rate) + " Hz";
