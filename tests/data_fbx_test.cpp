@@ -15,6 +15,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "test_support.h"
@@ -23,6 +24,8 @@
 #include "wavanim/base/text_scanner.h"
 #include "wavanim/ik/fk_jacobian.h"
 #include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace wavanim {
 namespace {
@@ -206,6 +209,74 @@ TEST(DataFbx, ATruncatedFileIsRefusedNamingIt) {
     } catch (const ImportError& e) {
       EXPECT_NE(std::string(e.what()).find("cut.fbx"), std::string::npos) << e.what();
     }
+  }
+}
+
+// The OBJ vertices (cm, the file's axes: both Maya files are Y up).
+std::vector<glm::dvec3> ReadObjVertices(const std::string& path) {
+  std::vector<glm::dvec3> out;
+  std::istringstream in(ReadFileBytes(path));
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream v(line.substr(2));
+      glm::dvec3 p;
+      v >> p.x >> p.y >> p.z;
+      out.push_back(p);
+    }
+  return out;
+}
+
+// Skinned through the imported skeleton at a frame, the mesh of ufbx's Maya
+// character lands on Maya's own deformed mesh at that frame (the .obj beside
+// it): every skinned vertex is within 1e-3 cm of a vertex of the OBJ, and
+// every OBJ vertex within 1e-3 cm of a skinned one. (The tube's OBJs match
+// no frame, 1.7 cm at best: docs/formats.md#fbx.)
+TEST(DataFbx, SkinnedMeshesMatchTheAuthoringToolsDeformedMesh) {
+  WAVANIM_REQUIRE_DATA(data);
+  const struct {
+    const char* fbx;
+    const char* obj;
+    int frame;
+  } cases[] = {{"maya_kenney_character_7700_binary.fbx", "maya_kenney_character_4.obj", 4},
+               {"maya_kenney_character_7700_binary.fbx", "maya_kenney_character_9.obj", 9}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.obj);
+    const ImportedClip clip = ImportClip(data + "/fbx/ufbx/" + c.fbx);
+    const std::vector<SkinnedMesh> meshes = ReadAssimpSkinnedMeshes(clip);
+    ASSERT_FALSE(meshes.empty());
+    const std::vector<glm::dvec3> obj = ReadObjVertices(data + "/fbx/ufbx/" + c.obj);
+    ASSERT_FALSE(obj.empty());
+    const Skeleton& s = *clip.clip.skeleton;
+    std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count())), model(local.size());
+    const int frame = std::min(c.frame, clip.clip.frame_count - 1);
+    ClipFrameLocalPose<double>(clip.clip, frame, local);
+    LocalToModelTransforms<double>(s, local, model);
+    std::vector<glm::dvec3> skinned;
+    for (const SkinnedMesh& m : meshes)
+      for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        glm::dvec3 p(0.0);
+        for (int k = 0; k < 4; ++k) {
+          const int j = m.joints[v][static_cast<std::size_t>(k)];
+          const TransformT<double>& x = model[static_cast<std::size_t>(j)];
+          const glm::dmat4 joint = glm::translate(glm::dmat4(1.0), x.translation) * glm::dmat4(glm::mat3_cast(x.rotation)) * glm::scale(glm::dmat4(1.0), x.scale);
+          p += double(m.weights[v][k]) * glm::dvec3(joint * glm::dmat4(m.inverse_bind[static_cast<std::size_t>(j)]) * glm::dvec4(glm::dvec3(m.positions[v]), 1.0));
+        }
+        skinned.push_back(p * 100.0);  // metres to the OBJ's cm
+      }
+    auto farthest = [](const std::vector<glm::dvec3>& from, const std::vector<glm::dvec3>& to) {
+      double worst = 0.0;
+      for (const glm::dvec3& a : from) {
+        double nearest = 1e300;
+        for (const glm::dvec3& b : to) nearest = std::min(nearest, glm::length(a - b));
+        worst = std::max(worst, nearest);
+      }
+      return worst;
+    };
+    const double skinned_to_obj = farthest(skinned, obj), obj_to_skinned = farthest(obj, skinned);
+    std::printf("%s frame %d: %zu skinned vertices, %zu OBJ vertices; farthest %.2e / %.2e cm\n", c.obj, frame, skinned.size(), obj.size(),
+                skinned_to_obj, obj_to_skinned);
+    EXPECT_LT(skinned_to_obj, 1e-3);
+    EXPECT_LT(obj_to_skinned, 1e-3);
   }
 }
 

@@ -366,6 +366,60 @@ ImportedClip ImportAssimpScene(const std::string& bytes, const std::string& file
   return result;
 }
 
+std::vector<SkinnedMesh> ReadAssimpSkinnedMeshes(const ImportedClip& clip, const ImportOptions& options) {
+  const std::string& path = clip.source.path;
+  const bool fbx = clip.source.format == SourceFormat::kFbx;
+  if (!fbx && clip.source.format != SourceFormat::kCollada) throw ImportError(path, "", "not a clip imported from FBX or Collada");
+  const AssimpSnapshot scene = ReadAssimpSnapshot(ReadFileBytes(path, options.limits.max_file_bytes), path, fbx ? "fbx" : "dae", options.limits);
+  if (scene.meshes.empty()) throw ImportError(path, "", "no skinned mesh");
+  // File coordinates to the clip's model space: the axis change, then metres.
+  glm::dmat4 to_model(1.0);
+  if (fbx) to_model = glm::scale(glm::dmat4(1.0), glm::dvec3(clip.source.unit_in_metres)) * glm::dmat4(FbxAxisConversion(scene, path));
+  // A bone's own coordinates are the file's scaled to metres (its frame already carries the axis change).
+  const glm::dmat4 to_metres = glm::scale(glm::dmat4(1.0), glm::dvec3(fbx ? clip.source.unit_in_metres : 1.0));
+  std::vector<glm::dmat4> global(scene.nodes.size());  // each node's bind transform, file coordinates
+  for (std::size_t n = 0; n < scene.nodes.size(); ++n)
+    global[n] = (scene.nodes[n].parent >= 0 ? global[static_cast<std::size_t>(scene.nodes[n].parent)] : glm::dmat4(1.0)) * ToGlm(scene.nodes[n].matrix);
+  const Skeleton& skeleton = *clip.clip.skeleton;
+  std::vector<SkinnedMesh> out;
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const AssimpSnapshot::Mesh& mesh = scene.meshes[m];
+    const std::string where = "mesh " + std::to_string(m);
+    SkinnedMesh skinned;
+    const glm::dmat4 mesh_to_model = to_model * global[static_cast<std::size_t>(mesh.node)];
+    for (const auto& p : mesh.positions) {
+      const glm::dvec4 q = mesh_to_model * glm::dvec4(p[0], p[1], p[2], 1.0);
+      if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) throw ImportError(path, where, "vertex position not finite");
+      skinned.positions.emplace_back(q);
+    }
+    skinned.triangles = mesh.triangles;
+    skinned.inverse_bind.assign(static_cast<std::size_t>(skeleton.joint_count()), glm::mat4(1.0f));
+    std::vector<std::vector<std::pair<double, int>>> influences(mesh.positions.size());
+    const glm::dmat4 model_to_mesh = glm::inverse(mesh_to_model);
+    for (const AssimpSnapshot::Bone& bone : mesh.bones) {
+      const int joint = skeleton.FindJoint(bone.name);
+      if (joint < 0) throw ImportError(path, where + " bone '" + bone.name + "'", "is not a joint of the clip");
+      skinned.inverse_bind[static_cast<std::size_t>(joint)] = glm::mat4(to_metres * ToGlm(bone.offset) * model_to_mesh);
+      for (const auto& [vertex, weight] : bone.weights)
+        if (std::isfinite(weight) && weight > 0) influences[vertex].emplace_back(weight, joint);
+    }
+    for (auto& list : influences) {
+      std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::array<std::int32_t, 4> joints{0, 0, 0, 0};
+      glm::vec4 weights(0.0f);
+      double total = 0.0;
+      for (std::size_t k = 0; k < std::min<std::size_t>(4, list.size()); ++k) total += list[k].first;
+      for (std::size_t k = 0; k < std::min<std::size_t>(4, list.size()); ++k)
+        joints[k] = list[k].second, weights[static_cast<int>(k)] = static_cast<float>(list[k].first / total);
+      if (list.empty()) weights.x = 1.0f;
+      skinned.joints.push_back(joints);
+      skinned.weights.push_back(weights);
+    }
+    out.push_back(std::move(skinned));
+  }
+  return out;
+}
+
 ImportedClip ImportAssimpFile(const std::string& path, const ImportOptions& options) {
   const std::string bytes = ReadFileBytes(path, options.limits.max_file_bytes);
   const std::string ext = Lower(std::filesystem::path(path).extension().string());

@@ -109,6 +109,7 @@ std::string Snapshot(const std::string& bytes, const std::string& hint, const In
   std::vector<std::pair<const aiNode*, int>> stack = {{scene->mRootNode, -1}};
   Writer nodes;
   std::uint64_t count = 0;
+  std::vector<int> node_of_mesh(scene->mMeshes ? scene->mNumMeshes : 0, -1);
   while (!stack.empty()) {
     const auto [n, p] = stack.back();
     stack.pop_back();
@@ -122,6 +123,8 @@ std::string Snapshot(const std::string& bytes, const std::string& hint, const In
     const ai_real* m = &n->mTransformation.a1;
     for (int i = 0; i < 16; ++i) nodes.Real(m[i]);
     const int index = static_cast<int>(count - 1);
+    for (unsigned i = 0; n->mMeshes && i < n->mNumMeshes; ++i)
+      if (n->mMeshes[i] < node_of_mesh.size() && node_of_mesh[n->mMeshes[i]] < 0) node_of_mesh[n->mMeshes[i]] = index;
     for (unsigned c = n->mChildren ? n->mNumChildren : 0; c-- > 0;)
       if (n->mChildren[c]) stack.push_back({n->mChildren[c], index});
   }
@@ -179,6 +182,37 @@ std::string Snapshot(const std::string& bytes, const std::string& hint, const In
   }
   w.Size(numbers.size());
   for (const auto& [k, v] : numbers) w.Text(k), w.Real(v);
+  // The skinned meshes: positions, triangles, bones with their offsets and weights.
+  std::vector<unsigned> skinned;
+  for (unsigned i = 0; scene->mMeshes && i < scene->mNumMeshes; ++i)
+    if (scene->mMeshes[i] && scene->mMeshes[i]->mBones && scene->mMeshes[i]->mNumBones && scene->mMeshes[i]->mVertices &&
+        !IsAssimpSkeletonMesh(*scene, *scene->mMeshes[i]) && node_of_mesh[i] >= 0)
+      skinned.push_back(i);
+  w.Size(skinned.size());
+  for (const unsigned i : skinned) {
+    const aiMesh& mesh = *scene->mMeshes[i];
+    w.Size(static_cast<std::uint64_t>(node_of_mesh[i]));
+    w.Size(mesh.mNumVertices);
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) w.Real(mesh.mVertices[v].x), w.Real(mesh.mVertices[v].y), w.Real(mesh.mVertices[v].z);
+    std::vector<std::uint32_t> triangles;
+    for (unsigned f = 0; mesh.mFaces && f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      for (unsigned k = 2; face.mIndices && k < face.mNumIndices; ++k)
+        triangles.insert(triangles.end(), {face.mIndices[0], face.mIndices[k - 1], face.mIndices[k]});
+    }
+    w.Size(triangles.size());
+    for (const std::uint32_t t : triangles) w.Size(t);
+    w.Size(mesh.mNumBones);
+    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+      const aiBone* bone = mesh.mBones[b];
+      w.Text(bone ? bone->mName.C_Str() : "");
+      const ai_real* m = bone ? &bone->mOffsetMatrix.a1 : nullptr;
+      for (int k = 0; k < 16; ++k) w.Real(m ? m[k] : (k % 5 == 0 ? 1.0 : 0.0));
+      const unsigned weights = bone && bone->mWeights ? bone->mNumWeights : 0;
+      w.Size(weights);
+      for (unsigned k = 0; k < weights; ++k) w.Size(bone->mWeights[k].mVertexId), w.Real(bone->mWeights[k].mWeight);
+    }
+  }
   return w.out;
 }
 
@@ -219,6 +253,23 @@ AssimpSnapshot Parse(const std::string& wire, const std::string& file) {
   }
   s.numbers.resize(r.Size(r.left() / 8));
   for (auto& [k, v] : s.numbers) k = r.Text(), v = r.Real();
+  s.meshes.resize(r.Size(r.left() / 8));
+  for (AssimpSnapshot::Mesh& m : s.meshes) {
+    m.node = static_cast<int>(r.Size(s.nodes.empty() ? 0 : s.nodes.size() - 1));
+    m.positions.resize(r.Size(r.left() / 24));
+    for (auto& p : m.positions)
+      for (double& x : p) x = r.Real();
+    m.triangles.resize(r.Size(r.left() / 8));
+    for (std::uint32_t& t : m.triangles) t = static_cast<std::uint32_t>(r.Size(m.positions.empty() ? 0 : m.positions.size() - 1));
+    m.bones.resize(r.Size(r.left() / 8));
+    for (AssimpSnapshot::Bone& b : m.bones) {
+      b.name = r.Text();
+      for (double& x : b.offset) x = r.Real();
+      b.weights.resize(r.Size(r.left() / 16));
+      for (auto& [vertex, weight] : b.weights)
+        vertex = static_cast<std::uint32_t>(r.Size(m.positions.empty() ? 0 : m.positions.size() - 1)), weight = r.Real();
+    }
+  }
   return s;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,6 +29,17 @@ struct AssimpSnapshot {
     std::string node;
     Keys paths[3];  // position, rotation, scaling
   };
+  struct Bone {
+    std::string name;
+    std::array<double, 16> offset{};                      // mesh space to bone space at bind, row-major
+    std::vector<std::pair<std::uint32_t, double>> weights;  // (vertex, weight)
+  };
+  struct Mesh {
+    int node = -1;                                 // the node that holds it
+    std::vector<std::array<double, 3>> positions;  // in that node's frame
+    std::vector<std::uint32_t> triangles;          // 3 vertex indices each (polygons as fans)
+    std::vector<Bone> bones;
+  };
   struct Animation {
     std::string name;
     double ticks_per_second = 0.0;  // 0: the file states none
@@ -38,6 +50,7 @@ struct AssimpSnapshot {
   std::vector<std::string> not_bones; // the scene's cameras and lights
   std::vector<Animation> animations;
   std::vector<std::pair<std::string, double>> numbers;  // the numeric metadata (FBX global settings)
+  std::vector<Mesh> meshes;  // the skinned ones (not Assimp's stand-in skeleton mesh)
 
   std::optional<double> Number(const std::string& key) const;
 };
