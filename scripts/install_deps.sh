@@ -6,6 +6,7 @@ packages=(cmake ninja-build make g++ pkg-config
           libeigen3-dev libspectra-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
           libnanoflann-dev libpng-dev libjpeg-dev libdraco-dev libassimp-dev
           pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module (python/)
+          python3-setuptools python3-wheel python3-pip python3-venv  # pip install --no-build-isolation .
           python3-dask python3-distributed                        # examples/python/bake_library.py
           googletest libgtest-dev libbenchmark-dev
           mono-mcs mono-runtime          # the C API's C# consumer test

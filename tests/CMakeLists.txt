@@ -162,7 +162,7 @@ endif()
 # The Python module (python/): its pytest suite and the notebook-style example,
 # with Debian's Python and the module built here.
 if(TARGET _wavanim)
-  set(wavanim_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WAVANIM_TOOL=$<TARGET_FILE:wavanim>")
+  set(wavanim_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WAVANIM_TOOL=$<TARGET_FILE:wavanim>;WAVANIM_BUILD_DIR=${PROJECT_BINARY_DIR}")
   add_test(NAME python_tests COMMAND ${WAVANIM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
   add_test(NAME python_quickstart COMMAND ${WAVANIM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/quickstart.py ${CMAKE_CURRENT_BINARY_DIR}/python_quickstart)
   set_tests_properties(python_tests python_quickstart PROPERTIES ENVIRONMENT "${wavanim_python_env}")
