@@ -85,3 +85,27 @@ def test_a_killed_run_leaves_whole_assets_and_the_next_run_completes_it(library,
     assert rerun.returncode == 0, rerun.stderr
     expected = f"8 clips: {8 - done} baked, {done} up to date" if done < 8 else "8 clips: 8 up to date"
     assert expected in rerun.stdout, (rerun.stdout, done)
+
+
+def data_dir():
+    for candidate in (os.environ.get("WAVANIM_DATA"), os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data")):
+        if candidate and os.path.isdir(os.path.join(candidate, "cmu-amc")):
+            return candidate
+    return None
+
+
+def test_real_clips_bake_to_the_bytes_of_wavanim_bake_dir(tmp_path):
+    """On CMU subject 49 of ../shared/data (three AMC clips): the library bake
+    on two workers writes the same files as `wavanim bake DIR -o OUTDIR`."""
+    data = data_dir()
+    if not data:
+        pytest.skip("../shared/data not found (set WAVANIM_DATA to the data folder)")
+    subject = os.path.join(data, "cmu-amc", "49")
+    result = run_library(subject, tmp_path / "dask")
+    assert result.returncode == 0, result.stderr
+    subprocess.run([TOOL, "bake", subject, "-o", str(tmp_path / "cli"), "--max-error", "0.05", "--quiet"], check=True, stdout=subprocess.DEVNULL)
+    assets = sorted(f for f in os.listdir(tmp_path / "dask") if f.endswith(".wclip"))
+    assert len(assets) == 3
+    for name in assets:
+        assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
