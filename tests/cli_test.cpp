@@ -181,6 +181,8 @@ TEST_F(Cli, EvalPoserReportsEveryMethod) {
   // Leave one folder out: each folder is tested once; the table pools both folds.
   const Result folds = RunTool("eval-poser --folds " + Path("train") + "," + Path("test") + " --max-poses 3 --components 2 --factors 2 --json");
   ASSERT_EQ(folds.exit_code, 0) << folds.out;
+  // Each folder holds the walk as .bvh and as .glb: one clip, read once.
+  EXPECT_NE(folds.out.find("skipped " + Path("train/walk.glb")), std::string::npos) << folds.out;
   const auto f = nlohmann::json::parse(folds.out.substr(folds.out.find('{')));
   ASSERT_EQ(f["folds"].size(), 2u);
   EXPECT_EQ(f["folds"][0]["test"], Path("train"));

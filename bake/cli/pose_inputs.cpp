@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include "wavanim/base/error.h"
 #include "wavanim/bake/folder_walk.h"
@@ -39,8 +40,17 @@ std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs
       files.push_back(input);
       continue;
     }
+    // One clip exported twice (walk.bvh and walk.glb side by side) is one
+    // clip: the first of a folder's files with one name (sorted: .amc, .bvh,
+    // .dae, .fbx, .glb, .gltf) is kept.
     std::vector<std::string> found;
-    for (const fs::path& p : FilesUnder(input, IsClipFileName)) found.push_back(p.string());
+    std::set<std::string> stems;
+    for (const fs::path& p : FilesUnder(input, IsClipFileName)) {
+      std::string stem = (p.parent_path() / p.stem()).string();
+      if (stem.ends_with(".acl")) stem.resize(stem.size() - 4);
+      if (stems.insert(stem).second) found.push_back(p.string());
+      else std::fprintf(stderr, "warning: skipped %s: another file of that name in its folder is read\n", p.string().c_str());
+    }
     if (found.empty()) throw Error(input + ": no clip files (.amc, .bvh, .glb, .gltf, .fbx, .dae, .acl.sjson) in this folder");
     files.insert(files.end(), found.begin(), found.end());
   }

@@ -17,7 +17,9 @@ std::vector<std::string> SplitList(const std::string& list);
 // --folds: every folder but the one held out (index `held`), the training set of that fold.
 std::vector<std::string> OtherFolds(const std::vector<std::string>& folds, std::size_t held);
 
-// Files named directly, and every clip file (IsClipFileName) under named folders (sorted).
+// Files named directly, and every clip file (IsClipFileName) under named
+// folders (sorted), one per name in a folder (walk.bvh beside walk.glb: the
+// .bvh, with a warning).
 std::vector<std::string> CollectClipFiles(const std::vector<std::string>& inputs);
 
 struct PoseInputs {
