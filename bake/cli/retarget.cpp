@@ -57,10 +57,13 @@ int Retarget(const std::vector<std::string>& argv) {
     for (int j = 0; j < t.joint_count(); ++j)
       std::fprintf(stderr, "  %-20s <- %s\n", t.joints[j].name.c_str(),
                    map.source_of[j] >= 0 ? source.clip.skeleton->joints[map.source_of[j]].name.c_str() : "(rest)");
-    if (options.reference_frame == RetargetOptions::kAutomatic) {
-      const int frame = ChooseReferenceFrame(source.clip);
-      if (frame >= 0) std::fprintf(stderr, "reference pose: frame %d (the rest pose of %s does not stand upright)\n", frame, args.positional()[0].c_str());
-    }
+  }
+  // The automatic choice made once here, so that it can be said and need not be made again by the retarget.
+  if (options.reference_frame == RetargetOptions::kAutomatic) {
+    const int frame = ChooseReferenceFrame(source.clip);
+    options.reference_frame = frame >= 0 ? frame : RetargetOptions::kRestPose;
+    if (frame >= 0 && !args.flag("quiet"))
+      std::fprintf(stderr, "reference pose: frame %d (the rest pose of %s does not stand upright)\n", frame, args.positional()[0].c_str());
   }
   target.clip = RetargetClip(source.clip, target.clip.skeleton, map, options);
   target.source.animation_name = source.source.animation_name;

@@ -1,7 +1,6 @@
 #include "wavanim/bake/import/assimp_scene.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -14,6 +13,7 @@
 #include "assimp_snapshot.h"
 #include "resample_rate.h"
 
+#include "wavanim/bake/folder_walk.h"
 #include "wavanim/base/error.h"
 #include "wavanim/base/input_limits.h"
 #include "wavanim/base/number_format.h"
@@ -125,16 +125,16 @@ std::string Number(double value) {
   return out;
 }
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
+// Assimp's format hint for a file: its extension ("fbx", "dae"), FBX when it has none.
+std::string FormatHint(const std::string& path) {
+  const std::string ext = LowerExtension(path);
+  return ext.empty() ? "fbx" : ext.substr(1);
 }
 
 }  // namespace
 
 std::vector<std::string> AssimpAnimationNames(const std::string& path, const ImportOptions& options) {
-  const std::string ext = Lower(std::filesystem::path(path).extension().string());
-  const AssimpSnapshot scene = ReadAssimpSnapshot(ReadFileBytes(path, options.limits.max_file_bytes), path, ext.empty() ? "fbx" : ext.substr(1), options.limits);
+  const AssimpSnapshot scene = ReadAssimpSnapshot(ReadFileBytes(path, options.limits.max_file_bytes), path, FormatHint(path), options.limits);
   std::vector<std::string> names;
   for (const AssimpSnapshot::Animation& a : scene.animations) names.push_back(a.name);
   return names;
@@ -142,7 +142,7 @@ std::vector<std::string> AssimpAnimationNames(const std::string& path, const Imp
 
 ImportedClip ImportAssimpScene(const std::string& bytes, const std::string& file, const std::string& format_hint, const ImportOptions& options) {
   const AssimpSnapshot scene = ReadAssimpSnapshot(bytes, file, format_hint, options.limits);
-  const bool fbx = Lower(format_hint) == "fbx";
+  const bool fbx = format_hint == "fbx";
   const std::vector<AssimpSnapshot::Node>& nodes = scene.nodes;  // depth-first: parents first, the root node is node 0
   if (nodes.empty()) throw ImportError(file, "", "the scene has no nodes");
   std::unordered_map<std::string, int> node_of_name;
@@ -422,8 +422,7 @@ std::vector<SkinnedMesh> ReadAssimpSkinnedMeshes(const ImportedClip& clip, const
 
 ImportedClip ImportAssimpFile(const std::string& path, const ImportOptions& options) {
   const std::string bytes = ReadFileBytes(path, options.limits.max_file_bytes);
-  const std::string ext = Lower(std::filesystem::path(path).extension().string());
-  return ImportAssimpScene(bytes, path, ext.empty() ? "fbx" : ext.substr(1), options);
+  return ImportAssimpScene(bytes, path, FormatHint(path), options);
 }
 
 }  // namespace wavanim

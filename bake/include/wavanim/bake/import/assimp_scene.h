@@ -12,7 +12,7 @@
 
 namespace wavanim {
 
-// `format_hint` is the file's extension without the dot ("fbx", "dae").
+// `format_hint` is the file's extension without the dot, lower case ("fbx", "dae").
 // ImportOptions::gltf_animation names the take (name or index; empty: the
 // first). Throws ImportError naming the file for what Assimp cannot read and
 // for what it read but wavanim cannot use (no animation and no skin, key
