@@ -75,7 +75,8 @@ for r in "${runs[@]}"; do
   esac
 done
 
-# The summary: per run and method, mean / median / p90 cm and ms median / p99.
+# The summary: per run and method, mean / median / p90 cm and ms median / p99;
+# then per test folder of the leave-one-out runs, mean cm over the seeds (ik / ppca / mfa).
 python3 - "$out" <<'EOF'
 import json, os, sys
 out = sys.argv[1]
@@ -87,4 +88,10 @@ for name in sorted(f[:-5] for f in os.listdir(out) if f.endswith('.json') and f 
     for method, m in j.get('methods', {}).items():
         print(f"{name:14s} {method:6s} mean {m['mean_cm']:.2f} median {m['median_cm']:.2f} p90 {m['p90_cm']:.2f} "
               f"ms {m['ms_median']:.2f} / {m['ms_p99']:.2f}")
+    folds = {}
+    for f in j.get('folds', []):
+        folds.setdefault(f['test'], []).append(f)
+    for test, runs in folds.items():
+        mean = lambda k: sum(r['mean_cm'][k] for r in runs) / len(runs)
+        print(f"{name:14s} fold {os.path.basename(test)}: {mean('ik'):.2f} / {mean('ppca'):.2f} / {mean('mfa'):.2f} ({runs[0]['poses']} poses)")
 EOF
