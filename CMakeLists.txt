@@ -35,7 +35,11 @@ option(WAVANIM_PYTHON "Build the wavanim Python module (python/; pybind11, NumPy
 include(GNUInstallDirs)
 include(cmake/WavanimWarnings.cmake)
 
-find_package(glm CONFIG REQUIRED)
+if(EMSCRIPTEN)
+  include(cmake/WasmDependencies.cmake)
+else()
+  find_package(glm CONFIG REQUIRED)
+endif()
 
 if(WAVANIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -73,6 +77,22 @@ function(wavanim_unoptimised_under_sanitizers target)
     target_compile_options(${target} PRIVATE -O0)
   endif()
 endfunction()
+
+# The WebAssembly build (emcmake; scripts/build_web.sh): the runtime, the
+# readers, the codec and the poser for the browser viewer (web/), nothing else.
+if(EMSCRIPTEN)
+  # Native WebAssembly exceptions: the readers report bad input by throwing.
+  add_compile_options(-fwasm-exceptions)
+  add_link_options(-fwasm-exceptions)
+  set(WAVANIM_BUILD_TESTS OFF)
+  add_subdirectory(runtime)
+  add_subdirectory(base)
+  add_subdirectory(pose_prior)
+  add_subdirectory(ik)
+  add_subdirectory(bake)
+  add_subdirectory(web/wasm)
+  return()
+endif()
 
 # The Python module is a shared object that links the static libraries.
 if(WAVANIM_PYTHON)

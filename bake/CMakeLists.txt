@@ -17,11 +17,10 @@ add_library(wavanim_bake
   src/synthetic_walk.cpp
   src/unit_guess.cpp
   src/utf8.cpp
+  src/wclip_sampler.cpp
   src/import/import.cpp
   src/import/acl_sjson.cpp
   src/import/asf_amc.cpp
-  src/import/assimp_scene.cpp
-  src/import/assimp_snapshot.cpp
   src/import/resample_rate.cpp
   src/import/bvh.cpp
   src/import/gltf.cpp
@@ -42,20 +41,34 @@ add_library(wavanim_bake
   src/codec/wavelet_clip_encoder.cpp
   src/codec/wavelet_clip_writer.cpp
 )
+# FBX and Collada through Assimp, in a child process: not in the WebAssembly
+# build (no Assimp, no fork), whose import says so for those files.
+if(NOT EMSCRIPTEN)
+  target_sources(wavanim_bake PRIVATE src/import/assimp_scene.cpp src/import/assimp_snapshot.cpp)
+  target_link_libraries(wavanim_bake PRIVATE assimp::assimp)
+  target_compile_definitions(wavanim_bake PRIVATE WAVANIM_HAVE_ASSIMP)
+endif()
 add_library(wavanim::bake ALIAS wavanim_bake)
 target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
+target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)
 
+if(EMSCRIPTEN)
+  return()
+endif()
+
 # The commands as a library: the tool, and the Python module (python/), run them.
 add_library(wavanim_cli STATIC cli/arguments.cpp cli/bake.cpp cli/compare.cpp cli/convert.cpp cli/demo.cpp cli/eval_poser.cpp cli/eval_prior.cpp
-  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/prior_rig_solve.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/rd.cpp
+  cli/inspect.cpp cli/pose.cpp cli/pose_inputs.cpp cli/prior_rig_solve.cpp cli/retarget.cpp cli/train_prior.cpp cli/wclip_commands.cpp cli/view.cpp cli/rd.cpp
   cli/simulate_sensors.cpp cli/synthesis_commands.cpp cli/synthesis_inputs.cpp cli/eval_synth.cpp cli/check_sensor_model.cpp
   cli/capture_commands.cpp cli/capture_inputs.cpp cli/draco_baseline.cpp cli/eval_cloud.cpp)
 target_include_directories(wavanim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(wavanim_cli PUBLIC wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture PRIVATE draco::draco nlohmann_json::nlohmann_json)
+# cpp-httplib (Debian's, a compiled library): `wavanim view`'s loopback server.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(wavanim_cli PUBLIC wavanim::bake wavanim::pose_prior wavanim::ik wavanim_synthesis wavanim_capture PRIVATE draco::draco nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 wavanim_warnings(wavanim_cli)
 wavanim_unoptimised_under_sanitizers(wavanim_cli)
 target_precompile_headers(wavanim_cli PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <glm/glm.hpp> <string> <vector>)

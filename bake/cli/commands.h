@@ -21,6 +21,8 @@ int Pose(const std::vector<std::string>& args);
 int Bake(const std::vector<std::string>& args);
 int Export(const std::vector<std::string>& args);
 int Eval(const std::vector<std::string>& args);
+int Sample(const std::vector<std::string>& args);
+int View(const std::vector<std::string>& args);
 int Rd(const std::vector<std::string>& args);
 int WaveletBasis(const std::vector<std::string>& args);
 int SimulateSensorsCommand(const std::vector<std::string>& args);

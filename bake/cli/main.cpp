@@ -30,6 +30,8 @@ const char* kUsage =
     "  bake         compress a clip (or a folder of clips) into wavelet clip assets (.wclip)\n"
     "  export       decode a .wclip to BVH or glTF\n"
     "  eval         the metrics of a .wclip against its original, as JSON\n"
+    "  sample       joint positions of a .wclip as the runtime samples them, as JSON\n"
+    "  view         open clips, assets and reports in the browser viewer (serves 127.0.0.1 only)\n"
     "  rd           rate-distortion sweep (PCA, standard, optimized, foot IK) as CSV and SVG\n"
     "  wavelet-basis  plot the wavelet synthesis functions (docs/wavelets.md)\n"
     "  simulate-sensors  read virtual body-worn accelerometers (gyroscopes, trackers) from a clip into CSV\n"
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
       {"bake", wavanim::cli::Bake},
       {"export", wavanim::cli::Export},
       {"eval", wavanim::cli::Eval},
+      {"sample", wavanim::cli::Sample},
+      {"view", wavanim::cli::View},
       {"rd", wavanim::cli::Rd},
       {"wavelet-basis", wavanim::cli::WaveletBasis},
       {"simulate-sensors", wavanim::cli::SimulateSensorsCommand},

@@ -33,14 +33,14 @@ std::string JoinNames(const std::vector<std::string>& names) {
 int TrainPrior(const std::vector<std::string>& argv) {
   std::set<std::string> valued = kImportOptionNames;
   valued.insert({"output", "components", "factors", "fps", "iterations", "seed", "threads", "report", "psi-floor", "background", "retarget", "ensemble",
-                 "training-skeleton", "subject-cap"});
+                 "training-skeleton", "subject-cap", "limit-margin"});
   const Arguments args(argv, valued, {"cv", "quiet", "mirror", "no-held-out"});
   if (args.help()) {
     std::printf(
         "usage: wavanim train-prior INPUTS... -o OUT.wprior [--components K] [--factors q] [--background W]\n"
         "                           [--fps F] [--iterations N] [--seed S] [--threads T] [--psi-floor F]\n"
         "                           [--training-skeleton FILE] [--subject-cap N] [--mirror] [--retarget DIR[,DIR...]]\n"
-        "                           [--ensemble R] [--cv | --no-held-out] [--report FILE.json]\n\n"
+        "                           [--ensemble R] [--cv | --no-held-out] [--limit-margin RAD] [--report FILE.json]\n\n"
         "Trains a Mixture of Factor Analyzers pose prior (docs/pose_prior.md). INPUTS are clip files or\n"
         "folders (every clip file below them: .amc, .bvh, .glb, .fbx, ...), of any skeletons: the prior is\n"
         "of one skeleton layout (--training-skeleton FILE's, else the layout of the most subjects), and\n"
@@ -58,7 +58,8 @@ int TrainPrior(const std::vector<std::string>& argv) {
         "(docs/pose_prior.md#background; 0: the paper's MFA). --mirror: train on the training clips and their\n"
         "left/right mirror images (docs/pose_prior.md#mirror). --retarget: also train on these clips, never\n"
         "held out. --ensemble R: average R mixtures trained from seeds S, S+1, ... into one of R K components\n"
-        "(docs/pose_prior.md#ensemble).\n"
+        "(docs/pose_prior.md#ensemble). --limit-margin RAD: each DOF may leave the data's range (its 0.5th to 99.5th\n"
+        "percentile) by RAD radians in the poser (default 0; a prior of a few clips that an editor poses beyond them).\n"
         "Defaults: K = 10, q = 10, background 0.2 (the held-out-subject likelihood and the poser's error\n"
         "chose them: docs/pose_prior.md#defaults; the paper's K = 70, q = 5 without a background scores below\n"
         "a single Gaussian on new people), poses at 30 per second, 100 EM iterations, seed 1, all cores.\n\n%s",
@@ -171,7 +172,9 @@ int TrainPrior(const std::vector<std::string>& argv) {
   const EmResult result = TrainMfa(train.poses, train.measured, options);
   const double train_seconds = Seconds(train_start);
 
-  PriorAsset asset = MakePriorAsset(train, result.model);
+  const double margin = args.number("limit-margin", 0.0);
+  if (!(margin >= 0.0) || margin > 3.2) throw UsageError("--limit-margin must be in [0, 3.2] radians");
+  PriorAsset asset = MakePriorAsset(train, result.model, 0.5, margin);
   asset.gaussian = GaussianPrior::Fit(train.poses, train.measured, VarianceFloor(train.poses, train.measured, options));
   // The training skeleton, so that `wavanim pose` can serve other rigs through retargeting.
   asset.skeleton_section = WriteSkeletonSection(*inputs.reference, inputs.clips.front().source.unit_in_metres);

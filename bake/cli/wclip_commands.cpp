@@ -1,5 +1,6 @@
-// `wavanim export` (a .wclip back to BVH / glTF) and `wavanim eval` (the
-// metrics of a .wclip against its original).
+// `wavanim export` (a .wclip back to BVH / glTF), `wavanim eval` (the
+// metrics of a .wclip against its original) and `wavanim sample` (joint
+// positions as the runtime samples them).
 #include <cstdio>
 #include <filesystem>
 
@@ -13,6 +14,8 @@
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
+#include "wavanim/bake/wclip_sampler.h"
+#include "wavanim/base/text_scanner.h"
 
 namespace wavanim::cli {
 
@@ -72,6 +75,72 @@ int Eval(const std::vector<std::string>& argv) {
   j["foot_contact_error_cm"] = feet.mean_error_cm;
   j["foot_contact_max_error_cm"] = feet.max_error_cm;
   std::printf("%s\n", JsonText(j).c_str());
+  return 0;
+}
+
+int Sample(const std::vector<std::string>& argv) {
+  const Arguments args(argv, {"times", "count", "lod", "timing"}, {"loop"});
+  if (args.help()) {
+    std::printf("usage: wavanim sample IN.wclip [--count N | --times T1,T2,...] [--lod L] [--loop]\n"
+                "       wavanim sample IN.wclip --timing CALLS\n\n"
+                "Samples a wavelet clip with the runtime (SamplingJob, then model space) and prints the joints' model-space\n"
+                "positions (metres) as JSON: {\"clip\", \"joints\", \"times\", \"positions\": [time][joint][xyz]}.\n"
+                "--count N: N times evenly over the clip (default 20); --times: the given seconds; --lod: the level of\n"
+                "detail (0 = full); --loop: times wrap around the clip.\n"
+                "--timing CALLS: instead, the cost of one sampled pose (ns) over CALLS calls of forward playback at 60 Hz\n"
+                "and CALLS at random times, as JSON (the viewer measures its WebAssembly build with the same code).\n");
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError("expected one .wclip file");
+  const std::string& path = args.positional()[0];
+  WclipSampler sampler;
+  sampler.LoadFile(path);
+  if (args.value("timing")) {
+    const double calls = args.number("timing", 0);
+    if (calls < 1 || calls > 1e8 || calls != static_cast<int>(calls)) throw UsageError("--timing must be an integer number of calls in [1, 100000000]");
+    const WclipSampler::SamplingCost cost = sampler.MeasureSamplingCost(static_cast<int>(calls));
+    nlohmann::ordered_json j;
+    j["clip"] = path;
+    j["calls"] = static_cast<int>(calls);
+    j["forward_ns"] = cost.forward_ns;
+    j["random_ns"] = cost.random_ns;
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
+  }
+  std::vector<double> times;
+  if (const auto list = args.value("times")) {
+    std::size_t begin = 0;
+    while (begin <= list->size()) {
+      const std::size_t end = std::min(list->find(',', begin), list->size());
+      const auto t = ParseFiniteDouble(std::string_view(*list).substr(begin, end - begin));
+      if (!t) throw UsageError("--times: '" + list->substr(begin, end - begin) + "' is not a number of seconds");
+      times.push_back(*t);
+      begin = end + 1;
+    }
+  } else {
+    const double count = args.number("count", 20);
+    if (count < 1 || count > 100000 || count != static_cast<int>(count)) throw UsageError("--count must be an integer in [1, 100000]");
+    const double duration = sampler.clip().duration();
+    for (int i = 0; i < static_cast<int>(count); ++i) times.push_back(count > 1 ? duration * i / (count - 1) : 0.0);
+  }
+  const double lod = args.number("lod", 0);
+  if (lod < 0 || lod > sampler.clip().detail_levels() || lod != static_cast<int>(lod))
+    throw UsageError("--lod must be an integer in [0, " + std::to_string(sampler.clip().detail_levels()) + "]");
+  const int n = sampler.skeleton().joint_count();
+  nlohmann::ordered_json j;
+  j["clip"] = path;
+  j["joints"] = nlohmann::json::array();
+  for (const Joint& joint : sampler.skeleton().joints) j["joints"].push_back(joint.name);
+  j["times"] = times;
+  j["positions"] = nlohmann::json::array();
+  std::vector<float> xyz(3 * static_cast<std::size_t>(n));
+  for (const double t : times) {
+    sampler.SamplePositions(static_cast<float>(t), args.flag("loop"), static_cast<int>(lod), xyz);
+    nlohmann::ordered_json pose = nlohmann::ordered_json::array();
+    for (int k = 0; k < n; ++k) pose.push_back({xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]});
+    j["positions"].push_back(std::move(pose));
+  }
+  std::printf("%s\n", j.dump().c_str());
   return 0;
 }
 

@@ -31,4 +31,19 @@ std::optional<std::filesystem::path> DefaultPriorPath() {
   return std::nullopt;
 }
 
+std::optional<std::filesystem::path> ViewerPagePath() {
+  std::error_code error;
+  auto page = [&](const std::filesystem::path& folder) { return std::filesystem::is_regular_file(folder / "index.html", error); };
+  if (const char* named = std::getenv("WAVANIM_WEB"); named && *named) {
+    if (!page(named)) throw Error(std::string("WAVANIM_WEB names ") + named + ", which holds no index.html");
+    return std::filesystem::path(named);
+  }
+  if (const std::filesystem::path folder = ExecutableFolder(); !folder.empty())
+    if (const std::filesystem::path beside = folder.parent_path() / "share" / "wavanim" / "web"; page(beside)) return beside;
+#ifdef WAVANIM_BUILD_TREE
+  if (const std::filesystem::path built = std::filesystem::path(WAVANIM_BUILD_TREE) / "share" / "wavanim" / "web"; page(built)) return built;
+#endif
+  return std::nullopt;
+}
+
 }  // namespace wavanim

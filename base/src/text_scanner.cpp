@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "floating_chars.h"
 #include "wavanim/base/error.h"
 
 namespace wavanim {
@@ -17,7 +18,7 @@ std::optional<double> ParseFiniteDouble(std::string_view token) {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   if (token.empty() || token.front() == '+') return std::nullopt;
   double value = 0.0;
-  const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  const auto [end, ec] = detail::FromCharsDouble(token.data(), token.data() + token.size(), value);
   if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(value)) return std::nullopt;
   return value;
 }

@@ -23,4 +23,10 @@ std::optional<std::filesystem::path> DefaultPriorPath();
 // install puts it: share/wavanim/default.wprior under `prefix`.
 std::filesystem::path DefaultPriorUnder(const std::filesystem::path& prefix);
 
+// The browser viewer's built page (scripts/build_web.sh writes it into
+// share/wavanim/web of a build tree; the install puts it beside the prior):
+// $WAVANIM_WEB when set, else the same search as DefaultPriorPath; nothing
+// when no folder with an index.html is found.
+std::optional<std::filesystem::path> ViewerPagePath();
+
 }  // namespace wavanim

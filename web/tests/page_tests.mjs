@@ -1,0 +1,222 @@
+// The viewer page in Debian's Chromium (playwright-core, no browser download):
+// no console error, the WebAssembly decode against the native one, the player,
+// error view and poser on screen (screenshots checked for the character's
+// pixels where its joints project), blending, a scripted drag, and the speed
+// of the WebAssembly build beside the native one.
+import { writeFileSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
+import { check, assert, run, startViewer } from './harness.mjs';
+
+const kBackground = [0x1d, 0x20, 0x27];  // the scene's background colour (main.js)
+
+// Fraction of `points` (page pixels) with a non-background pixel within
+// `radius` in the screenshot.
+function coveredFraction(png, points, radius = 3) {
+  let covered = 0;
+  for (const [x, y] of points) {
+    let hit = false;
+    for (let dy = -radius; dy <= radius && !hit; ++dy)
+      for (let dx = -radius; dx <= radius && !hit; ++dx) {
+        const px = Math.round(x) + dx, py = Math.round(y) + dy;
+        if (px < 0 || py < 0 || px >= png.width || py >= png.height) continue;
+        const i = 4 * (py * png.width + px);
+        const d = Math.abs(png.data[i] - kBackground[0]) + Math.abs(png.data[i + 1] - kBackground[1]) + Math.abs(png.data[i + 2] - kBackground[2]);
+        hit = d > 60;
+      }
+    if (hit) ++covered;
+  }
+  return covered / points.length;
+}
+
+// Fraction of pixels of the view (right of the panel) that are background: a blank canvas is 1.
+function backgroundFraction(png, left) {
+  let background = 0, all = 0;
+  for (let y = 0; y < png.height; y += 4)
+    for (let x = left; x < png.width; x += 4) {
+      const i = 4 * (y * png.width + x);
+      const d = Math.abs(png.data[i] - kBackground[0]) + Math.abs(png.data[i + 1] - kBackground[1]) + Math.abs(png.data[i + 2] - kBackground[2]);
+      if (d < 12) ++background;
+      ++all;
+    }
+  return background / all;
+}
+
+async function screenshotWithJoints(page, out, name) {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const joints = await page.evaluate(() => window.wavanim.projectedJoints());
+  const buffer = await page.screenshot();
+  writeFileSync(join(out, `${name}.png`), buffer);
+  const png = PNG.sync.read(buffer);
+  const fraction = coveredFraction(png, joints);
+  assert(fraction >= 0.9, `${name}: only ${(100 * fraction).toFixed(0)} % of the ${joints.length} projected joints have the character's pixels`);
+  const blank = backgroundFraction(png, 330);
+  assert(blank < 0.995, `${name}: the view is blank (${(100 * blank).toFixed(1)} % background)`);
+  // The same check must fail away from the character: the pixels are the character's, not everywhere.
+  const shifted = joints.map(([x, y]) => [x + 180, y + 500]);
+  assert(coveredFraction(png, shifted) < 0.5, `${name}: the screenshot is covered everywhere, not only where the joints are`);
+  return joints;
+}
+
+const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
+
+export async function pageTests(wavanim, fx, out) {
+  const shots = join(out, 'screenshots');
+  mkdirSync(shots, { recursive: true });
+  const { url, process: server } = await startViewer(wavanim, [fx.bvh, fx.wclip, fx.svg, fx.report, '--prior', fx.prior]);
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const speed = {};
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const consoleErrors = [];
+    page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+    page.on('pageerror', (e) => consoleErrors.push(String(e)));
+
+    await check('the page loads the module and the served files with no console error', async () => {
+      await page.goto(url);
+      await page.waitForFunction(() => window.wavanim?.ready === true, null, { timeout: 60000 });
+      const names = await page.evaluate(() => window.wavanim.clipNames());
+      assert(names.join() === 'walk.bvh,walk.wclip', `clips ${names}`);
+      const statusText = await page.textContent('#status');
+      assert(statusText.trim() === '', `status: ${statusText}`);
+      assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
+    });
+
+    await check('the WebAssembly decode of a .wclip equals the native decode within 1e-5', async () => {
+      const native = JSON.parse(run(wavanim, ['sample', fx.wclip, '--count', '20']));
+      const wasm = await page.evaluate((times) => window.wavanim.sampleWclip('walk.wclip', times), native.times);
+      let worst = 0;
+      native.positions.forEach((pose, t) => pose.forEach((p, j) => p.forEach((v, k) => { worst = Math.max(worst, Math.abs(v - wasm[t][j][k])); })));
+      assert(native.times.length === 20 && native.positions[0].length === native.joints.length, 'native answer has the wrong shape');
+      assert(worst <= 1e-5, `largest difference ${worst} m`);
+      writeFileSync(join(out, 'decode_native.json'), JSON.stringify(native));
+      writeFileSync(join(out, 'decode_wasm.json'), JSON.stringify(wasm));
+    });
+
+    await check('player: the clip is drawn where its joints project', async () => {
+      await page.evaluate(() => { window.wavanim.select('walk.bvh'); });
+      await page.click('#tabs button[data-tab=play]');
+      await page.evaluate(() => window.wavanim.pause(0.5));
+      await screenshotWithJoints(page, shots, 'player');
+    });
+
+    await check('error view: the compressed clip, coloured by its error, and its metrics', async () => {
+      await page.click('#tabs button[data-tab=compare]');
+      await page.evaluate(() => window.wavanim.pause(0.5));
+      const report = await page.evaluate(() => window.wavanim.report());
+      assert(report && report.bytes > 0 && Number.isFinite(report.ep_cm) && Number.isFinite(report.max_vv_error_cm), `report ${JSON.stringify(report)}`);
+      // walk.bvh is served with walk.wclip, so that is its compressed version; its error is the bake's.
+      const bake = JSON.parse(run(wavanim, ['eval', fx.bvh, fx.wclip]));
+      assert(Math.abs(report.ep_cm - bake.ep_cm) <= 1e-6 + 1e-3 * bake.ep_cm, `e_p ${report.ep_cm} against wavanim eval's ${bake.ep_cm}`);
+      const errors = await page.evaluate(() => window.wavanim.errors());
+      assert(errors.length > 0 && errors.every((e) => e >= 0 && e <= 2 * report.max_joint_error_cm + 1e-4), `joint errors ${errors}`);
+      await screenshotWithJoints(page, shots, 'error_view');
+    });
+
+    await check('blending: weight 0 is the first pose, weight 1 (whole body) the second', async () => {
+      const [a, b, w0, w1, half] = await page.evaluate(() => {
+        const v = window.wavanim.viewer;
+        const id = v.clips[0].info.id;
+        const copy = (x) => Array.from(x);
+        return [copy(v.session.sourcePositions(id, 0.2)), copy(v.session.sourcePositions(id, 0.9)), copy(v.session.blend(id, id, 0.2, 0.9, 0, 0)),
+          copy(v.session.blend(id, id, 0.2, 0.9, 1, 0)), copy(v.session.blend(id, id, 0.2, 0.9, 0.5, 1))];
+      });
+      const diff = (x, y) => Math.max(...x.map((v, i) => Math.abs(v - y[i])));
+      assert(diff(a, w0) < 1e-4 && diff(b, w1) < 1e-4, `weight 0: ${diff(a, w0)}, weight 1: ${diff(b, w1)}`);
+      assert(diff(half, a) > 1e-3 && diff(half, b) > 1e-3, 'the upper-body blend at 0.5 equals one of its inputs');
+      await page.click('#tabs button[data-tab=blend]');
+    });
+
+    await check('crowd: characters sampled and drawn, the cost shown', async () => {
+      await page.click('#tabs button[data-tab=crowd]');
+      for (const count of [1000, 10000]) {
+        const costs = [];
+        for (let i = 0; i < 5; ++i) costs.push(await page.evaluate((n) => window.wavanim.crowd(n), count));
+        assert(costs.every((c) => c.characters === count && c.per_character_us > 0), `crowd ${JSON.stringify(costs)}`);
+        speed[`crowd_${count}_per_character_us`] = median(costs.map((c) => c.per_character_us));
+      }
+      const text = await page.textContent('#crowd-stats');
+      assert(/10000 characters: sampling/.test(text), `crowd stats: ${text}`);
+      await page.evaluate(() => window.wavanim.crowd(100));
+    });
+
+    await check('reports: the rd plot as a picture and the bake report as a table', async () => {
+      await page.click('#tabs button[data-tab=reports]');
+      const [images, rows] = await page.evaluate(() => [document.querySelectorAll('#reports img').length, document.querySelectorAll('#reports table tr').length]);
+      assert(images === 1 && rows > 3, `${images} pictures, ${rows} table rows`);
+      const loaded = await page.evaluate(() => new Promise((resolve) => {
+        const img = document.querySelector('#reports img');
+        if (img.complete) resolve(img.naturalWidth);
+        else img.onload = () => resolve(img.naturalWidth);
+      }));
+      assert(loaded > 0, 'the SVG did not render');
+    });
+
+    await check('poser: a click pins the foot; a drag takes the hand to within 1 mm, the pin within 1 mm', async () => {
+      await page.click('#tabs button[data-tab=pose]');
+      await page.evaluate(() => window.wavanim.pause(0));
+      // The fixture's prior is of one synthetic walk, far narrower than a prior of many people: at weight 1
+      // it outweighs the pin. The slider sets 0.1 (log scale), as a user posing beyond the data would.
+      await page.fill('#prior-weight', '-1');
+      await page.dispatchEvent('#prior-weight', 'input');
+      assert((await page.textContent('#prior-weight-label')) === '0.10', 'the prior weight slider did not set 0.10');
+      const names = await page.evaluate(() => window.wavanim.poserJoints());
+      const find = (candidates) => names.findIndex((n) => candidates.includes(n));
+      const hand = find(['LeftHand', 'lhand', 'lHand', 'lwrist']), foot = find(['RightFoot', 'rfoot', 'rFoot']), head = find(['Head', 'head']);
+      assert(hand >= 0 && foot >= 0 && head >= 0, `no hand, foot or head in ${names}`);
+      let pixels = await page.evaluate(() => window.wavanim.projectedJoints());
+      // Click the foot: a pin.
+      await page.mouse.click(pixels[foot][0], pixels[foot][1]);
+      const pins = await page.evaluate(() => window.wavanim.pins());
+      assert(pins.length === 1 && pins[0][0] === foot, `pins after the click: ${JSON.stringify(pins)}`);
+      const pinned = pins[0][1];
+      // Drag the hand half way to the head (a reach the pinned body can make) in 15 moves.
+      pixels = await page.evaluate(() => window.wavanim.projectedJoints());
+      const [x0, y0] = pixels[hand];
+      const [x1, y1] = [(x0 + pixels[head][0]) / 2, (y0 + pixels[head][1]) / 2];
+      assert(Math.hypot(x1 - x0, y1 - y0) > 50, `the drag is only ${Math.hypot(x1 - x0, y1 - y0)} px`);
+      await page.mouse.move(x0, y0);
+      await page.mouse.down();
+      await page.mouse.move(x1, y1, { steps: 15 });
+      await page.mouse.up();
+      const target = await page.evaluate(() => window.wavanim.dragTarget());
+      const after = await page.evaluate(() => window.wavanim.poserPositions());
+      const distance = (p, q) => Math.hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
+      assert(target, 'no drag target recorded');
+      const handMiss = distance(after[hand], target), pinMiss = distance(after[foot], pinned);
+      speed.drag_hand_miss_mm = 1000 * handMiss;
+      speed.drag_pin_miss_mm = 1000 * pinMiss;
+      assert(handMiss <= 1e-3, `the hand is ${(1000 * handMiss).toFixed(2)} mm from the drag target`);
+      assert(pinMiss <= 1e-3, `the pinned foot moved ${(1000 * pinMiss).toFixed(2)} mm`);
+      await screenshotWithJoints(page, shots, 'poser');
+    });
+
+    await check('speed: WebAssembly sampling and cold solves beside the native figures', async () => {
+      const wasm = await page.evaluate(() => window.wavanim.timeSampling('walk.wclip', 20000));
+      const native = JSON.parse(run(wavanim, ['sample', fx.wclip, '--timing', '20000']));
+      speed.sample_forward_ns = { wasm: wasm.forward_ns, native: native.forward_ns, ratio: wasm.forward_ns / native.forward_ns };
+      speed.sample_random_ns = { wasm: wasm.random_ns, native: native.random_ns, ratio: wasm.random_ns / native.random_ns };
+      const cold = [];
+      for (let i = 0; i < 15; ++i) cold.push((await page.evaluate(() => window.wavanim.coldSolve(3))).ms);
+      speed.poser_cold_solve_ms = { median: median(cold), max: Math.max(...cold) };
+      assert(Number.isFinite(wasm.forward_ns) && wasm.forward_ns > 0 && native.forward_ns > 0, 'no timing');
+      console.log(`       sampling per pose, forward: WebAssembly ${wasm.forward_ns.toFixed(0)} ns, native ${native.forward_ns.toFixed(0)} ns (x${speed.sample_forward_ns.ratio.toFixed(2)})`);
+      console.log(`       sampling per pose, random:  WebAssembly ${wasm.random_ns.toFixed(0)} ns, native ${native.random_ns.toFixed(0)} ns (x${speed.sample_random_ns.ratio.toFixed(2)})`);
+      console.log(`       crowd per character: ${speed.crowd_1000_per_character_us.toFixed(2)} us (1000), ${speed.crowd_10000_per_character_us.toFixed(2)} us (10000)`);
+      console.log(`       poser cold solve (3 starts): median ${speed.poser_cold_solve_ms.median.toFixed(2)} ms, max ${speed.poser_cold_solve_ms.max.toFixed(2)} ms`);
+    });
+
+    await check('no console error in the whole session', async () => {
+      assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
+    });
+  } finally {
+    writeFileSync(join(out, 'speed.json'), JSON.stringify(speed, null, 2));
+    await browser.close();
+    server.kill('SIGTERM');
+  }
+}

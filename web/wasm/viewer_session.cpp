@@ -1,0 +1,404 @@
+#include "viewer_session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include <nlohmann/json.hpp>
+
+#include "wavanim/bake/codec/foot_correction.h"
+#include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/metrics.h"
+#include "wavanim/bake/retarget.h"
+#include "wavanim/base/error.h"
+#include "wavanim/base/text_scanner.h"
+#include "wavanim/ik/fk_jacobian.h"
+#include "wavanim/runtime/blending_job.h"
+#include "wavanim/runtime/joint_mask.h"
+#include "wavanim/runtime/local_pose.h"
+#include "wavanim/runtime/local_to_model.h"
+
+namespace wavanim::web {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+double Milliseconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+std::string ErrorJson(const std::exception& e) { return Json{{"error", e.what()}}.dump(); }
+
+Json JointsJson(const Skeleton& s) {
+  Json joints = Json::array();
+  for (const Joint& j : s.joints) joints.push_back({{"name", j.name}, {"parent", j.parent}});
+  return joints;
+}
+
+int NearestFrame(const Clip& clip, double time) {
+  const double f = std::round(time * clip.sample_rate);
+  return static_cast<int>(std::clamp(std::isfinite(f) ? f : 0.0, 0.0, static_cast<double>(std::max(0, clip.frame_count - 1))));
+}
+
+// The joints of the legs (the thighs' subtrees) and the root: the lower body
+// of an upper/lower blend mask. Without thighs the root alone.
+std::vector<float> LowerBodyWeights(const Skeleton& s) {
+  std::vector<float> lower(static_cast<std::size_t>(s.joint_count()), 0.0f);
+  for (int j = 0; j < s.joint_count(); ++j)
+    if (s.joints[static_cast<std::size_t>(j)].parent < 0) lower[static_cast<std::size_t>(j)] = 1.0f;
+  for (const int thigh : FindHumanoidBone(s, HumanoidBone::kThigh))
+    if (thigh >= 0) SetSubtreeWeight(s, s.joints[static_cast<std::size_t>(thigh)].name, 1.0f, lower);
+  return lower;
+}
+
+glm::dvec3 Vec3(const Json& a) { return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; }
+
+}  // namespace
+
+ViewerSession::Entry& ViewerSession::At(int id) {
+  if (id < 0 || id >= static_cast<int>(clips_.size())) throw Error("no clip " + std::to_string(id));
+  return *clips_[static_cast<std::size_t>(id)];
+}
+
+std::string ViewerSession::Open(const std::string& path) {
+  try {
+    auto entry = std::make_unique<Entry>();
+    entry->clip = ImportClip(path);
+    const Clip& c = entry->clip.clip;
+    Json j;
+    j["id"] = static_cast<int>(clips_.size());
+    j["name"] = path.substr(path.find_last_of('/') + 1);
+    j["format"] = SourceFormatName(entry->clip.source.format);
+    j["frames"] = c.frame_count;
+    j["rate"] = c.sample_rate;
+    j["duration"] = c.duration();
+    j["up_axis"] = RestPoseUpAxis(*c.skeleton);
+    j["unit"] = entry->clip.source.unit_name;
+    j["joints"] = JointsJson(*c.skeleton);
+    if (const auto& w = entry->clip.source.wclip) {
+      j["wclip"] = {{"coding", w->file_coding}, {"loaded_form", w->loaded_form}, {"file_bytes", w->file_bytes},
+                    {"loaded_bytes", w->loaded_bytes}, {"levels_of_detail", w->levels_of_detail}};
+      // The runtime samples it too (the decoded clip above is the reference decoder's).
+      entry->compressed = std::make_unique<WclipSampler>();
+      entry->compressed->LoadFile(path);
+    }
+    clips_.push_back(std::move(entry));
+    return j.dump();
+  } catch (const std::exception& e) {
+    return ErrorJson(e);
+  }
+}
+
+void ViewerSession::FramePositions(const Clip& clip, int frame, std::vector<float>* out) {
+  const Skeleton& s = *clip.skeleton;
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count())), model(local.size());
+  ClipFrameLocalPose<double>(clip, frame, local);
+  LocalToModelTransforms<double>(s, local, model);
+  out->resize(3 * model.size());
+  for (std::size_t j = 0; j < model.size(); ++j)
+    for (int a = 0; a < 3; ++a) (*out)[3 * j + static_cast<std::size_t>(a)] = static_cast<float>(model[j].translation[a]);
+}
+
+const std::vector<float>& ViewerSession::SourcePositions(int id, double time) {
+  const Clip& c = At(id).clip.clip;
+  FramePositions(c, NearestFrame(c, time), &positions_);
+  return positions_;
+}
+
+std::string ViewerSession::Report(Entry& e, std::size_t asset_bytes, const ErrorReport& error, const FootContactReport& feet,
+                                  const std::vector<BakeResult::LevelOfDetail>& levels, double bake_ms) {
+  const Clip& original = e.clip.clip;
+  Json j;
+  j["bytes"] = asset_bytes;
+  j["runtime_bytes"] = e.compressed->clip().size_bytes();
+  j["raw_bytes"] = RawClipBytes(original);
+  j["ratio"] = RawClipBytes(original) / static_cast<double>(std::max<std::size_t>(1, asset_bytes));
+  j["ep_cm"] = error.positional_distortion_cm;
+  j["max_joint_error_cm"] = error.max_joint_error_cm;
+  j["max_vv_error_cm"] = error.max_virtual_vertex_error_cm;
+  j["foot_contact_frames"] = feet.contact_frames;
+  j["foot_contact_error_cm"] = feet.mean_error_cm;
+  Json lods = Json::array();
+  for (const BakeResult::LevelOfDetail& l : levels) lods.push_back({{"ep_cm", l.ep_cm}, {"max_vv_error_cm", l.max_vv_error_cm}, {"bytes", l.bytes}});
+  j["levels_of_detail"] = lods;
+  j["bake_ms"] = bake_ms;
+  return j.dump();
+}
+
+std::string ViewerSession::Bake(int id, double max_error_cm) {
+  try {
+    Entry& e = At(id);
+    if (!(max_error_cm > 0.0) || !std::isfinite(max_error_cm)) throw Error("the error target must be a positive number of cm");
+    BakeSettings settings;
+    settings.target = BakeTarget::kMaxVirtualVertexError;
+    settings.value = max_error_cm;
+    if (!e.clip.source.acl_vertex_distance_cm.empty()) settings.per_joint_shell_cm = e.clip.source.acl_vertex_distance_cm;
+    const auto start = Clock::now();
+    const BakeResult result = BakeWaveletClip(e.clip.clip, settings);
+    const double ms = Milliseconds(start, Clock::now());
+    e.compressed = std::make_unique<WclipSampler>();
+    e.compressed->Load({reinterpret_cast<const std::byte*>(result.bytes.data()), result.bytes.size()}, e.clip.source.path + " (baked)");
+    return Report(e, result.bytes.size(), result.error, result.foot_contact, result.levels_of_detail, ms);
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+std::string ViewerSession::Pair(int id, int wclip_id) {
+  try {
+    Entry& e = At(id);
+    Entry& w = At(wclip_id);
+    if (!w.compressed) throw Error(w.clip.source.path + " is not a .wclip");
+    if (std::string why = w.compressed->clip().CheckSkeleton(*e.clip.clip.skeleton); !why.empty())
+      throw Error(w.clip.source.path + " does not play on " + e.clip.source.path + "'s skeleton: " + why);
+    const std::string bytes = ReadFileBytes(w.clip.source.path);
+    e.compressed = std::make_unique<WclipSampler>();
+    e.compressed->Load({reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()}, w.clip.source.path, e.clip.clip.skeleton.get());
+    // The asset as the reference decoder reads it (foot corrections applied), measured as `wavanim eval` does.
+    ErrorMetricsOptions metric_options;
+    if (!e.clip.source.acl_vertex_distance_cm.empty()) metric_options.per_joint_shell_cm = e.clip.source.acl_vertex_distance_cm;
+    const ErrorReport error = MeasureError(e.clip.clip, w.clip.clip, metric_options);
+    const FootContactReport feet = MeasureFootContact(e.clip.clip, w.clip.clip, DetectFeet(*e.clip.clip.skeleton));
+    return Report(e, bytes.size(), error, feet, {}, 0.0);
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+const std::vector<float>& ViewerSession::CompressedPositions(int id, double time, int lod) {
+  Entry& e = At(id);
+  compressed_positions_.clear();
+  if (!e.compressed) return compressed_positions_;
+  compressed_positions_.resize(3 * static_cast<std::size_t>(e.compressed->skeleton().joint_count()));
+  const int level = std::clamp(lod, 0, e.compressed->clip().detail_levels());
+  e.compressed->SamplePositions(static_cast<float>(time), false, level, compressed_positions_);
+  return compressed_positions_;
+}
+
+const std::vector<float>& ViewerSession::JointErrors(int id, double time, int lod) {
+  Entry& e = At(id);
+  errors_.clear();
+  if (!e.compressed) return errors_;
+  const Clip& c = e.clip.clip;
+  const int frame = NearestFrame(c, time);
+  FramePositions(c, frame, &positions_);
+  CompressedPositions(id, frame / c.sample_rate, lod);
+  errors_.resize(positions_.size() / 3);
+  for (std::size_t j = 0; j < errors_.size(); ++j) {
+    const float dx = positions_[3 * j] - compressed_positions_[3 * j], dy = positions_[3 * j + 1] - compressed_positions_[3 * j + 1],
+                dz = positions_[3 * j + 2] - compressed_positions_[3 * j + 2];
+    errors_[j] = 100.0f * std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  return errors_;
+}
+
+const std::vector<float>& ViewerSession::Blend(int a, int b, double time_a, double time_b, double weight, int mask) {
+  const Clip& ca = At(a).clip.clip;
+  const Clip* cb = &At(b).clip.clip;
+  const Skeleton& s = *ca.skeleton;
+  if (cb->skeleton->LayoutHash() != s.LayoutHash()) {
+    auto it = std::find_if(retargeted_.begin(), retargeted_.end(), [&](const Retargeted& r) { return r.a == a && r.b == b; });
+    if (it == retargeted_.end()) {
+      retargeted_.push_back({a, b, RetargetClip(*cb, ca.skeleton, FindRetargetMap(*cb->skeleton, s))});
+      it = retargeted_.end() - 1;
+    }
+    cb = &it->clip;
+  }
+  const std::size_t n = static_cast<std::size_t>(s.joint_count());
+  std::vector<Transform> pa(n), pb(n), rest(n), out(n), model(n);
+  ClipFrameLocalPose<float>(ca, NearestFrame(ca, time_a), pa);
+  ClipFrameLocalPose<float>(*cb, NearestFrame(*cb, time_b), pb);
+  RestPose(s, rest);
+  const float w = static_cast<float>(std::clamp(weight, 0.0, 1.0));
+  std::vector<float> wa(n, 1.0f - w), wb(n, w);
+  if (mask == 1 || mask == 2) {
+    const std::vector<float> lower = LowerBodyWeights(s);
+    for (std::size_t j = 0; j < n; ++j) {
+      const bool b_side = (mask == 1) != (lower[j] > 0.0f);  // mask 1: b on the upper body; 2: on the legs
+      wa[j] = b_side ? 1.0f - w : 1.0f;
+      wb[j] = b_side ? w : 0.0f;
+    }
+  }
+  const BlendLayer layers[2] = {{pa, 1.0f, wa}, {pb, 1.0f, wb}};
+  BlendingJob job;
+  job.layers = layers;
+  job.rest_pose = rest;
+  job.output = out;
+  if (!job.Run()) throw Error("the blending job refused its inputs");
+  LocalToModelTransforms<float>(s, out, model);
+  blend_positions_.resize(3 * n);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int k = 0; k < 3; ++k) blend_positions_[3 * j + static_cast<std::size_t>(k)] = model[j].translation[k];
+  return blend_positions_;
+}
+
+std::string ViewerSession::Crowd(int id, int count, double time, int lod) {
+  try {
+    Entry& e = At(id);
+    if (!e.compressed) throw Error("bake the clip first: the crowd plays its compressed version");
+    WclipSampler& sampler = *e.compressed;
+    const WaveletClip& clip = sampler.clip();
+    const Skeleton& s = sampler.skeleton();
+    count = std::clamp(count, 0, 100000);
+    const std::size_t n = static_cast<std::size_t>(s.joint_count());
+    ClipBasePose base;
+    if (std::string why = base.Build(clip, s); !why.empty()) throw Error(why);
+    if (crowd_contexts_.size() != static_cast<std::size_t>(count) || (count > 0 && !crowd_contexts_[0].Fits(clip))) {
+      crowd_contexts_.assign(static_cast<std::size_t>(count), SamplingContext());
+      for (SamplingContext& c : crowd_contexts_) c.Reserve(clip);
+    }
+    crowd_local_.resize(n * static_cast<std::size_t>(count));
+    crowd_model_.resize(n);
+    crowd_positions_.resize(3 * n * static_cast<std::size_t>(count));
+    const int level = std::clamp(lod, 0, clip.detail_levels());
+    const auto t0 = Clock::now();
+    for (int i = 0; i < count; ++i) {
+      SamplingJob job;
+      job.clip = &clip;
+      job.skeleton = &s;
+      job.base_pose = &base;
+      job.time = static_cast<float>(time + 0.618034 * i);  // golden-ratio phases: no two characters in step
+      job.loop = true;
+      job.level_of_detail = level;
+      job.context = &crowd_contexts_[static_cast<std::size_t>(i)];
+      job.output = std::span<Transform>(crowd_local_.data() + n * static_cast<std::size_t>(i), n);
+      if (!job.Run()) throw Error("the sampling job refused its inputs");
+    }
+    const auto t1 = Clock::now();
+    for (int i = 0; i < count; ++i) {
+      LocalToModelTransforms<float>(s, std::span<const Transform>(crowd_local_.data() + n * static_cast<std::size_t>(i), n), crowd_model_);
+      float* out = crowd_positions_.data() + 3 * n * static_cast<std::size_t>(i);
+      for (std::size_t j = 0; j < n; ++j)
+        for (int k = 0; k < 3; ++k) out[3 * j + static_cast<std::size_t>(k)] = crowd_model_[j].translation[k];
+    }
+    const auto t2 = Clock::now();
+    return Json{{"characters", count}, {"sample_ms", Milliseconds(t0, t1)}, {"model_ms", Milliseconds(t1, t2)},
+                {"per_character_us", count ? 1000.0 * Milliseconds(t0, t1) / count : 0.0}}.dump();
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+std::string ViewerSession::TimeSampling(int id, int calls) {
+  try {
+    Entry& e = At(id);
+    if (!e.compressed) throw Error("bake the clip first");
+    const WclipSampler::SamplingCost cost = e.compressed->MeasureSamplingCost(std::max(1, calls));
+    return Json{{"calls", calls}, {"forward_ns", cost.forward_ns}, {"random_ns", cost.random_ns}}.dump();
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+std::string ViewerSession::LoadPrior(const std::string& path) {
+  try {
+    auto prior = std::make_shared<PriorAsset>(ReadPriorAssetFile(path));
+    Skeleton skeleton;
+    const bool has_skeleton = PriorSkeleton(*prior, &skeleton);
+    prior_ = std::move(prior);
+    return Json{{"dofs", prior_->layout.size()}, {"components", prior_->mfa.component_count()}, {"skeleton", has_skeleton}}.dump();
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+std::string ViewerSession::StartPoser(int id) {
+  try {
+    auto skeleton = std::make_shared<Skeleton>();
+    std::shared_ptr<const PriorAsset> prior;
+    std::vector<float> start;
+    if (prior_ && PriorSkeleton(*prior_, skeleton.get())) {
+      // The prior's own skeleton at rest: Euler angles 0, translations at rest.
+      prior = prior_;
+      start.assign(static_cast<std::size_t>(skeleton->channel_count()), 0.0f);
+      for (int c = 0; c < skeleton->channel_count(); ++c) {
+        const Channel& ch = skeleton->channels[static_cast<std::size_t>(c)];
+        if (IsTranslation(ch.type)) start[static_cast<std::size_t>(c)] = skeleton->joints[static_cast<std::size_t>(ch.joint)].rest.translation[ChannelComponent(ch.type)];
+      }
+    } else {
+      const Clip& c = At(id).clip.clip;
+      *skeleton = *c.skeleton;
+      start = c.FrameValues(0);
+    }
+    poser_ = std::make_unique<Poser>(skeleton, prior);
+    poser_skeleton_ = skeleton;
+    poser_start_ = start;
+    ResetPoser();
+    return Json{{"joints", JointsJson(*skeleton)}, {"prior", prior != nullptr}, {"up_axis", RestPoseUpAxis(*skeleton)}}.dump();
+  } catch (const std::exception& ex) {
+    poser_.reset();
+    return ErrorJson(ex);
+  }
+}
+
+void ViewerSession::ResetPoser() {
+  if (!poser_) return;
+  poser_pose_ = poser_start_;
+  FkJacobian fk(*poser_skeleton_);
+  fk.SetPose(poser_pose_);
+  poser_positions_.resize(3 * static_cast<std::size_t>(poser_skeleton_->joint_count()));
+  for (int j = 0; j < poser_skeleton_->joint_count(); ++j) {
+    const glm::dvec3 p = fk.PointPosition(j);
+    for (int k = 0; k < 3; ++k) poser_positions_[3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
+  }
+}
+
+std::string ViewerSession::Solve(const std::string& request_text) {
+  try {
+    if (!poser_) throw Error("the poser is not started");
+    const Json request = Json::parse(request_text);
+    std::vector<Constraint> constraints;
+    for (const Json& jc : request.at("constraints")) {
+      Constraint c;
+      const std::string type = jc.at("type").get<std::string>();
+      c.a.joint = jc.at("joint").get<int>();
+      if (type == "fixed") {
+        c.type = ConstraintType::kFixed;
+        c.target = Vec3(jc.at("target"));
+      } else if (type == "point") {
+        c.type = ConstraintType::kPoint;
+        if (jc.value("space", "world") == "screen") {
+          c.space = ConstraintSpace::kScreen;
+          c.target = {jc.at("target").at(0).get<double>(), jc.at("target").at(1).get<double>(), 0.0};
+        } else {
+          c.target = Vec3(jc.at("target"));
+        }
+      } else if (type == "depth") {
+        c.type = ConstraintType::kDepth;
+        c.space = ConstraintSpace::kScreen;
+        c.distance = jc.at("depth").get<double>();
+      } else {
+        throw Error("unknown constraint type '" + type + "' (fixed, point or depth)");
+      }
+      c.weight = jc.value("weight", 1.0);
+      constraints.push_back(c);
+    }
+    PoserOptions options;
+    options.weights.prior = request.value("prior_weight", 1.0);
+    options.lm.max_iterations = request.value("max_iterations", 20);
+    if (request.contains("camera")) {
+      const Json& cam = request.at("camera");
+      for (int k = 0; k < 16; ++k) options.camera.view_projection[k / 4][k % 4] = cam.at("view_projection").at(k).get<double>();
+      for (int k = 0; k < 4; ++k) options.camera.viewport[k] = cam.at("viewport").at(k).get<double>();
+    }
+    const int starts = request.value("starts", 0);
+    const auto t0 = Clock::now();
+    poser_->SetConstraints(std::move(constraints));
+    const PoseSolution solution = starts > 0 ? poser_->SolveCold(poser_pose_, options, starts) : poser_->Solve(poser_pose_, options);
+    const double ms = Milliseconds(t0, Clock::now());
+    poser_pose_ = solution.values;
+    FkJacobian fk(*poser_skeleton_);
+    fk.SetPose(poser_pose_);
+    for (int j = 0; j < poser_skeleton_->joint_count(); ++j) {
+      const glm::dvec3 p = fk.PointPosition(j);
+      for (int k = 0; k < 3; ++k) poser_positions_[3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
+    }
+    return Json{{"ms", ms}, {"iterations", solution.lm.iterations}, {"start", solution.start}, {"energy", solution.energy},
+                {"prior_energy", solution.prior_energy}, {"max_point_residual_mm", solution.max_point_residual_mm}}.dump();
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+}  // namespace wavanim::web
