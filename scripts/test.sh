@@ -6,6 +6,7 @@
 #      also instrumented for libFuzzer: the core tests, the examples, ctest
 #   3. ThreadSanitizer build of the runtime and the crowd example (clang), run on 4 threads, and streamed
 #   4. every libFuzzer target from the sanitizer build, WAVANIM_FUZZ_SECONDS each (default 6)
+#   5. the browser viewer: its WebAssembly build (emscripten) and page, tested in Debian's Chromium
 # Data tests use ../shared/data (or $WAVANIM_DATA) and skip without it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,4 +44,8 @@ TSAN_OPTIONS=halt_on_error=1:abort_on_error=1 build/tsan/examples/crowd/wavanim-
 
 stage "Fuzzers"
 bash scripts/fuzz.sh "${WAVANIM_FUZZ_SECONDS:-6}" build/sanitize
+
+stage "Browser viewer: WebAssembly build, page, Chromium tests (docs/viewer.md#tests)"
+bash scripts/build_web.sh build/release
+node web/tests/run.mjs --wavanim build/release/bake/wavanim --out build/release/web-test
 stage "all test stages passed"

@@ -9,6 +9,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import createWavanimViewer from './wavanim_viewer.js';
 import { SkeletonView, errorColor } from './skeleton_view.js';
 import { CrowdView } from './crowd_view.js';
+import { MeshView } from './mesh_view.js';
 import { PoserController } from './poser_controller.js';
 import { showReport } from './reports.js';
 
@@ -33,6 +34,7 @@ class Viewer {
     this.playing = true;
     this.tab = 'play';
     this.prior = null;
+    this.meshViews = [];
     this.initScene();
     this.initControls();
   }
@@ -91,7 +93,23 @@ class Viewer {
     this.camera.far = size * 200;
     this.camera.updateProjectionMatrix();
     this.orbit.update();
-    this.grid.position.y = box.min.y;
+    this.grid.position.set(0, box.min.y, 0);
+    this.followed = null;
+  }
+
+  // Keeps the camera on a travelling character: moves the camera and its
+  // target by the root's horizontal motion (the grid follows in whole cells).
+  follow(xyz) {
+    const p = new THREE.Vector3(xyz[0], xyz[1], xyz[2]).applyMatrix4(this.root.matrixWorld);
+    if (this.followed) {
+      const d = p.clone().sub(this.followed).setY(0);
+      this.camera.position.add(d);
+      this.orbit.target.add(d);
+      this.orbit.update();
+    }
+    this.followed = p;
+    this.grid.position.x = Math.round(p.x * 2) / 2;
+    this.grid.position.z = Math.round(p.z * 2) / 2;
   }
 
   // --- files ---------------------------------------------------------------
@@ -153,6 +171,7 @@ class Viewer {
   openClip(name) {
     const info = this.call('open', `/files/${name}`);
     const clip = { name, info, parents: info.joints.map((j) => j.parent), report: null, target: null };
+    clip.meshes = info.format === 'gltf' ? this.call('meshes', info.id).meshes : [];
     if (info.wclip) clip.report = { bytes: info.wclip.file_bytes, runtime_bytes: info.wclip.loaded_bytes };
     this.clips.push(clip);
     return clip;
@@ -166,6 +185,12 @@ class Viewer {
       this.clips.forEach((c, i) => select.add(new Option(`${c.name} (${c.info.frames} frames)`, String(i))));
       if (value) select.value = value;
     }
+    const mesh = $('mesh');
+    const meshValue = mesh.value;
+    mesh.innerHTML = '';
+    mesh.add(new Option('(none)', ''));
+    this.clips.forEach((c, i) => { if (c.meshes.length) mesh.add(new Option(c.name, String(i))); });
+    mesh.value = meshValue;
     if (this.clips.length > 1 && $('blend-clip').value === $('clip').value) $('blend-clip').value = String((Number($('clip').value) + 1) % this.clips.length);
   }
 
@@ -181,9 +206,12 @@ class Viewer {
     this.sourceView = new SkeletonView(this.root, clip.parents, { radius, color: 0xe8e8e8 });
     this.compressedView = new SkeletonView(this.root, clip.parents, { radius: radius * 1.15, color: 0x4a90d9, boneColor: 0x4a90d9 });
     this.blendView = new SkeletonView(this.root, clip.parents, { radius, color: 0xf0a050, boneColor: 0xf0a050 });
+    if (clip.meshes.length) $('mesh').value = String(this.clips.indexOf(clip));
+    this.meshViews = [];
+    this.meshOwner = null;
     this.time = 0;
     $('time').max = String(clip.info.duration || 0);
-    $('clip-info').textContent = `${clip.info.format}, ${clip.info.joints.length} joints, ${clip.info.frames} frames at ${clip.info.rate} Hz` +
+    $('clip-info').textContent = `${clip.info.format}, ${clip.info.joints.length} joints, ${clip.info.frames} frames at ${+clip.info.rate.toFixed(3)} Hz` +
       (clip.info.wclip ? `, ${clip.info.wclip.file_bytes} bytes (${clip.info.wclip.coding}; ${clip.info.wclip.loaded_bytes} bytes loaded)` : '');
     this.frame(first);
     this.updateLod();
@@ -198,7 +226,8 @@ class Viewer {
   }
 
   disposeViews() {
-    for (const v of [this.sourceView, this.compressedView, this.blendView, this.crowdView, this.poserView]) v?.dispose();
+    for (const v of [this.sourceView, this.compressedView, this.blendView, this.crowdView, this.poserView, ...(this.meshViews ?? [])]) v?.dispose();
+    this.meshViews = [];
     this.sourceView = this.compressedView = this.blendView = this.crowdView = this.poserView = null;
   }
 
@@ -290,11 +319,15 @@ class Viewer {
     const lod = Number($('lod').value || 0);
     for (const v of [this.sourceView, this.compressedView, this.blendView, this.poserView]) if (v) v.visible = false;
     if (this.crowdView) this.crowdView.visible = false;
+    for (const m of this.meshViews) m.visible = false;
     $('time').value = String(this.time);
     $('time-label').textContent = `${this.time.toFixed(2)} s`;
     if (this.tab === 'play' || this.tab === 'reports') {
-      this.sourceView.setPositions(this.session.sourcePositions(id, this.time));
+      const xyz = this.session.sourcePositions(id, this.time);
+      this.follow(xyz);
+      this.sourceView.setPositions(xyz);
       this.sourceView.visible = true;
+      this.drawMesh();
     } else if (this.tab === 'compare' && clip.report) {
       const errors = Float32Array.from(this.session.jointErrors(id, this.time, lod));
       const frameTime = Math.round(this.time * clip.info.rate) / clip.info.rate;
@@ -302,7 +335,9 @@ class Viewer {
       const side = $('layout').value === 'side';
       const offset = [0, 0, 0];
       offset[clip.info.up_axis === 0 ? 1 : 0] = side ? 0.6 * this.height : 0;
-      this.sourceView.setPositions(this.session.sourcePositions(id, frameTime));
+      const xyz = this.session.sourcePositions(id, frameTime);
+      this.follow(xyz);
+      this.sourceView.setPositions(xyz);
       this.compressedView.setPositions(this.session.compressedPositions(id, frameTime, lod), offset);
       if (errors.length) this.compressedView.setColors(Array.from(errors, (e) => errorColor(e, target)));
       this.lastErrors = errors;
@@ -311,7 +346,10 @@ class Viewer {
       const other = this.clips[Number($('blend-clip').value)] ?? clip;
       const tb = other.info.duration > 0 ? this.time % other.info.duration : 0;
       try {
-        this.blendView.setPositions(this.session.blend(id, other.info.id, this.time, tb, Number($('blend-weight').value), Number($('blend-mask').value)));
+        const xyz = this.session.blend(id, other.info.id, this.time, tb, Number($('blend-weight').value), Number($('blend-mask').value));
+        if (!xyz.length) throw new Error(this.session.lastError());
+        this.follow(xyz);
+        this.blendView.setPositions(xyz);
         this.blendView.visible = true;
       } catch (e) {
         status(`blend: ${e.message ?? e}`);
@@ -332,6 +370,26 @@ class Viewer {
       const r = this.poser.lastResult;
       if (r) $('poser-stats').textContent = `solve ${r.ms.toFixed(2)} ms, ${r.iterations} iterations, largest pin miss ${r.max_point_residual_mm.toFixed(2)} mm`;
     }
+  }
+
+  // The chosen skinned glTF's meshes, skinned by the current clip (retargeted onto the mesh's skeleton when they differ).
+  drawMesh() {
+    const owner = this.clips[Number($('mesh').value)];
+    if (!$('mesh').value || !owner) return;
+    if (this.meshOwner !== owner) {
+      for (const m of this.meshViews) m.dispose();
+      this.meshViews = owner.meshes.map((m, i) => new MeshView(this.root, this.session.meshTriangles(owner.info.id, i), m.vertices, m.colour));
+      this.meshOwner = owner;
+    }
+    this.meshViews.forEach((view, i) => {
+      const xyz = this.session.skinnedVertices(owner.info.id, i, this.current.info.id, this.time);
+      if (!xyz.length) {
+        status(`${owner.name} on ${this.current.name}: ${this.session.lastError()}`);
+        return;
+      }
+      view.setVertices(xyz);
+      view.visible = true;
+    });
   }
 
   tick(dt) {
@@ -357,7 +415,7 @@ class Viewer {
       this.update();
     };
     $('target').onchange = () => this.showTab(this.tab);
-    $('layout').onchange = $('lod').onchange = () => this.update();
+    $('layout').onchange = $('lod').onchange = $('mesh').onchange = () => this.update();
     $('blend-clip').onchange = $('blend-mask').onchange = () => this.update();
     $('blend-weight').oninput = () => {
       $('blend-weight-label').textContent = Number($('blend-weight').value).toFixed(2);

@@ -3,7 +3,7 @@
 // error view and poser on screen (screenshots checked for the character's
 // pixels where its joints project), blending, a scripted drag, and the speed
 // of the WebAssembly build beside the native one.
-import { writeFileSync, mkdirSync } from 'node:fs';
+import { writeFileSync, mkdirSync, existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
@@ -59,27 +59,37 @@ async function screenshotWithJoints(page, out, name) {
   return joints;
 }
 
+// Debian's Chromium, headless, WebGL on SwiftShader (no GPU here), no network of its own.
+function launchChromium() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+}
+
+async function openViewer(browser, url, consoleErrors) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  await page.goto(url);
+  await page.waitForFunction(() => window.wavanim?.ready === true, null, { timeout: 60000 });
+  return page;
+}
+
 const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
 
 export async function pageTests(wavanim, fx, out) {
   const shots = join(out, 'screenshots');
   mkdirSync(shots, { recursive: true });
   const { url, process: server } = await startViewer(wavanim, [fx.bvh, fx.wclip, fx.svg, fx.report, '--prior', fx.prior]);
-  const browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
+  const browser = await launchChromium();
   const speed = {};
   try {
-    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const consoleErrors = [];
-    page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-    page.on('pageerror', (e) => consoleErrors.push(String(e)));
-
+    let page;
     await check('the page loads the module and the served files with no console error', async () => {
-      await page.goto(url);
-      await page.waitForFunction(() => window.wavanim?.ready === true, null, { timeout: 60000 });
+      page = await openViewer(browser, url, consoleErrors);
       const names = await page.evaluate(() => window.wavanim.clipNames());
       assert(names.join() === 'walk.bvh,walk.wclip', `clips ${names}`);
       const statusText = await page.textContent('#status');
@@ -211,11 +221,65 @@ export async function pageTests(wavanim, fx, out) {
       console.log(`       poser cold solve (3 starts): median ${speed.poser_cold_solve_ms.median.toFixed(2)} ms, max ${speed.poser_cold_solve_ms.max.toFixed(2)} ms`);
     });
 
+    await check('a dropped file that does not parse gives the reader\'s error; the page goes on', async () => {
+      await page.evaluate(() => {
+        const transfer = new DataTransfer();
+        transfer.items.add(new File(['HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 nan\n'], 'bad.bvh'));
+        document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+      });
+      await page.waitForFunction(() => document.getElementById('status').textContent.includes('bad.bvh'), null, { timeout: 10000 });
+      const text = await page.textContent('#status');
+      assert(/bad\.bvh:4: .*finite/.test(text), `status: ${text}`);
+      const names = await page.evaluate(() => window.wavanim.clipNames());
+      assert(names.join() === 'walk.bvh,walk.wclip', `clips after the bad drop: ${names}`);
+      await page.click('#tabs button[data-tab=play]');
+      await page.evaluate(() => window.wavanim.pause(1.0));
+      await screenshotWithJoints(page, shots, 'after_bad_drop');
+    });
+
     await check('no console error in the whole session', async () => {
       assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
     });
   } finally {
     writeFileSync(join(out, 'speed.json'), JSON.stringify(speed, null, 2));
+    await browser.close();
+    server.kill('SIGTERM');
+  }
+}
+
+// With ../shared/data: a skinned glTF (the Khronos CesiumMan) played on its
+// mesh, and a clip whose skeleton the mesh's names do not pair with refused
+// with the retargeter's reason.
+export async function meshTests(wavanim, data, fx, out) {
+  const glb = join(data, 'gltf', 'CesiumMan', 'CesiumMan.glb');
+  if (!existsSync(glb)) {
+    console.log(`[SKIP] skinned mesh: ${glb} is not there (the data tests need ../shared/data or $WAVANIM_DATA)`);
+    return;
+  }
+  const { url, process: server } = await startViewer(wavanim, [glb, fx.bvh]);
+  const browser = await launchChromium();
+  try {
+    const consoleErrors = [];
+    const page = await openViewer(browser, url, consoleErrors);
+    await check('skinned glTF: the mesh is drawn, skinned by its own animation', async () => {
+      await page.evaluate(() => window.wavanim.select('CesiumMan.glb'));
+      assert((await page.inputValue('#mesh')) === '0', 'the skinned clip does not show its own mesh');
+      await page.evaluate(() => window.wavanim.pause(0.6));
+      await screenshotWithJoints(page, join(out, 'screenshots'), 'mesh');
+      const vertices = await page.evaluate(() => Array.from(window.wavanim.viewer.session.skinnedVertices(0, 0, 0, 0.6)));
+      const rest = await page.evaluate(() => Array.from(window.wavanim.viewer.session.skinnedVertices(0, 0, 0, 0.0)));
+      assert(vertices.length > 300 && vertices.every(Number.isFinite), `${vertices.length} skinned coordinates`);
+      assert(vertices.some((v, i) => Math.abs(v - rest[i]) > 0.01), 'the mesh does not move with the animation');
+    });
+    await check('skinned glTF: a clip the mesh cannot be paired with is refused with the reason', async () => {
+      await page.evaluate(() => window.wavanim.select('walk.bvh'));
+      await page.selectOption('#mesh', { label: 'CesiumMan.glb' });
+      await page.evaluate(() => window.wavanim.pause(0.5));
+      const text = await page.textContent('#status');
+      assert(/CesiumMan\.glb on walk\.bvh: retarget: .*hips/.test(text), `status: ${text}`);
+      assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
+    });
+  } finally {
     await browser.close();
     server.kill('SIGTERM');
   }

@@ -4,10 +4,11 @@
 // it), then the server tests and the page tests in Debian's Chromium.
 // Screenshots, the two decodes and the speed figures are left in --out.
 import { mkdirSync, writeFileSync, rmSync } from 'node:fs';
-import { join, resolve } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { results, run } from './harness.mjs';
 import { serverTests } from './server_tests.mjs';
-import { pageTests } from './page_tests.mjs';
+import { pageTests, meshTests } from './page_tests.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -39,6 +40,7 @@ writeFileSync(fx.unknown, 'not a clip\n');
 
 await serverTests(wavanim, fx);
 await pageTests(wavanim, fx, out);
+await meshTests(wavanim, resolve(process.env.WAVANIM_DATA ?? join(dirname(fileURLToPath(import.meta.url)), '../../../shared/data')), fx, out);
 
 const failed = results.filter((r) => !r.ok);
 console.log(`${results.length - failed.length} of ${results.length} viewer tests passed; screenshots and figures in ${out}`);

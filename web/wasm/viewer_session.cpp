@@ -193,18 +193,78 @@ const std::vector<float>& ViewerSession::JointErrors(int id, double time, int lo
   return errors_;
 }
 
+const Clip& ViewerSession::OnSkeletonOf(int a, int b) {
+  const Clip& ca = At(a).clip.clip;
+  const Clip& cb = At(b).clip.clip;
+  if (cb.skeleton->LayoutHash() == ca.skeleton->LayoutHash()) return cb;
+  auto it = std::find_if(retargeted_.begin(), retargeted_.end(), [&](const Retargeted& r) { return r.a == a && r.b == b; });
+  if (it == retargeted_.end()) {
+    retargeted_.push_back({a, b, RetargetClip(cb, ca.skeleton, FindRetargetMap(*cb.skeleton, *ca.skeleton))});
+    it = retargeted_.end() - 1;
+  }
+  return it->clip;
+}
+
+const std::vector<SkinnedMesh>& ViewerSession::MeshesOf(Entry& e) {
+  if (!e.meshes_read) {
+    e.meshes_read = true;
+    if (e.clip.source.format == SourceFormat::kGltf) {
+      try {
+        e.meshes = ReadGltfSkinnedMeshes(e.clip);
+      } catch (const ImportError&) {
+        e.meshes.clear();  // a glTF of a skeleton alone: no mesh to show
+      }
+    }
+  }
+  return e.meshes;
+}
+
+std::string ViewerSession::Meshes(int id) {
+  try {
+    Json meshes = Json::array();
+    for (const SkinnedMesh& m : MeshesOf(At(id)))
+      meshes.push_back({{"vertices", m.positions.size()}, {"triangles", m.triangles.size() / 3},
+                        {"colour", {m.base_colour.r, m.base_colour.g, m.base_colour.b, m.base_colour.a}}});
+    return Json{{"meshes", meshes}}.dump();
+  } catch (const std::exception& ex) {
+    return ErrorJson(ex);
+  }
+}
+
+const std::vector<std::uint32_t>& ViewerSession::MeshTriangles(int id, int mesh) {
+  const std::vector<SkinnedMesh>& meshes = MeshesOf(At(id));
+  if (mesh < 0 || mesh >= static_cast<int>(meshes.size())) throw Error("no mesh " + std::to_string(mesh));
+  return meshes[static_cast<std::size_t>(mesh)].triangles;
+}
+
+const std::vector<float>& ViewerSession::SkinnedVertices(int mesh_id, int mesh, int motion_id, double time) {
+  const std::vector<SkinnedMesh>& meshes = MeshesOf(At(mesh_id));
+  if (mesh < 0 || mesh >= static_cast<int>(meshes.size())) throw Error("no mesh " + std::to_string(mesh));
+  const SkinnedMesh& m = meshes[static_cast<std::size_t>(mesh)];
+  const Clip& motion = OnSkeletonOf(mesh_id, motion_id);
+  const Skeleton& s = *motion.skeleton;
+  std::vector<TransformT<double>> local(static_cast<std::size_t>(s.joint_count()));
+  std::vector<glm::dmat4> model(local.size()), skin(local.size());
+  ClipFrameLocalPose<double>(motion, NearestFrame(motion, time), local);
+  LocalToModel<double>(s, local, model);
+  for (std::size_t j = 0; j < model.size() && j < m.inverse_bind.size(); ++j) skin[j] = model[j] * glm::dmat4(m.inverse_bind[j]);
+  skinned_.resize(3 * m.positions.size());
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    glm::dvec4 p(0.0);
+    const glm::dvec4 bind(glm::dvec3(m.positions[v]), 1.0);
+    for (int k = 0; k < 4; ++k) {
+      const double w = m.weights[v][k];
+      if (w > 0.0) p += w * (skin[static_cast<std::size_t>(m.joints[v][k])] * bind);
+    }
+    for (int a = 0; a < 3; ++a) skinned_[3 * v + static_cast<std::size_t>(a)] = static_cast<float>(p[a]);
+  }
+  return skinned_;
+}
+
 const std::vector<float>& ViewerSession::Blend(int a, int b, double time_a, double time_b, double weight, int mask) {
   const Clip& ca = At(a).clip.clip;
-  const Clip* cb = &At(b).clip.clip;
+  const Clip* cb = &OnSkeletonOf(a, b);
   const Skeleton& s = *ca.skeleton;
-  if (cb->skeleton->LayoutHash() != s.LayoutHash()) {
-    auto it = std::find_if(retargeted_.begin(), retargeted_.end(), [&](const Retargeted& r) { return r.a == a && r.b == b; });
-    if (it == retargeted_.end()) {
-      retargeted_.push_back({a, b, RetargetClip(*cb, ca.skeleton, FindRetargetMap(*cb->skeleton, s))});
-      it = retargeted_.end() - 1;
-    }
-    cb = &it->clip;
-  }
   const std::size_t n = static_cast<std::size_t>(s.joint_count());
   std::vector<Transform> pa(n), pb(n), rest(n), out(n), model(n);
   ClipFrameLocalPose<float>(ca, NearestFrame(ca, time_a), pa);

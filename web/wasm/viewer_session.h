@@ -12,6 +12,7 @@
 
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/imported_clip.h"
+#include "wavanim/bake/import/gltf_mesh.h"
 #include "wavanim/bake/wclip_sampler.h"
 #include "wavanim/ik/poser.h"
 #include "wavanim/pose_prior/prior_asset.h"
@@ -60,6 +61,16 @@ class ViewerSession {
   // measures it natively: {"forward_ns", "random_ns", "calls"}.
   std::string TimeSampling(int id, int calls);
 
+  // The skinned meshes of glTF clip `id`: {"meshes": [{"vertices", "triangles",
+  // "colour": [r, g, b, a]}]} ({"meshes": []} for a clip without one).
+  std::string Meshes(int id);
+  const std::vector<std::uint32_t>& MeshTriangles(int id, int mesh);
+  // The vertices (x, y, z each, model space) of mesh `mesh` of glTF clip
+  // `mesh_id` skinned by clip `motion_id`'s frame nearest `time` — retargeted
+  // onto the mesh's skeleton (FindRetargetMap, RetargetClip) when the two
+  // skeletons differ.
+  const std::vector<float>& SkinnedVertices(int mesh_id, int mesh, int motion_id, double time);
+
   // Reads a .wprior: {"dofs", "components", "skeleton": true when it holds its training skeleton}.
   std::string LoadPrior(const std::string& path);
   // Starts posing: on the prior's training skeleton when it has one (its rest
@@ -82,14 +93,19 @@ class ViewerSession {
   struct Entry {
     ImportedClip clip;
     std::unique_ptr<WclipSampler> compressed;  // the baked or paired version
+    std::vector<SkinnedMesh> meshes;             // glTF: read on first use
+    bool meshes_read = false;
   };
   Entry& At(int id);
   std::string Report(Entry& e, std::size_t asset_bytes, const ErrorReport& error, const FootContactReport& feet,
                      const std::vector<BakeResult::LevelOfDetail>& levels, double bake_ms);
   void FramePositions(const Clip& clip, int frame, std::vector<float>* out);
+  const std::vector<SkinnedMesh>& MeshesOf(Entry& e);
+  // Clip b on clip a's skeleton: b itself when they share the layout, else its retargeted copy (cached).
+  const Clip& OnSkeletonOf(int a, int b);
 
   std::vector<std::unique_ptr<Entry>> clips_;
-  std::vector<float> positions_, compressed_positions_, errors_, blend_positions_, crowd_positions_;
+  std::vector<float> positions_, compressed_positions_, errors_, blend_positions_, crowd_positions_, skinned_;
   // Retargeted blend sources, by (a, b).
   struct Retargeted {
     int a, b;
