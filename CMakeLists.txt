@@ -82,7 +82,9 @@ endfunction()
 # readers, the codec and the poser for the browser viewer (web/), nothing else.
 if(EMSCRIPTEN)
   # Native WebAssembly exceptions: the readers report bad input by throwing.
-  add_compile_options(-fwasm-exceptions)
+  # SIMD128: the sampler's loops vectorise (forward playback 7-13 % faster,
+  # random times 0-11 %; docs/benchmarks.md#viewer).
+  add_compile_options(-fwasm-exceptions -msimd128)
   add_link_options(-fwasm-exceptions)
   set(WAVANIM_BUILD_TESTS OFF)
   add_subdirectory(runtime)

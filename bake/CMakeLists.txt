@@ -82,3 +82,6 @@ set_source_files_properties(src/default_assets.cpp PROPERTIES COMPILE_DEFINITION
 # The default pose prior, when scripts/train_default_prior.sh has trained one
 # into this build tree (docs/poser.md#default-prior): share/wavanim beside bin/.
 install(FILES ${CMAKE_BINARY_DIR}/share/wavanim/default.wprior DESTINATION ${CMAKE_INSTALL_DATADIR}/wavanim OPTIONAL)
+# The browser viewer's page, when scripts/build_web.sh has built it into this
+# build tree (docs/viewer.md): `wavanim view` finds it in share/wavanim/web.
+install(DIRECTORY ${CMAKE_BINARY_DIR}/share/wavanim/web DESTINATION ${CMAKE_INSTALL_DATADIR}/wavanim OPTIONAL)

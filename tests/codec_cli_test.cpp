@@ -1,7 +1,9 @@
 // `wavanim bake / export / eval` end to end on generated clips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,8 @@
 
 #include "test_support.h"
 #include "wavanim/bake/export/bvh.h"
+#include "wavanim/bake/import/import.h"
+#include "wavanim/bake/metrics.h"
 #include "wavanim/bake/synthetic_walk.h"
 
 namespace wavanim {
@@ -145,6 +149,50 @@ TEST_F(CodecCli, RateDistortionSweepWritesCsvAndPlots) {
   const Result bad = RunTool("rd " + P("in/walk0.bvh") + " -o " + P("rd4") + " --reference 1000@0.5");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.out.find("NAME=BYTES@CM"), std::string::npos) << bad.out;
+}
+
+// `wavanim sample`: the runtime's joint positions, which the viewer's WebAssembly
+// build is tested against; they agree with the source within the bake's error.
+TEST_F(CodecCli, SamplePrintsTheRuntimesJointPositions) {
+  ASSERT_EQ(RunTool("bake " + P("in/walk1.bvh") + " -o " + P("w.wclip") + " --max-error 0.05 --quiet").exit_code, 0);
+  const Result sample = RunTool("sample " + P("w.wclip") + " --times 0,0.5");
+  ASSERT_EQ(sample.exit_code, 0) << sample.out;
+  const auto j = nlohmann::json::parse(sample.out);
+  const ImportedClip source = ImportClip(P("in/walk1.bvh"));
+  const int joints = source.clip.skeleton->joint_count();
+  ASSERT_EQ(j["joints"].size(), static_cast<std::size_t>(joints));
+  ASSERT_EQ(j["positions"].size(), 2u);
+  const std::vector<glm::dvec3> truth = ComputeClipJointPositions(source.clip);
+  const int frame = static_cast<int>(std::lround(0.5 * source.clip.sample_rate));
+  double worst = 0.0;
+  for (int k = 0; k < joints; ++k)
+    for (int a = 0; a < 3; ++a) {
+      worst = std::max(worst, std::abs(j["positions"][0][k][a].get<double>() - truth[static_cast<std::size_t>(k)][a]));
+      worst = std::max(worst, std::abs(j["positions"][1][k][a].get<double>() - truth[static_cast<std::size_t>(frame * joints + k)][a]));
+    }
+  EXPECT_LT(worst, 0.0005) << "metres";  // the 0.05 cm target is on virtual vertices; joints are within it
+  EXPECT_EQ(nlohmann::json::parse(RunTool("sample " + P("w.wclip") + " --count 7").out)["times"].size(), 7u);
+  const auto timing = nlohmann::json::parse(RunTool("sample " + P("w.wclip") + " --timing 200").out);
+  EXPECT_GT(timing["forward_ns"].get<double>(), 0.0);
+  EXPECT_GT(timing["random_ns"].get<double>(), 0.0);
+  EXPECT_EQ(RunTool("sample " + P("w.wclip") + " --lod 5").exit_code, 2);
+  EXPECT_EQ(RunTool("sample " + P("w.wclip") + " --times 0,x").exit_code, 2);
+  EXPECT_EQ(RunTool("sample " + P("in/walk1.bvh")).exit_code, 1);
+}
+
+// `wavanim view` refuses what it cannot serve before it binds (the browser tests, web/tests, cover the server).
+TEST_F(CodecCli, ViewRefusesMissingAndUnknownFiles) {
+  const Result missing = RunTool("view " + P("nothere.bvh") + " --port 0");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.out.find("nothere.bvh"), std::string::npos) << missing.out;
+  std::ofstream(P("notes.txt")) << "x";
+  const Result unknown = RunTool("view " + P("notes.txt") + " --port 0");
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.out.find("does not open '.txt'"), std::string::npos) << unknown.out;
+  const Result no_page = RunTool("view " + P("in/walk1.bvh") + " --port 0 --web " + P("in"));
+  EXPECT_EQ(no_page.exit_code, 1);
+  EXPECT_NE(no_page.out.find("no index.html"), std::string::npos) << no_page.out;
+  EXPECT_EQ(RunTool("view --port 70000").exit_code, 2);
 }
 
 }  // namespace

@@ -90,23 +90,8 @@ int View(const std::vector<std::string>& argv) {
   if (port_value < 0 || port_value > 65535 || port_value != static_cast<int>(port_value)) throw UsageError("--port must be an integer in [0, 65535]");
   const int port = static_cast<int>(port_value);
 
-  std::optional<std::filesystem::path> page;
-  if (const auto web = args.value("web")) {
-    if (!std::filesystem::is_regular_file(std::filesystem::path(*web) / "index.html")) throw Error(*web + ": not a built viewer page (no index.html)");
-    page = *web;
-  } else {
-    page = ViewerPagePath();
-  }
-  if (!page) throw Error("the viewer page is not built: run `bash scripts/build_web.sh build/release` (docs/viewer.md), or give --web DIR");
-
-  // The table of everything the server answers.
+  // The table of everything the server answers: the given files first (checked before anything else).
   std::map<std::string, ServedFile> routes;
-  for (const auto& entry : std::filesystem::directory_iterator(*page)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string name = entry.path().filename().string();
-    routes["/" + name] = {entry.path(), ContentType(name)};
-  }
-  routes["/"] = routes.at("/index.html");
 
   nlohmann::ordered_json listing;
   listing["files"] = nlohmann::json::array();
@@ -130,6 +115,22 @@ int View(const std::vector<std::string>& argv) {
   } else {
     prior = DefaultPriorPath();
   }
+  std::optional<std::filesystem::path> page;
+  if (const auto web = args.value("web")) {
+    if (!std::filesystem::is_regular_file(std::filesystem::path(*web) / "index.html")) throw Error(*web + ": not a built viewer page (no index.html)");
+    page = *web;
+  } else {
+    page = ViewerPagePath();
+  }
+  if (!page) throw Error("the viewer page is not built: run `bash scripts/build_web.sh build/release` (docs/viewer.md), or give --web DIR");
+
+  for (const auto& entry : std::filesystem::directory_iterator(*page)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    if (!routes.emplace("/" + name, ServedFile{entry.path(), ContentType(name)}).second)
+      throw Error(entry.path().string() + ": the page has a file of a reserved name");
+  }
+  routes["/"] = routes.at("/index.html");
   listing["prior"] = prior ? nlohmann::json(prior->filename().string()) : nlohmann::json(nullptr);
   if (prior) routes["/prior.wprior"] = {*prior, "application/octet-stream"};
   const std::string listing_text = listing.dump();
@@ -155,6 +156,10 @@ int View(const std::vector<std::string>& argv) {
     try {
       response.set_content(ReadFileBytes(it->second.path.string(), std::uint64_t{1} << 30), it->second.content_type);
       response.set_header("Cache-Control", "no-store");
+      // Cross-origin isolation (everything is same-origin): the page's clock then has
+      // microsecond resolution, not the 100 us of a plain page, for the solve and decode times it shows.
+      response.set_header("Cross-Origin-Opener-Policy", "same-origin");
+      response.set_header("Cross-Origin-Embedder-Policy", "require-corp");
     } catch (const std::exception& e) {
       response.status = 500;
       response.set_content(std::string(e.what()) + "\n", "text/plain");

@@ -60,7 +60,7 @@ async function screenshotWithJoints(page, out, name) {
 }
 
 // Debian's Chromium, headless, WebGL on SwiftShader (no GPU here), no network of its own.
-function launchChromium() {
+export function launchChromium() {
   return chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
@@ -68,7 +68,7 @@ function launchChromium() {
   });
 }
 
-async function openViewer(browser, url, consoleErrors) {
+export async function openViewer(browser, url, consoleErrors) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
