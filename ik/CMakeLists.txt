@@ -18,7 +18,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # libwavanim_c.so: the C API (wavanim/c/wavanim.h and wavanim_poser.h) as one
 # shared library, for languages that load C libraries (C# P/Invoke, Rust,
 # Python ctypes). Not in sanitizer builds: a host process would need their runtime.
-if(NOT WAVANIM_SANITIZE AND NOT WAVANIM_FUZZERS AND NOT WAVANIM_TSAN)
+if(NOT WAVANIM_SANITIZE AND NOT WAVANIM_FUZZERS AND NOT WAVANIM_TSAN AND NOT EMSCRIPTEN)
   add_library(wavanim_c SHARED src/c_api.cpp ${PROJECT_SOURCE_DIR}/runtime/src/c_api.cpp)
   target_link_libraries(wavanim_c PRIVATE wavanim::ik)
   set_target_properties(wavanim_c PROPERTIES EXPORT_NAME c OUTPUT_NAME wavanim_c VERSION ${PROJECT_VERSION} SOVERSION 0)

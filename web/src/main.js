@@ -164,7 +164,8 @@ class Viewer {
       }
     this.refreshClipLists();
     if (!this.current && this.clips.length) this.select(this.clips.find((c) => c.info.format !== 'wclip') ?? this.clips[0]);
-    if (this.tab === 'pose') this.startPoser();
+    if (files.some(([name]) => extensionOf(name) === '.wprior')) this.poser = null;  // a new prior: pose with it
+    if (this.tab === 'pose' && this.current) this.showTab('pose');
     status(problems.join('\n'));
   }
 
@@ -270,6 +271,7 @@ class Viewer {
 
   // --- tabs ------------------------------------------------------------------
   showTab(tab) {
+    const leavingPose = this.tab === 'pose' && tab !== 'pose';
     this.tab = tab;
     for (const b of document.querySelectorAll('#tabs button')) b.classList.toggle('active', b.dataset.tab === tab);
     for (const s of document.querySelectorAll('section[data-panel]')) s.classList.toggle('active', s.dataset.panel === tab);
@@ -279,7 +281,16 @@ class Viewer {
         this.ensureCompressed();
         if (tab === 'compare') this.compareStats();
       }
-      if (tab === 'pose') this.startPoser();
+      if (tab === 'pose') {
+        this.startPoser();
+        this.setUpAxis(this.poserInfo.up_axis);
+        this.frame(Float32Array.from(this.session.poserPositions()));
+      }
+      if (leavingPose) {
+        // The poser's skeleton was framed: frame the clip again.
+        this.setUpAxis(this.current.info.up_axis);
+        this.frame(Float32Array.from(this.session.sourcePositions(this.current.info.id, this.time)));
+      }
       status('');
     } catch (e) {
       status(e.message);
@@ -307,8 +318,6 @@ class Viewer {
     $('poser-info').textContent = info.prior
       ? `MAP poser with the prior (${this.prior.components} components, ${this.prior.dofs} DOFs) on its training skeleton`
       : 'no prior loaded (give --prior or drop a .wprior): plain IK on the clip\'s skeleton';
-    this.setUpAxis(info.up_axis);
-    this.frame(Float32Array.from(this.session.poserPositions()));
   }
 
   // --- per frame ------------------------------------------------------------

@@ -49,6 +49,10 @@ async function screenshotWithJoints(page, out, name) {
   const buffer = await page.screenshot();
   writeFileSync(join(out, `${name}.png`), buffer);
   const png = PNG.sync.read(buffer);
+  // Framed: every joint inside the view (right of the 320 px panel), the character at least a quarter of its height.
+  const ys = joints.map(([, y]) => y);
+  assert(joints.every(([x, y]) => x >= 320 && x < png.width && y >= 0 && y < png.height), `${name}: joints outside the view`);
+  assert(Math.max(...ys) - Math.min(...ys) >= png.height / 4, `${name}: the character is only ${(Math.max(...ys) - Math.min(...ys)).toFixed(0)} px tall`);
   const fraction = coveredFraction(png, joints);
   assert(fraction >= 0.9, `${name}: only ${(100 * fraction).toFixed(0)} % of the ${joints.length} projected joints have the character's pixels`);
   const blank = backgroundFraction(png, 330);
