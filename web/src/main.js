@@ -157,6 +157,7 @@ class Viewer {
           try {
             clip.report = this.call('pair', clip.info.id, baked.info.id);
             clip.paired = true;
+            if (clip === this.current) this.updateLod();
           } catch (e) {
             problems.push(e.message);
           }
@@ -259,7 +260,8 @@ class Viewer {
     const rows = [['bytes', r.bytes], ['loaded bytes', r.runtime_bytes], ['ratio', r.ratio?.toFixed(1)],
       ['e_p', r.ep_cm !== undefined ? `${r.ep_cm.toFixed(4)} cm` : ''], ['max virtual-vertex error', r.max_vv_error_cm !== undefined ? `${r.max_vv_error_cm.toFixed(4)} cm` : ''],
       ['footskate', r.foot_contact_error_cm !== undefined ? `${r.foot_contact_error_cm.toFixed(4)} cm` : ''], ['bake', r.bake_ms ? `${r.bake_ms.toFixed(0)} ms` : '']];
-    (r.levels_of_detail ?? []).forEach((l, i) => rows.push([`LOD ${i}`, `e_p ${l.ep_cm.toFixed(4)} cm, max vv ${l.max_vv_error_cm.toFixed(4)} cm, ${l.bytes} bytes read`]));
+    (r.levels_of_detail ?? []).forEach((l, i) => rows.push([`LOD ${i}`, `joints: mean ${l.mean_joint_error_cm.toFixed(4)} cm, max ${l.max_joint_error_cm.toFixed(4)} cm` +
+      (l.bytes !== undefined ? `; e_p ${l.ep_cm.toFixed(4)} cm, max vv ${l.max_vv_error_cm.toFixed(4)} cm, ${l.bytes} bytes read` : '')]));
     const t = $('compare-stats');
     t.innerHTML = '';
     for (const [k, v] of rows) {

@@ -130,6 +130,14 @@ export async function pageTests(wavanim, fx, out) {
       const errors = await page.evaluate(() => window.wavanim.errors());
       assert(errors.length > 0 && errors.every((e) => e >= 0 && e <= 2 * report.max_joint_error_cm + 1e-4), `joint errors ${errors}`);
       await screenshotWithJoints(page, shots, 'error_view');
+      // Levels of detail: the resident clip's keys alone (LOD 1) are coarser than the whole clip.
+      const lods = report.levels_of_detail;
+      assert(lods.length === 2 && lods[1].mean_joint_error_cm > lods[0].mean_joint_error_cm, `levels of detail ${JSON.stringify(lods)}`);
+      assert((await page.$$eval('#lod option', (o) => o.length)) === 2, 'the level-of-detail selector does not list both levels');
+      await page.selectOption('#lod', '1');
+      const coarse = await page.evaluate(() => window.wavanim.errors());
+      assert(Math.max(...coarse) > Math.max(...errors), `LOD 1's largest joint error ${Math.max(...coarse)} cm is not above LOD 0's ${Math.max(...errors)} cm`);
+      await page.selectOption('#lod', '0');
     });
 
     await check('blending: weight 0 is the first pose, weight 1 (whole body) the second', async () => {
@@ -252,15 +260,17 @@ export async function pageTests(wavanim, fx, out) {
 }
 
 // With ../shared/data: a skinned glTF (the Khronos CesiumMan) played on its
-// mesh, and a clip whose skeleton the mesh's names do not pair with refused
-// with the retargeter's reason.
-export async function meshTests(wavanim, data, fx, out) {
+// mesh, a clip whose skeleton the mesh's names do not pair with refused with
+// the retargeter's reason, and a CMU ASF/AMC capture (the .amc finds its .asf
+// beside it, as natively).
+export async function dataTests(wavanim, data, fx, out) {
   const glb = join(data, 'gltf', 'CesiumMan', 'CesiumMan.glb');
-  if (!existsSync(glb)) {
-    console.log(`[SKIP] skinned mesh: ${glb} is not there (the data tests need ../shared/data or $WAVANIM_DATA)`);
+  const asf = join(data, 'cmu-amc', '01', '01.asf'), amc = join(data, 'cmu-amc', '01', '01_01.amc');
+  if (![glb, asf, amc].every(existsSync)) {
+    console.log(`[SKIP] skinned mesh and ASF/AMC: ${glb} or ${amc} is not there (the data tests need ../shared/data or $WAVANIM_DATA)`);
     return;
   }
-  const { url, process: server } = await startViewer(wavanim, [glb, fx.bvh]);
+  const { url, process: server } = await startViewer(wavanim, [glb, fx.bvh, asf, amc]);
   const browser = await launchChromium();
   try {
     const consoleErrors = [];
@@ -281,6 +291,16 @@ export async function meshTests(wavanim, data, fx, out) {
       await page.evaluate(() => window.wavanim.pause(0.5));
       const text = await page.textContent('#status');
       assert(/CesiumMan\.glb on walk\.bvh: retarget: .*hips/.test(text), `status: ${text}`);
+    });
+    await check('ASF/AMC: a CMU capture plays on its skeleton', async () => {
+      await page.selectOption('#mesh', '');
+      await page.evaluate(() => window.wavanim.select('01_01.amc'));
+      const info = await page.evaluate(() => window.wavanim.viewer.current.info);
+      const native = JSON.parse(run(wavanim, ['inspect', amc]));
+      assert(info.format === 'asf/amc' && info.frames === native.frames && info.joints.length === native.joints,
+        `the page read ${info.frames} frames, ${info.joints.length} joints; wavanim inspect ${native.frames}, ${native.joints}`);
+      await page.evaluate(() => window.wavanim.pause(1.0));
+      await screenshotWithJoints(page, join(out, 'screenshots'), 'asf_amc');
       assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
     });
   } finally {

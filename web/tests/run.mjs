@@ -8,7 +8,7 @@ import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { results, run } from './harness.mjs';
 import { serverTests } from './server_tests.mjs';
-import { pageTests, meshTests } from './page_tests.mjs';
+import { pageTests, dataTests } from './page_tests.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -40,7 +40,7 @@ writeFileSync(fx.unknown, 'not a clip\n');
 
 await serverTests(wavanim, fx);
 await pageTests(wavanim, fx, out);
-await meshTests(wavanim, resolve(process.env.WAVANIM_DATA ?? join(dirname(fileURLToPath(import.meta.url)), '../../../shared/data')), fx, out);
+await dataTests(wavanim, resolve(process.env.WAVANIM_DATA ?? join(dirname(fileURLToPath(import.meta.url)), '../../../shared/data')), fx, out);
 
 const failed = results.filter((r) => !r.ok);
 console.log(`${results.length - failed.length} of ${results.length} viewer tests passed; screenshots and figures in ${out}`);

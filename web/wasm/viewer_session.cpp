@@ -119,8 +119,31 @@ std::string ViewerSession::Report(Entry& e, std::size_t asset_bytes, const Error
   j["max_vv_error_cm"] = error.max_virtual_vertex_error_cm;
   j["foot_contact_frames"] = feet.contact_frames;
   j["foot_contact_error_cm"] = feet.mean_error_cm;
+  // Per level of detail, the joints' errors as the runtime samples that level
+  // at every frame (and, for a bake, the codec's own figures for it).
   Json lods = Json::array();
-  for (const BakeResult::LevelOfDetail& l : levels) lods.push_back({{"ep_cm", l.ep_cm}, {"max_vv_error_cm", l.max_vv_error_cm}, {"bytes", l.bytes}});
+  const int joints = original.skeleton->joint_count();
+  std::vector<float> source, sampled(3 * static_cast<std::size_t>(joints));
+  for (int lod = 0; lod <= e.compressed->clip().detail_levels(); ++lod) {
+    double sum = 0.0, worst = 0.0;
+    for (int f = 0; f < original.frame_count; ++f) {
+      FramePositions(original, f, &source);
+      e.compressed->SamplePositions(static_cast<float>(f / original.sample_rate), false, lod, sampled);
+      for (std::size_t k = 0; k < static_cast<std::size_t>(joints); ++k) {
+        const double d = 100.0 * std::hypot(source[3 * k] - sampled[3 * k], source[3 * k + 1] - sampled[3 * k + 1], source[3 * k + 2] - sampled[3 * k + 2]);
+        sum += d;
+        worst = std::max(worst, d);
+      }
+    }
+    Json l = {{"mean_joint_error_cm", sum / std::max(1, original.frame_count * joints)}, {"max_joint_error_cm", worst}};
+    if (lod < static_cast<int>(levels.size())) {
+      const BakeResult::LevelOfDetail& b = levels[static_cast<std::size_t>(lod)];
+      l["ep_cm"] = b.ep_cm;
+      l["max_vv_error_cm"] = b.max_vv_error_cm;
+      l["bytes"] = b.bytes;
+    }
+    lods.push_back(l);
+  }
   j["levels_of_detail"] = lods;
   j["bake_ms"] = bake_ms;
   return j.dump();

@@ -32,8 +32,10 @@ class ViewerSession {
 
   // Bakes clip `id` with the codec's defaults at `max_error_cm` (the max
   // virtual-vertex error target) and keeps the asset as its compressed
-  // version: {"bytes", "runtime_bytes", "raw_bytes", "ep_cm", "max_vv_error_cm",
-  // "foot_contact_error_cm", "levels_of_detail": [{"ep_cm", "max_vv_error_cm", "bytes"}], "bake_ms"}.
+  // version: {"bytes", "runtime_bytes", "raw_bytes", "ratio", "ep_cm", "max_joint_error_cm",
+  // "max_vv_error_cm", "foot_contact_error_cm", "levels_of_detail": [{"mean_joint_error_cm",
+  // "max_joint_error_cm" as the runtime samples that level; a bake's "ep_cm", "max_vv_error_cm",
+  // "bytes" read}], "bake_ms"}.
   std::string Bake(int id, double max_error_cm);
   // Uses the .wclip clip `wclip_id` as the compressed version of `id` (same
   // skeleton); measures it as Bake does.
