@@ -80,20 +80,23 @@ class Viewer {
     this.root.updateMatrixWorld();
   }
 
-  // Aims the camera at the model-space points, from the front and a little above.
-  frame(xyz) {
+  // Aims the camera at the model-space points: by default from the front and
+  // a little above (a character), `view` = {side, above, back} in multiples
+  // of the points' extent (the crowd: from above).
+  frame(xyz, view = { side: 0.3, above: 0.12, back: 2.2 }) {
     const box = new THREE.Box3();
     const v = new THREE.Vector3();
     for (let i = 0; i < xyz.length; i += 3) box.expandByPoint(v.set(xyz[i], xyz[i + 1], xyz[i + 2]).applyMatrix4(this.root.matrixWorld));
     const centre = box.getCenter(new THREE.Vector3());
     const size = Math.max(0.5, box.getSize(new THREE.Vector3()).length());
     this.orbit.target.copy(centre);
-    this.camera.position.set(centre.x + 0.3 * size, centre.y + 0.12 * size, centre.z + 2.2 * size);
+    this.camera.position.set(centre.x + view.side * size, centre.y + view.above * size, centre.z + view.back * size);
     this.camera.near = size / 100;
     this.camera.far = size * 200;
     this.camera.updateProjectionMatrix();
     this.orbit.update();
     this.grid.position.set(0, box.min.y, 0);
+    this.grid.scale.setScalar(Math.max(1, size / 8));  // 20 m, or wider under a crowd
     this.followed = null;
   }
 
@@ -126,7 +129,8 @@ class Viewer {
     this.addFiles(fetched, prior);
   }
 
-  // files: [name, bytes]; side files (.asf, .bin) first, so that clips find them.
+  // files: [name, bytes]. All are written before any is opened, so that a
+  // clip finds its side files (.asf, .bin) whatever the order.
   addFiles(files, prior = null) {
     for (const [name, bytes] of files) this.module.FS.writeFile(`/files/${name}`, bytes);
     const problems = [];
@@ -273,7 +277,9 @@ class Viewer {
 
   // --- tabs ------------------------------------------------------------------
   showTab(tab) {
-    const leavingPose = this.tab === 'pose' && tab !== 'pose';
+    // The poser's skeleton and the crowd are framed on their own: leaving them, frame the clip again.
+    const reframe = (this.tab === 'pose' || this.tab === 'crowd') && tab !== this.tab;
+    this.crowdFramedFor = null;
     this.tab = tab;
     for (const b of document.querySelectorAll('#tabs button')) b.classList.toggle('active', b.dataset.tab === tab);
     for (const s of document.querySelectorAll('section[data-panel]')) s.classList.toggle('active', s.dataset.panel === tab);
@@ -288,8 +294,7 @@ class Viewer {
         this.setUpAxis(this.poserInfo.up_axis);
         this.frame(Float32Array.from(this.session.poserPositions()));
       }
-      if (leavingPose) {
-        // The poser's skeleton was framed: frame the clip again.
+      if (reframe && tab !== 'pose') {
         this.setUpAxis(this.current.info.up_axis);
         this.frame(Float32Array.from(this.session.sourcePositions(this.current.info.id, this.time)));
       }
@@ -371,6 +376,10 @@ class Viewer {
       if (!this.crowdView) this.crowdView = new CrowdView(this.root, clip.parents, clip.info.up_axis, 0.9 * this.height);
       this.crowdView.setPositions(this.session.crowdPositions(), count);
       this.crowdView.visible = true;
+      if (this.crowdFramedFor !== count) {
+        this.frame(this.crowdView.lines.geometry.attributes.position.array, { side: 0, above: 0.5, back: 0.95 });
+        this.crowdFramedFor = count;
+      }
       this.lastCrowd = cost;
       $('crowd-stats').textContent = `${count} characters: sampling ${cost.sample_ms.toFixed(2)} ms per frame (${cost.per_character_us.toFixed(2)} µs per character), model space ${cost.model_ms.toFixed(2)} ms`;
     } else if (this.tab === 'pose' && this.poserView) {
@@ -481,7 +490,6 @@ class Viewer {
       e.preventDefault();
       document.body.classList.remove('dropping');
       const files = await Promise.all([...e.dataTransfer.files].map(async (f) => [f.name, new Uint8Array(await f.arrayBuffer())]));
-      files.sort(([a], [b]) => Number(kSideFiles.includes(extensionOf(b))) - Number(kSideFiles.includes(extensionOf(a))));
       this.addFiles(files);
     });
   }
@@ -523,6 +531,7 @@ function exposeForTests(viewer) {
     timeSampling: (name, calls) => viewer.call('timeSampling', viewer.clips.find((c) => c.name === name).info.id, calls),
     crowd: (count) => {
       $('crowd-count').value = String(count);
+      $('crowd-count-label').textContent = String(count);
       viewer.update();
       return viewer.lastCrowd;
     },
