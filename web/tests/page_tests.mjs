@@ -259,6 +259,49 @@ export async function pageTests(wavanim, fx, out) {
   }
 }
 
+// A skinned glTF of boxes on the walk's glTF skeleton (skinned_fixture.mjs),
+// skinned by walk.bvh: a skeleton of Euler channels against the glTF's
+// quaternions, so the page retargets the BVH onto the mesh's skeleton. Each
+// box's centre must land on its joint.
+export async function meshTests(wavanim, fx, out) {
+  const { url, process: server } = await startViewer(wavanim, [fx.bvh, fx.boxes]);
+  const browser = await launchChromium();
+  try {
+    const consoleErrors = [];
+    const page = await openViewer(browser, url, consoleErrors);
+    await check('skinned glTF: the mesh follows another skeleton\'s clip through retargeting, each box on its joint', async () => {
+      await page.evaluate(() => window.wavanim.select('walk.bvh'));
+      await page.selectOption('#mesh', { label: 'walk_boxes.glb' });
+      await page.evaluate(() => window.wavanim.pause(0.7));
+      const status = await page.textContent('#status');
+      assert(status.trim() === '', `status: ${status}`);
+      const [boxes, joints, meshJoints, bvhJoints] = await page.evaluate(() => {
+        const v = window.wavanim.viewer;
+        const mesh = v.clips.find((c) => c.name === 'walk_boxes.glb'), bvh = v.clips.find((c) => c.name === 'walk.bvh');
+        return [Array.from(v.session.skinnedVertices(mesh.info.id, 0, bvh.info.id, 0.7)), Array.from(v.session.sourcePositions(bvh.info.id, 0.7)),
+          mesh.info.joints.map((j) => j.name), bvh.info.joints.map((j) => j.name)];
+      });
+      assert(boxes.length === meshJoints.length * 8 * 3, `${boxes.length / 3} vertices for ${meshJoints.length} joints`);
+      let worst = 0;
+      meshJoints.forEach((name, j) => {
+        const k = bvhJoints.indexOf(name);
+        assert(k >= 0, `joint ${name} of the mesh is not in the BVH`);
+        for (let a = 0; a < 3; ++a) {
+          let centre = 0;
+          for (let v = 0; v < 8; ++v) centre += boxes[3 * (8 * j + v) + a] / 8;
+          worst = Math.max(worst, Math.abs(centre - joints[3 * k + a]));
+        }
+      });
+      assert(worst < 1e-3, `a box is ${(1000 * worst).toFixed(2)} mm from its joint`);
+      await screenshotWithJoints(page, join(out, 'screenshots'), 'mesh_retargeted');
+      assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
+    });
+  } finally {
+    await browser.close();
+    server.kill('SIGTERM');
+  }
+}
+
 // With ../shared/data: a skinned glTF (the Khronos CesiumMan) played on its
 // mesh, a clip whose skeleton the mesh's names do not pair with refused with
 // the retargeter's reason, and a CMU ASF/AMC capture (the .amc finds its .asf

@@ -8,7 +8,8 @@ import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { results, run } from './harness.mjs';
 import { serverTests } from './server_tests.mjs';
-import { pageTests, dataTests } from './page_tests.mjs';
+import { pageTests, meshTests, dataTests } from './page_tests.mjs';
+import { writeSkinnedWalk } from './skinned_fixture.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -32,14 +33,17 @@ const fx = {
   svg: join(dir, 'basis.svg'),
   report: join(dir, 'bake_report.json'),
   unknown: join(dir, 'notes.txt'),
+  boxes: join(dir, 'walk_boxes.glb'),
 };
 run(wavanim, ['bake', fx.bvh, '-o', fx.wclip, '--report', fx.report]);
 run(wavanim, ['train-prior', fx.bvh, '-o', fx.prior, '--components', '3', '--factors', '4', '--no-held-out', '--limit-margin', '0.5']);
 run(wavanim, ['wavelet-basis', '-o', fx.svg]);
 writeFileSync(fx.unknown, 'not a clip\n');
+writeSkinnedWalk(join(dir, 'walk.glb'), fx.boxes);
 
 await serverTests(wavanim, fx);
 await pageTests(wavanim, fx, out);
+await meshTests(wavanim, fx, out);
 await dataTests(wavanim, resolve(process.env.WAVANIM_DATA ?? join(dirname(fileURLToPath(import.meta.url)), '../../../shared/data')), fx, out);
 
 const failed = results.filter((r) => !r.ok);
