@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -34,6 +35,13 @@ namespace {
 
 // Files the page may be given, by extension: what the viewer opens.
 const char* kViewableExtensions[] = {".bvh", ".amc", ".asf", ".gltf", ".glb", ".bin", ".wclip", ".wprior", ".svg", ".json", ".csv"};
+
+bool Viewable(const std::string& name) {
+  const std::string ext = LowerExtension(name);
+  for (const char* e : kViewableExtensions)
+    if (ext == e) return true;
+  return false;
+}
 
 std::string ContentType(const std::string& name) {
   const std::string ext = LowerExtension(name);
@@ -76,11 +84,12 @@ struct ServedFile {
 int View(const std::vector<std::string>& argv) {
   const Arguments args(argv, {"port", "prior", "web"}, {});
   if (args.help()) {
-    std::printf("usage: wavanim view [FILES...] [--port N] [--prior P.wprior] [--web DIR]\n\n"
+    std::printf("usage: wavanim view [FILES or FOLDERS...] [--port N] [--prior P.wprior] [--web DIR]\n\n"
                 "Serves the browser viewer and the given files on http://127.0.0.1:N/ (default port 8765; 0 picks a free\n"
                 "one) and prints the URL; Ctrl-C stops it. The page plays clips (.bvh, .amc with its .asf, .gltf/.glb,\n"
                 ".wclip), bakes them to compare original and compressed, blends, runs a crowd and the MAP poser, and shows\n"
-                "`wavanim rd` plots (.svg) and bake reports (.json). More files can be dropped onto the page.\n"
+                "`wavanim rd` plots (.svg) and bake reports (.json). A folder gives the files directly in it that the\n"
+                "viewer opens. More files can be dropped onto the page.\n"
                 "--prior: the poser's prior (default: the default prior, docs/poser.md#default-prior, when installed).\n"
                 "--web: the built page (default: share/wavanim/web beside the tool; scripts/build_web.sh builds it).\n"
                 "Only loopback is bound, and only the page's files and FILES are served (any other path: 404).\n");
@@ -95,14 +104,27 @@ int View(const std::vector<std::string>& argv) {
 
   nlohmann::ordered_json listing;
   listing["files"] = nlohmann::json::array();
-  for (const std::string& file : args.positional()) {
+  // A folder stands for the viewable files directly in it, by name.
+  std::vector<std::string> files;
+  for (const std::string& given : args.positional()) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(given, error)) {
+      files.push_back(given);
+      continue;
+    }
+    std::vector<std::string> inside;
+    for (const auto& entry : std::filesystem::directory_iterator(given, error))
+      if (entry.is_regular_file(error) && Viewable(entry.path().string())) inside.push_back(entry.path().string());
+    if (inside.empty()) throw ImportError(given, "", "a folder with no file the viewer opens");
+    std::sort(inside.begin(), inside.end());
+    files.insert(files.end(), inside.begin(), inside.end());
+  }
+  for (const std::string& file : files) {
     std::error_code error;
     if (!std::filesystem::is_regular_file(file, error)) throw ImportError(file, "", "not a regular file");
     const std::string name = std::filesystem::path(file).filename().string();
     const std::string ext = LowerExtension(name);
-    bool viewable = false;
-    for (const char* e : kViewableExtensions) viewable = viewable || ext == e;
-    if (!viewable) throw ImportError(file, "", "the viewer does not open '" + ext + "' files (it takes .bvh, .amc/.asf, .gltf/.glb, .wclip, .wprior, .svg, .json)");
+    if (!Viewable(name)) throw ImportError(file, "", "the viewer does not open '" + ext + "' files (it takes .bvh, .amc/.asf, .gltf/.glb, .wclip, .wprior, .svg, .json)");
     const std::string route = "/files/" + name;
     if (routes.count(route)) throw UsageError("two files are named " + name + ": the page knows files by name, give one of them");
     routes[route] = {std::filesystem::absolute(file), ContentType(name)};
@@ -174,8 +196,8 @@ int View(const std::vector<std::string>& argv) {
   } else if (!server.bind_to_port("127.0.0.1", port)) {
     throw Error("cannot serve on 127.0.0.1:" + std::to_string(port) + " (choose another with --port N, or --port 0 for any free port)");
   }
-  std::printf("wavanim view: serving %zu file%s%s at http://127.0.0.1:%d/ (Ctrl-C stops)\n", args.positional().size(),
-              args.positional().size() == 1 ? "" : "s", prior ? (" and the prior " + prior->string()).c_str() : "", bound);
+  std::printf("wavanim view: serving %zu file%s%s at http://127.0.0.1:%d/ (Ctrl-C stops)\n", files.size(),
+              files.size() == 1 ? "" : "s", prior ? (" and the prior " + prior->string()).c_str() : "", bound);
   std::fflush(stdout);
   if (!server.listen_after_bind()) throw Error("the server on 127.0.0.1:" + std::to_string(bound) + " stopped");
   return 0;

@@ -238,15 +238,23 @@ class Viewer {
   }
 
   // Bakes the current clip at the chosen target unless it is a .wclip or was paired / baked at it.
-  ensureCompressed() {
+  // Whether the current clip's compressed version is missing or of another target (a bake is due).
+  needsBake() {
     const clip = this.current;
-    if (clip.info.format === 'wclip' || clip.paired) return clip.report;
+    return clip.info.format !== 'wclip' && !clip.paired && !(clip.report && clip.target === Number($('target').value));
+  }
+
+  // Bakes the current clip at the chosen target unless it is a .wclip, was
+  // paired with one, or was baked at that target. The bake runs on the page's
+  // thread (a CMU capture of 23 s: about 5 s): the status line says so first.
+  async ensureCompressed() {
+    const clip = this.current;
+    if (!this.needsBake()) return clip.report;
     const target = Number($('target').value);
-    if (clip.report && clip.target === target) return clip.report;
     status(`baking ${clip.name} at ${target} cm ...`);
+    await new Promise((resolve) => setTimeout(resolve, 30));  // lets the status line be drawn
     clip.report = this.call('bake', clip.info.id, target);
     clip.target = target;
-    status('');
     this.updateLod();
     return clip.report;
   }
@@ -276,7 +284,7 @@ class Viewer {
   }
 
   // --- tabs ------------------------------------------------------------------
-  showTab(tab) {
+  async showTab(tab) {
     // The poser's skeleton and the crowd are framed on their own: leaving them, frame the clip again.
     const reframe = (this.tab === 'pose' || this.tab === 'crowd') && tab !== this.tab;
     this.crowdFramedFor = null;
@@ -286,7 +294,8 @@ class Viewer {
     if (!this.current) return;
     try {
       if (tab === 'compare' || tab === 'crowd') {
-        this.ensureCompressed();
+        await this.ensureCompressed();
+        if (this.tab !== tab) return;  // another tab was chosen while it baked
         if (tab === 'compare') this.compareStats();
       }
       if (tab === 'pose') {

@@ -65,6 +65,19 @@ export async function serverTests(wavanim, fx) {
       assert(r.code === 1, `exit code ${r.code}`);
       assert(/127\.0\.0\.1:\d+: .*in use.*--port/i.test(r.stderr), `message: ${r.stderr}`);
     });
+    await check('view of a folder serves the files in it that the viewer opens', async () => {
+      const folder = await startViewer(wavanim, [fx.dir]);
+      try {
+        const listing = await (await fetch(`${folder.url}files.json`)).json();
+        const names = listing.files.map((f) => f.name);
+        assert(names.join() === [...names].sort().join() && names.includes('walk.bvh') && names.includes('walk.wclip') && names.includes('basis.svg'),
+          `listing ${names}`);
+        assert(!names.includes('notes.txt'), 'a .txt file is listed');
+        assert((await fetch(`${folder.url}files/notes.txt`)).status === 404, 'a .txt file in the folder is served');
+      } finally {
+        folder.process.kill('SIGTERM');
+      }
+    });
     await check('view refuses a missing file and an unknown type', async () => {
       const missing = await runToEnd(wavanim, ['view', `${fx.dir}/nothere.bvh`, '--port', '0']);
       assert(missing.code === 1 && missing.stderr.includes('nothere.bvh'), `missing: ${missing.code} ${missing.stderr}`);
