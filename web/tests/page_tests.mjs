@@ -3,7 +3,7 @@
 // error view and poser on screen (screenshots checked for the character's
 // pixels where its joints project), blending, a scripted drag, and the speed
 // of the WebAssembly build beside the native one.
-import { writeFileSync, mkdirSync, existsSync } from 'node:fs';
+import { writeFileSync, mkdirSync, existsSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
@@ -295,6 +295,17 @@ export async function meshTests(wavanim, fx, out) {
       assert(worst < 1e-3, `a box is ${(1000 * worst).toFixed(2)} mm from its joint`);
       await screenshotWithJoints(page, join(out, 'screenshots'), 'mesh_retargeted');
       assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
+    });
+    await check('the page\'s bake is the tool\'s: the same bytes and errors as `wavanim bake` at the defaults', async () => {
+      await page.selectOption('#mesh', '');
+      await page.click('#tabs button[data-tab=compare]');
+      await page.waitForFunction(() => window.wavanim.report()?.bake_ms > 0, null, { timeout: 120000 });
+      const report = await page.evaluate(() => window.wavanim.report());
+      const native = JSON.parse(readFileSync(fx.report, 'utf8'));
+      assert(report.bytes === statSync(fx.wclip).size, `the page baked ${report.bytes} bytes, wavanim bake ${statSync(fx.wclip).size}`);
+      // The same asset; its mean error summed in another order by the other compiler: equal to 1e-12.
+      assert(Math.abs(report.ep_cm - native.ep_cm) <= 1e-12 * native.ep_cm && Math.abs(report.max_vv_error_cm - native.max_vv_error_cm) <= 1e-12 * native.max_vv_error_cm,
+        `e_p ${report.ep_cm} / ${native.ep_cm}, max vv ${report.max_vv_error_cm} / ${native.max_vv_error_cm}`);
     });
   } finally {
     await browser.close();
