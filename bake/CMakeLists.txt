@@ -18,6 +18,7 @@ add_library(wavanim_bake
   src/unit_guess.cpp
   src/utf8.cpp
   src/wclip_sampler.cpp
+  src/crowd_sampler.cpp
   src/import/import.cpp
   src/import/acl_sjson.cpp
   src/import/asf_amc.cpp

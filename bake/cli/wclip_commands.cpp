@@ -1,6 +1,7 @@
 // `wavanim export` (a .wclip back to BVH / glTF), `wavanim eval` (the
 // metrics of a .wclip against its original) and `wavanim sample` (joint
 // positions as the runtime samples them).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -14,6 +15,7 @@
 #include "wavanim/bake/export/export.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
+#include "wavanim/bake/crowd_sampler.h"
 #include "wavanim/bake/wclip_sampler.h"
 #include "wavanim/base/text_scanner.h"
 
@@ -79,16 +81,19 @@ int Eval(const std::vector<std::string>& argv) {
 }
 
 int Sample(const std::vector<std::string>& argv) {
-  const Arguments args(argv, {"times", "count", "lod", "timing"}, {"loop"});
+  const Arguments args(argv, {"times", "count", "lod", "timing", "crowd", "frames"}, {"loop"});
   if (args.help()) {
     std::printf("usage: wavanim sample IN.wclip [--count N | --times T1,T2,...] [--lod L] [--loop]\n"
-                "       wavanim sample IN.wclip --timing CALLS\n\n"
+                "       wavanim sample IN.wclip --timing CALLS\n"
+                "       wavanim sample IN.wclip --crowd N [--frames F]\n\n"
                 "Samples a wavelet clip with the runtime (SamplingJob, then model space) and prints the joints' model-space\n"
                 "positions (metres) as JSON: {\"clip\", \"joints\", \"times\", \"positions\": [time][joint][xyz]}.\n"
                 "--count N: N times evenly over the clip (default 20); --times: the given seconds; --lod: the level of\n"
                 "detail (0 = full); --loop: times wrap around the clip.\n"
                 "--timing CALLS: instead, the cost of one sampled pose (ns) over CALLS calls of forward playback at 60 Hz\n"
-                "and CALLS at random times, as JSON (the viewer measures its WebAssembly build with the same code).\n");
+                "and CALLS at random times, as JSON (the viewer measures its WebAssembly build with the same code).\n"
+                "--crowd N: instead, N characters at their own phases sampled and put in model space for F frames at 60 Hz\n"
+                "(default 60): the median cost per character per frame, as the viewer's crowd measures it.\n");
     return 0;
   }
   if (args.positional().size() != 1) throw UsageError("expected one .wclip file");
@@ -104,6 +109,30 @@ int Sample(const std::vector<std::string>& argv) {
     j["calls"] = static_cast<int>(calls);
     j["forward_ns"] = cost.forward_ns;
     j["random_ns"] = cost.random_ns;
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
+  }
+  if (args.value("crowd")) {
+    const double characters = args.number("crowd", 0), frames = args.number("frames", 60);
+    if (characters < 1 || characters > 100000 || characters != static_cast<int>(characters)) throw UsageError("--crowd must be an integer in [1, 100000]");
+    if (frames < 1 || frames > 100000 || frames != static_cast<int>(frames)) throw UsageError("--frames must be an integer in [1, 100000]");
+    CrowdSampler crowd;
+    std::vector<double> sample_us, model_us;
+    for (int f = 0; f < static_cast<int>(frames); ++f) {
+      const CrowdSampler::Cost cost = crowd.Run(sampler, static_cast<int>(characters), f / 60.0, 0);
+      sample_us.push_back(1000.0 * cost.sample_ms / characters);
+      model_us.push_back(1000.0 * cost.model_ms / characters);
+    }
+    auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    nlohmann::ordered_json j;
+    j["clip"] = path;
+    j["characters"] = static_cast<int>(characters);
+    j["frames"] = static_cast<int>(frames);
+    j["sample_us_per_character"] = median(sample_us);
+    j["model_us_per_character"] = median(model_us);
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }

@@ -544,6 +544,13 @@ function exposeForTests(viewer) {
       viewer.update();
       return viewer.lastCrowd;
     },
+    // The crowd's sampling cost per character (µs, the median of `frames` frames at 60 Hz run back to
+    // back, as `wavanim sample --crowd` runs them natively).
+    crowdTiming(name, count, frames) {
+      const id = viewer.clips.find((c) => c.name === name).info.id;
+      const costs = Array.from({ length: frames }, (_, f) => viewer.call('crowd', id, count, f / 60, 0).per_character_us);
+      return costs.sort((a, b) => a - b)[Math.floor(frames / 2)];
+    },
     report: () => viewer.current?.report,
     errors: () => Array.from(viewer.lastErrors ?? []),
   };

@@ -160,7 +160,9 @@ export async function pageTests(wavanim, fx, out) {
         const costs = [];
         for (let i = 0; i < 5; ++i) costs.push(await page.evaluate((n) => window.wavanim.crowd(n), count));
         assert(costs.every((c) => c.characters === count && c.per_character_us > 0), `crowd ${JSON.stringify(costs)}`);
-        speed[`crowd_${count}_per_character_us`] = median(costs.map((c) => c.per_character_us));
+        const native = JSON.parse(run(wavanim, ['sample', fx.wclip, '--crowd', String(count), '--frames', '20']));
+        const wasm = await page.evaluate((n) => window.wavanim.crowdTiming('walk.wclip', n, 20), count);
+        speed[`crowd_${count}_per_character_us`] = { wasm, native: native.sample_us_per_character };
       }
       const text = await page.textContent('#crowd-stats');
       assert(/10000 characters: sampling/.test(text), `crowd stats: ${text}`);
@@ -229,7 +231,10 @@ export async function pageTests(wavanim, fx, out) {
       assert(Number.isFinite(wasm.forward_ns) && wasm.forward_ns > 0 && native.forward_ns > 0, 'no timing');
       console.log(`       sampling per pose, forward: WebAssembly ${wasm.forward_ns.toFixed(0)} ns, native ${native.forward_ns.toFixed(0)} ns (x${speed.sample_forward_ns.ratio.toFixed(2)})`);
       console.log(`       sampling per pose, random:  WebAssembly ${wasm.random_ns.toFixed(0)} ns, native ${native.random_ns.toFixed(0)} ns (x${speed.sample_random_ns.ratio.toFixed(2)})`);
-      console.log(`       crowd per character: ${speed.crowd_1000_per_character_us.toFixed(2)} us (1000), ${speed.crowd_10000_per_character_us.toFixed(2)} us (10000)`);
+      for (const count of [1000, 10000]) {
+        const c = speed[`crowd_${count}_per_character_us`];
+        console.log(`       crowd of ${count}, sampling per character: WebAssembly ${c.wasm.toFixed(2)} us, native ${c.native.toFixed(2)} us (x${(c.wasm / c.native).toFixed(2)})`);
+      }
       console.log(`       poser cold solve (3 starts): median ${speed.poser_cold_solve_ms.median.toFixed(2)} ms, max ${speed.poser_cold_solve_ms.max.toFixed(2)} ms`);
     });
 

@@ -16,8 +16,9 @@ const option = (name, fallback) => {
   const i = args.indexOf(name);
   return i >= 0 ? args[i + 1] : fallback;
 };
-const wavanim = resolve(option('--wavanim', 'build/release/bake/wavanim'));
-const out = resolve(option('--out', 'build/release/web-test'));
+const repository = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const wavanim = resolve(option('--wavanim', join(repository, 'build/release/bake/wavanim')));
+const out = resolve(option('--out', join(repository, 'build/release/web-test')));
 rmSync(out, { recursive: true, force: true });
 const dir = join(out, 'fixtures');
 mkdirSync(dir, { recursive: true });
@@ -44,7 +45,7 @@ writeSkinnedWalk(join(dir, 'walk.glb'), fx.boxes);
 await serverTests(wavanim, fx);
 await pageTests(wavanim, fx, out);
 await meshTests(wavanim, fx, out);
-await dataTests(wavanim, resolve(process.env.WAVANIM_DATA ?? join(dirname(fileURLToPath(import.meta.url)), '../../../shared/data')), fx, out);
+await dataTests(wavanim, resolve(process.env.WAVANIM_DATA ?? join(repository, '../shared/data')), fx, out);
 
 const failed = results.filter((r) => !r.ok);
 console.log(`${results.length - failed.length} of ${results.length} viewer tests passed; screenshots and figures in ${out}`);

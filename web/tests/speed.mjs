@@ -3,17 +3,18 @@
 //   node web/tests/speed.mjs [--wavanim BUILD/bake/wavanim] [--rounds N]
 // Per round, alternately, one sampled pose of the demo walk's .wclip in
 // WebAssembly (in the page) and natively (`wavanim sample --timing`, the same
-// code), 20 000 calls each; then the crowd and the poser's cold solve in the
-// page. Prints medians and the WebAssembly / native ratios as JSON.
+// code), 20 000 calls each; then the crowd (in the page and `wavanim sample
+// --crowd`, the same code again) and the poser's cold solve in the page. Prints medians and the WebAssembly / native ratios as JSON.
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { run, startViewer } from './harness.mjs';
 import { launchChromium, openViewer } from './page_tests.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => (args.includes(name) ? args[args.indexOf(name) + 1] : fallback);
-const wavanim = resolve(option('--wavanim', 'build/release/bake/wavanim'));
+const wavanim = resolve(option('--wavanim', join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'build/release/bake/wavanim')));
 const rounds = Number(option('--rounds', '10'));
 const dir = mkdtempSync(join(tmpdir(), 'wavanim-speed-'));
 run(wavanim, ['demo', '--output-dir', dir]);
@@ -40,9 +41,13 @@ try {
   await page.click('#tabs button[data-tab=crowd]');
   const crowd = {};
   for (const count of [1000, 10000]) {
-    const costs = [];
-    for (let i = 0; i < 20; ++i) costs.push((await page.evaluate((c) => window.wavanim.crowd(c), count)).per_character_us);
-    crowd[count] = median(costs);
+    const wasm = [], native = [], ratio = [];
+    for (let r = 0; r < rounds; ++r) {
+      wasm.push(await page.evaluate((c) => window.wavanim.crowdTiming('walk.wclip', c, 20), count));
+      native.push(JSON.parse(run(wavanim, ['sample', wclip, '--crowd', String(count), '--frames', '20'])).sample_us_per_character);
+      ratio.push(wasm[r] / native[r]);
+    }
+    crowd[count] = { wasm: median(wasm), native: median(native), ratio: median(ratio) };
   }
   await page.click('#tabs button[data-tab=pose]');
   const cold = [];

@@ -53,7 +53,10 @@ emscripten::val MeshTriangles(ViewerSession& s, int id, int mesh) {
 emscripten::val SkinnedVertices(ViewerSession& s, int mesh_id, int mesh, int motion_id, double time) {
   return Guarded<float>([&]() -> const std::vector<float>& { return s.SkinnedVertices(mesh_id, mesh, motion_id, time); });
 }
-emscripten::val CrowdPositions(ViewerSession& s) { return View(s.CrowdPositions()); }
+emscripten::val CrowdPositions(ViewerSession& s) {
+  const std::span<const float> p = s.CrowdPositions();
+  return emscripten::val(emscripten::typed_memory_view(p.size(), p.data()));
+}
 emscripten::val PoserPositions(ViewerSession& s) { return View(s.PoserPositions()); }
 std::string LastError(ViewerSession&) { return last_error; }
 

@@ -320,44 +320,10 @@ std::string ViewerSession::Crowd(int id, int count, double time, int lod) {
   try {
     Entry& e = At(id);
     if (!e.compressed) throw Error("bake the clip first: the crowd plays its compressed version");
-    WclipSampler& sampler = *e.compressed;
-    const WaveletClip& clip = sampler.clip();
-    const Skeleton& s = sampler.skeleton();
     count = std::clamp(count, 0, 100000);
-    const std::size_t n = static_cast<std::size_t>(s.joint_count());
-    ClipBasePose base;
-    if (std::string why = base.Build(clip, s); !why.empty()) throw Error(why);
-    if (crowd_contexts_.size() != static_cast<std::size_t>(count) || (count > 0 && !crowd_contexts_[0].Fits(clip))) {
-      crowd_contexts_.assign(static_cast<std::size_t>(count), SamplingContext());
-      for (SamplingContext& c : crowd_contexts_) c.Reserve(clip);
-    }
-    crowd_local_.resize(n * static_cast<std::size_t>(count));
-    crowd_model_.resize(n);
-    crowd_positions_.resize(3 * n * static_cast<std::size_t>(count));
-    const int level = std::clamp(lod, 0, clip.detail_levels());
-    const auto t0 = Clock::now();
-    for (int i = 0; i < count; ++i) {
-      SamplingJob job;
-      job.clip = &clip;
-      job.skeleton = &s;
-      job.base_pose = &base;
-      job.time = static_cast<float>(time + 0.618034 * i);  // golden-ratio phases: no two characters in step
-      job.loop = true;
-      job.level_of_detail = level;
-      job.context = &crowd_contexts_[static_cast<std::size_t>(i)];
-      job.output = std::span<Transform>(crowd_local_.data() + n * static_cast<std::size_t>(i), n);
-      if (!job.Run()) throw Error("the sampling job refused its inputs");
-    }
-    const auto t1 = Clock::now();
-    for (int i = 0; i < count; ++i) {
-      LocalToModelTransforms<float>(s, std::span<const Transform>(crowd_local_.data() + n * static_cast<std::size_t>(i), n), crowd_model_);
-      float* out = crowd_positions_.data() + 3 * n * static_cast<std::size_t>(i);
-      for (std::size_t j = 0; j < n; ++j)
-        for (int k = 0; k < 3; ++k) out[3 * j + static_cast<std::size_t>(k)] = crowd_model_[j].translation[k];
-    }
-    const auto t2 = Clock::now();
-    return Json{{"characters", count}, {"sample_ms", Milliseconds(t0, t1)}, {"model_ms", Milliseconds(t1, t2)},
-                {"per_character_us", count ? 1000.0 * Milliseconds(t0, t1) / count : 0.0}}.dump();
+    const CrowdSampler::Cost cost = crowd_.Run(*e.compressed, count, time, lod);
+    return Json{{"characters", count}, {"sample_ms", cost.sample_ms}, {"model_ms", cost.model_ms},
+                {"per_character_us", count ? 1000.0 * cost.sample_ms / count : 0.0}}.dump();
   } catch (const std::exception& ex) {
     return ErrorJson(ex);
   }

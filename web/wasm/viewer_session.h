@@ -7,10 +7,12 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
+#include "wavanim/bake/crowd_sampler.h"
 #include "wavanim/bake/imported_clip.h"
 #include "wavanim/bake/import/gltf_mesh.h"
 #include "wavanim/bake/wclip_sampler.h"
@@ -57,7 +59,7 @@ class ViewerSession {
   // {"characters", "sample_ms", "model_ms", "per_character_us"}; the
   // positions (character, joint, xyz) in CrowdPositions.
   std::string Crowd(int id, int count, double time, int lod);
-  const std::vector<float>& CrowdPositions() const { return crowd_positions_; }
+  std::span<const float> CrowdPositions() const { return crowd_.positions(); }
 
   // The sampling cost of clip `id`'s compressed version, as `wavanim sample --timing`
   // measures it natively: {"forward_ns", "random_ns", "calls"}.
@@ -107,15 +109,14 @@ class ViewerSession {
   const Clip& OnSkeletonOf(int a, int b);
 
   std::vector<std::unique_ptr<Entry>> clips_;
-  std::vector<float> positions_, compressed_positions_, errors_, blend_positions_, crowd_positions_, skinned_;
+  std::vector<float> positions_, compressed_positions_, errors_, blend_positions_, skinned_;
   // Retargeted blend sources, by (a, b).
   struct Retargeted {
     int a, b;
     Clip clip;
   };
   std::vector<Retargeted> retargeted_;
-  std::vector<SamplingContext> crowd_contexts_;
-  std::vector<Transform> crowd_local_, crowd_model_;
+  CrowdSampler crowd_;
 
   std::shared_ptr<const PriorAsset> prior_;
   std::shared_ptr<const Skeleton> poser_skeleton_;
