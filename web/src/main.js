@@ -537,6 +537,26 @@ function exposeForTests(viewer) {
     dragTarget: () => viewer.poser?.lastTarget ?? null,
     pins: () => [...(viewer.poser?.pins ?? [])],
     coldSolve: (starts) => viewer.poser.solve({ starts, maxIterations: 20 }),
+    // A cold solve of an editor's typical request, from the start pose: both feet pinned, the left
+    // hand dragged 40 px right and up at its depth; what the speed figures time.
+    coldSolveTypical(starts) {
+      const p = viewer.poser;
+      viewer.session.resetPoser();
+      const names = viewer.poserInfo.joints.map((j) => j.name);
+      const find = (candidates) => names.findIndex((n) => candidates.includes(n));
+      const [hand, left, right] = [find(['LeftHand', 'lhand', 'lHand']), find(['LeftFoot', 'lfoot', 'lFoot']), find(['RightFoot', 'rfoot', 'rFoot'])];
+      const xyz = joints(viewer.session.poserPositions());
+      const { viewport } = p.cameraRequest();
+      const h = p.project(xyz[hand]);
+      const request = {
+        constraints: [{ type: 'fixed', joint: left, target: xyz[left], weight: 100 }, { type: 'fixed', joint: right, target: xyz[right], weight: 100 },
+          { type: 'point', space: 'screen', joint: hand, target: [h.x + 40, viewport[3] - (h.y - 40)], weight: 100 }, { type: 'depth', joint: hand, depth: h.depth, weight: 100 }],
+        camera: p.cameraRequest(), prior_weight: p.priorWeight, starts, max_iterations: 20,
+      };
+      const result = viewer.call('solve', JSON.stringify(request));
+      viewer.session.resetPoser();
+      return result;
+    },
     timeSampling: (name, calls) => viewer.call('timeSampling', viewer.clips.find((c) => c.name === name).info.id, calls),
     crowd: (count) => {
       $('crowd-count').value = String(count);

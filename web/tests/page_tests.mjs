@@ -226,7 +226,7 @@ export async function pageTests(wavanim, fx, out) {
       speed.sample_forward_ns = { wasm: wasm.forward_ns, native: native.forward_ns, ratio: wasm.forward_ns / native.forward_ns };
       speed.sample_random_ns = { wasm: wasm.random_ns, native: native.random_ns, ratio: wasm.random_ns / native.random_ns };
       const cold = [];
-      for (let i = 0; i < 15; ++i) cold.push((await page.evaluate(() => window.wavanim.coldSolve(3))).ms);
+      for (let i = 0; i < 15; ++i) cold.push((await page.evaluate(() => window.wavanim.coldSolveTypical(3))).ms);
       speed.poser_cold_solve_ms = { median: median(cold), max: Math.max(...cold) };
       assert(Number.isFinite(wasm.forward_ns) && wasm.forward_ns > 0 && native.forward_ns > 0, 'no timing');
       console.log(`       sampling per pose, forward: WebAssembly ${wasm.forward_ns.toFixed(0)} ns, native ${native.forward_ns.toFixed(0)} ns (x${speed.sample_forward_ns.ratio.toFixed(2)})`);
@@ -235,7 +235,7 @@ export async function pageTests(wavanim, fx, out) {
         const c = speed[`crowd_${count}_per_character_us`];
         console.log(`       crowd of ${count}, sampling per character: WebAssembly ${c.wasm.toFixed(2)} us, native ${c.native.toFixed(2)} us (x${(c.wasm / c.native).toFixed(2)})`);
       }
-      console.log(`       poser cold solve (3 starts): median ${speed.poser_cold_solve_ms.median.toFixed(2)} ms, max ${speed.poser_cold_solve_ms.max.toFixed(2)} ms`);
+      console.log(`       poser cold solve (3 starts; feet pinned, hand dragged): median ${speed.poser_cold_solve_ms.median.toFixed(2)} ms, max ${speed.poser_cold_solve_ms.max.toFixed(2)} ms`);
     });
 
     await check('a dropped file that does not parse gives the reader\'s error; the page goes on', async () => {

@@ -1,10 +1,11 @@
 // The viewer's speed against the native build, measured on purpose (not in
 // the test suite; docs/benchmarks.md#viewer):
-//   node web/tests/speed.mjs [--wavanim BUILD/bake/wavanim] [--rounds N]
+//   node web/tests/speed.mjs [--wavanim BUILD/bake/wavanim] [--rounds N] [--prior P.wprior]
 // Per round, alternately, one sampled pose of the demo walk's .wclip in
 // WebAssembly (in the page) and natively (`wavanim sample --timing`, the same
 // code), 20 000 calls each; then the crowd (in the page and `wavanim sample
-// --crowd`, the same code again) and the poser's cold solve in the page. Prints medians and the WebAssembly / native ratios as JSON.
+// --crowd`, the same code again) and the poser's cold solve in the page (3
+// starts; both feet pinned, the left hand dragged 40 px at its depth). Prints medians and the WebAssembly / native ratios as JSON.
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
@@ -19,8 +20,10 @@ const rounds = Number(option('--rounds', '10'));
 const dir = mkdtempSync(join(tmpdir(), 'wavanim-speed-'));
 run(wavanim, ['demo', '--output-dir', dir]);
 const wclip = join(dir, 'walk.wclip');
-const prior = join(dir, 'walk.wprior');
-run(wavanim, ['train-prior', join(dir, 'walk.bvh'), '-o', prior, '--components', '3', '--factors', '4', '--no-held-out', '--limit-margin', '0.5', '--quiet']);
+// The poser's prior: --prior, else one trained on the walk as the tests train theirs.
+const prior = option('--prior', join(dir, 'walk.wprior'));
+if (!args.includes('--prior'))
+  run(wavanim, ['train-prior', join(dir, 'walk.bvh'), '-o', prior, '--components', '3', '--factors', '4', '--no-held-out', '--limit-margin', '0.5', '--quiet']);
 
 const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
 const quantile = (v, q) => [...v].sort((a, b) => a - b)[Math.min(v.length - 1, Math.floor(q * v.length))];
@@ -51,7 +54,12 @@ try {
   }
   await page.click('#tabs button[data-tab=pose]');
   const cold = [];
-  for (let i = 0; i < 100; ++i) cold.push((await page.evaluate(() => window.wavanim.coldSolve(3))).ms);
+  const iterations = [];
+  for (let i = 0; i < 100; ++i) {
+    const r = await page.evaluate(() => window.wavanim.coldSolveTypical(3));
+    cold.push(r.ms);
+    iterations.push(r.iterations);
+  }
   const isolated = await page.evaluate(() => window.crossOriginIsolated);
   console.log(JSON.stringify({
     rounds,
@@ -59,7 +67,7 @@ try {
     sample_forward_ns: { wasm: median(wasm.forward), native: median(native.forward), ratio: median(ratio.forward) },
     sample_random_ns: { wasm: median(wasm.random), native: median(native.random), ratio: median(ratio.random) },
     crowd_per_character_us: crowd,
-    poser_cold_solve_ms: { median: median(cold), p90: quantile(cold, 0.9), max: Math.max(...cold) },
+    poser_cold_solve_ms: { median: median(cold), p90: quantile(cold, 0.9), max: Math.max(...cold), iterations: median(iterations) },
   }, null, 2));
 } finally {
   await browser.close();
