@@ -1,6 +1,5 @@
 # wavanim::bake — offline: importers, exporters, metrics; and the `wavanim` tool.
 add_library(wavanim_bake
-  src/events_json.cpp
   src/folder_walk.cpp
   src/foot_markers.cpp
   src/annotated_event.cpp
@@ -13,8 +12,6 @@ add_library(wavanim_bake
   src/retarget.cpp
   src/root_motion.cpp
   src/sjson.cpp
-  src/svg_plot.cpp
-  src/synthetic_walk.cpp
   src/unit_guess.cpp
   src/utf8.cpp
   src/wclip_sampler.cpp
@@ -27,24 +24,23 @@ add_library(wavanim_bake
   src/import/gltf.cpp
   src/import/gltf_mesh.cpp
   src/import/wclip.cpp
-  src/export/bvh.cpp
-  src/export/export.cpp
-  src/export/gltf.cpp
   src/codec/annotated_bake.cpp
   src/codec/clip_annotation_writer.cpp
   src/codec/clip_signals.cpp
   src/codec/closed_loop_rounding.cpp
   src/codec/coefficient_prediction.cpp
   src/codec/foot_correction.cpp
-  src/codec/pca_baseline.cpp
-  src/codec/paper_baseline.cpp
   src/codec/reference_decoder.cpp
   src/codec/wavelet_clip_encoder.cpp
   src/codec/wavelet_clip_writer.cpp
 )
-# FBX and Collada through Assimp, in a child process: not in the WebAssembly
-# build (no Assimp, no fork), whose import says so for those files.
+# Not in the WebAssembly build (the viewer, web/wasm): the exporters, the
+# codec's baselines, plots, the synthetic walk and events JSON, which the page
+# does not use (the build compiles a fifth less); FBX and Collada through
+# Assimp in a child process (no Assimp, no fork there: its import says so).
 if(NOT EMSCRIPTEN)
+  target_sources(wavanim_bake PRIVATE src/events_json.cpp src/svg_plot.cpp src/synthetic_walk.cpp src/export/bvh.cpp src/export/export.cpp
+    src/export/gltf.cpp src/codec/pca_baseline.cpp src/codec/paper_baseline.cpp)
   target_sources(wavanim_bake PRIVATE src/import/assimp_scene.cpp src/import/assimp_snapshot.cpp)
   target_link_libraries(wavanim_bake PRIVATE assimp::assimp)
   target_compile_definitions(wavanim_bake PRIVATE WAVANIM_HAVE_ASSIMP)

@@ -1,6 +1,10 @@
 # wavanim::ik — the poser: FK Jacobians, constraints, bounded LM, MAP solve.
 # Runtime, pose_prior, Eigen: no importer, no codec (docs/architecture.md).
-add_library(wavanim_ik src/bounded_lm.cpp src/c_api.cpp src/constraints.cpp src/fk_jacobian.cpp src/poser.cpp src/root_alignment.cpp src/solver_skeleton.cpp)
+add_library(wavanim_ik src/bounded_lm.cpp src/constraints.cpp src/fk_jacobian.cpp src/poser.cpp src/root_alignment.cpp src/solver_skeleton.cpp)
+# The poser's C API: not in the WebAssembly build (the viewer calls C++).
+if(NOT EMSCRIPTEN)
+  target_sources(wavanim_ik PRIVATE src/c_api.cpp)
+endif()
 add_library(wavanim::ik ALIAS wavanim_ik)
 set_target_properties(wavanim_ik PROPERTIES EXPORT_NAME ik OUTPUT_NAME wavanim_ik)
 target_include_directories(wavanim_ik PUBLIC

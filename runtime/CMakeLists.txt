@@ -3,7 +3,6 @@ add_library(wavanim_runtime
   src/clip.cpp
   src/clip_annotations.cpp
   src/clip_events.cpp
-  src/c_api.cpp
   src/crc32.cpp
   src/local_pose.cpp
   src/rotation.cpp
@@ -26,6 +25,10 @@ add_library(wavanim_runtime
   src/two_bone_ik.cpp
   src/aim_ik_job.cpp
 )
+# The C API (wavanim/c/wavanim.h): not in the WebAssembly build (the viewer calls C++).
+if(NOT EMSCRIPTEN)
+  target_sources(wavanim_runtime PRIVATE src/c_api.cpp)
+endif()
 add_library(wavanim::runtime ALIAS wavanim_runtime)
 set_target_properties(wavanim_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME wavanim_runtime)
 target_include_directories(wavanim_runtime PUBLIC
