@@ -14,7 +14,6 @@
 #include "wavanim/bake/retarget.h"
 #include "wavanim/base/error.h"
 #include "wavanim/base/text_scanner.h"
-#include "wavanim/ik/fk_jacobian.h"
 #include "wavanim/runtime/blending_job.h"
 #include "wavanim/runtime/joint_mask.h"
 #include "wavanim/runtime/local_pose.h"
@@ -123,14 +122,15 @@ std::string ViewerSession::Report(Entry& e, std::size_t asset_bytes, const Error
   // at every frame (and, for a bake, the codec's own figures for it).
   Json lods = Json::array();
   const int joints = original.skeleton->joint_count();
-  std::vector<float> source, sampled(3 * static_cast<std::size_t>(joints));
+  const std::vector<glm::dvec3> source = ComputeClipJointPositions(original);  // frame-major, once for every level
+  std::vector<float> sampled(3 * static_cast<std::size_t>(joints));
   for (int lod = 0; lod <= e.compressed->clip().detail_levels(); ++lod) {
     double sum = 0.0, worst = 0.0;
     for (int f = 0; f < original.frame_count; ++f) {
-      FramePositions(original, f, &source);
       e.compressed->SamplePositions(static_cast<float>(f / original.sample_rate), false, lod, sampled);
       for (std::size_t k = 0; k < static_cast<std::size_t>(joints); ++k) {
-        const double d = 100.0 * std::hypot(source[3 * k] - sampled[3 * k], source[3 * k + 1] - sampled[3 * k + 1], source[3 * k + 2] - sampled[3 * k + 2]);
+        const glm::dvec3& p = source[static_cast<std::size_t>(f) * static_cast<std::size_t>(joints) + k];
+        const double d = 100.0 * std::hypot(p.x - sampled[3 * k], p.y - sampled[3 * k + 1], p.z - sampled[3 * k + 2]);
         sum += d;
         worst = std::max(worst, d);
       }
@@ -382,15 +382,15 @@ std::string ViewerSession::StartPoser(int id) {
 }
 
 void ViewerSession::ResetPoser() {
-  if (!poser_) return;
-  poser_pose_ = poser_start_;
-  FkJacobian fk(*poser_skeleton_);
-  fk.SetPose(poser_pose_);
-  poser_positions_.resize(3 * static_cast<std::size_t>(poser_skeleton_->joint_count()));
-  for (int j = 0; j < poser_skeleton_->joint_count(); ++j) {
-    const glm::dvec3 p = fk.PointPosition(j);
-    for (int k = 0; k < 3; ++k) poser_positions_[3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
-  }
+  if (poser_) SetPoserPose(poser_start_);
+}
+
+void ViewerSession::SetPoserPose(std::vector<float> values) {
+  poser_pose_ = std::move(values);
+  const std::vector<glm::dvec3> joints = PoseJointPositions(*poser_skeleton_, poser_pose_);
+  poser_positions_.resize(3 * joints.size());
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    for (int k = 0; k < 3; ++k) poser_positions_[3 * j + static_cast<std::size_t>(k)] = static_cast<float>(joints[j][k]);
 }
 
 std::string ViewerSession::Solve(const std::string& request_text) {
@@ -436,13 +436,7 @@ std::string ViewerSession::Solve(const std::string& request_text) {
     poser_->SetConstraints(std::move(constraints));
     const PoseSolution solution = starts > 0 ? poser_->SolveCold(poser_pose_, options, starts) : poser_->Solve(poser_pose_, options);
     const double ms = Milliseconds(t0, Clock::now());
-    poser_pose_ = solution.values;
-    FkJacobian fk(*poser_skeleton_);
-    fk.SetPose(poser_pose_);
-    for (int j = 0; j < poser_skeleton_->joint_count(); ++j) {
-      const glm::dvec3 p = fk.PointPosition(j);
-      for (int k = 0; k < 3; ++k) poser_positions_[3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
-    }
+    SetPoserPose(solution.values);
     return Json{{"ms", ms}, {"iterations", solution.lm.iterations}, {"start", solution.start}, {"energy", solution.energy},
                 {"prior_energy", solution.prior_energy}, {"max_point_residual_mm", solution.max_point_residual_mm}}.dump();
   } catch (const std::exception& ex) {

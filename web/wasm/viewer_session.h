@@ -107,6 +107,8 @@ class ViewerSession {
   const std::vector<SkinnedMesh>& MeshesOf(Entry& e);
   // Clip b on clip a's skeleton: b itself when they share the layout, else its retargeted copy (cached).
   const Clip& OnSkeletonOf(int a, int b);
+  // The poser's current pose and, from it, PoserPositions.
+  void SetPoserPose(std::vector<float> values);
 
   std::vector<std::unique_ptr<Entry>> clips_;
   std::vector<float> positions_, compressed_positions_, errors_, blend_positions_, skinned_;
