@@ -9,6 +9,7 @@ add_library(wavanim_bake
   src/tinygltf_implementation.cpp
   src/imported_clip.cpp
   src/pose_clip_writer.cpp
+  src/pose_request.cpp
   src/retarget.cpp
   src/root_motion.cpp
   src/sjson.cpp
@@ -47,7 +48,7 @@ if(NOT EMSCRIPTEN)
 endif()
 add_library(wavanim::bake ALIAS wavanim_bake)
 target_include_directories(wavanim_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(wavanim_bake PUBLIC wavanim::runtime wavanim::base wavanim::pose_prior wavanim::ik Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wavanim_bake PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
 wavanim_warnings(wavanim_bake)
 wavanim_fuzz_coverage(wavanim_bake)

@@ -326,6 +326,7 @@ class Viewer {
       root: this.root,
       canvas: this.renderer.domElement,
       positions: () => this.session.poserPositions(),
+      jointNames: info.joints.map((j) => j.name),
       solve: (request) => this.call('solve', JSON.stringify(request)),
       onChange: () => this.update(),
     });
@@ -548,12 +549,10 @@ function exposeForTests(viewer) {
       const xyz = joints(viewer.session.poserPositions());
       const { viewport } = p.cameraRequest();
       const h = p.project(xyz[hand]);
-      const request = {
-        constraints: [{ type: 'fixed', joint: left, target: xyz[left], weight: 100 }, { type: 'fixed', joint: right, target: xyz[right], weight: 100 },
-          { type: 'point', space: 'screen', joint: hand, target: [h.x + 40, viewport[3] - (h.y - 40)], weight: 100 }, { type: 'depth', joint: hand, depth: h.depth, weight: 100 }],
-        camera: p.cameraRequest(), prior_weight: p.priorWeight, starts, max_iterations: 20,
-      };
-      const result = viewer.call('solve', JSON.stringify(request));
+      const constraints = [{ type: 'fixed', joint: names[left], target: xyz[left], weight: 100 }, { type: 'fixed', joint: names[right], target: xyz[right], weight: 100 },
+        { type: 'point', space: 'screen', joint: names[hand], target: [h.x + 40, viewport[3] - (h.y - 40)], weight: 100 },
+        { type: 'depth', joint: names[hand], depth: h.depth, weight: 100 }];
+      const result = viewer.call('solve', JSON.stringify(p.request(constraints, { starts })));
       viewer.session.resetPoser();
       return result;
     },

@@ -15,7 +15,7 @@ const kPinWeight = 100;
 const kDragWeight = 100;
 
 export class PoserController {
-  // view: { camera, root, canvas, positions() (model-space xyz), solve(request) -> result, onChange() }
+  // view: { camera, root, canvas, positions() (model-space xyz), jointNames, solve(request) -> result, onChange() }
   constructor(view) {
     this.view = view;
     this.pins = new Map();  // joint -> [x, y, z] model space
@@ -66,24 +66,25 @@ export class PoserController {
     return best;
   }
 
+  // The constraints in `wavanim pose`'s format (docs/poser.md#constraint-files), joints by name.
   constraints() {
-    const list = [...this.pins].map(([joint, target]) => ({ type: 'fixed', joint, target, weight: kPinWeight }));
+    const name = (j) => this.view.jointNames[j];
+    const list = [...this.pins].map(([joint, target]) => ({ type: 'fixed', joint: name(joint), target, weight: kPinWeight }));
     if (this.drag && this.drag.moved) {
       const { viewport } = this.cameraRequest();
-      list.push({ type: 'point', space: 'screen', joint: this.drag.joint, target: [this.drag.x, viewport[3] - this.drag.y], weight: kDragWeight });
-      list.push({ type: 'depth', joint: this.drag.joint, depth: this.drag.depth, weight: kDragWeight });
+      list.push({ type: 'point', space: 'screen', joint: name(this.drag.joint), target: [this.drag.x, viewport[3] - this.drag.y], weight: kDragWeight });
+      list.push({ type: 'depth', joint: name(this.drag.joint), depth: this.drag.depth, weight: kDragWeight });
     }
     return list;
   }
 
-  solve({ starts = 0, maxIterations = 20 } = {}) {
-    const result = this.view.solve({
-      constraints: this.constraints(),
-      camera: this.cameraRequest(),
-      prior_weight: this.priorWeight,
-      starts,
-      max_iterations: maxIterations,
-    });
+  // A request for the poser: the constraint file of `wavanim pose` plus the page's starts and iterations.
+  request(constraints, { starts = 0, maxIterations = 20 } = {}) {
+    return { camera: this.cameraRequest(), weights: { prior: this.priorWeight }, constraints, starts, max_iterations: maxIterations };
+  }
+
+  solve(settings = {}) {
+    const result = this.view.solve(this.request(this.constraints(), settings));
     this.lastResult = result;
     this.view.onChange();
     return result;

@@ -11,6 +11,7 @@
 #include "wavanim/bake/codec/wavelet_clip_encoder.h"
 #include "wavanim/bake/import/import.h"
 #include "wavanim/bake/metrics.h"
+#include "wavanim/bake/pose_request.h"
 #include "wavanim/bake/retarget.h"
 #include "wavanim/base/error.h"
 #include "wavanim/base/text_scanner.h"
@@ -50,8 +51,6 @@ std::vector<float> LowerBodyWeights(const Skeleton& s) {
     if (thigh >= 0) SetSubtreeWeight(s, s.joints[static_cast<std::size_t>(thigh)].name, 1.0f, lower);
   return lower;
 }
-
-glm::dvec3 Vec3(const Json& a) { return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; }
 
 }  // namespace
 
@@ -396,41 +395,12 @@ void ViewerSession::SetPoserPose(std::vector<float> values) {
 std::string ViewerSession::Solve(const std::string& request_text) {
   try {
     if (!poser_) throw Error("the poser is not started");
-    const Json request = Json::parse(request_text);
-    std::vector<Constraint> constraints;
-    for (const Json& jc : request.at("constraints")) {
-      Constraint c;
-      const std::string type = jc.at("type").get<std::string>();
-      c.a.joint = jc.at("joint").get<int>();
-      if (type == "fixed") {
-        c.type = ConstraintType::kFixed;
-        c.target = Vec3(jc.at("target"));
-      } else if (type == "point") {
-        c.type = ConstraintType::kPoint;
-        if (jc.value("space", "world") == "screen") {
-          c.space = ConstraintSpace::kScreen;
-          c.target = {jc.at("target").at(0).get<double>(), jc.at("target").at(1).get<double>(), 0.0};
-        } else {
-          c.target = Vec3(jc.at("target"));
-        }
-      } else if (type == "depth") {
-        c.type = ConstraintType::kDepth;
-        c.space = ConstraintSpace::kScreen;
-        c.distance = jc.at("depth").get<double>();
-      } else {
-        throw Error("unknown constraint type '" + type + "' (fixed, point or depth)");
-      }
-      c.weight = jc.value("weight", 1.0);
-      constraints.push_back(c);
-    }
+    // The constraint-file format of `wavanim pose` (ReadPoseRequest), plus the page's "starts" and "max_iterations".
     PoserOptions options;
-    options.weights.prior = request.value("prior_weight", 1.0);
+    std::vector<Constraint> constraints;
+    ReadPoseRequest(request_text, "the page's pose request", *poser_skeleton_, poser_pose_, options, constraints);
+    const Json request = Json::parse(request_text);
     options.lm.max_iterations = request.value("max_iterations", 20);
-    if (request.contains("camera")) {
-      const Json& cam = request.at("camera");
-      for (int k = 0; k < 16; ++k) options.camera.view_projection[k / 4][k % 4] = cam.at("view_projection").at(k).get<double>();
-      for (int k = 0; k < 4; ++k) options.camera.viewport[k] = cam.at("viewport").at(k).get<double>();
-    }
     const int starts = request.value("starts", 0);
     const auto t0 = Clock::now();
     poser_->SetConstraints(std::move(constraints));

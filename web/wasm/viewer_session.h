@@ -81,13 +81,12 @@ class ViewerSession {
   // pose), else on clip `id`'s skeleton at its first frame with plain IK.
   // {"joints": [{"name", "parent"}], "prior": bool, "up_axis"}.
   std::string StartPoser(int id);
-  // One solve. `request`: {"constraints": [{"type": "fixed"|"point"|"depth",
-  // "joint", "target": [x, y, z] (fixed, point in 3D) | [px, py] (point on
-  // screen), "space": "world"|"screen", "depth": metres (depth)}], "camera":
-  // {"view_projection": [16, column-major], "viewport": [x, y, w, h]},
-  // "prior_weight", "starts" (> 0: a cold solve from that many component
-  // means; 0: warm from the current pose)}. Answers {"ms", "iterations",
-  // "start", "energy", "max_point_residual_mm"}; the pose in PoserPositions.
+  // One solve. `request`: the constraint file of `wavanim pose`
+  // (docs/poser.md#constraint-files: "camera", "weights", "constraints" with
+  // joints by name), plus "starts" (> 0: a cold solve from that many
+  // component means; 0, the default: warm from the current pose) and
+  // "max_iterations" (default 20). Answers {"ms", "iterations", "start",
+  // "energy", "prior_energy", "max_point_residual_mm"}; the pose in PoserPositions.
   std::string Solve(const std::string& request);
   const std::vector<float>& PoserPositions() const { return poser_positions_; }
   // Back to the pose StartPoser began from.
