@@ -81,15 +81,25 @@ export async function openViewer(browser, url, consoleErrors) {
   return page;
 }
 
+// Serves `files` with `wavanim view`, starts Chromium, runs fn(browser, url), then stops both.
+async function withViewer(wavanim, files, fn) {
+  const { url, process: server } = await startViewer(wavanim, files);
+  const browser = await launchChromium();
+  try {
+    await fn(browser, url);
+  } finally {
+    await browser.close();
+    server.kill('SIGTERM');
+  }
+}
+
 const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
 
 export async function pageTests(wavanim, fx, out) {
   const shots = join(out, 'screenshots');
   mkdirSync(shots, { recursive: true });
-  const { url, process: server } = await startViewer(wavanim, [fx.bvh, fx.wclip, fx.svg, fx.report, '--prior', fx.prior]);
-  const browser = await launchChromium();
   const speed = {};
-  try {
+  await withViewer(wavanim, [fx.bvh, fx.wclip, fx.svg, fx.report, '--prior', fx.prior], async (browser, url) => {
     const consoleErrors = [];
     let page;
     await check('the page loads the module and the served files with no console error', async () => {
@@ -257,11 +267,8 @@ export async function pageTests(wavanim, fx, out) {
     await check('no console error in the whole session', async () => {
       assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
     });
-  } finally {
-    writeFileSync(join(out, 'speed.json'), JSON.stringify(speed, null, 2));
-    await browser.close();
-    server.kill('SIGTERM');
-  }
+  });
+  writeFileSync(join(out, 'speed.json'), JSON.stringify(speed, null, 2));
 }
 
 // A skinned glTF of boxes on the walk's glTF skeleton (skinned_fixture.mjs),
@@ -269,9 +276,7 @@ export async function pageTests(wavanim, fx, out) {
 // quaternions, so the page retargets the BVH onto the mesh's skeleton. Each
 // box's centre must land on its joint.
 export async function meshTests(wavanim, fx, out) {
-  const { url, process: server } = await startViewer(wavanim, [fx.bvh, fx.boxes]);
-  const browser = await launchChromium();
-  try {
+  await withViewer(wavanim, [fx.bvh, fx.boxes], async (browser, url) => {
     const consoleErrors = [];
     const page = await openViewer(browser, url, consoleErrors);
     await check('skinned glTF: the mesh follows another skeleton\'s clip through retargeting, each box on its joint', async () => {
@@ -312,10 +317,7 @@ export async function meshTests(wavanim, fx, out) {
       assert(Math.abs(report.ep_cm - native.ep_cm) <= 1e-12 * native.ep_cm && Math.abs(report.max_vv_error_cm - native.max_vv_error_cm) <= 1e-12 * native.max_vv_error_cm,
         `e_p ${report.ep_cm} / ${native.ep_cm}, max vv ${report.max_vv_error_cm} / ${native.max_vv_error_cm}`);
     });
-  } finally {
-    await browser.close();
-    server.kill('SIGTERM');
-  }
+  });
 }
 
 // With ../shared/data: a skinned glTF (the Khronos CesiumMan) played on its
@@ -329,9 +331,7 @@ export async function dataTests(wavanim, data, fx, out) {
     console.log(`[SKIP] skinned mesh and ASF/AMC: ${glb} or ${amc} is not there (the data tests need ../shared/data or $WAVANIM_DATA)`);
     return;
   }
-  const { url, process: server } = await startViewer(wavanim, [glb, fx.bvh, asf, amc]);
-  const browser = await launchChromium();
-  try {
+  await withViewer(wavanim, [glb, fx.bvh, asf, amc], async (browser, url) => {
     const consoleErrors = [];
     const page = await openViewer(browser, url, consoleErrors);
     await check('skinned glTF: the mesh is drawn, skinned by its own animation', async () => {
@@ -362,8 +362,5 @@ export async function dataTests(wavanim, data, fx, out) {
       await screenshotWithJoints(page, join(out, 'screenshots'), 'asf_amc');
       assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join('\n')}`);
     });
-  } finally {
-    await browser.close();
-    server.kill('SIGTERM');
-  }
+  });
 }
