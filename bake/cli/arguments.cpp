@@ -53,6 +53,13 @@ double Arguments::number(const std::string& name, double fallback) const {
   return *parsed;
 }
 
+int Arguments::integer(const std::string& name, int fallback, int lo, int hi) const {
+  const double v = number(name, fallback);
+  if (v < lo || v > hi || v != static_cast<int>(v))
+    throw UsageError("--" + name + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
 const std::set<std::string> kImportOptionNames = {"unit",      "asf",        "amc-fps",    "animation",  "take",      "gltf-fps",
                                                    "skeleton-from", "max-frames", "max-joints", "max-input-mb", "allow-files-under"};
 

@@ -23,6 +23,8 @@ class Arguments {
   std::optional<std::string> value(const std::string& name) const;
   bool flag(const std::string& name) const { return flags_set_.count(name) != 0; }
   double number(const std::string& name, double fallback) const;
+  // An integer option in [lo, hi]; a UsageError naming the option and the range otherwise.
+  int integer(const std::string& name, int fallback, int lo, int hi) const;
 
  private:
   bool help_ = false;

@@ -95,9 +95,7 @@ int View(const std::vector<std::string>& argv) {
                 "Only loopback is bound, and only the page's files and FILES are served (any other path: 404).\n");
     return 0;
   }
-  const double port_value = args.number("port", 8765);
-  if (port_value < 0 || port_value > 65535 || port_value != static_cast<int>(port_value)) throw UsageError("--port must be an integer in [0, 65535]");
-  const int port = static_cast<int>(port_value);
+  const int port = args.integer("port", 8765, 0, 65535);
 
   // The table of everything the server answers: the given files first (checked before anything else).
   std::map<std::string, ServedFile> routes;

@@ -101,25 +101,22 @@ int Sample(const std::vector<std::string>& argv) {
   WclipSampler sampler;
   sampler.LoadFile(path);
   if (args.value("timing")) {
-    const double calls = args.number("timing", 0);
-    if (calls < 1 || calls > 1e8 || calls != static_cast<int>(calls)) throw UsageError("--timing must be an integer number of calls in [1, 100000000]");
-    const WclipSampler::SamplingCost cost = sampler.MeasureSamplingCost(static_cast<int>(calls));
+    const int calls = args.integer("timing", 0, 1, 100000000);
+    const WclipSampler::SamplingCost cost = sampler.MeasureSamplingCost(calls);
     nlohmann::ordered_json j;
     j["clip"] = path;
-    j["calls"] = static_cast<int>(calls);
+    j["calls"] = calls;
     j["forward_ns"] = cost.forward_ns;
     j["random_ns"] = cost.random_ns;
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
   if (args.value("crowd")) {
-    const double characters = args.number("crowd", 0), frames = args.number("frames", 60);
-    if (characters < 1 || characters > 100000 || characters != static_cast<int>(characters)) throw UsageError("--crowd must be an integer in [1, 100000]");
-    if (frames < 1 || frames > 100000 || frames != static_cast<int>(frames)) throw UsageError("--frames must be an integer in [1, 100000]");
+    const int characters = args.integer("crowd", 0, 1, 100000), frames = args.integer("frames", 60, 1, 100000);
     CrowdSampler crowd;
     std::vector<double> sample_us, model_us;
-    for (int f = 0; f < static_cast<int>(frames); ++f) {
-      const CrowdSampler::Cost cost = crowd.Run(sampler, static_cast<int>(characters), f / 60.0, 0);
+    for (int f = 0; f < frames; ++f) {
+      const CrowdSampler::Cost cost = crowd.Run(sampler, characters, f / 60.0, 0);
       sample_us.push_back(1000.0 * cost.sample_ms / characters);
       model_us.push_back(1000.0 * cost.model_ms / characters);
     }
@@ -129,8 +126,8 @@ int Sample(const std::vector<std::string>& argv) {
     };
     nlohmann::ordered_json j;
     j["clip"] = path;
-    j["characters"] = static_cast<int>(characters);
-    j["frames"] = static_cast<int>(frames);
+    j["characters"] = characters;
+    j["frames"] = frames;
     j["sample_us_per_character"] = median(sample_us);
     j["model_us_per_character"] = median(model_us);
     std::printf("%s\n", j.dump().c_str());
@@ -147,14 +144,11 @@ int Sample(const std::vector<std::string>& argv) {
       begin = end + 1;
     }
   } else {
-    const double count = args.number("count", 20);
-    if (count < 1 || count > 100000 || count != static_cast<int>(count)) throw UsageError("--count must be an integer in [1, 100000]");
+    const int count = args.integer("count", 20, 1, 100000);
     const double duration = sampler.clip().duration();
-    for (int i = 0; i < static_cast<int>(count); ++i) times.push_back(count > 1 ? duration * i / (count - 1) : 0.0);
+    for (int i = 0; i < count; ++i) times.push_back(count > 1 ? duration * i / (count - 1) : 0.0);
   }
-  const double lod = args.number("lod", 0);
-  if (lod < 0 || lod > sampler.clip().detail_levels() || lod != static_cast<int>(lod))
-    throw UsageError("--lod must be an integer in [0, " + std::to_string(sampler.clip().detail_levels()) + "]");
+  const int lod = args.integer("lod", 0, 0, sampler.clip().detail_levels());
   const int n = sampler.skeleton().joint_count();
   nlohmann::ordered_json j;
   j["clip"] = path;
@@ -164,7 +158,7 @@ int Sample(const std::vector<std::string>& argv) {
   j["positions"] = nlohmann::json::array();
   std::vector<float> xyz(3 * static_cast<std::size_t>(n));
   for (const double t : times) {
-    sampler.SamplePositions(static_cast<float>(t), args.flag("loop"), static_cast<int>(lod), xyz);
+    sampler.SamplePositions(static_cast<float>(t), args.flag("loop"), lod, xyz);
     nlohmann::ordered_json pose = nlohmann::ordered_json::array();
     for (int k = 0; k < n; ++k) pose.push_back({xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]});
     j["positions"].push_back(std::move(pose));
